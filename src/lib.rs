@@ -1,0 +1,2 @@
+//! lmp-rs: the granular (DEM) subset of LAMMPS, reimplemented in Rust.
+pub mod error;

@@ -1,0 +1,4 @@
+fn main() {
+    eprintln!("lmp-rs: under construction");
+    std::process::exit(1);
+}
