@@ -1,0 +1,196 @@
+//! Per-atom data of `atom_style sphere`, stored as structure of arrays.
+//!
+//! Room: owns the atom arrays and the tag → index map. It knows nothing about forces,
+//! neighbor lists or output; those borrow the fields they need.
+use std::collections::HashMap;
+
+/// Which per-atom fields exist. lmp-rs implements `atom_style sphere` only.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum AtomStyle {
+    Sphere { dynamic: bool },
+}
+
+#[derive(Debug, Clone)]
+pub struct Atom {
+    pub style: Option<AtomStyle>,
+    pub ntypes: usize,
+    pub tag: Vec<i64>,
+    /// 1-based atom type, as in LAMMPS.
+    pub type_: Vec<usize>,
+    /// Group membership bits (bit 0 = group `all`).
+    pub mask: Vec<u32>,
+    pub image: Vec<[i32; 3]>,
+    pub x: Vec<[f64; 3]>,
+    pub v: Vec<[f64; 3]>,
+    pub f: Vec<[f64; 3]>,
+    pub omega: Vec<[f64; 3]>,
+    pub torque: Vec<[f64; 3]>,
+    pub radius: Vec<f64>,
+    pub rmass: Vec<f64>,
+    /// `atom_modify map` was requested (needed for `x[ID]` references in formulas).
+    pub map_user: bool,
+    /// `atom_modify sort Nfreq binsize`.
+    pub sortfreq: i64,
+    pub sortbin: f64,
+    /// Next step at which a spatial sort is due.
+    pub nextsort: i64,
+    map: HashMap<i64, usize>,
+}
+
+impl Default for Atom {
+    fn default() -> Self {
+        Atom {
+            style: None,
+            ntypes: 0,
+            tag: vec![],
+            type_: vec![],
+            mask: vec![],
+            image: vec![],
+            x: vec![],
+            v: vec![],
+            f: vec![],
+            omega: vec![],
+            torque: vec![],
+            radius: vec![],
+            rmass: vec![],
+            map_user: false,
+            sortfreq: 1000,
+            sortbin: 0.0,
+            nextsort: 0,
+            map: HashMap::new(),
+        }
+    }
+}
+
+impl Atom {
+    pub fn nlocal(&self) -> usize {
+        self.tag.len()
+    }
+
+    pub fn natoms(&self) -> u64 {
+        self.tag.len() as u64
+    }
+
+    /// Append an atom with LAMMPS's `create_atoms` defaults (diameter 1, density 1).
+    pub fn add(&mut self, tag: i64, itype: usize, x: [f64; 3], image: [i32; 3]) {
+        self.tag.push(tag);
+        self.type_.push(itype);
+        self.mask.push(1);
+        self.image.push(image);
+        self.x.push(x);
+        self.v.push([0.0; 3]);
+        self.f.push([0.0; 3]);
+        self.omega.push([0.0; 3]);
+        self.torque.push([0.0; 3]);
+        self.radius.push(0.5);
+        self.rmass.push(4.0 * std::f64::consts::PI / 3.0 * 0.5 * 0.5 * 0.5);
+        self.map.insert(tag, self.tag.len() - 1);
+    }
+
+    pub fn max_tag(&self) -> i64 {
+        self.tag.iter().copied().max().unwrap_or(0)
+    }
+
+    /// Local index of the atom with this tag.
+    pub fn map(&self, tag: i64) -> Option<usize> {
+        self.map.get(&tag).copied()
+    }
+
+    pub fn rebuild_map(&mut self) {
+        self.map.clear();
+        for (i, &t) in self.tag.iter().enumerate() {
+            self.map.insert(t, i);
+        }
+    }
+
+    /// Keep only atoms for which `keep[i]` is true, preserving LAMMPS's deletion order
+    /// semantics: LAMMPS copies the last atom into a deleted slot. We reproduce that so
+    /// that storage order (which decides RNG assignment and unsorted output) matches.
+    pub fn delete_where(&mut self, delete: &[bool]) {
+        let mut n = self.nlocal();
+        let mut i = 0;
+        // LAMMPS loops i over atoms; when atom i is deleted, copies atom nlocal-1 into i and
+        // re-tests i (the flag moves along).
+        let mut flags = delete.to_vec();
+        while i < n {
+            if flags[i] {
+                let last = n - 1;
+                self.copy_atom(last, i);
+                flags[i] = flags[last];
+                n -= 1;
+            } else {
+                i += 1;
+            }
+        }
+        self.truncate(n);
+        self.rebuild_map();
+    }
+
+    fn copy_atom(&mut self, from: usize, to: usize) {
+        if from == to {
+            return;
+        }
+        self.tag[to] = self.tag[from];
+        self.type_[to] = self.type_[from];
+        self.mask[to] = self.mask[from];
+        self.image[to] = self.image[from];
+        self.x[to] = self.x[from];
+        self.v[to] = self.v[from];
+        self.f[to] = self.f[from];
+        self.omega[to] = self.omega[from];
+        self.torque[to] = self.torque[from];
+        self.radius[to] = self.radius[from];
+        self.rmass[to] = self.rmass[from];
+    }
+
+    fn truncate(&mut self, n: usize) {
+        self.tag.truncate(n);
+        self.type_.truncate(n);
+        self.mask.truncate(n);
+        self.image.truncate(n);
+        self.x.truncate(n);
+        self.v.truncate(n);
+        self.f.truncate(n);
+        self.omega.truncate(n);
+        self.torque.truncate(n);
+        self.radius.truncate(n);
+        self.rmass.truncate(n);
+    }
+
+    /// Reorder atoms: new index k holds old atom `perm[k]`.
+    pub fn permute(&mut self, perm: &[usize]) {
+        fn p<T: Copy>(v: &mut Vec<T>, perm: &[usize]) {
+            let old = std::mem::take(v);
+            *v = perm.iter().map(|&k| old[k]).collect();
+        }
+        p(&mut self.tag, perm);
+        p(&mut self.type_, perm);
+        p(&mut self.mask, perm);
+        p(&mut self.image, perm);
+        p(&mut self.x, perm);
+        p(&mut self.v, perm);
+        p(&mut self.f, perm);
+        p(&mut self.omega, perm);
+        p(&mut self.torque, perm);
+        p(&mut self.radius, perm);
+        p(&mut self.rmass, perm);
+        self.rebuild_map();
+    }
+
+    /// Renumber tags 1..N in storage order (delete_atoms `compress yes`).
+    pub fn compress_tags(&mut self) {
+        for (i, t) in self.tag.iter_mut().enumerate() {
+            *t = i as i64 + 1;
+        }
+        self.rebuild_map();
+    }
+
+    pub fn clear_forces(&mut self) {
+        for f in self.f.iter_mut() {
+            *f = [0.0; 3];
+        }
+        for t in self.torque.iter_mut() {
+            *t = [0.0; 3];
+        }
+    }
+}

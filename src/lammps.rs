@@ -1,0 +1,133 @@
+//! The `Lammps` instance: every part of one simulation, owned side by side.
+//!
+//! Room: holds the parts; behaviour lives in the modules that own each part. Commands are
+//! functions of `&mut Lammps` (see `commands`), the run loop is `run::Verlet`.
+use crate::atom::Atom;
+use crate::console::Console;
+use crate::domain::Domain;
+use crate::force::pair::Pair;
+use crate::group::Groups;
+use crate::lattice::Lattice;
+use crate::modify::Modify;
+use crate::neighbor::Neighbor;
+use crate::output::Output;
+use crate::region::Region;
+use crate::units::Units;
+
+/// Time-stepping state (LAMMPS `Update`).
+#[derive(Debug, Clone)]
+pub struct Update {
+    pub ntimestep: i64,
+    pub dt: f64,
+    pub dt_default: bool,
+    /// Simulation time at step `atimestep` (time accumulates with the dt in force).
+    pub atime: f64,
+    pub atimestep: i64,
+    pub firststep: i64,
+    pub laststep: i64,
+    pub beginstep: i64,
+    pub endstep: i64,
+    pub nsteps: i64,
+    /// Inside `run` (between setup and the end of the last step).
+    pub run_active: bool,
+    /// At least one run (or run 0) has been set up since the box was made.
+    pub first_run_done: bool,
+    /// `-skiprun`: every run is skipped.
+    pub skiprun: bool,
+}
+
+impl Default for Update {
+    fn default() -> Self {
+        Update {
+            ntimestep: 0,
+            dt: 0.005,
+            dt_default: true,
+            atime: 0.0,
+            atimestep: 0,
+            firststep: 0,
+            laststep: 0,
+            beginstep: 0,
+            endstep: 0,
+            nsteps: 0,
+            run_active: false,
+            first_run_done: false,
+            skiprun: false,
+        }
+    }
+}
+
+impl Update {
+    pub fn time(&self) -> f64 {
+        self.atime + (self.ntimestep - self.atimestep) as f64 * self.dt
+    }
+}
+
+/// `comm_modify` settings (accepted; a serial code has no communication to configure).
+#[derive(Debug, Clone, Default)]
+pub struct Comm {
+    pub ghost_velocity: bool,
+    pub cutghostuser: f64,
+    pub mode_multi: bool,
+}
+
+pub struct Lammps {
+    pub console: Console,
+    pub units: Units,
+    pub newton_pair: bool,
+    pub atom: Atom,
+    pub domain: Domain,
+    pub lattice: Lattice,
+    pub groups: Groups,
+    pub regions: Vec<Region>,
+    pub update: Update,
+    pub pair: Option<Pair>,
+    pub neighbor: Neighbor,
+    pub comm: Comm,
+    pub modify: Modify,
+    pub output: Output,
+}
+
+impl Default for Lammps {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl Lammps {
+    pub fn new() -> Self {
+        let units = Units::default();
+        let mut lmp = Lammps {
+            console: Console::default(),
+            units,
+            newton_pair: true,
+            atom: Atom::default(),
+            domain: Domain::default(),
+            lattice: Lattice::default(),
+            groups: Groups::default(),
+            regions: vec![],
+            update: Update::default(),
+            pair: None,
+            neighbor: Neighbor::default(),
+            comm: Comm::default(),
+            modify: Modify::default(),
+            output: Output::default(),
+        };
+        lmp.update.dt = units.dt;
+        lmp.neighbor.skin = units.skin;
+        lmp
+    }
+
+    /// `clear`: everything back to defaults except the console (and, in the caller,
+    /// variables and input state).
+    pub fn clear(&mut self) {
+        let console = std::mem::take(&mut self.console);
+        let skiprun = self.update.skiprun;
+        *self = Lammps::new();
+        self.console = console;
+        self.update.skiprun = skiprun;
+    }
+
+    pub fn find_region(&self, id: &str) -> Option<&Region> {
+        self.regions.iter().find(|r| r.id == id)
+    }
+}

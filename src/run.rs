@@ -1,0 +1,327 @@
+//! `run` and the velocity-Verlet loop (LAMMPS `Run` + `Verlet`), in LAMMPS's exact order
+//! (spec granular.md §2): setup pass at the start of every run, then per step
+//! initial_integrate → neighbor decide/rebuild (wrap only then) → clear forces → pre_force →
+//! pair → post_force → final_integrate → end_of_step → output.
+use crate::error::Result;
+use crate::lammps::Lammps;
+use crate::modify::{self, FixRef};
+use crate::neighbor::BuildInput;
+use crate::{args, bail, err};
+use std::time::Instant;
+
+/// Per-hook fix lists, fixed for the duration of one run.
+struct Hooks {
+    initial: Vec<FixRef>,
+    pre_force: Vec<FixRef>,
+    post_force: Vec<FixRef>,
+    final_: Vec<FixRef>,
+    end: Vec<FixRef>,
+}
+
+impl Hooks {
+    fn new(lmp: &Lammps) -> Hooks {
+        let pick = |bit: u32| -> Vec<FixRef> {
+            lmp.modify.fixes.iter().filter(|f| f.borrow().mask() & bit != 0).cloned().collect()
+        };
+        Hooks {
+            initial: pick(modify::INITIAL_INTEGRATE),
+            pre_force: pick(modify::PRE_FORCE),
+            post_force: pick(modify::POST_FORCE),
+            final_: pick(modify::FINAL_INTEGRATE),
+            end: pick(modify::END_OF_STEP),
+        }
+    }
+}
+
+/// Timers for the run summary table.
+#[derive(Default, Clone, Copy)]
+pub struct Timing {
+    pub pair: f64,
+    pub neigh: f64,
+    pub comm: f64,
+    pub output: f64,
+    pub modify: f64,
+    pub total: f64,
+}
+
+/// `run N [upto] [start S] [stop E] [pre yes|no] [post yes|no] [every M cmd ...]`.
+pub struct RunArgs {
+    pub nsteps: i64,
+    pub start: Option<i64>,
+    pub stop: Option<i64>,
+    pub pre: bool,
+    pub post: bool,
+    pub every: Option<(i64, Vec<String>)>,
+}
+
+pub fn parse_run(lmp: &Lammps, words: &[String]) -> Result<RunArgs> {
+    if words.is_empty() {
+        bail!("Illegal run command: missing argument(s)");
+    }
+    let mut n = args::inumeric(&words[0])?;
+    let mut upto = false;
+    let mut start = None;
+    let mut stop = None;
+    let mut pre = true;
+    let mut post = true;
+    let mut every = None;
+    let mut i = 1;
+    while i < words.len() {
+        let need = |k: usize| -> Result<&String> {
+            words.get(i + k).ok_or_else(|| err!("Illegal run {} command: missing argument", words[i]))
+        };
+        match words[i].as_str() {
+            "upto" => {
+                upto = true;
+                i += 1;
+            }
+            "start" => {
+                start = Some(args::inumeric(need(1)?)?);
+                i += 2;
+            }
+            "stop" => {
+                stop = Some(args::inumeric(need(1)?)?);
+                i += 2;
+            }
+            "pre" => {
+                pre = args::logical(need(1)?)?;
+                i += 2;
+            }
+            "post" => {
+                post = args::logical(need(1)?)?;
+                i += 2;
+            }
+            "every" => {
+                let m = args::inumeric(need(1)?)?;
+                if m <= 0 {
+                    bail!("Invalid run every argument: {}", m);
+                }
+                let cmds: Vec<String> = words[i + 2..].to_vec();
+                let cmds = if cmds.len() == 1 && cmds[0] == "NULL" { vec![] } else { cmds };
+                every = Some((m, cmds));
+                i = words.len();
+            }
+            w => bail!("Unknown run keyword: {}", w),
+        }
+    }
+    if upto {
+        let target = n;
+        if target < lmp.update.ntimestep {
+            bail!("Invalid run command upto value: {}. Must be >= {}", target, lmp.update.ntimestep);
+        }
+        n = target - lmp.update.ntimestep;
+    }
+    if n < 0 {
+        bail!("Invalid run command N value: {}", n);
+    }
+    if let Some(s) = start {
+        if s > lmp.update.ntimestep {
+            bail!("Run command start value is after start of run");
+        }
+    }
+    if let Some(s) = stop {
+        if s < lmp.update.ntimestep + n {
+            bail!("Run command stop value is before end of run");
+        }
+    }
+    Ok(RunArgs { nsteps: n, start, stop, pre, post, every })
+}
+
+/// Everything `init` does before a run: pair mixing and cutoffs, neighbor cutoff, fix init.
+pub fn init(lmp: &mut Lammps) -> Result<()> {
+    if !lmp.domain.box_exist {
+        bail!("Run command before simulation box is defined");
+    }
+    crate::force::pair::init(lmp)?;
+    let fixes = lmp.modify.fixes.clone();
+    for f in fixes {
+        f.borrow_mut().init(lmp)?;
+    }
+    crate::output::init(lmp)?;
+    Ok(())
+}
+
+/// Neighbor rebuild including the periodic wrap, lost-atom removal and the spatial sort.
+pub fn reneighbor(lmp: &mut Lammps, setup: bool) -> Result<()> {
+    let atom = &mut lmp.atom;
+    lmp.domain.pbc(&mut atom.x, &mut atom.image);
+    if lmp.domain.shrinkwrap_any() {
+        lmp.domain.shrink_wrap(&atom.x);
+    }
+    // atoms outside a non-periodic boundary are lost (serial comm->exchange drops them)
+    if lmp.domain.nonperiodic_any() {
+        let lost: Vec<bool> = atom.x.iter().map(|x| !lmp.domain.inside(x)).collect();
+        if lost.iter().any(|&b| b) {
+            atom.delete_where(&lost);
+        }
+    }
+    let ts = lmp.update.ntimestep;
+    if atom.sortfreq > 0 && (setup || ts >= atom.nextsort) {
+        crate::commands::atoms::sort(lmp);
+    }
+    let (hsize, transfer) = match &lmp.pair {
+        Some(p) => (p.history_size(), p.transfer_factors()),
+        None => (0, vec![]),
+    };
+    let atom = &lmp.atom;
+    let inp = BuildInput {
+        x: &atom.x,
+        radius: &atom.radius,
+        type_: &atom.type_,
+        mask: &atom.mask,
+        tag: &atom.tag,
+        boxlo: lmp.domain.boxlo,
+        boxhi: lmp.domain.boxhi,
+        prd: lmp.domain.prd,
+        periodic: lmp.domain.periodic,
+    };
+    if lmp.pair.is_some() {
+        lmp.neighbor.build(&inp, hsize, &transfer);
+    } else {
+        lmp.neighbor.xhold = atom.x.clone();
+        lmp.neighbor.ago = 0;
+        lmp.neighbor.ncalls += 1;
+    }
+    Ok(())
+}
+
+fn run_hook(list: &[FixRef], lmp: &mut Lammps, f: fn(&mut dyn modify::Fix, &mut Lammps) -> Result<()>) -> Result<()> {
+    for fx in list {
+        let mut b = fx.borrow_mut();
+        f(&mut *b, lmp)?;
+    }
+    Ok(())
+}
+
+/// The setup pass of `Verlet::setup`.
+pub fn setup(lmp: &mut Lammps) -> Result<()> {
+    lmp.console.screen(&format!(
+        "Setting up Verlet run ...\n  Unit style    : {}\n  Current step  : {}\n  Time step     : {}\n",
+        lmp.units.style,
+        lmp.update.ntimestep,
+        crate::fmt::fmt_g(lmp.update.dt, 6)
+    ));
+    lmp.update.run_active = true;
+    reneighbor(lmp, true)?;
+    lmp.neighbor.ncalls = 0;
+    lmp.neighbor.ndanger = 0;
+    lmp.atom.clear_forces();
+    let fixes = lmp.modify.fixes.clone();
+    for f in &fixes {
+        let mut b = f.borrow_mut();
+        if b.mask() & modify::PRE_FORCE != 0 {
+            b.setup_pre_force(lmp)?;
+        }
+    }
+    crate::force::pair::compute(lmp, false)?;
+    for f in &fixes {
+        f.borrow_mut().setup(lmp)?;
+    }
+    lmp.update.first_run_done = true;
+    crate::output::setup(lmp)?;
+    Ok(())
+}
+
+/// `n` steps of the Verlet loop.
+pub fn verlet(lmp: &mut Lammps, n: i64, timing: &mut Timing) -> Result<()> {
+    let hooks = Hooks::new(lmp);
+    let t_start = Instant::now();
+    for _ in 0..n {
+        lmp.update.ntimestep += 1;
+        let t0 = Instant::now();
+        run_hook(&hooks.initial, lmp, |f, l| f.initial_integrate(l))?;
+        let t1 = Instant::now();
+        timing.modify += (t1 - t0).as_secs_f64();
+        if lmp.neighbor.decide(&lmp.atom.x) {
+            reneighbor(lmp, false)?;
+            timing.neigh += t1.elapsed().as_secs_f64();
+        }
+        lmp.atom.clear_forces();
+        let t2 = Instant::now();
+        run_hook(&hooks.pre_force, lmp, |f, l| f.pre_force(l))?;
+        crate::force::pair::compute(lmp, true)?;
+        let t3 = Instant::now();
+        timing.pair += (t3 - t2).as_secs_f64();
+        run_hook(&hooks.post_force, lmp, |f, l| f.post_force(l))?;
+        run_hook(&hooks.final_, lmp, |f, l| f.final_integrate(l))?;
+        let ts = lmp.update.ntimestep;
+        for fx in &hooks.end {
+            let every = fx.borrow().nevery();
+            if every > 0 && ts % every == 0 {
+                fx.borrow_mut().end_of_step(lmp)?;
+            }
+        }
+        let t4 = Instant::now();
+        timing.modify += (t4 - t3).as_secs_f64();
+        if ts == lmp.output.next {
+            crate::output::write(lmp)?;
+            timing.output += t4.elapsed().as_secs_f64();
+        }
+    }
+    timing.total += t_start.elapsed().as_secs_f64();
+    Ok(())
+}
+
+/// The whole `run` command (LAMMPS `Run::command`). `every_cb` executes the commands of
+/// `run ... every M cmd ...` through the input parser.
+pub fn run_command(
+    lmp: &mut Lammps,
+    words: &[String],
+    every_cb: &mut dyn FnMut(&mut Lammps, &[String]) -> Result<()>,
+) -> Result<()> {
+    let ra = parse_run(lmp, words)?;
+    if lmp.update.skiprun {
+        lmp.console.println("Skipping run due to -skiprun flag");
+        return Ok(());
+    }
+    let (nevery, cmds) = match &ra.every {
+        Some((m, c)) => (*m, c.clone()),
+        None => (0, vec![]),
+    };
+    let mut nleft = ra.nsteps;
+    let mut iter = 0;
+    while nleft > 0 || iter == 0 {
+        let n = if nevery > 0 { nleft.min(nevery) } else { ra.nsteps };
+        let u = &mut lmp.update;
+        u.nsteps = n;
+        u.firststep = u.ntimestep;
+        u.laststep = u.ntimestep + n;
+        u.beginstep = ra.start.unwrap_or(u.firststep);
+        u.endstep = ra.stop.unwrap_or(u.laststep);
+        if ra.pre || !lmp.update.first_run_done || (nevery > 0 && iter == 0) {
+            init(lmp)?;
+            setup(lmp)?;
+        } else {
+            lmp.update.run_active = true;
+            crate::output::setup(lmp)?;
+        }
+        let mut timing = Timing::default();
+        let r = verlet(lmp, n, &mut timing);
+        lmp.update.run_active = false;
+        r?;
+        // Verlet::cleanup
+        let fixes = lmp.modify.fixes.clone();
+        for f in fixes {
+            f.borrow_mut().post_run(lmp)?;
+        }
+        let u = &mut lmp.update;
+        u.atime += (u.ntimestep - u.atimestep) as f64 * u.dt;
+        u.atimestep = u.ntimestep;
+        let full = if nevery > 0 { ra.post || nleft <= n } else { ra.post };
+        crate::output::finish(lmp, n, &timing, full)?;
+        if nevery > 0 && !cmds.is_empty() {
+            every_cb(lmp, &cmds)?;
+        }
+        if nevery == 0 {
+            break;
+        }
+        nleft -= n;
+        iter += 1;
+    }
+    let u = &mut lmp.update;
+    u.firststep = 0;
+    u.laststep = 0;
+    u.beginstep = 0;
+    u.endstep = 0;
+    Ok(())
+}
