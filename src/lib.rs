@@ -1,2 +1,4 @@
 //! lmp-rs: the granular (DEM) subset of LAMMPS, reimplemented in Rust.
+pub mod dump;
 pub mod error;
+pub mod fmt;
