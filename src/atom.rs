@@ -34,6 +34,9 @@ pub struct Atom {
     pub sortbin: f64,
     /// Next step at which a spatial sort is due.
     pub nextsort: i64,
+    /// The atom count LAMMPS keeps (`atom->natoms`); thermo compares it with the live count
+    /// to detect lost atoms.
+    pub natoms_total: u64,
     map: HashMap<i64, usize>,
 }
 
@@ -57,6 +60,7 @@ impl Default for Atom {
             sortfreq: 1000,
             sortbin: 0.0,
             nextsort: 0,
+            natoms_total: 0,
             map: HashMap::new(),
         }
     }

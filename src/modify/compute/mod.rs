@@ -1,0 +1,497 @@
+//! Compute styles: ke, erotate/sphere, temp, com, reduce, property/atom, pair/local,
+//! contact/atom — and the thermo temperature/pressure they share.
+use crate::error::Result;
+use crate::lammps::Lammps;
+use crate::modify::Compute;
+use crate::{bail, err};
+
+/// Temperature of a group (LAMMPS `ComputeTemp` with the default extra dof = dimension):
+/// returns (T, dof).
+pub fn temperature(lmp: &Lammps, groupbit: u32) -> (f64, f64) {
+    let a = &lmp.atom;
+    let mut t = 0.0;
+    let mut count = 0u64;
+    for i in 0..a.nlocal() {
+        if a.mask[i] & groupbit != 0 {
+            let v = a.v[i];
+            t += (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]) * a.rmass[i];
+            count += 1;
+        }
+    }
+    let dim = lmp.domain.dimension as f64;
+    let dof = dim * count as f64 - dim;
+    let tfactor = if dof > 0.0 { lmp.units.mvv2e / (dof * lmp.units.boltz) } else { 0.0 };
+    (t * tfactor, dof)
+}
+
+/// Kinetic tensor sum_i m v_a v_b * mvv2e (xx yy zz xy xz yz), as ComputeTemp::compute_vector.
+pub fn ke_tensor(lmp: &Lammps) -> [f64; 6] {
+    let a = &lmp.atom;
+    let mut t = [0.0; 6];
+    for i in 0..a.nlocal() {
+        let m = a.rmass[i];
+        let v = a.v[i];
+        t[0] += m * v[0] * v[0];
+        t[1] += m * v[1] * v[1];
+        t[2] += m * v[2] * v[2];
+        t[3] += m * v[0] * v[1];
+        t[4] += m * v[0] * v[2];
+        t[5] += m * v[1] * v[2];
+    }
+    for x in t.iter_mut() {
+        *x *= lmp.units.mvv2e;
+    }
+    t
+}
+
+/// Pressure scalar and tensor (LAMMPS `ComputePressure`): [p, pxx, pyy, pzz, pxy, pxz, pyz].
+pub fn pressure(lmp: &Lammps) -> [f64; 7] {
+    let (t, dof) = temperature(lmp, 1);
+    let vir = lmp.pair.as_ref().map(|p| p.virial).unwrap_or([0.0; 6]);
+    let vol = lmp.domain.volume();
+    let inv_volume = 1.0 / vol;
+    let nktv2p = lmp.units.nktv2p;
+    let boltz = lmp.units.boltz;
+    let p = if lmp.domain.dimension == 3 {
+        (dof * boltz * t + vir[0] + vir[1] + vir[2]) / 3.0 * inv_volume * nktv2p
+    } else {
+        (dof * boltz * t + vir[0] + vir[1]) / 2.0 * inv_volume * nktv2p
+    };
+    let ke = ke_tensor(lmp);
+    let mut out = [p, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0];
+    for k in 0..6 {
+        out[k + 1] = (ke[k] + vir[k]) * inv_volume * nktv2p;
+    }
+    out
+}
+
+pub struct Base {
+    pub id: String,
+    pub style: String,
+    pub groupbit: u32,
+}
+
+pub struct Ke(Base);
+pub struct ERotateSphere(Base);
+pub struct Temp(Base);
+pub struct Com(Base);
+pub struct ContactAtom(Base);
+
+impl Compute for Ke {
+    fn id(&self) -> &str {
+        &self.0.id
+    }
+    fn style(&self) -> &str {
+        &self.0.style
+    }
+    fn extscalar(&self) -> bool {
+        true
+    }
+    fn scalar(&self, lmp: &Lammps) -> Option<Result<f64>> {
+        let a = &lmp.atom;
+        let mut ke = 0.0;
+        for i in 0..a.nlocal() {
+            if a.mask[i] & self.0.groupbit != 0 {
+                let v = a.v[i];
+                ke += a.rmass[i] * (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+            }
+        }
+        Some(Ok(ke * (0.5 * lmp.units.mvv2e)))
+    }
+}
+
+impl Compute for ERotateSphere {
+    fn id(&self) -> &str {
+        &self.0.id
+    }
+    fn style(&self) -> &str {
+        &self.0.style
+    }
+    fn extscalar(&self) -> bool {
+        true
+    }
+    fn scalar(&self, lmp: &Lammps) -> Option<Result<f64>> {
+        let a = &lmp.atom;
+        let mut e = 0.0;
+        for i in 0..a.nlocal() {
+            if a.mask[i] & self.0.groupbit != 0 {
+                let w = a.omega[i];
+                e += (w[0] * w[0] + w[1] * w[1] + w[2] * w[2]) * a.radius[i] * a.radius[i] * a.rmass[i];
+            }
+        }
+        Some(Ok(e * (0.5 * lmp.units.mvv2e * 0.4)))
+    }
+}
+
+impl Compute for Temp {
+    fn id(&self) -> &str {
+        &self.0.id
+    }
+    fn style(&self) -> &str {
+        &self.0.style
+    }
+    fn scalar(&self, lmp: &Lammps) -> Option<Result<f64>> {
+        Some(Ok(temperature(lmp, self.0.groupbit).0))
+    }
+    fn vector(&self, lmp: &Lammps) -> Option<Result<Vec<f64>>> {
+        let a = &lmp.atom;
+        let mut t = [0.0; 6];
+        for i in 0..a.nlocal() {
+            if a.mask[i] & self.0.groupbit != 0 {
+                let m = a.rmass[i];
+                let v = a.v[i];
+                t[0] += m * v[0] * v[0];
+                t[1] += m * v[1] * v[1];
+                t[2] += m * v[2] * v[2];
+                t[3] += m * v[0] * v[1];
+                t[4] += m * v[0] * v[2];
+                t[5] += m * v[1] * v[2];
+            }
+        }
+        Some(Ok(t.iter().map(|x| x * lmp.units.mvv2e).collect()))
+    }
+}
+
+/// Unwrapped centre of mass of a group (LAMMPS `Group::xcm`).
+pub fn xcm(lmp: &Lammps, groupbit: u32, region: Option<&crate::region::Region>) -> [f64; 3] {
+    let a = &lmp.atom;
+    let mut c = [0.0; 3];
+    let mut mt = 0.0;
+    for i in 0..a.nlocal() {
+        if a.mask[i] & groupbit == 0 {
+            continue;
+        }
+        if let Some(r) = region {
+            if !r.contains(&a.x[i]) {
+                continue;
+            }
+        }
+        let m = a.rmass[i];
+        let u = lmp.domain.unmap(&a.x[i], &a.image[i]);
+        c[0] += u[0] * m;
+        c[1] += u[1] * m;
+        c[2] += u[2] * m;
+        mt += m;
+    }
+    if mt > 0.0 {
+        for x in c.iter_mut() {
+            *x /= mt;
+        }
+    }
+    c
+}
+
+impl Compute for Com {
+    fn id(&self) -> &str {
+        &self.0.id
+    }
+    fn style(&self) -> &str {
+        &self.0.style
+    }
+    fn vector(&self, lmp: &Lammps) -> Option<Result<Vec<f64>>> {
+        Some(Ok(xcm(lmp, self.0.groupbit, None).to_vec()))
+    }
+}
+
+impl Compute for ContactAtom {
+    fn id(&self) -> &str {
+        &self.0.id
+    }
+    fn style(&self) -> &str {
+        &self.0.style
+    }
+    fn peratom_cols(&self) -> usize {
+        0
+    }
+    fn peratom(&self, lmp: &Lammps, _col: Option<usize>) -> Option<Result<Vec<f64>>> {
+        // count touching neighbors: ri + rj > |dx| (LAMMPS compute contact/atom)
+        let a = &lmp.atom;
+        let mut c = vec![0.0; a.nlocal()];
+        let prd = lmp.domain.prd;
+        for p in &lmp.neighbor.list.pairs {
+            let (i, j) = (p.i as usize, p.j as usize);
+            let xj = [
+                a.x[j][0] + p.shift[0] as f64 * prd[0],
+                a.x[j][1] + p.shift[1] as f64 * prd[1],
+                a.x[j][2] + p.shift[2] as f64 * prd[2],
+            ];
+            let dx = a.x[i][0] - xj[0];
+            let dy = a.x[i][1] - xj[1];
+            let dz = a.x[i][2] - xj[2];
+            let rsq = dx * dx + dy * dy + dz * dz;
+            let radsum = a.radius[i] + a.radius[j];
+            if rsq <= radsum * radsum {
+                let gi = a.mask[i] & self.0.groupbit != 0;
+                let gj = a.mask[j] & self.0.groupbit != 0;
+                if gi {
+                    c[i] += 1.0;
+                }
+                if gj {
+                    c[j] += 1.0;
+                }
+            }
+        }
+        Some(Ok(c))
+    }
+}
+
+/// One input of compute reduce / property/atom: an atom attribute or a reference.
+#[derive(Debug, Clone)]
+pub enum AtomInput {
+    Attr(String),
+    Compute(String, Option<usize>),
+    Fix(String, Option<usize>),
+    Var(String),
+}
+
+pub fn parse_atom_input(w: &str) -> AtomInput {
+    match crate::output::thermo::parse_ref(w) {
+        Some(('c', id, i)) => AtomInput::Compute(id, i),
+        Some(('f', id, i)) => AtomInput::Fix(id, i),
+        Some((_, id, _)) => AtomInput::Var(id),
+        None => AtomInput::Attr(w.to_string()),
+    }
+}
+
+/// Per-atom attribute by name (`x`, `vx`, `radius`, `diameter`, `mass`, `omegax`, `tqx`, ...).
+pub fn atom_attr(lmp: &Lammps, name: &str) -> Result<Vec<f64>> {
+    let a = &lmp.atom;
+    let d = &lmp.domain;
+    let n = a.nlocal();
+    let col3 = |v: &Vec<[f64; 3]>, k: usize| -> Vec<f64> { v.iter().map(|p| p[k]).collect() };
+    Ok(match name {
+        "id" => a.tag.iter().map(|&t| t as f64).collect(),
+        "type" => a.type_.iter().map(|&t| t as f64).collect(),
+        "mass" => a.rmass.clone(),
+        "radius" => a.radius.clone(),
+        "diameter" => a.radius.iter().map(|r| 2.0 * r).collect(),
+        "x" => col3(&a.x, 0),
+        "y" => col3(&a.x, 1),
+        "z" => col3(&a.x, 2),
+        "xu" | "yu" | "zu" => {
+            let k = (name.as_bytes()[0] - b'x') as usize;
+            (0..n).map(|i| a.x[i][k] + a.image[i][k] as f64 * d.prd[k]).collect()
+        }
+        "xs" | "ys" | "zs" => {
+            let k = (name.as_bytes()[0] - b'x') as usize;
+            (0..n).map(|i| (a.x[i][k] - d.boxlo[k]) / d.prd[k]).collect()
+        }
+        "ix" | "iy" | "iz" => {
+            let k = (name.as_bytes()[1] - b'x') as usize;
+            a.image.iter().map(|im| im[k] as f64).collect()
+        }
+        "vx" => col3(&a.v, 0),
+        "vy" => col3(&a.v, 1),
+        "vz" => col3(&a.v, 2),
+        "fx" => col3(&a.f, 0),
+        "fy" => col3(&a.f, 1),
+        "fz" => col3(&a.f, 2),
+        "omegax" => col3(&a.omega, 0),
+        "omegay" => col3(&a.omega, 1),
+        "omegaz" => col3(&a.omega, 2),
+        "tqx" => col3(&a.torque, 0),
+        "tqy" => col3(&a.torque, 1),
+        "tqz" => col3(&a.torque, 2),
+        "mol" | "q" => vec![0.0; n],
+        "proc" => vec![0.0; n],
+        "procp1" => vec![1.0; n],
+        _ => bail!("Invalid keyword {} for a per-atom attribute", name),
+    })
+}
+
+pub fn atom_input_values(lmp: &Lammps, inp: &AtomInput) -> Result<Vec<f64>> {
+    match inp {
+        AtomInput::Attr(a) => atom_attr(lmp, a),
+        AtomInput::Compute(id, col) => {
+            let k = lmp.modify.find_compute(id).ok_or_else(|| err!("Compute ID {} does not exist", id))?;
+            let c = lmp.modify.computes[k].clone();
+            c.peratom(lmp, *col).ok_or_else(|| err!("Compute {} does not calculate per-atom values", id))?
+        }
+        AtomInput::Fix(id, col) => {
+            let k = lmp.modify.find_fix(id).ok_or_else(|| err!("Fix ID {} does not exist", id))?;
+            let f = lmp.modify.fixes[k].clone();
+            let b = f.try_borrow().map_err(|_| err!("Fix {} is busy", id))?;
+            b.peratom(lmp, *col).ok_or_else(|| err!("Fix {} does not calculate per-atom values", id))?
+        }
+        AtomInput::Var(name) => crate::env::atom_variable(lmp, name),
+    }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum ReduceMode {
+    Sum,
+    Min,
+    Max,
+    Ave,
+    SumSq,
+    AveSq,
+    SumAbs,
+    AveAbs,
+}
+
+pub struct Reduce {
+    base: Base,
+    mode: ReduceMode,
+    inputs: Vec<AtomInput>,
+}
+
+impl Compute for Reduce {
+    fn id(&self) -> &str {
+        &self.base.id
+    }
+    fn style(&self) -> &str {
+        &self.base.style
+    }
+    fn extscalar(&self) -> bool {
+        matches!(self.mode, ReduceMode::Sum | ReduceMode::SumSq | ReduceMode::SumAbs)
+    }
+    fn scalar(&self, lmp: &Lammps) -> Option<Result<f64>> {
+        if self.inputs.len() != 1 {
+            return None;
+        }
+        Some(self.reduce_one(lmp, &self.inputs[0]))
+    }
+    fn vector(&self, lmp: &Lammps) -> Option<Result<Vec<f64>>> {
+        if self.inputs.len() < 2 {
+            return None;
+        }
+        Some(self.inputs.iter().map(|i| self.reduce_one(lmp, i)).collect())
+    }
+}
+
+impl Reduce {
+    fn reduce_one(&self, lmp: &Lammps, inp: &AtomInput) -> Result<f64> {
+        let vals = atom_input_values(lmp, inp)?;
+        let a = &lmp.atom;
+        let mut acc = match self.mode {
+            ReduceMode::Min => f64::MAX,
+            ReduceMode::Max => -f64::MAX,
+            _ => 0.0,
+        };
+        let mut count = 0u64;
+        for i in 0..a.nlocal() {
+            if a.mask[i] & self.base.groupbit == 0 {
+                continue;
+            }
+            let v = vals[i];
+            count += 1;
+            match self.mode {
+                ReduceMode::Sum | ReduceMode::Ave => acc += v,
+                ReduceMode::SumSq | ReduceMode::AveSq => acc += v * v,
+                ReduceMode::SumAbs | ReduceMode::AveAbs => acc += v.abs(),
+                ReduceMode::Min => acc = acc.min(v),
+                ReduceMode::Max => acc = acc.max(v),
+            }
+        }
+        if matches!(self.mode, ReduceMode::Ave | ReduceMode::AveSq | ReduceMode::AveAbs) {
+            if count > 0 {
+                acc /= count as f64;
+            } else {
+                acc = 0.0;
+            }
+        }
+        Ok(acc)
+    }
+}
+
+pub struct PropertyAtom {
+    base: Base,
+    inputs: Vec<String>,
+}
+
+impl Compute for PropertyAtom {
+    fn id(&self) -> &str {
+        &self.base.id
+    }
+    fn style(&self) -> &str {
+        &self.base.style
+    }
+    fn peratom_cols(&self) -> usize {
+        if self.inputs.len() == 1 {
+            0
+        } else {
+            self.inputs.len()
+        }
+    }
+    fn peratom(&self, lmp: &Lammps, col: Option<usize>) -> Option<Result<Vec<f64>>> {
+        let k = match col {
+            None => 0,
+            Some(c) => c.saturating_sub(1),
+        };
+        let name = self.inputs.get(k)?;
+        let mut v = match atom_attr(lmp, name) {
+            Ok(v) => v,
+            Err(e) => return Some(Err(e)),
+        };
+        for (i, x) in v.iter_mut().enumerate() {
+            if lmp.atom.mask[i] & self.base.groupbit == 0 {
+                *x = 0.0;
+            }
+        }
+        Some(Ok(v))
+    }
+}
+
+/// `compute ID group style args` → a compute object.
+pub fn create(lmp: &Lammps, words: &[String]) -> Result<std::rc::Rc<dyn Compute>> {
+    if words.len() < 3 {
+        bail!("Illegal compute command: missing argument(s)");
+    }
+    let id = words[0].clone();
+    if !id.chars().all(|c| c.is_ascii_alphanumeric() || c == '_') {
+        bail!("Compute ID must be alphanumeric or underscore characters");
+    }
+    if lmp.modify.find_compute(&id).is_some() {
+        bail!("Reuse of compute ID '{}'", id);
+    }
+    let groupbit = lmp.groups.bit(&words[1])?;
+    let style = words[2].clone();
+    let base = Base { id, style: style.clone(), groupbit };
+    let rest = &words[3..];
+    Ok(match style.as_str() {
+        "ke" => std::rc::Rc::new(Ke(base)),
+        "erotate/sphere" => std::rc::Rc::new(ERotateSphere(base)),
+        "temp" => std::rc::Rc::new(Temp(base)),
+        "com" => std::rc::Rc::new(Com(base)),
+        "contact/atom" => {
+            if !rest.is_empty() {
+                bail!("compute contact/atom group2 is not yet implemented in lmp-rs");
+            }
+            std::rc::Rc::new(ContactAtom(base))
+        }
+        "reduce" => {
+            if rest.len() < 2 {
+                bail!("Illegal compute reduce command: missing argument(s)");
+            }
+            let mode = match rest[0].as_str() {
+                "sum" => ReduceMode::Sum,
+                "min" => ReduceMode::Min,
+                "max" => ReduceMode::Max,
+                "ave" => ReduceMode::Ave,
+                "sumsq" => ReduceMode::SumSq,
+                "avesq" => ReduceMode::AveSq,
+                "sumabs" => ReduceMode::SumAbs,
+                "aveabs" => ReduceMode::AveAbs,
+                m => bail!("Unknown compute reduce mode {}", m),
+            };
+            let mut inputs = vec![];
+            for w in &rest[1..] {
+                if w == "replace" || w == "inputs" {
+                    bail!("compute reduce keyword {} is not yet implemented in lmp-rs", w);
+                }
+                inputs.push(parse_atom_input(w));
+            }
+            std::rc::Rc::new(Reduce { base, mode, inputs })
+        }
+        "property/atom" => {
+            if rest.is_empty() {
+                bail!("Illegal compute property/atom command: missing argument(s)");
+            }
+            for w in rest {
+                atom_attr(lmp, w).map_err(|_| err!("Compute property/atom {} is not available", w))?;
+            }
+            std::rc::Rc::new(PropertyAtom { base, inputs: rest.to_vec() })
+        }
+        s => bail!("Unrecognized compute style '{}'", s),
+    })
+}

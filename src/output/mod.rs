@@ -1,0 +1,295 @@
+//! Output scheduling (LAMMPS `Output`): when thermo rows and dump snapshots are written,
+//! and the end-of-run summary (`Finish`).
+pub mod dump;
+pub mod thermo;
+
+use crate::error::Result;
+use crate::lammps::Lammps;
+use crate::{bail, err};
+use thermo::{Item, Lost, Thermo, Val};
+
+#[derive(Default)]
+pub struct Output {
+    pub thermo: Thermo,
+    pub dumps: Vec<dump::Dump>,
+    pub next: i64,
+    pub next_thermo: i64,
+    pub last_thermo: i64,
+    /// Wall-clock start of the current run (for the cpu keyword).
+    pub run_start: Option<std::time::Instant>,
+    pub neighbor_info_printed: bool,
+}
+
+pub fn init(lmp: &mut Lammps) -> Result<()> {
+    // validate thermo references now, as LAMMPS does at init
+    for it in lmp.output.thermo.items.clone() {
+        match it {
+            Item::Compute(id, _) => {
+                if lmp.modify.find_compute(&id).is_none() {
+                    bail!("Could not find thermo compute with ID {}", id);
+                }
+            }
+            Item::Fix(id, _) => {
+                if lmp.modify.find_fix(&id).is_none() {
+                    bail!("Could not find thermo fix ID {}", id);
+                }
+            }
+            _ => {}
+        }
+    }
+    Ok(())
+}
+
+/// Value of a thermo keyword (also used by formulas). None: not a thermo keyword.
+pub fn keyword_value(lmp: &Lammps, kw: &str) -> Option<Result<Val>> {
+    let d = &lmp.domain;
+    let u = &lmp.update;
+    let natoms = lmp.atom.natoms();
+    let norm = lmp.output.thermo.norm.unwrap_or(lmp.units.style == "lj");
+    let ext = |x: f64| if norm && natoms > 0 { x / natoms as f64 } else { x };
+    let v = match kw {
+        "step" => Val::I(u.ntimestep),
+        "elapsed" => Val::I(u.ntimestep - u.firststep),
+        "elaplong" => Val::I(u.ntimestep - u.beginstep),
+        "dt" => Val::F(u.dt),
+        "time" => Val::F(u.time()),
+        "cpu" => Val::F(lmp.output.run_start.map(|t| t.elapsed().as_secs_f64()).unwrap_or(0.0)),
+        "tpcpu" | "spcpu" | "cpuremain" | "timeremain" => Val::F(0.0),
+        "part" => Val::I(0),
+        "atoms" => Val::I(natoms as i64),
+        "temp" => Val::F(crate::modify::compute::temperature(lmp, 1).0),
+        "ke" => {
+            let (t, dof) = crate::modify::compute::temperature(lmp, 1);
+            Val::F(ext(t * (0.5 * dof * lmp.units.boltz)))
+        }
+        "pe" | "evdwl" | "ecoul" | "epair" | "ebond" | "eangle" | "edihed" | "eimp" | "emol" | "elong" | "etail" | "ecouple" => Val::F(0.0),
+        "etotal" | "econserve" => {
+            let (t, dof) = crate::modify::compute::temperature(lmp, 1);
+            Val::F(ext(t * (0.5 * dof * lmp.units.boltz)))
+        }
+        "enthalpy" => return Some(Err(err!("thermo keyword enthalpy is not yet implemented in lmp-rs"))),
+        "press" => Val::F(crate::modify::compute::pressure(lmp)[0]),
+        "pxx" | "pyy" | "pzz" | "pxy" | "pxz" | "pyz" => {
+            let p = crate::modify::compute::pressure(lmp);
+            let k = ["", "pxx", "pyy", "pzz", "pxy", "pxz", "pyz"].iter().position(|s| *s == kw).unwrap_or(0);
+            Val::F(p[k])
+        }
+        "vol" => Val::F(d.volume()),
+        "density" => {
+            let m: f64 = lmp.atom.rmass.iter().sum();
+            Val::F(m / d.volume())
+        }
+        "lx" => Val::F(d.prd[0]),
+        "ly" => Val::F(d.prd[1]),
+        "lz" => Val::F(d.prd[2]),
+        "xlo" => Val::F(d.boxlo[0]),
+        "xhi" => Val::F(d.boxhi[0]),
+        "ylo" => Val::F(d.boxlo[1]),
+        "yhi" => Val::F(d.boxhi[1]),
+        "zlo" => Val::F(d.boxlo[2]),
+        "zhi" => Val::F(d.boxhi[2]),
+        "xy" => Val::F(d.xy),
+        "xz" => Val::F(d.xz),
+        "yz" => Val::F(d.yz),
+        "xlat" => Val::F(lmp.lattice.spacing[0]),
+        "ylat" => Val::F(lmp.lattice.spacing[1]),
+        "zlat" => Val::F(lmp.lattice.spacing[2]),
+        "bonds" | "angles" | "dihedrals" | "impropers" => Val::I(0),
+        "fmax" => {
+            let mut m: f64 = 0.0;
+            for f in &lmp.atom.f {
+                m = m.max(f[0].abs()).max(f[1].abs()).max(f[2].abs());
+            }
+            Val::F(m)
+        }
+        "fnorm" => {
+            let mut s = 0.0;
+            for f in &lmp.atom.f {
+                s += f[0] * f[0] + f[1] * f[1] + f[2] * f[2];
+            }
+            Val::F(s.sqrt())
+        }
+        "nbuild" => Val::I(lmp.neighbor.ncalls),
+        "ndanger" => Val::I(lmp.neighbor.ndanger),
+        "cella" => Val::F(d.prd[0]),
+        "cellb" => Val::F(d.prd[1]),
+        "cellc" => Val::F(d.prd[2]),
+        "cellalpha" | "cellbeta" | "cellgamma" => Val::F(90.0),
+        _ => return None,
+    };
+    if !d.box_exist {
+        return Some(Err(err!("Variable evaluation before simulation box is defined")));
+    }
+    Some(Ok(v))
+}
+
+fn item_value(lmp: &Lammps, it: &Item) -> Result<Val> {
+    match it {
+        Item::Keyword(kw) => keyword_value(lmp, kw).unwrap_or_else(|| Err(err!("Unknown thermo keyword {}", kw))),
+        Item::Compute(id, idx) => {
+            let k = lmp.modify.find_compute(id).ok_or_else(|| err!("Could not find thermo compute with ID {}", id))?;
+            let c = lmp.modify.computes[k].clone();
+            let v = match idx {
+                None => c.scalar(lmp).ok_or_else(|| err!("Thermo compute {} does not compute scalar", id))??,
+                Some(i) => {
+                    let v = c.vector(lmp).ok_or_else(|| err!("Thermo compute {} does not compute vector", id))??;
+                    *v.get(i - 1).ok_or_else(|| err!("Thermo compute vector is accessed out-of-range"))?
+                }
+            };
+            let natoms = lmp.atom.natoms();
+            let norm = lmp.output.thermo.norm.unwrap_or(lmp.units.style == "lj");
+            Ok(Val::F(if norm && idx.is_none() && c.extscalar() && natoms > 0 { v / natoms as f64 } else { v }))
+        }
+        Item::Fix(id, idx) => {
+            let k = lmp.modify.find_fix(id).ok_or_else(|| err!("Could not find thermo fix ID {}", id))?;
+            let f = lmp.modify.fixes[k].clone();
+            let b = f.try_borrow().map_err(|_| err!("Fix {} is busy", id))?;
+            let v = match idx {
+                None => b.scalar(lmp).ok_or_else(|| err!("Thermo fix {} does not compute scalar", id))??,
+                Some(i) => b.vector(lmp, *i).ok_or_else(|| err!("Thermo fix {} does not compute vector", id))??,
+            };
+            Ok(Val::F(v))
+        }
+        Item::Var(name, idx) => {
+            if idx.is_some() {
+                bail!("Thermo vector-style variables are not yet implemented in lmp-rs");
+            }
+            Ok(Val::F(crate::env::equal_variable(lmp, name)?))
+        }
+    }
+}
+
+/// Compute and print one thermo row.
+pub fn thermo_compute(lmp: &mut Lammps) -> Result<()> {
+    lost_check(lmp)?;
+    let items = lmp.output.thermo.items.clone();
+    let mut vals = Vec::with_capacity(items.len());
+    for it in &items {
+        vals.push(item_value(lmp, it)?);
+    }
+    let cpu = lmp.output.run_start.map(|t| t.elapsed().as_secs_f64()).unwrap_or(0.0);
+    thermo::row(lmp, &vals, cpu);
+    lmp.output.last_thermo = lmp.update.ntimestep;
+    Ok(())
+}
+
+fn lost_check(lmp: &mut Lammps) -> Result<()> {
+    let cur = lmp.atom.nlocal() as u64;
+    let orig = lmp.atom.natoms_total;
+    if cur == orig {
+        return Ok(());
+    }
+    match lmp.output.thermo.lost {
+        Lost::Error => {
+            return Err(crate::error::LmpError::all(
+                format!("Lost atoms: original {} current {}", orig, cur),
+                file!(),
+                line!(),
+            ));
+        }
+        Lost::Warn => {
+            crate::warning!(lmp.console, "Lost atoms: original {} current {}", orig, cur);
+        }
+        Lost::Ignore => {}
+    }
+    lmp.atom.natoms_total = cur;
+    Ok(())
+}
+
+fn next_multiple(ts: i64, every: i64) -> i64 {
+    (ts / every) * every + every
+}
+
+/// LAMMPS `Output::setup`: thermo header and first row, dumps due on this step.
+pub fn setup(lmp: &mut Lammps) -> Result<()> {
+    lmp.output.run_start = Some(std::time::Instant::now());
+    let ts = lmp.update.ntimestep;
+    let last = lmp.update.laststep;
+    dump::setup(lmp)?;
+    thermo::header(lmp);
+    thermo_compute(lmp)?;
+    let every = lmp.output.thermo.every;
+    lmp.output.next_thermo = if every > 0 { next_multiple(ts, every).min(last) } else { last };
+    recompute_next(lmp);
+    Ok(())
+}
+
+fn recompute_next(lmp: &mut Lammps) {
+    let mut next = lmp.output.next_thermo;
+    for d in &lmp.output.dumps {
+        next = next.min(d.next);
+    }
+    lmp.output.next = next;
+}
+
+/// LAMMPS `Output::write`: called on the step `next`.
+pub fn write(lmp: &mut Lammps) -> Result<()> {
+    let ts = lmp.update.ntimestep;
+    dump::write_due(lmp)?;
+    if lmp.output.next_thermo == ts {
+        thermo_compute(lmp)?;
+        let every = lmp.output.thermo.every;
+        let last = lmp.update.laststep;
+        lmp.output.next_thermo = if every > 0 { next_multiple(ts, every).min(last) } else { last };
+    }
+    recompute_next(lmp);
+    Ok(())
+}
+
+/// End-of-run summary (LAMMPS `Finish::end`).
+pub fn finish(lmp: &mut Lammps, nsteps: i64, t: &crate::run::Timing, full: bool) -> Result<()> {
+    if lmp.output.thermo.line == thermo::LineStyle::Yaml {
+        lmp.console.print("...\n");
+    }
+    let natoms = lmp.atom.natoms();
+    let mut s = format!(
+        "Loop time of {} on 1 procs for {} steps with {} atoms\n\n",
+        crate::fmt::fmt_g(t.total, 6),
+        nsteps,
+        natoms
+    );
+    if !full {
+        lmp.console.print(&s);
+        return Ok(());
+    }
+    let pct = 100.0;
+    s.push_str(&format!("{:.1}% CPU use with 1 MPI tasks x 1 OpenMP threads\n\n", pct));
+    if t.total > 0.0 || nsteps >= 0 {
+        s.push_str("MPI task timing breakdown:\n");
+        s.push_str("Section |  min time  |  avg time  |  max time  |%varavg| %total\n");
+        s.push_str("---------------------------------------------------------------\n");
+        let other = (t.total - t.pair - t.neigh - t.comm - t.output - t.modify).max(0.0);
+        let tot = if t.total > 0.0 { t.total } else { 1.0 };
+        for (name, v) in [("Pair", t.pair), ("Neigh", t.neigh), ("Comm", t.comm), ("Output", t.output), ("Modify", t.modify)] {
+            let g = crate::fmt::sprintf("%-10.5g", &[crate::fmt::CArg::Float(v)]).unwrap_or_default();
+            s.push_str(&format!("{:<8}| {} | {} | {} |{:6.1} |{:6.2}\n", name, g, g, g, 0.0, v / tot * 100.0));
+        }
+        let g = crate::fmt::sprintf("%-10.5g", &[crate::fmt::CArg::Float(other)]).unwrap_or_default();
+        s.push_str(&format!("Other   |            | {} |            |       |{:6.2}\n\n", g, other / tot * 100.0));
+    }
+    let nlocal = lmp.atom.nlocal();
+    let npairs = lmp.neighbor.list.pairs.len();
+    let hist = |name: &str, v: f64| -> String {
+        let vs = crate::fmt::fmt_g(v, 6);
+        format!(
+            "{}{:>w$} ave {:>12} max {:>12} min\nHistogram: 1 0 0 0 0 0 0 0 0 0\n",
+            name,
+            vs,
+            vs,
+            vs,
+            w = 22 - name.len()
+        )
+    };
+    s.push_str(&hist("Nlocal:", nlocal as f64));
+    s.push_str(&hist("Nghost:", 0.0));
+    s.push_str(&hist("Neighs:", npairs as f64));
+    s.push('\n');
+    s.push_str(&format!("Total # of neighbors = {}\n", npairs));
+    let ave = if nlocal > 0 { npairs as f64 / nlocal as f64 } else { 0.0 };
+    s.push_str(&format!("Ave neighs/atom = {}\n", crate::fmt::fmt_g(ave, 8)));
+    s.push_str(&format!("Neighbor list builds = {}\n", lmp.neighbor.ncalls));
+    s.push_str(&format!("Dangerous builds = {}\n", lmp.neighbor.ndanger));
+    lmp.console.print(&s);
+    let _ = Thermo::default;
+    Ok(())
+}

@@ -1,0 +1,428 @@
+//! `thermo`, `thermo_style`, `thermo_modify`: the per-run table, laid out byte for byte as
+//! LAMMPS does (spec formats.md §5.4–5.6).
+use crate::error::Result;
+use crate::fmt::{self, CFormat};
+use crate::lammps::Lammps;
+use crate::{args, bail, err};
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum LineStyle {
+    One,
+    Multi,
+    Yaml,
+}
+
+/// One thermo column.
+#[derive(Debug, Clone)]
+pub enum Item {
+    Keyword(String),
+    /// `c_ID`, `c_ID[i]`
+    Compute(String, Option<usize>),
+    Fix(String, Option<usize>),
+    Var(String, Option<usize>),
+}
+
+#[derive(Debug, Clone)]
+pub struct Thermo {
+    pub every: i64,
+    pub style: String,
+    pub items: Vec<Item>,
+    pub names: Vec<String>,
+    pub line: LineStyle,
+    pub norm: Option<bool>,
+    pub lost: Lost,
+    pub flush: bool,
+    pub format_line: Option<Vec<CFormat>>,
+    pub format_int: Option<CFormat>,
+    pub format_float: Option<CFormat>,
+    pub format_col: Vec<(usize, CFormat)>,
+    /// The user modified settings since the last thermo_style (for the LAMMPS warning).
+    pub modified: bool,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Lost {
+    Error,
+    Warn,
+    Ignore,
+}
+
+const INT_KEYWORDS: &[&str] = &[
+    "step", "elapsed", "elaplong", "part", "atoms", "bonds", "angles", "dihedrals", "impropers",
+    "nbuild", "ndanger",
+];
+
+pub fn header_name(kw: &str) -> String {
+    let s = match kw {
+        "step" => "Step",
+        "elapsed" => "Elapsed",
+        "elaplong" => "Elaplong",
+        "dt" => "Dt",
+        "time" => "Time",
+        "cpu" => "CPU",
+        "tpcpu" => "T/CPU",
+        "spcpu" => "S/CPU",
+        "cpuremain" => "CPULeft",
+        "part" => "Part",
+        "timeremain" => "TimeoutLeft",
+        "atoms" => "Atoms",
+        "temp" => "Temp",
+        "press" => "Press",
+        "pe" => "PotEng",
+        "ke" => "KinEng",
+        "etotal" => "TotEng",
+        "evdwl" => "E_vdwl",
+        "ecoul" => "E_coul",
+        "epair" => "E_pair",
+        "ebond" => "E_bond",
+        "eangle" => "E_angle",
+        "edihed" => "E_dihed",
+        "eimp" => "E_impro",
+        "emol" => "E_mol",
+        "elong" => "E_long",
+        "etail" => "E_tail",
+        "enthalpy" => "Enthalpy",
+        "ecouple" => "Ecouple",
+        "econserve" => "Econserve",
+        "vol" => "Volume",
+        "density" => "Density",
+        "lx" => "Lx",
+        "ly" => "Ly",
+        "lz" => "Lz",
+        "xlo" => "Xlo",
+        "xhi" => "Xhi",
+        "ylo" => "Ylo",
+        "yhi" => "Yhi",
+        "zlo" => "Zlo",
+        "zhi" => "Zhi",
+        "xy" => "Xy",
+        "xz" => "Xz",
+        "yz" => "Yz",
+        "xlat" => "Xlat",
+        "ylat" => "Ylat",
+        "zlat" => "Zlat",
+        "bonds" => "Bonds",
+        "angles" => "Angles",
+        "dihedrals" => "Diheds",
+        "impropers" => "Impros",
+        "pxx" => "Pxx",
+        "pyy" => "Pyy",
+        "pzz" => "Pzz",
+        "pxy" => "Pxy",
+        "pxz" => "Pxz",
+        "pyz" => "Pyz",
+        "fmax" => "Fmax",
+        "fnorm" => "Fnorm",
+        "nbuild" => "Nbuild",
+        "ndanger" => "Ndanger",
+        "cella" => "Cella",
+        "cellb" => "Cellb",
+        "cellc" => "Cellc",
+        "cellalpha" => "CellAlpha",
+        "cellbeta" => "CellBeta",
+        "cellgamma" => "CellGamma",
+        _ => return String::new(),
+    };
+    s.to_string()
+}
+
+impl Default for Thermo {
+    fn default() -> Self {
+        let mut t = Thermo {
+            every: 0,
+            style: "one".into(),
+            items: vec![],
+            names: vec![],
+            line: LineStyle::One,
+            norm: None,
+            lost: Lost::Error,
+            flush: false,
+            format_line: None,
+            format_int: None,
+            format_float: None,
+            format_col: vec![],
+            modified: false,
+        };
+        t.set_style(&["one".to_string()]).expect("one style exists");
+        t
+    }
+}
+
+/// Parse `c_ID`, `c_ID[2]`, `f_..`, `v_..`.
+pub fn parse_ref(word: &str) -> Option<(char, String, Option<usize>)> {
+    let kind = if let Some(r) = word.strip_prefix("c_") {
+        ('c', r)
+    } else if let Some(r) = word.strip_prefix("f_") {
+        ('f', r)
+    } else if let Some(r) = word.strip_prefix("v_") {
+        ('v', r)
+    } else {
+        return None;
+    };
+    let (k, rest) = kind;
+    if let Some(p) = rest.find('[') {
+        if !rest.ends_with(']') {
+            return None;
+        }
+        let idx: usize = rest[p + 1..rest.len() - 1].parse().ok()?;
+        Some((k, rest[..p].to_string(), Some(idx)))
+    } else {
+        Some((k, rest.to_string(), None))
+    }
+}
+
+impl Thermo {
+    pub fn set_style(&mut self, words: &[String]) -> Result<()> {
+        let style = words.first().map(|s| s.as_str()).unwrap_or("");
+        let kws: Vec<String> = match style {
+            "one" => ["step", "temp", "epair", "emol", "etotal", "press"].iter().map(|s| s.to_string()).collect(),
+            "multi" => ["etotal", "ke", "temp", "pe", "ebond", "eangle", "edihed", "eimp", "evdwl", "ecoul", "elong", "press"]
+                .iter()
+                .map(|s| s.to_string())
+                .collect(),
+            "yaml" => ["step", "temp", "ke", "pe", "ebond", "eangle", "edihed", "eimp", "evdwl", "ecoul", "elong", "press"]
+                .iter()
+                .map(|s| s.to_string())
+                .collect(),
+            "custom" => {
+                if words.len() < 2 {
+                    bail!("Illegal thermo_style custom command");
+                }
+                words[1..].to_vec()
+            }
+            _ => bail!("Illegal thermo_style command: unknown style {}", style),
+        };
+        let mut items = vec![];
+        let mut names = vec![];
+        for kw in &kws {
+            if let Some((k, id, idx)) = parse_ref(kw) {
+                items.push(match k {
+                    'c' => Item::Compute(id, idx),
+                    'f' => Item::Fix(id, idx),
+                    _ => Item::Var(id, idx),
+                });
+                names.push(kw.clone());
+            } else {
+                let h = header_name(kw);
+                if h.is_empty() {
+                    bail!("Unknown keyword '{}' in thermo_style custom command", kw);
+                }
+                items.push(Item::Keyword(kw.clone()));
+                names.push(h);
+            }
+        }
+        self.style = style.to_string();
+        self.items = items;
+        self.names = names;
+        self.line = match style {
+            "multi" => LineStyle::Multi,
+            "yaml" => LineStyle::Yaml,
+            _ => LineStyle::One,
+        };
+        self.format_line = None;
+        self.format_int = None;
+        self.format_float = None;
+        self.format_col.clear();
+        self.norm = None;
+        self.flush = false;
+        self.modified = false;
+        Ok(())
+    }
+
+    pub fn modify(&mut self, words: &[String]) -> Result<()> {
+        let mut i = 0;
+        if words.is_empty() {
+            bail!("Illegal thermo_modify command");
+        }
+        while i < words.len() {
+            let need = |k: usize| -> Result<&String> {
+                words.get(i + k).ok_or_else(|| err!("Illegal thermo_modify command: missing argument"))
+            };
+            match words[i].as_str() {
+                "norm" => {
+                    self.norm = Some(args::logical(need(1)?)?);
+                    i += 2;
+                }
+                "flush" => {
+                    self.flush = args::logical(need(1)?)?;
+                    i += 2;
+                }
+                "lost" => {
+                    self.lost = match need(1)?.as_str() {
+                        "error" => Lost::Error,
+                        "warn" => Lost::Warn,
+                        "ignore" => Lost::Ignore,
+                        w => bail!("Illegal thermo_modify lost command: {}", w),
+                    };
+                    i += 2;
+                }
+                "lost/bond" | "warn" | "temp" | "press" => {
+                    need(1)?;
+                    i += 2;
+                }
+                "line" => {
+                    self.line = match need(1)?.as_str() {
+                        "one" => LineStyle::One,
+                        "multi" => LineStyle::Multi,
+                        "yaml" => LineStyle::Yaml,
+                        w => bail!("Illegal thermo_modify line command: {}", w),
+                    };
+                    i += 2;
+                }
+                "format" => {
+                    let what = need(1)?.clone();
+                    if what == "none" {
+                        self.format_line = None;
+                        self.format_int = None;
+                        self.format_float = None;
+                        self.format_col.clear();
+                        i += 2;
+                        continue;
+                    }
+                    let f = need(2)?.clone();
+                    match what.as_str() {
+                        "line" => {
+                            self.format_line = Some(CFormat::split_line(&f).map_err(|e| err!("{}", e))?)
+                        }
+                        "int" => self.format_int = Some(CFormat::parse(&f).map_err(|e| err!("{}", e))?),
+                        "float" => self.format_float = Some(CFormat::parse(&f).map_err(|e| err!("{}", e))?),
+                        n => {
+                            let col = args::inumeric(n)?;
+                            if col < 1 || col as usize > self.items.len() {
+                                bail!("Illegal thermo_modify format column: {}", n);
+                            }
+                            let cf = CFormat::parse(&f).map_err(|e| err!("{}", e))?;
+                            self.format_col.retain(|(c, _)| *c != col as usize);
+                            self.format_col.push((col as usize, cf));
+                        }
+                    }
+                    i += 3;
+                }
+                "colname" => bail!("thermo_modify colname is not yet implemented in lmp-rs"),
+                w => bail!("Illegal thermo_modify command: unknown keyword {}", w),
+            }
+        }
+        self.modified = true;
+        Ok(())
+    }
+
+    pub fn is_int_item(&self, k: usize) -> bool {
+        matches!(&self.items[k], Item::Keyword(kw) if INT_KEYWORDS.contains(&kw.as_str()))
+    }
+}
+
+/// A value of one column.
+#[derive(Debug, Clone, Copy)]
+pub enum Val {
+    I(i64),
+    F(f64),
+}
+
+pub fn header(lmp: &mut Lammps) {
+    let t = &lmp.output.thermo;
+    let mut s = String::new();
+    match t.line {
+        LineStyle::One => {
+            for (k, name) in t.names.iter().enumerate() {
+                if k > 0 {
+                    s.push(' ');
+                }
+                let w = if t.is_int_item(k) { 11 } else { 14 };
+                s.push_str(&fmt::center(name, w));
+            }
+            s.push('\n');
+        }
+        LineStyle::Multi => return,
+        LineStyle::Yaml => {
+            s.push_str("---\nkeywords: [");
+            for n in &t.names {
+                s.push_str(&format!("'{}', ", n));
+            }
+            s.push_str("]\ndata:\n");
+        }
+    }
+    lmp.console.print(&s);
+}
+
+pub fn row(lmp: &mut Lammps, vals: &[Val], cpu: f64) {
+    let t = &lmp.output.thermo;
+    let mut s = String::new();
+    match t.line {
+        LineStyle::One => {
+            let user = t.format_line.is_some() || t.format_int.is_some() || t.format_float.is_some() || !t.format_col.is_empty();
+            for (k, v) in vals.iter().enumerate() {
+                let col = t.format_col.iter().find(|(c, _)| *c == k + 1).map(|(_, f)| f);
+                let line = t.format_line.as_ref().and_then(|l| l.get(k));
+                let typed = match v {
+                    Val::I(_) => t.format_int.as_ref(),
+                    Val::F(_) => t.format_float.as_ref(),
+                };
+                let f = col.or(typed).or(line);
+                if k > 0 && (user || f.is_some()) {
+                    s.push(' ');
+                } else if k > 0 {
+                    s.push(' ');
+                }
+                match (f, v) {
+                    (Some(f), Val::I(n)) => f.write_i64(&mut s, *n),
+                    (Some(f), Val::F(x)) => f.write_f64(&mut s, *x),
+                    (None, Val::I(n)) => {
+                        if user {
+                            fmt::write_d(&mut s, *n)
+                        } else {
+                            fmt::write_thermo_int(&mut s, *n)
+                        }
+                    }
+                    (None, Val::F(x)) => {
+                        if user {
+                            fmt::write_g(&mut s, *x, 6)
+                        } else {
+                            fmt::write_thermo_float(&mut s, *x)
+                        }
+                    }
+                }
+            }
+            s.push('\n');
+        }
+        LineStyle::Multi => {
+            if t.style == "multi" {
+                s.push_str(&format!(
+                    "------------ Step {:>14} ----- CPU = {} (sec) -------------",
+                    lmp.update.ntimestep,
+                    fmt::sprintf("%12.7g", &[fmt::CArg::Float(cpu)]).unwrap_or_default()
+                ));
+                s.push('\n');
+            }
+            let n = vals.len();
+            for (k, v) in vals.iter().enumerate() {
+                s.push_str(&format!("{:<8} = ", t.names[k]));
+                match v {
+                    Val::I(i) => s.push_str(&fmt::thermo_multi_int(*i)),
+                    Val::F(x) => s.push_str(&fmt::thermo_multi_float(*x)),
+                }
+                if k + 1 == n {
+                    s.push('\n');
+                } else if (k + 1) % 3 == 0 {
+                    s.push_str(" \n");
+                } else {
+                    s.push(' ');
+                }
+            }
+        }
+        LineStyle::Yaml => {
+            s.push_str("  - [");
+            for v in vals {
+                match v {
+                    Val::I(i) => s.push_str(&i.to_string()),
+                    Val::F(x) => s.push_str(&fmt::shortest(*x)),
+                }
+                s.push_str(", ");
+            }
+            s.push_str("]\n");
+        }
+    }
+    lmp.console.print(&s);
+    if lmp.output.thermo.flush {
+        lmp.console.flush();
+    }
+}
