@@ -1,0 +1,143 @@
+//! Normal damping sub-models (spec §5.1).
+//!
+//! Room: the damping prefactor `dpre`; the damping force is `(-dpre)*vnnr`, and `dpre` is
+//! also the base of the tangential damping. `coeff_restitution` derives to the Tsuji form
+//! with a coefficient computed once from e.
+
+use super::normal::NormalLaw;
+
+/// `damping <name>`; omitted means `Viscoelastic` (spec §1.1, §15.5).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum DampingSpec {
+    None,
+    Velocity,
+    MassVelocity,
+    Viscoelastic,
+    Tsuji,
+    CoeffRestitution,
+}
+
+/// Derived damping law; the coefficient is stored beside it in the model.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum DampingLaw {
+    None,
+    Velocity,
+    MassVelocity,
+    Viscoelastic,
+    /// `damp*sqrt(max(0, meff*Fn/δ))`: tsuji and coeff_restitution.
+    Tsuji,
+}
+
+const ROOT_THREE_BY_TWO: f64 = 1.22474487139158894067;
+const TWO_ROOT_FIVE_BY_SIX: f64 = 1.82574185835055380345;
+const PI: f64 = 3.14159265358979323846;
+const SQRT2: f64 = 1.41421356237309504880;
+
+/// LAMMPS's `MathSpecial::powint`: binary powering.
+fn powint(x: f64, n: u32) -> f64 {
+    if n == 0 {
+        return 1.0;
+    }
+    if x == 0.0 {
+        return 0.0;
+    }
+    let mut nn = n;
+    let mut ww = x;
+    let mut yy = 1.0;
+    while nn != 0 {
+        if nn & 1 == 1 {
+            yy *= ww;
+        }
+        nn >>= 1;
+        ww *= ww;
+    }
+    yy
+}
+
+impl DampingSpec {
+    pub fn name(&self) -> &'static str {
+        match self {
+            DampingSpec::None => "none",
+            DampingSpec::Velocity => "velocity",
+            DampingSpec::MassVelocity => "mass_velocity",
+            DampingSpec::Viscoelastic => "viscoelastic",
+            DampingSpec::Tsuji => "tsuji",
+            DampingSpec::CoeffRestitution => "coeff_restitution",
+        }
+    }
+
+    pub fn from_name(name: &str) -> Option<Self> {
+        Some(match name {
+            "none" => DampingSpec::None,
+            "velocity" => DampingSpec::Velocity,
+            "mass_velocity" => DampingSpec::MassVelocity,
+            "viscoelastic" => DampingSpec::Viscoelastic,
+            "tsuji" => DampingSpec::Tsuji,
+            "coeff_restitution" => DampingSpec::CoeffRestitution,
+            _ => return None,
+        })
+    }
+
+    /// (law, coefficient) from the normal model's `damp` and law.
+    pub fn derive(&self, damp: f64, normal: NormalLaw) -> (DampingLaw, f64) {
+        match self {
+            DampingSpec::None => (DampingLaw::None, 0.0),
+            DampingSpec::Velocity => (DampingLaw::Velocity, damp),
+            DampingSpec::MassVelocity => (DampingLaw::MassVelocity, damp),
+            DampingSpec::Viscoelastic => (DampingLaw::Viscoelastic, damp),
+            DampingSpec::Tsuji => {
+                // Marshall (2009) eq. 53 polynomial in e, times sqrt(2)  (source only)
+                let cor = damp;
+                let mut d = 1.2728 - 4.2783 * cor + 11.087 * (cor * cor);
+                d += -22.348 * (cor * cor * cor) + 27.467 * powint(cor, 4);
+                d += -18.022 * powint(cor, 5) + 4.8218 * powint(cor, 6);
+                d *= SQRT2;
+                (DampingLaw::Tsuji, d)
+            }
+            DampingSpec::CoeffRestitution => {
+                let l = damp.ln();
+                let d = if normal == NormalLaw::Hooke {
+                    // hooke branch: -2 ln e / sqrt(pi^2 + ln^2 e)  (source only)
+                    -2.0 * l / (PI * PI + l * l).sqrt()
+                } else {
+                    // spec §5.1, verified
+                    let d = (-ROOT_THREE_BY_TWO * TWO_ROOT_FIVE_BY_SIX) * l;
+                    d / (PI * PI + l * l).sqrt()
+                };
+                (DampingLaw::Tsuji, d)
+            }
+        }
+    }
+}
+
+/// The damping prefactor of one contact.
+#[inline]
+pub fn damp_prefactor(
+    law: DampingLaw,
+    damp: f64,
+    meff: f64,
+    a: f64,
+    fnormal: f64,
+    delta: f64,
+) -> f64 {
+    match law {
+        DampingLaw::None => 0.0,
+        DampingLaw::Velocity => damp,
+        DampingLaw::MassVelocity => damp * meff,
+        DampingLaw::Viscoelastic => damp * meff * a,
+        DampingLaw::Tsuji => {
+            let q = if delta > 0.0 {
+                let x = meff * fnormal / delta;
+                // C's MAX(0, x)
+                if 0.0 > x {
+                    0.0
+                } else {
+                    x
+                }
+            } else {
+                0.0
+            };
+            damp * q.sqrt()
+        }
+    }
+}

@@ -1,0 +1,355 @@
+//! Parse → mix → derive for one granular contact model (spec §1).
+//!
+//! Room: the raw [`ModelSpec`] produced from the words of `pair_coeff I J ...` or
+//! `fix wall/gran granular ...`, the mixing rule for I-J pairs (spec §1.2), and the
+//! derived `Copy` [`GranularModel`] the kernel evaluates. Nothing here touches atoms.
+
+use super::damping::{DampingLaw, DampingSpec};
+use super::normal::{NormalLaw, NormalSpec};
+use super::rolling::{RollingLaw, RollingSpec};
+use super::tangential::{TangentialLaw, TangentialSpec};
+use super::twisting::{TwistingLaw, TwistingSpec};
+
+/// Pair contact (two spheres) or a contact with a `fix wall/gran` wall.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ContactKind {
+    Pair,
+    Wall,
+}
+
+/// Raw model words, as parsed; `None` coefficients are `NULL`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ModelSpec {
+    pub normal: NormalSpec,
+    /// Defaults to `Viscoelastic` when the `damping` keyword is omitted (spec §1.1).
+    pub damping: DampingSpec,
+    /// Required; its absence is reported at derive time, like LAMMPS's init.
+    pub tangential: Option<TangentialSpec>,
+    pub rolling: RollingSpec,
+    pub twisting: TwistingSpec,
+    pub limit_damping: bool,
+    pub synchronized_verlet: bool,
+    /// Per-pair `cutoff` (only affects neighbor/bin sizes).
+    pub cutoff: Option<f64>,
+}
+
+/// Maximum history length of any supported combination (4 + 3 + 3).
+pub const MAX_HISTORY: usize = 10;
+
+/// Positions of each sub-model's values in a contact's history record (spec §7.2):
+/// tangential first, then rolling, then twisting.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct HistoryLayout {
+    pub size: usize,
+    pub tangential_size: usize,
+    /// Whether slot 3 holds the previous contact radius (rescale variants).
+    pub rescale_radius_slot: bool,
+    pub rolling: Option<usize>,
+    pub twisting: Option<usize>,
+}
+
+/// One derived contact model: plain numbers, evaluated by [`super::compute_contact`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GranularModel {
+    pub kind: ContactKind,
+    pub normal: NormalLaw,
+    pub kn: f64,
+    pub damping: DampingLaw,
+    /// Damping coefficient (for coeff_restitution the derived `dampc`, spec §5.1).
+    pub damp: f64,
+    pub tangential: TangentialLaw,
+    /// Tangential stiffness after NULL resolution (not multiplied by a).
+    pub kt: f64,
+    pub xt: f64,
+    pub mu: f64,
+    pub rolling: RollingLaw,
+    pub twisting: TwistingLaw,
+    pub limit_damping: bool,
+    pub sync: bool,
+    pub history: HistoryLayout,
+    pub cutoff: Option<f64>,
+}
+
+impl GranularModel {
+    /// Number of history values per contact.
+    pub fn history_size(&self) -> usize {
+        self.history.size
+    }
+
+    /// Factors applied to the partner's copy at a neighbor rebuild (spec §7.3): −1, except
+    /// +1 for the rescale variants' radius slot.
+    pub fn history_transfer_factors(&self) -> Vec<f64> {
+        let mut f = vec![-1.0; self.history.size];
+        if self.history.rescale_radius_slot {
+            f[3] = 1.0;
+        }
+        f
+    }
+}
+
+fn parse_coeff(w: &str) -> Result<Option<f64>, String> {
+    if w == "NULL" {
+        return Ok(None);
+    }
+    parse_number(w).map(Some)
+}
+
+/// Floating-point number as LAMMPS's `utils::numeric` accepts it.
+fn parse_number(w: &str) -> Result<f64, String> {
+    let ok = !w.is_empty()
+        && w.chars()
+            .all(|c| c.is_ascii_digit() || matches!(c, '+' | '-' | '.' | 'e' | 'E'));
+    match w.parse::<f64>() {
+        Ok(v) if ok => Ok(v),
+        _ => Err(format!(
+            "Expected floating point parameter instead of {w} in input script or data file"
+        )),
+    }
+}
+
+/// Reads `name c1 .. cn` at `words[i..]`; returns (name, coeffs, next index).
+fn take_coeffs<'a>(
+    words: &[&'a str],
+    i: usize,
+    num: impl Fn(&str) -> Option<usize>,
+) -> Result<(&'a str, Vec<Option<f64>>, usize), String> {
+    let Some(&name) = words.get(i) else {
+        return Err("Must specify granular sub model name".into());
+    };
+    let Some(n) = num(name) else {
+        return Err(format!("Illegal model type {name}"));
+    };
+    if i + 1 + n > words.len() {
+        return Err(format!("Insufficient arguments provided for {name} model"));
+    }
+    let co = words[i + 1..i + 1 + n]
+        .iter()
+        .map(|w| parse_coeff(w))
+        .collect::<Result<Vec<_>, _>>()?;
+    Ok((name, co, i + 1 + n))
+}
+
+/// Shared parser. `wall` stops at `cutoff`/`synchronized_verlet` too (the wall fix does not
+/// know them in 22Jul2025, spec §8.4).
+fn parse_words(words: &[&str], wall: bool) -> Result<(ModelSpec, usize), String> {
+    let (name, co, mut i) = take_coeffs(words, 0, |n| match n {
+        "hooke" | "hertz" => Some(2),
+        "hertz/material" => Some(3),
+        "dmt" | "jkr" => Some(4),
+        "mdr" => Some(6),
+        _ => None,
+    })?;
+    let normal = match name {
+        "hooke" => NormalSpec::Hooke {
+            k: co[0],
+            damp: co[1],
+        },
+        "hertz" => NormalSpec::Hertz {
+            k: co[0],
+            damp: co[1],
+        },
+        "hertz/material" => NormalSpec::HertzMaterial {
+            e: co[0],
+            damp: co[1],
+            nu: co[2],
+            e_is_effective: false,
+        },
+        other => {
+            return Err(format!(
+                "Normal model {other} is not yet implemented in lmp-rs"
+            ))
+        }
+    };
+    normal.validate()?;
+    let mut spec = ModelSpec {
+        normal,
+        damping: DampingSpec::Viscoelastic,
+        tangential: None,
+        rolling: RollingSpec::None,
+        twisting: TwistingSpec::None,
+        limit_damping: false,
+        synchronized_verlet: false,
+        cutoff: None,
+    };
+    while i < words.len() {
+        match words[i] {
+            "tangential" => {
+                let (name, co, next) = take_coeffs(words, i + 1, TangentialSpec::num_coeffs)?;
+                let t = TangentialSpec::from_name(name, &co).expect("invariant: known name");
+                // LAMMPS validates (and resolves NULL kt) as soon as the model is read
+                t.derive(&spec.normal, wall)?;
+                spec.tangential = Some(t);
+                i = next;
+            }
+            "damping" => {
+                let (name, _, next) = take_coeffs(words, i + 1, |n| match n {
+                    "mdr" => Some(1),
+                    n => DampingSpec::from_name(n).map(|_| 0),
+                })?;
+                spec.damping = DampingSpec::from_name(name).ok_or_else(|| {
+                    format!("Damping model {name} is not yet implemented in lmp-rs")
+                })?;
+                i = next;
+            }
+            "rolling" => {
+                let (name, co, next) = take_coeffs(words, i + 1, |n| match n {
+                    "none" => Some(0),
+                    "sds" => Some(3),
+                    _ => None,
+                })?;
+                spec.rolling = match name {
+                    "none" => RollingSpec::None,
+                    _ => RollingSpec::Sds {
+                        k: co[0],
+                        gamma: co[1],
+                        mu: co[2],
+                    },
+                };
+                spec.rolling.derive()?;
+                i = next;
+            }
+            "twisting" => {
+                let (name, co, next) = take_coeffs(words, i + 1, |n| match n {
+                    "none" | "marshall" => Some(0),
+                    "sds" => Some(3),
+                    _ => None,
+                })?;
+                spec.twisting = match name {
+                    "none" => TwistingSpec::None,
+                    "marshall" => TwistingSpec::Marshall,
+                    _ => TwistingSpec::Sds {
+                        k: co[0],
+                        damp: co[1],
+                        mu: co[2],
+                    },
+                };
+                spec.twisting.derive(0.0, 0.0)?;
+                i = next;
+            }
+            "heat" => return Err("Heat models are not yet implemented in lmp-rs".into()),
+            "cutoff" if !wall => {
+                let Some(w) = words.get(i + 1) else {
+                    return Err(
+                        "Illegal pair_coeff command, not enough parameters for cutoff keyword"
+                            .into(),
+                    );
+                };
+                spec.cutoff = Some(parse_number(w)?);
+                i += 2;
+            }
+            "limit_damping" => {
+                spec.limit_damping = true;
+                i += 1;
+            }
+            "synchronized_verlet" if !wall => {
+                spec.synchronized_verlet = true;
+                i += 1;
+            }
+            _ => break,
+        }
+    }
+    Ok((spec, i))
+}
+
+/// Parses the model words after `pair_coeff I J`. Stops at the first word that is not a
+/// model keyword and returns how many words were consumed; `pair_coeff` must then report
+/// leftovers (see [`parse_pair_coeff`]).
+pub fn parse_model(words: &[&str]) -> Result<(ModelSpec, usize), String> {
+    parse_words(words, false)
+}
+
+/// Parses the model words of `fix wall/gran ID group granular <words>`; stops at the wall
+/// geometry (`zplane`, ...) or any other unknown word, which the fix then reads.
+/// `cutoff` and `synchronized_verlet` are not model keywords here (spec §8.4).
+pub fn parse_wall_model(words: &[&str]) -> Result<(ModelSpec, usize), String> {
+    parse_words(words, true)
+}
+
+/// Parses the words after `pair_coeff I J` completely:
+/// "Illegal pair_coeff command <word>" for a leftover word (spec §1.1).
+pub fn parse_pair_coeff(words: &[&str]) -> Result<ModelSpec, String> {
+    let (spec, n) = parse_model(words)?;
+    if n < words.len() {
+        return Err(format!("Illegal pair_coeff command {}", words[n]));
+    }
+    Ok(spec)
+}
+
+/// Mixes the I I and J J models into an I-J model (spec §1.2). Sub-model names must
+/// match slot by slot; `limit_damping` is OR-ed, `synchronized_verlet` dropped.
+pub fn mix(a: &ModelSpec, b: &ModelSpec) -> Result<ModelSpec, String> {
+    let differ = a.normal.name() != b.normal.name()
+        || a.damping != b.damping
+        || a.tangential.map(|t| t.name()) != b.tangential.map(|t| t.name())
+        || a.rolling.name() != b.rolling.name()
+        || a.twisting.name() != b.twisting.name();
+    if differ {
+        return Err("Granular pair style functional forms are different, cannot mix".into());
+    }
+    let tangential = match (a.tangential, b.tangential) {
+        (Some(x), Some(y)) => Some(x.mix(&y)),
+        _ => None,
+    };
+    Ok(ModelSpec {
+        normal: a.normal.mix(&b.normal),
+        damping: a.damping,
+        tangential,
+        rolling: a.rolling.mix(&b.rolling),
+        twisting: a.twisting.mix(&b.twisting),
+        limit_damping: a.limit_damping || b.limit_damping,
+        synchronized_verlet: false,
+        cutoff: match (a.cutoff, b.cutoff) {
+            (Some(x), Some(y)) => Some(x.max(y)),
+            _ => None,
+        },
+    })
+}
+
+impl ModelSpec {
+    /// Derives the plain-number model for a pair or a wall contact (spec §4–§6, §10).
+    pub fn derive(&self, kind: ContactKind) -> Result<GranularModel, String> {
+        let wall = kind == ContactKind::Wall;
+        self.normal.validate()?;
+        let Some(tang) = self.tangential else {
+            return Err("Must specify tangential granular model".into());
+        };
+        if self.synchronized_verlet && !tang.allows_sync() {
+            return Err(format!(
+                "Cannot use synchronized verlet with a non-synchronized tangential model, {}",
+                tang.name()
+            ));
+        }
+        let (normal, kn) = self.normal.derive(wall);
+        let (damping, damp) = self.damping.derive(self.normal.damp(), normal);
+        let (tangential, kt, xt, mu) = tang.derive(&self.normal, wall)?;
+        let rolling = self.rolling.derive()?;
+        let twisting = self.twisting.derive(kt, mu)?;
+        let ts = tang.history_size();
+        let rs = self.rolling.history_size();
+        let ws = self.twisting.history_size();
+        let history = HistoryLayout {
+            size: ts + rs + ws,
+            tangential_size: ts,
+            rescale_radius_slot: ts == 4,
+            rolling: (rs > 0).then_some(ts),
+            twisting: (ws > 0).then_some(ts + rs),
+        };
+        Ok(GranularModel {
+            kind,
+            normal,
+            kn,
+            damping,
+            damp,
+            tangential,
+            kt,
+            xt,
+            mu,
+            rolling,
+            twisting,
+            limit_damping: self.limit_damping,
+            sync: self.synchronized_verlet,
+            history,
+            cutoff: self.cutoff,
+        })
+    }
+}

@@ -1,0 +1,124 @@
+//! Rolling sub-models (source only; no golden case exercises `sds`).
+//!
+//! Room: rolling resistance `sds k gamma mu` with a 3-slot history. Unlike the tangential
+//! models, the history is worked on in a copy and only stored back when
+//! `history_update` is set (as in LAMMPS).
+
+use super::normal::{c, mix_geom};
+use super::tangential::EPSILON;
+use super::vec3::*;
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum RollingSpec {
+    None,
+    Sds {
+        k: Option<f64>,
+        gamma: Option<f64>,
+        mu: Option<f64>,
+    },
+}
+
+/// Derived rolling law with its coefficients.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum RollingLaw {
+    None,
+    Sds { k: f64, gamma: f64, mu: f64 },
+}
+
+impl RollingSpec {
+    pub fn name(&self) -> &'static str {
+        match self {
+            RollingSpec::None => "none",
+            RollingSpec::Sds { .. } => "sds",
+        }
+    }
+    pub fn history_size(&self) -> usize {
+        match self {
+            RollingSpec::None => 0,
+            RollingSpec::Sds { .. } => 3,
+        }
+    }
+    pub fn mix(&self, o: &RollingSpec) -> RollingSpec {
+        let g = |a: Option<f64>, b: Option<f64>| Some(mix_geom(c(a), c(b)));
+        match (*self, *o) {
+            (
+                RollingSpec::Sds { k, gamma, mu },
+                RollingSpec::Sds {
+                    k: k2,
+                    gamma: g2,
+                    mu: m2,
+                },
+            ) => RollingSpec::Sds {
+                k: g(k, k2),
+                gamma: g(gamma, g2),
+                mu: g(mu, m2),
+            },
+            _ => RollingSpec::None,
+        }
+    }
+    pub fn derive(&self) -> Result<RollingLaw, String> {
+        match *self {
+            RollingSpec::None => Ok(RollingLaw::None),
+            RollingSpec::Sds { k, gamma, mu } => {
+                let (k, gamma, mu) = (c(k), c(gamma), c(mu));
+                if k < 0.0 || mu < 0.0 || gamma < 0.0 {
+                    return Err("Illegal SDS rolling model".into());
+                }
+                Ok(RollingLaw::Sds { k, gamma, mu })
+            }
+        }
+    }
+}
+
+/// Rolling resistance force `fr` (the torque is `Reff*cross(n, fr)`).
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn rolling_force(
+    k: f64,
+    gamma: f64,
+    mu: f64,
+    n: V3,
+    n_full: V3,
+    vrl: V3,
+    dt: f64,
+    fncrit: f64,
+    sync: bool,
+    history_update: bool,
+    h: &mut [f64],
+) -> V3 {
+    let frcrit = mu * fncrit;
+    let mut ht = [h[0], h[1], h[2]];
+    if history_update {
+        if dot(ht, n).abs() * k > EPSILON * frcrit {
+            ht = keep_length_projection(ht, n);
+        }
+        ht = add(ht, scale(dt, vrl));
+        if sync && dot(ht, n_full).abs() * k > EPSILON * frcrit {
+            ht = keep_length_projection(ht, n_full);
+        }
+    }
+    let mut fr = [
+        (-k) * ht[0] + (-gamma) * vrl[0],
+        (-k) * ht[1] + (-gamma) * vrl[1],
+        (-k) * ht[2] + (-gamma) * vrl[2],
+    ];
+    let magfr = len(fr);
+    if magfr > frcrit {
+        if len(ht) != 0.0 {
+            let k_inv = 1.0 / k;
+            let magfr_inv = 1.0 / magfr;
+            ht = add(
+                scale(-frcrit * k_inv * magfr_inv, fr),
+                scale(-gamma * k_inv, vrl),
+            );
+            fr = scale(frcrit * magfr_inv, fr);
+        } else {
+            fr = [0.0; 3];
+        }
+    }
+    if history_update {
+        h[0] = ht[0];
+        h[1] = ht[1];
+        h[2] = ht[2];
+    }
+    fr
+}

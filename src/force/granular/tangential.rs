@@ -1,0 +1,521 @@
+//! Tangential sub-models (spec §5.2 for Mindlin; others from LAMMPS's source).
+//!
+//! Room: raw specs, derivation of kt, and the per-contact tangential force with its
+//! history update. History slots 0..3 (plus slot 3 = previous contact radius for the
+//! rescale variants).
+
+use super::normal::{c, mix_geom, mix_stiffness_g, mix_stiffness_g_wall, NormalSpec};
+use super::vec3::*;
+
+/// Frame-update threshold.
+pub const EPSILON: f64 = 1e-10;
+
+/// Which Mindlin variant (spec §5.2).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum MindlinVariant {
+    Mindlin,
+    Rescale,
+    Force,
+    RescaleForce,
+}
+
+impl MindlinVariant {
+    /// "force form": history stores a force, not a displacement.
+    pub fn force(self) -> bool {
+        matches!(self, MindlinVariant::Force | MindlinVariant::RescaleForce)
+    }
+    /// history carries the previous contact radius in slot 3.
+    pub fn rescale(self) -> bool {
+        matches!(self, MindlinVariant::Rescale | MindlinVariant::RescaleForce)
+    }
+}
+
+/// Raw `tangential <name> <coeffs>`; `None` is `NULL`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum TangentialSpec {
+    LinearNoHistory {
+        xt: Option<f64>,
+        mu: Option<f64>,
+    },
+    LinearHistory {
+        kt: Option<f64>,
+        xt: Option<f64>,
+        mu: Option<f64>,
+    },
+    /// `linear_history_classic` (used by classic `hooke/history`).
+    LinearHistoryClassic {
+        kt: Option<f64>,
+        xt: Option<f64>,
+        mu: Option<f64>,
+    },
+    /// `mindlin_classic` (used by classic `hertz/history`): classic form with k·a.
+    MindlinClassic {
+        kt: Option<f64>,
+        xt: Option<f64>,
+        mu: Option<f64>,
+    },
+    Mindlin {
+        variant: MindlinVariant,
+        kt: Option<f64>,
+        xt: Option<f64>,
+        mu: Option<f64>,
+    },
+}
+
+/// Derived tangential law.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum TangentialLaw {
+    LinearNoHistory,
+    LinearHistory,
+    /// The classic (pre-`granular`) update order; `scale_area` multiplies k by a.
+    Classic {
+        scale_area: bool,
+    },
+    Mindlin {
+        force: bool,
+        rescale: bool,
+    },
+}
+
+impl TangentialSpec {
+    pub fn name(&self) -> &'static str {
+        match self {
+            TangentialSpec::LinearNoHistory { .. } => "linear_nohistory",
+            TangentialSpec::LinearHistory { .. } => "linear_history",
+            TangentialSpec::LinearHistoryClassic { .. } => "linear_history_classic",
+            TangentialSpec::MindlinClassic { .. } => "mindlin_classic",
+            TangentialSpec::Mindlin { variant, .. } => match variant {
+                MindlinVariant::Mindlin => "mindlin",
+                MindlinVariant::Rescale => "mindlin_rescale",
+                MindlinVariant::Force => "mindlin/force",
+                MindlinVariant::RescaleForce => "mindlin_rescale/force",
+            },
+        }
+    }
+
+    /// Number of coefficient words after the name.
+    pub fn num_coeffs(name: &str) -> Option<usize> {
+        Some(match name {
+            "linear_nohistory" => 2,
+            "linear_history"
+            | "linear_history_classic"
+            | "mindlin_classic"
+            | "mindlin"
+            | "mindlin_rescale"
+            | "mindlin/force"
+            | "mindlin_rescale/force" => 3,
+            _ => return None,
+        })
+    }
+
+    /// Builds the spec from a known name and its coefficients.
+    pub fn from_name(name: &str, co: &[Option<f64>]) -> Option<Self> {
+        let m = |variant| TangentialSpec::Mindlin {
+            variant,
+            kt: co[0],
+            xt: co[1],
+            mu: co[2],
+        };
+        Some(match name {
+            "linear_nohistory" => TangentialSpec::LinearNoHistory {
+                xt: co[0],
+                mu: co[1],
+            },
+            "linear_history" => TangentialSpec::LinearHistory {
+                kt: co[0],
+                xt: co[1],
+                mu: co[2],
+            },
+            "linear_history_classic" => TangentialSpec::LinearHistoryClassic {
+                kt: co[0],
+                xt: co[1],
+                mu: co[2],
+            },
+            "mindlin_classic" => TangentialSpec::MindlinClassic {
+                kt: co[0],
+                xt: co[1],
+                mu: co[2],
+            },
+            "mindlin" => m(MindlinVariant::Mindlin),
+            "mindlin_rescale" => m(MindlinVariant::Rescale),
+            "mindlin/force" => m(MindlinVariant::Force),
+            "mindlin_rescale/force" => m(MindlinVariant::RescaleForce),
+            _ => return None,
+        })
+    }
+
+    /// LAMMPS lets only these be combined with `synchronized_verlet` (spec §1.1); the
+    /// classic variants inherit the permission from `linear_history` in LAMMPS.
+    pub fn allows_sync(&self) -> bool {
+        !matches!(self, TangentialSpec::LinearNoHistory { .. })
+    }
+
+    /// History values used: 0, 3, or 4 (rescale variants).
+    pub fn history_size(&self) -> usize {
+        match self {
+            TangentialSpec::LinearNoHistory { .. } => 0,
+            TangentialSpec::Mindlin { variant, .. } if variant.rescale() => 4,
+            _ => 3,
+        }
+    }
+
+    /// Mixing (spec §1.2): geometric means; Mindlin kt stays NULL if either is NULL.
+    pub fn mix(&self, o: &TangentialSpec) -> TangentialSpec {
+        let g = |a: Option<f64>, b: Option<f64>| Some(mix_geom(c(a), c(b)));
+        use TangentialSpec as T;
+        match (*self, *o) {
+            (T::LinearNoHistory { xt, mu }, T::LinearNoHistory { xt: x2, mu: m2 }) => {
+                T::LinearNoHistory {
+                    xt: g(xt, x2),
+                    mu: g(mu, m2),
+                }
+            }
+            (
+                T::LinearHistory { kt, xt, mu },
+                T::LinearHistory {
+                    kt: k2,
+                    xt: x2,
+                    mu: m2,
+                },
+            ) => T::LinearHistory {
+                kt: g(kt, k2),
+                xt: g(xt, x2),
+                mu: g(mu, m2),
+            },
+            (
+                T::LinearHistoryClassic { kt, xt, mu },
+                T::LinearHistoryClassic {
+                    kt: k2,
+                    xt: x2,
+                    mu: m2,
+                },
+            ) => T::LinearHistoryClassic {
+                kt: g(kt, k2),
+                xt: g(xt, x2),
+                mu: g(mu, m2),
+            },
+            (
+                T::MindlinClassic { kt, xt, mu },
+                T::MindlinClassic {
+                    kt: k2,
+                    xt: x2,
+                    mu: m2,
+                },
+            ) => T::MindlinClassic {
+                kt: g(kt, k2),
+                xt: g(xt, x2),
+                mu: g(mu, m2),
+            },
+            (
+                T::Mindlin {
+                    variant,
+                    kt,
+                    xt,
+                    mu,
+                },
+                T::Mindlin {
+                    kt: k2,
+                    xt: x2,
+                    mu: m2,
+                    ..
+                },
+            ) => {
+                let kt = if c(kt) == -1.0 || c(k2) == -1.0 {
+                    None
+                } else {
+                    g(kt, k2)
+                };
+                T::Mindlin {
+                    variant,
+                    kt,
+                    xt: g(xt, x2),
+                    mu: g(mu, m2),
+                }
+            }
+            _ => unreachable!("invariant: mix called on different tangential models"),
+        }
+    }
+
+    /// (law, kt, xt, mu) after NULL resolution and LAMMPS's checks.
+    pub fn derive(
+        &self,
+        normal: &NormalSpec,
+        wall: bool,
+    ) -> Result<(TangentialLaw, f64, f64, f64), String> {
+        use TangentialSpec as T;
+        let check = |k: f64, xt: f64, mu: f64, what: &str| {
+            if k < 0.0 || xt < 0.0 || mu < 0.0 {
+                Err(format!("Illegal {what} tangential model"))
+            } else {
+                Ok(())
+            }
+        };
+        match *self {
+            T::LinearNoHistory { xt, mu } => {
+                check(0.0, c(xt), c(mu), "linear no history")?;
+                Ok((TangentialLaw::LinearNoHistory, 0.0, c(xt), c(mu)))
+            }
+            T::LinearHistory { kt, xt, mu } => {
+                check(c(kt), c(xt), c(mu), "linear")?;
+                Ok((TangentialLaw::LinearHistory, c(kt), c(xt), c(mu)))
+            }
+            T::LinearHistoryClassic { kt, xt, mu } => {
+                check(c(kt), c(xt), c(mu), "linear")?;
+                Ok((
+                    TangentialLaw::Classic { scale_area: false },
+                    c(kt),
+                    c(xt),
+                    c(mu),
+                ))
+            }
+            T::MindlinClassic { kt, xt, mu } => {
+                check(c(kt), c(xt), c(mu), "linear")?;
+                Ok((
+                    TangentialLaw::Classic { scale_area: true },
+                    c(kt),
+                    c(xt),
+                    c(mu),
+                ))
+            }
+            T::Mindlin {
+                variant,
+                kt,
+                xt,
+                mu,
+            } => {
+                let mut k = c(kt);
+                if k == -1.0 {
+                    let Some((e, nu)) = normal.material() else {
+                        return Err("Must either specify tangential stiffness or material \
+                                    properties for normal model for the Mindlin tangential style"
+                            .into());
+                    };
+                    // spec §5.2; for mixed pairs e is already E* (quirk, spec §1.2)
+                    k = if wall {
+                        8.0 * mix_stiffness_g_wall(e, nu)
+                    } else {
+                        8.0 * mix_stiffness_g(e, e, nu, nu)
+                    };
+                }
+                check(k, c(xt), c(mu), "Mindlin")?;
+                let law = TangentialLaw::Mindlin {
+                    force: variant.force(),
+                    rescale: variant.rescale(),
+                };
+                Ok((law, k, c(xt), c(mu)))
+            }
+        }
+    }
+}
+
+/// Per-contact inputs of the tangential models.
+pub(crate) struct TangentialInput {
+    /// Normal used for decomposition (half-step normal with sync).
+    pub n: V3,
+    /// Full-step normal dx/r.
+    pub n_full: V3,
+    pub vtr: V3,
+    pub dt: f64,
+    /// Contact radius a.
+    pub a: f64,
+    pub dpre: f64,
+    pub fncrit: f64,
+    pub sync: bool,
+    pub history_update: bool,
+}
+
+/// Returns (fs, damp_t). `h` is the tangential part of the history.
+pub(crate) fn tangential_force(
+    law: TangentialLaw,
+    kt: f64,
+    xt: f64,
+    mu: f64,
+    s: &TangentialInput,
+    h: &mut [f64],
+) -> (V3, f64) {
+    let damp = xt * s.dpre;
+    match law {
+        TangentialLaw::LinearNoHistory => {
+            let fscrit = mu * s.fncrit;
+            let vrel = len(s.vtr);
+            let fsmag = damp * vrel;
+            let ft = if vrel != 0.0 {
+                (if fscrit < fsmag { fscrit } else { fsmag }) / vrel
+            } else {
+                0.0
+            };
+            (scale(-ft, s.vtr), damp)
+        }
+        TangentialLaw::LinearHistory => (linear_history(kt, mu, damp, s, h), damp),
+        TangentialLaw::Classic { scale_area } => (classic(kt, mu, damp, scale_area, s, h), damp),
+        TangentialLaw::Mindlin { force, rescale } => {
+            (mindlin(kt, mu, damp, force, rescale, s, h), damp)
+        }
+    }
+}
+
+fn get3(h: &[f64]) -> V3 {
+    [h[0], h[1], h[2]]
+}
+
+fn set3(h: &mut [f64], v: V3) {
+    h[0] = v[0];
+    h[1] = v[1];
+    h[2] = v[2];
+}
+
+/// spec §5.2, in the 22Jul2025 form (slip branch rebuilt from the unrotated vtr).
+fn mindlin(
+    kt: f64,
+    mu: f64,
+    damp: f64,
+    force: bool,
+    rescale: bool,
+    s: &TangentialInput,
+    h: &mut [f64],
+) -> V3 {
+    let fscrit = s.fncrit * mu;
+    let ks = kt * s.a;
+    if rescale && s.a < h[3] {
+        // shrink on unloading; applied even at setup (spec §5.2)
+        let f = s.a / h[3];
+        h[0] *= f;
+        h[1] *= f;
+        h[2] *= f;
+    }
+    let big = |hv: V3, m: V3| {
+        let r = dot(hv, m).abs();
+        if force {
+            r > EPSILON * fscrit
+        } else {
+            r * ks > EPSILON * fscrit
+        }
+    };
+    let mut hv = get3(h);
+    let mut frame = false;
+    if s.history_update {
+        frame = big(hv, s.n);
+        if frame {
+            hv = keep_length_projection(hv, s.n);
+        }
+        let inc = if force {
+            scale((-ks) * s.dt, s.vtr)
+        } else {
+            scale(s.dt, s.vtr)
+        };
+        hv = add(hv, inc);
+        if rescale {
+            h[3] = s.a;
+        }
+        if s.sync {
+            frame = big(hv, s.n_full);
+            if frame {
+                hv = keep_length_projection(hv, s.n_full);
+            }
+        }
+    }
+    let vd = if s.sync && frame {
+        keep_length_projection(s.vtr, s.n_full)
+    } else {
+        s.vtr
+    };
+    let mut fs = scale(-damp, vd);
+    fs = if force {
+        add(fs, hv)
+    } else {
+        sub(fs, scale(ks, hv))
+    };
+    let m = len(fs);
+    if m > fscrit {
+        if len(hv) != 0.0 {
+            let inv = 1.0 / m;
+            let mut hh = add(scale(fscrit * inv, fs), scale(damp, s.vtr));
+            if !force {
+                hh = scale(-1.0 / ks, hh);
+            }
+            hv = hh;
+            fs = scale(fscrit * inv, fs);
+        } else {
+            // zero history: the whole tangential force is dropped (spec §15.6)
+            fs = [0.0; 3];
+        }
+    }
+    set3(h, hv);
+    fs
+}
+
+/// `linear_history`: Mindlin's update without the contact-radius scaling
+/// (source only; force assembled as `(-k)*H - damp*vtr`).
+fn linear_history(k: f64, mu: f64, damp: f64, s: &TangentialInput, h: &mut [f64]) -> V3 {
+    let fscrit = s.fncrit * mu;
+    let big = |hv: V3, m: V3| dot(hv, m).abs() * k > EPSILON * fscrit;
+    let mut hv = get3(h);
+    let mut frame = false;
+    if s.history_update {
+        frame = big(hv, s.n);
+        if frame {
+            hv = keep_length_projection(hv, s.n);
+        }
+        hv = add(hv, scale(s.dt, s.vtr));
+        if s.sync {
+            frame = big(hv, s.n_full);
+            if frame {
+                hv = keep_length_projection(hv, s.n_full);
+            }
+        }
+    }
+    let vd = if s.sync && frame {
+        keep_length_projection(s.vtr, s.n_full)
+    } else {
+        s.vtr
+    };
+    let mut fs = scale(-k, hv);
+    fs = sub(fs, scale(damp, vd));
+    let m = len(fs);
+    if m > fscrit {
+        if len(hv) != 0.0 {
+            let inv = 1.0 / m;
+            hv = add(scale(fscrit * inv, fs), scale(damp, s.vtr));
+            hv = scale(-1.0 / k, hv);
+            fs = scale(fscrit * inv, fs);
+        } else {
+            fs = [0.0; 3];
+        }
+    }
+    set3(h, hv);
+    fs
+}
+
+/// Classic order (source only): increment, measure, project without rescaling; the slip
+/// branch divides by the unscaled k, as in the LAMMPS sources read.
+fn classic(k: f64, mu: f64, damp: f64, scale_area: bool, s: &TangentialInput, h: &mut [f64]) -> V3 {
+    let fscrit = s.fncrit * mu;
+    let mut hv = get3(h);
+    if s.history_update {
+        hv = add(hv, scale(s.dt, s.vtr));
+    }
+    let shrmag = len(hv);
+    if s.history_update {
+        let rsht = dot(hv, s.n);
+        hv = sub(hv, scale(rsht, s.n));
+    }
+    let mut fs = if scale_area {
+        scale(-k * s.a, hv)
+    } else {
+        scale(-k, hv)
+    };
+    fs = sub(fs, scale(damp, s.vtr));
+    let m = len(fs);
+    if m > fscrit {
+        if shrmag != 0.0 {
+            let inv = 1.0 / m;
+            hv = add(scale(fscrit * inv, fs), scale(damp, s.vtr));
+            hv = scale(-1.0 / k, hv);
+            fs = scale(fscrit * inv, fs);
+        } else {
+            fs = [0.0; 3];
+        }
+    }
+    set3(h, hv);
+    fs
+}

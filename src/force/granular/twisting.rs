@@ -1,0 +1,133 @@
+//! Twisting sub-models (spec §6 for Marshall; `sds` from LAMMPS's source).
+//!
+//! Room: the twisting torque magnitude Mt (applied as `Mt*n` to i and `-Mt*n` to j) and
+//! its one history value. Marshall's history slot is the first of its 3 slots, i.e. index
+//! 3 for mindlin/mindlin/force and 4 for the rescale variants when no rolling model
+//! is present (spec §6, §7.2).
+
+use super::normal::{c, mix_geom};
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum TwistingSpec {
+    None,
+    Marshall,
+    Sds {
+        k: Option<f64>,
+        damp: Option<f64>,
+        mu: Option<f64>,
+    },
+}
+
+/// Derived twisting law; Marshall takes kt, mu and damp_t from the tangential model.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum TwistingLaw {
+    None,
+    Marshall { kt_tang: f64, mu_tang: f64 },
+    Sds { k: f64, damp: f64, mu: f64 },
+}
+
+impl TwistingSpec {
+    pub fn name(&self) -> &'static str {
+        match self {
+            TwistingSpec::None => "none",
+            TwistingSpec::Marshall => "marshall",
+            TwistingSpec::Sds { .. } => "sds",
+        }
+    }
+    pub fn history_size(&self) -> usize {
+        match self {
+            TwistingSpec::None => 0,
+            _ => 3,
+        }
+    }
+    pub fn mix(&self, o: &TwistingSpec) -> TwistingSpec {
+        let g = |a: Option<f64>, b: Option<f64>| Some(mix_geom(c(a), c(b)));
+        match (*self, *o) {
+            (
+                TwistingSpec::Sds { k, damp, mu },
+                TwistingSpec::Sds {
+                    k: k2,
+                    damp: d2,
+                    mu: m2,
+                },
+            ) => TwistingSpec::Sds {
+                k: g(k, k2),
+                damp: g(damp, d2),
+                mu: g(mu, m2),
+            },
+            (s, _) => s,
+        }
+    }
+    pub fn derive(&self, kt_tang: f64, mu_tang: f64) -> Result<TwistingLaw, String> {
+        match *self {
+            TwistingSpec::None => Ok(TwistingLaw::None),
+            TwistingSpec::Marshall => Ok(TwistingLaw::Marshall { kt_tang, mu_tang }),
+            TwistingSpec::Sds { k, damp, mu } => {
+                let (k, damp, mu) = (c(k), c(damp), c(mu));
+                if k < 0.0 || mu < 0.0 || damp < 0.0 {
+                    return Err("Illegal SDS twisting model".into());
+                }
+                Ok(TwistingLaw::Sds { k, damp, mu })
+            }
+        }
+    }
+}
+
+/// Shared core of both models (Marshall 2009 eqs. 30, 34, 44): returns Mt.
+#[allow(clippy::too_many_arguments)]
+#[inline]
+pub(crate) fn twist_core(
+    k: f64,
+    damp: f64,
+    mu: f64,
+    magtwist: f64,
+    dt: f64,
+    fncrit: f64,
+    history_update: bool,
+    ht: &mut f64,
+) -> f64 {
+    if history_update {
+        *ht += magtwist * dt;
+    }
+    let mut mt = (-k) * *ht - damp * magtwist;
+    let sg = if magtwist > 0.0 {
+        1.0
+    } else if magtwist < 0.0 {
+        -1.0
+    } else {
+        0.0
+    };
+    let mc = mu * fncrit;
+    if mt.abs() > mc {
+        *ht = (mc * sg - damp * magtwist) / k;
+        mt = (-mc) * sg;
+    }
+    mt
+}
+
+/// Twisting torque magnitude for one contact; `damp_t` is the tangential damping.
+#[allow(clippy::too_many_arguments)]
+#[inline]
+pub(crate) fn twisting_torque(
+    law: TwistingLaw,
+    magtwist: f64,
+    dt: f64,
+    a: f64,
+    fncrit: f64,
+    damp_t: f64,
+    history_update: bool,
+    ht: &mut f64,
+) -> f64 {
+    match law {
+        TwistingLaw::None => 0.0,
+        TwistingLaw::Marshall { kt_tang, mu_tang } => {
+            let k = 0.5 * kt_tang * a * a;
+            let dmp = 0.5 * damp_t * a * a;
+            let mut_ = (2.0 / 3.0) * mu_tang * a;
+            twist_core(k, dmp, mut_, magtwist, dt, fncrit, history_update, ht)
+        }
+        TwistingLaw::Sds { k, damp, mu } => {
+            twist_core(k, damp, mu, magtwist, dt, fncrit, history_update, ht)
+        }
+    }
+}

@@ -1,0 +1,2 @@
+//! Pair styles and their force kernels.
+pub mod granular;
