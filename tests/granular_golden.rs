@@ -47,6 +47,7 @@ fn range(w: &str, ntypes: usize) -> (usize, usize) {
     }
 }
 
+#[allow(clippy::large_enum_variant)]
 enum Fix {
     Nve {
         group: BTreeSet<usize>,
@@ -735,10 +736,8 @@ fn rng_lammps_cases() {
         }
         tt *= 1.0 / ((3 * nat - 3) as f64 * KB);
         let s = (300.0 / tt).sqrt();
-        for vi in vel.iter_mut() {
-            for k in 0..3 {
-                vi[k] *= s;
-            }
+        for comp in vel.iter_mut().flatten() {
+            *comp *= s;
         }
         let want: Vec<[f64; 3]> = c["v"].as_array().unwrap().iter().map(v3).collect();
         assert_eq!(vel, want, "{name}");

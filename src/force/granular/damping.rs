@@ -28,10 +28,15 @@ pub enum DampingLaw {
     Tsuji,
 }
 
+// The literals LAMMPS uses (spec §5.1); they round to the doubles below.
+#[allow(clippy::excessive_precision)]
 const ROOT_THREE_BY_TWO: f64 = 1.22474487139158894067;
+#[allow(clippy::excessive_precision)]
 const TWO_ROOT_FIVE_BY_SIX: f64 = 1.82574185835055380345;
-const PI: f64 = 3.14159265358979323846;
-const SQRT2: f64 = 1.41421356237309504880;
+/// Same double as LAMMPS's `MY_PI` literal.
+const PI: f64 = std::f64::consts::PI;
+/// Same double as LAMMPS's `MY_SQRT2` literal.
+const SQRT2: f64 = std::f64::consts::SQRT_2;
 
 /// LAMMPS's `MathSpecial::powint`: binary powering.
 fn powint(x: f64, n: u32) -> f64 {

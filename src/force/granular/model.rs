@@ -353,3 +353,161 @@ impl ModelSpec {
         })
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn w(s: &str) -> Vec<&str> {
+        s.split_whitespace().collect()
+    }
+    fn pair(s: &str) -> Result<ModelSpec, String> {
+        parse_pair_coeff(&w(s))
+    }
+    const BASE: &str = "hertz/material 7e7 0.5 0.3 tangential mindlin NULL 1.0 0.3";
+
+    #[test]
+    fn errors_match_lammps() {
+        let e = |s: &str| pair(s).unwrap_err();
+        assert_eq!(e(&format!("{BASE} foo")), "Illegal pair_coeff command foo");
+        assert_eq!(e("hurtz 1 2"), "Illegal model type hurtz");
+        assert_eq!(
+            e(&format!("{BASE} damping bogus")),
+            "Illegal model type bogus"
+        );
+        assert_eq!(
+            e("hertz/material 7e7 0.5"),
+            "Insufficient arguments provided for hertz/material model"
+        );
+        assert_eq!(
+            e("hertz/material -7e7 0.5 0.3"),
+            "Illegal Hertz material normal model"
+        );
+        assert_eq!(
+            e("hertz/material NULL 0.5 0.3"),
+            "Illegal Hertz material normal model"
+        );
+        assert_eq!(
+            e("hertz/material 7e7 0.5 0.3 tangential mindlin NULL 1.0 -0.3"),
+            "Illegal Mindlin tangential model"
+        );
+        assert!(e("hertz 1e5 0.5 tangential mindlin NULL 1.0 0.3")
+            .starts_with("Must either specify tangential stiffness"));
+        assert!(e("jkr 1 2 3 4").contains("not yet implemented in lmp-rs"));
+        let no_tang = pair("hertz/material 7e7 0.5 0.3").unwrap();
+        assert_eq!(
+            no_tang.derive(ContactKind::Pair).unwrap_err(),
+            "Must specify tangential granular model"
+        );
+        let s = pair(
+            "hertz/material 7e7 0.5 0.3 tangential linear_nohistory 1.0 0.3 synchronized_verlet",
+        )
+        .unwrap();
+        assert_eq!(
+            s.derive(ContactKind::Pair).unwrap_err(),
+            "Cannot use synchronized verlet with a non-synchronized tangential model, linear_nohistory"
+        );
+    }
+
+    #[test]
+    fn defaults_and_keywords() {
+        let s = pair(&format!(
+            "{BASE} limit_damping cutoff 0.01 synchronized_verlet twisting marshall"
+        ))
+        .unwrap();
+        assert_eq!(s.damping, DampingSpec::Viscoelastic); // spec §1.1: omitted = viscoelastic
+        assert!(s.limit_damping && s.synchronized_verlet);
+        assert_eq!(s.cutoff, Some(0.01));
+        assert_eq!(s.twisting, TwistingSpec::Marshall);
+    }
+
+    #[test]
+    fn wall_parse_stops_at_geometry() {
+        let words = w("hertz/material 7e7 0.5 0.3 tangential mindlin NULL 1.0 0.3 damping coeff_restitution zplane 0.0 NULL");
+        let (spec, used) = parse_wall_model(&words).unwrap();
+        assert_eq!(words[used], "zplane");
+        assert_eq!(spec.damping, DampingSpec::CoeffRestitution);
+        let words = w("hertz/material 7e7 0.5 0.3 tangential mindlin NULL 1.0 0.3 synchronized_verlet zplane 0 NULL");
+        let (_, used) = parse_wall_model(&words).unwrap();
+        assert_eq!(words[used], "synchronized_verlet");
+    }
+
+    #[test]
+    fn history_layout_and_transfer() {
+        let s = pair(
+            "hertz/material 7e7 0.5 0.3 tangential mindlin_rescale NULL 1.0 0.3 twisting marshall",
+        )
+        .unwrap();
+        let m = s.derive(ContactKind::Pair).unwrap();
+        assert_eq!(m.history_size(), 7);
+        assert_eq!(m.history.twisting, Some(4));
+        assert_eq!(
+            m.history_transfer_factors(),
+            vec![-1.0, -1.0, -1.0, 1.0, -1.0, -1.0, -1.0]
+        );
+        let s = pair(&format!("{BASE} rolling sds 1e3 0.1 0.2 twisting marshall")).unwrap();
+        let m = s.derive(ContactKind::Pair).unwrap();
+        assert_eq!(
+            (m.history_size(), m.history.rolling, m.history.twisting),
+            (9, Some(3), Some(6))
+        );
+    }
+
+    #[test]
+    fn mixing_rules() {
+        let a = pair(&format!(
+            "{BASE} damping coeff_restitution limit_damping synchronized_verlet"
+        ))
+        .unwrap();
+        let b = pair("hertz/material 2e8 0.8 0.25 tangential mindlin NULL 0.5 0.5 damping coeff_restitution synchronized_verlet").unwrap();
+        let m = mix(&a, &b).unwrap();
+        assert!(m.limit_damping && !m.synchronized_verlet);
+        let Some(TangentialSpec::Mindlin { kt, xt, .. }) = m.tangential else {
+            panic!()
+        };
+        assert_eq!(kt, None);
+        assert_eq!(xt, Some((1.0f64 * 0.5).sqrt()));
+        let c = pair(&format!("{BASE} damping viscoelastic")).unwrap();
+        let d = pair(&format!("{BASE} damping coeff_restitution")).unwrap();
+        assert_eq!(
+            mix(&c, &d).unwrap_err(),
+            "Granular pair style functional forms are different, cannot mix"
+        );
+        // NULL kt resolved from the mixed E*, nu (the LAMMPS quirk, spec §1.2)
+        let g = m.derive(ContactKind::Pair).unwrap();
+        let NormalSpec::HertzMaterial { e, nu, .. } = m.normal else {
+            panic!()
+        };
+        let (e, nu) = (e.unwrap(), nu.unwrap());
+        assert_eq!(g.kn, (4.0 / 3.0) * e);
+        assert_eq!(
+            g.kt,
+            8.0 * super::super::normal::mix_stiffness_g(e, e, nu, nu)
+        );
+    }
+
+    #[test]
+    fn classic_mapping() {
+        use super::super::classic_model;
+        let s = classic_model("gran/hooke/history", &w("2e5 NULL 50 NULL 0.5 1")).unwrap();
+        let m = s.derive(ContactKind::Pair).unwrap();
+        assert_eq!(m.kn, 2e5);
+        assert_eq!(m.kt, 2e5 * 2.0 / 7.0);
+        assert_eq!(m.xt, 25.0 / 50.0);
+        assert_eq!(m.damping, DampingLaw::MassVelocity);
+        assert_eq!(m.history_size(), 3);
+        let s = classic_model(
+            "gran/hertz/history",
+            &w("2e5 NULL 50 NULL 0.5 0 limit_damping"),
+        )
+        .unwrap();
+        let m = s.derive(ContactKind::Pair).unwrap();
+        assert_eq!(
+            (m.xt, m.limit_damping, m.damping),
+            (0.0, true, DampingLaw::Viscoelastic)
+        );
+        let m = classic_model("gran/hooke", &w("2e5 NULL 50 NULL 0.5 1")).unwrap();
+        assert_eq!(m.derive(ContactKind::Pair).unwrap().history_size(), 0);
+        assert!(classic_model("gran/hooke", &w("2e5 NULL 50 NULL 0.5 2")).is_err());
+    }
+}
