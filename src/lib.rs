@@ -1,4 +1,27 @@
 //! lmp-rs: the granular (DEM) subset of LAMMPS, reimplemented in Rust.
-pub mod dump;
+//!
+//! Module tree (LAMMPS vocabulary): `input` reads scripts, `commands` holds the command
+//! registry, `atom`/`domain`/`region`/`group`/`lattice` the system, `force` the pair styles,
+//! `neighbor` the lists, `modify` fixes and computes, `output` thermo and dumps, `run` the
+//! Verlet loop.
+pub mod args;
+pub mod atom;
+pub mod commands;
+pub mod console;
+pub mod domain;
+pub mod env;
 pub mod error;
 pub mod fmt;
+pub mod force;
+pub mod group;
+pub mod lammps;
+pub mod lattice;
+pub mod modify;
+pub mod neighbor;
+pub mod output;
+pub mod random;
+pub mod region;
+pub mod run;
+#[doc(hidden)]
+pub mod testutil;
+pub mod units;

@@ -1,0 +1,3 @@
+//! Pair styles and their force kernels.
+pub mod granular;
+pub mod pair;

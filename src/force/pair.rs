@@ -1,0 +1,370 @@
+//! Pair styles: `granular`, the classic `gran/hooke`, `gran/hooke/history`,
+//! `gran/hertz/history`, and `zero`. Parsing of `pair_style`/`pair_coeff`, init-time mixing
+//! and cutoffs (LAMMPS `init_one`), and the force loop over the neighbor list.
+use crate::error::Result;
+use crate::force::granular::{self, compute_contact, ContactInput, ContactKind, GranularModel, ModelSpec};
+use crate::lammps::Lammps;
+use crate::{args, bail, err};
+
+#[derive(Debug, Clone, PartialEq)]
+pub enum Style {
+    Granular,
+    /// `gran/hooke` etc.: one model for all type pairs, given on the pair_style line.
+    Classic(String),
+    Zero,
+}
+
+#[derive(Debug, Clone)]
+pub struct Pair {
+    pub style: Style,
+    pub style_name: String,
+    pub global_cutoff: Option<f64>,
+    pub ntypes: usize,
+    /// Explicit `pair_coeff` specs, indexed [i][j] with i <= j (1-based, (n+1)^2 table).
+    pub spec: Vec<Option<ModelSpec>>,
+    /// Zero style: which pairs were set.
+    pub set: Vec<bool>,
+    /// Derived models for every ordered type pair (filled at init).
+    pub models: Vec<Option<GranularModel>>,
+    pub hsize: usize,
+    pub transfer: Vec<f64>,
+    pub freeze_bit: u32,
+    pub virial: [f64; 6],
+    /// Per-type-pair cutoffs from init (for the master neighbor cutoff).
+    pub cut: Vec<f64>,
+}
+
+impl Pair {
+    fn idx(&self, i: usize, j: usize) -> usize {
+        i * (self.ntypes + 1) + j
+    }
+
+    pub fn history_size(&self) -> usize {
+        self.hsize
+    }
+
+    pub fn transfer_factors(&self) -> Vec<f64> {
+        self.transfer.clone()
+    }
+
+    pub fn model(&self, i: usize, j: usize) -> Option<&GranularModel> {
+        self.models[self.idx(i, j)].as_ref()
+    }
+}
+
+/// `pair_style STYLE args`.
+pub fn pair_style(lmp: &mut Lammps, words: &[String]) -> Result<()> {
+    if words.is_empty() {
+        bail!("Illegal pair_style command");
+    }
+    if !lmp.domain.box_exist {
+        // LAMMPS allows pair_style before the box; coefficients need the box (ntypes).
+    }
+    let name = words[0].as_str();
+    let ntypes = lmp.atom.ntypes;
+    let n2 = (ntypes + 1) * (ntypes + 1);
+    let mut p = Pair {
+        style: Style::Granular,
+        style_name: name.to_string(),
+        global_cutoff: None,
+        ntypes,
+        spec: vec![None; n2],
+        set: vec![false; n2],
+        models: vec![None; n2],
+        hsize: 0,
+        transfer: vec![],
+        freeze_bit: 0,
+        virial: [0.0; 6],
+        cut: vec![0.0; n2],
+    };
+    match name {
+        "granular" => {
+            if words.len() > 2 {
+                bail!("Illegal pair_style command");
+            }
+            if words.len() == 2 {
+                p.global_cutoff = Some(args::numeric(&words[1])?);
+            }
+            // A new pair_style of the same style keeps coefficients in LAMMPS.
+            if let Some(old) = &lmp.pair {
+                if old.style == Style::Granular && old.ntypes == ntypes {
+                    p.spec = old.spec.clone();
+                }
+            }
+        }
+        "gran/hooke" | "gran/hooke/history" | "gran/hertz/history" => {
+            let rest: Vec<&str> = words[1..].iter().map(|s| s.as_str()).collect();
+            let spec = granular::classic_model(name, &rest).map_err(|e| err!("{}", e))?;
+            p.style = Style::Classic(name.to_string());
+            for i in 1..=ntypes {
+                for j in i..=ntypes {
+                    let k = i * (ntypes + 1) + j;
+                    p.spec[k] = Some(spec);
+                }
+            }
+        }
+        "zero" => {
+            if words.len() < 2 {
+                bail!("Illegal pair_style command");
+            }
+            p.style = Style::Zero;
+            p.global_cutoff = Some(args::numeric(&words[1])?);
+        }
+        _ => bail!("Unrecognized pair style '{}'", name),
+    }
+    lmp.pair = Some(p);
+    Ok(())
+}
+
+/// `pair_coeff I J args`.
+pub fn pair_coeff(lmp: &mut Lammps, words: &[String]) -> Result<()> {
+    if !lmp.domain.box_exist {
+        bail!("Pair_coeff command before simulation box is defined");
+    }
+    let ntypes = lmp.atom.ntypes;
+    let p = lmp.pair.as_mut().ok_or_else(|| err!("Pair_coeff command without a pair style"))?;
+    if words.len() < 2 {
+        bail!("Incorrect args for pair coefficients");
+    }
+    let (ilo, ihi) = args::bounds(&words[0], 1, ntypes as i64)?;
+    let (jlo, jhi) = args::bounds(&words[1], 1, ntypes as i64)?;
+    let rest: Vec<&str> = words[2..].iter().map(|s| s.as_str()).collect();
+    let spec = match &p.style {
+        Style::Granular => Some(granular::parse_pair_coeff(&rest).map_err(|e| err!("{}", e))?),
+        Style::Classic(_) => {
+            if !rest.is_empty() {
+                bail!("Incorrect args for pair coefficients");
+            }
+            None
+        }
+        Style::Zero => {
+            if rest.len() > 1 {
+                bail!("Incorrect args for pair coefficients");
+            }
+            None
+        }
+    };
+    let mut count = 0;
+    for i in ilo..=ihi {
+        for j in jlo.max(i)..=jhi {
+            let k = p.idx(i as usize, j as usize);
+            if let Some(s) = spec {
+                p.spec[k] = Some(s);
+            }
+            p.set[k] = true;
+            count += 1;
+        }
+    }
+    if count == 0 {
+        bail!("Incorrect args for pair coefficients");
+    }
+    Ok(())
+}
+
+/// Init-time work (LAMMPS `Pair::init` / `init_one`): mixing, derivation, history layout,
+/// and the per-type cutoffs that set the master neighbor cutoff.
+pub fn init(lmp: &mut Lammps) -> Result<()> {
+    let freeze_bit = {
+        let mut bit = 0;
+        let mut n = 0;
+        for f in &lmp.modify.fixes {
+            let b = f.borrow();
+            if b.is_freeze() {
+                bit = b.base().groupbit;
+                n += 1;
+            }
+        }
+        if n > 1 {
+            bail!("Only one fix freeze command at a time allowed");
+        }
+        bit
+    };
+    let skin = lmp.neighbor.skin;
+    let Some(p) = lmp.pair.as_mut() else {
+        lmp.neighbor.cutneighmax = 0.0;
+        return Ok(());
+    };
+    let nt = p.ntypes;
+    p.freeze_bit = freeze_bit;
+    let mut cutmax: f64 = 0.0;
+    if p.style == Style::Zero {
+        for i in 1..=nt {
+            for j in i..=nt {
+                if !p.set[p.idx(i, j)] && !(p.set[p.idx(i, i)] && p.set[p.idx(j, j)]) {
+                    bail!("All pair coeffs are not set");
+                }
+            }
+        }
+        cutmax = p.global_cutoff.unwrap_or(0.0);
+        lmp.console.println(&format!(
+            "Generated 0 of {} mixed pair_coeff terms from geometric mixing rule",
+            nt * (nt - 1) / 2
+        ));
+        lmp.neighbor.cutneighmax = cutmax + skin;
+        return Ok(());
+    }
+    if !lmp.comm.ghost_velocity {
+        bail!("Pair granular requires ghost atoms store velocity");
+    }
+    let mut nmixed = 0;
+    let mut hsize = 0;
+    let mut transfer = vec![];
+    // per-type maximum radii, dynamic and frozen (LAMMPS init_style)
+    let mut maxrad_dyn = vec![0.0f64; nt + 1];
+    let mut maxrad_frz = vec![0.0f64; nt + 1];
+    for i in 0..lmp.atom.nlocal() {
+        let t = lmp.atom.type_[i];
+        if lmp.atom.mask[i] & freeze_bit != 0 {
+            maxrad_frz[t] = maxrad_frz[t].max(lmp.atom.radius[i]);
+        } else {
+            maxrad_dyn[t] = maxrad_dyn[t].max(lmp.atom.radius[i]);
+        }
+    }
+    for i in 1..=nt {
+        for j in i..=nt {
+            let k = p.idx(i, j);
+            let spec = match p.spec[k] {
+                Some(s) => s,
+                None => {
+                    let (a, b) = (p.spec[p.idx(i, i)], p.spec[p.idx(j, j)]);
+                    match (a, b) {
+                        (Some(a), Some(b)) => {
+                            nmixed += 1;
+                            granular::mix(&a, &b).map_err(|e| err!("{}", e))?
+                        }
+                        _ => bail!("All pair coeffs are not set"),
+                    }
+                }
+            };
+            let m = spec.derive(ContactKind::Pair).map_err(|e| err!("{}", e))?;
+            if m.history_size() > hsize {
+                hsize = m.history_size();
+                transfer = m.history_transfer_factors();
+                // The twist history is symmetric under i<->j: keep it (LAMMPS negates it,
+                // a defect documented in spec granular.md §7.3).
+                if let Some(t) = m.history.twisting {
+                    transfer[t] = 1.0;
+                }
+            }
+            let cut = if let Some(c) = spec.cutoff {
+                c
+            } else if let Some(c) = p.global_cutoff {
+                c
+            } else if (maxrad_dyn[i] > 0.0 && maxrad_dyn[j] > 0.0)
+                || (maxrad_dyn[i] > 0.0 && maxrad_frz[j] > 0.0)
+                || (maxrad_frz[i] > 0.0 && maxrad_dyn[j] > 0.0)
+            {
+                (maxrad_dyn[i] + maxrad_dyn[j]).max(maxrad_dyn[i] + maxrad_frz[j]).max(maxrad_frz[i] + maxrad_dyn[j])
+            } else {
+                let mut c: f64 = 0.0;
+                for t in 1..=nt {
+                    c = c.max(2.0 * maxrad_dyn[t]).max(2.0 * maxrad_frz[t]);
+                }
+                c
+            };
+            let kji = p.idx(j, i);
+            p.models[k] = Some(m);
+            p.models[kji] = Some(m);
+            p.cut[k] = cut;
+            p.cut[kji] = cut;
+            cutmax = cutmax.max(cut);
+        }
+    }
+    p.hsize = hsize;
+    p.transfer = transfer;
+    lmp.console.println(&format!(
+        "Generated {} of {} mixed pair_coeff terms from geometric mixing rule",
+        nmixed,
+        nt * (nt - 1) / 2
+    ));
+    lmp.neighbor.cutneighmax = cutmax + skin;
+    // A changed history layout invalidates stored history.
+    if lmp.neighbor.list.hsize != hsize {
+        lmp.neighbor.list = Default::default();
+    }
+    Ok(())
+}
+
+/// The force loop. `history_update` is false during setup (spec §2).
+pub fn compute(lmp: &mut Lammps, history_update: bool) -> Result<()> {
+    let Some(p) = lmp.pair.as_mut() else {
+        return Ok(());
+    };
+    p.virial = [0.0; 6];
+    if p.style == Style::Zero {
+        return Ok(());
+    }
+    let dt = lmp.update.dt;
+    let prd = lmp.domain.prd;
+    let atom = &mut lmp.atom;
+    let list = &mut lmp.neighbor.list;
+    let hs = list.hsize;
+    let fb = p.freeze_bit;
+    let nt1 = p.ntypes + 1;
+    let mut vir = [0.0; 6];
+    for k in 0..list.pairs.len() {
+        let np = list.pairs[k];
+        let (i, j) = (np.i as usize, np.j as usize);
+        let xi = atom.x[i];
+        let xj = [
+            atom.x[j][0] + np.shift[0] as f64 * prd[0],
+            atom.x[j][1] + np.shift[1] as f64 * prd[1],
+            atom.x[j][2] + np.shift[2] as f64 * prd[2],
+        ];
+        let dx = [xi[0] - xj[0], xi[1] - xj[1], xi[2] - xj[2]];
+        let ri = atom.radius[i];
+        let rj = atom.radius[j];
+        let rsq = dx[0] * dx[0] + dx[1] * dx[1] + dx[2] * dx[2];
+        let radsum = ri + rj;
+        let hist = &mut list.history[k * hs..(k + 1) * hs];
+        if rsq >= radsum * radsum {
+            if list.touch[k] {
+                hist.iter_mut().for_each(|h| *h = 0.0);
+                list.touch[k] = false;
+            }
+            continue;
+        }
+        let m = p.models[atom.type_[i] * nt1 + atom.type_[j]].as_ref().expect("models derived at init");
+        let mi = atom.rmass[i];
+        let mj = atom.rmass[j];
+        let mut meff = mi * mj / (mi + mj);
+        if atom.mask[i] & fb != 0 {
+            meff = mj;
+        }
+        if atom.mask[j] & fb != 0 {
+            meff = mi;
+        }
+        let inp = ContactInput {
+            dx,
+            vi: atom.v[i],
+            vj: atom.v[j],
+            omegai: atom.omega[i],
+            omegaj: atom.omega[j],
+            ri,
+            rj,
+            meff,
+            dt,
+            history_update,
+        };
+        let msize = m.history_size();
+        let out = compute_contact(m, &inp, &mut hist[..msize]);
+        list.touch[k] = true;
+        if let Some(o) = out {
+            let f = o.f;
+            for d in 0..3 {
+                atom.f[i][d] += f[d];
+                atom.f[j][d] -= f[d];
+                atom.torque[i][d] += o.torque_i[d];
+                atom.torque[j][d] += o.torque_j[d];
+            }
+            vir[0] += dx[0] * f[0];
+            vir[1] += dx[1] * f[1];
+            vir[2] += dx[2] * f[2];
+            vir[3] += dx[0] * f[1];
+            vir[4] += dx[0] * f[2];
+            vir[5] += dx[1] * f[2];
+        }
+    }
+    p.virial = vir;
+    Ok(())
+}
