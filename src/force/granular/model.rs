@@ -76,9 +76,22 @@ impl GranularModel {
         self.history.size
     }
 
-    /// Factors applied to the partner's copy at a neighbor rebuild (spec §7.3): −1, except
-    /// +1 for the rescale variants' radius slot.
+    /// Factors applied to the partner's copy at a neighbor rebuild, lmp-rs default:
+    /// −1, except +1 for the rescale variants' radius slot and +1 for the twisting slot.
+    /// The twist rate dot(ωi−ωj, n) is symmetric under i↔j, so its history must not change
+    /// sign; spec §7.3 asks for this physically consistent default.
     pub fn history_transfer_factors(&self) -> Vec<f64> {
+        let mut f = self.history_transfer_factors_lammps();
+        if let Some(t) = self.history.twisting {
+            f[t] = 1.0;
+        }
+        f
+    }
+
+    /// LAMMPS 22Jul2025 compatibility: −1 everywhere except +1 for the rescale radius
+    /// slot (spec §7.3). This REPRODUCES A LAMMPS DEFECT: the twist history is negated
+    /// when a pair's i/j order flips at a rebuild.
+    pub fn history_transfer_factors_lammps(&self) -> Vec<f64> {
         let mut f = vec![-1.0; self.history.size];
         if self.history.rescale_radius_slot {
             f[3] = 1.0;
