@@ -455,8 +455,12 @@ mod tests {
         assert_eq!(m.history_size(), 7);
         assert_eq!(m.history.twisting, Some(4));
         assert_eq!(
-            m.history_transfer_factors(),
+            m.history_transfer_factors_lammps(),
             vec![-1.0, -1.0, -1.0, 1.0, -1.0, -1.0, -1.0]
+        );
+        assert_eq!(
+            m.history_transfer_factors(),
+            vec![-1.0, -1.0, -1.0, 1.0, 1.0, -1.0, -1.0]
         );
         let s = pair(&format!("{BASE} rolling sds 1e3 0.1 0.2 twisting marshall")).unwrap();
         let m = s.derive(ContactKind::Pair).unwrap();
