@@ -727,6 +727,8 @@ pub fn center(name: &str, width: usize) -> String {
 }
 
 #[cfg(test)]
+// Exact binary values are spelled out on purpose.
+#[allow(clippy::excessive_precision, clippy::approx_constant)]
 mod tests {
     use super::*;
 
@@ -851,7 +853,7 @@ mod tests {
         assert_eq!(c("%.2f", -0.0001), "-0.00");
         assert_eq!(c("%F", 1.0), "1.000000");
         assert_eq!(c("%f", 1e20), "100000000000000000000.000000");
-        assert_eq!(c("%+08.2f", 3.14159), "+0003.14");
+        assert_eq!(c("%+08.2f", 2.71828), "+0002.72");
         assert_eq!(fmt_f(332667249853732.1875, 4), "332667249853732.1875");
         assert_eq!(thermo_multi_float(0.0873), "        0.0873");
         assert_eq!(

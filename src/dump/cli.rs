@@ -265,13 +265,10 @@ fn select(o: &Opts, convert: bool, out: &mut dyn Write) -> Result<(), String> {
         None => DumpWriter::to_writer(Box::new(std::io::stdout())),
     };
     let mut found = vec![false; steps.as_ref().map_or(0, |s| s.len())];
-    let mut k = 0usize;
-    for f in &mut r {
+    for (idx, f) in (&mut r).enumerate() {
         let mut f = f.map_err(io)?;
-        let idx = k;
-        k += 1;
         if let Some((a, b, st)) = slice {
-            if idx < a || idx >= b || (idx - a) % st != 0 {
+            if idx < a || idx >= b || !(idx - a).is_multiple_of(st) {
                 continue;
             }
         }
@@ -326,7 +323,9 @@ fn write_extxyz(w: &mut DumpWriter, f: &Frame) -> Result<(), String> {
     } else {
         return Err("Dump has no x y z (or xu/xs/xsu) columns to convert to XYZ".to_string());
     };
-    let species = f.col("element").or_else(|| f.col("type"));
+    // Species: the element column when there is one, else the dummy symbol X (types stay
+    // available as the `type` property).
+    let species = f.col("element");
     let extra: Vec<usize> = (0..f.ncols())
         .filter(|c| !pc.contains(c) && Some(*c) != species && f.str_column(*c).is_none())
         .collect();
@@ -374,7 +373,7 @@ fn write_extxyz(w: &mut DumpWriter, f: &Frame) -> Result<(), String> {
         match species {
             Some(c) => match f.str_column(c).and_then(|sc| sc.values.get(i)) {
                 Some(e) => s.push_str(e),
-                None => s.push_str(&format!("X{}", f.get(i, c) as i64)),
+                None => s.push('X'),
             },
             None => s.push('X'),
         }

@@ -287,10 +287,12 @@ impl DumpReader {
         let l = self.expect_line("ITEM: NUMBER OF ATOMS")?;
         let label = match l.trim_end().strip_prefix("ITEM: NUMBER OF ") {
             Some(lab) if !lab.is_empty() && !lab.contains(char::is_whitespace) => lab.to_string(),
-            _ => return Err(self.err(format!(
+            _ => {
+                return Err(self.err(format!(
                 "Dump file is incorrectly formatted: expected 'ITEM: NUMBER OF ATOMS', found '{}'",
                 clip(&l)
-            ))),
+            )))
+            }
         };
         if label != "ATOMS" {
             fr.kind = DumpKind::Local {
@@ -336,6 +338,7 @@ impl DumpReader {
             }
         }
         let mut tilt = [0.0; 3];
+        #[allow(clippy::needless_range_loop)]
         for d in 0..3 {
             let bl = self.expect_line("box bounds")?;
             let nums: Vec<&str> = bl.split_whitespace().collect();

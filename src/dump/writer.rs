@@ -275,7 +275,7 @@ impl DumpWriter {
         }
         let nc = f.ncols();
         let local = matches!(f.kind, DumpKind::Local { .. });
-        let nrows = if nc == 0 { 0 } else { f.values.len() / nc };
+        let nrows = f.values.len().checked_div(nc).unwrap_or(0);
         for i in 0..nrows {
             for c in 0..nc {
                 if c > 0 {
@@ -312,7 +312,7 @@ impl DumpWriter {
             return;
         }
         let nc = f.ncols();
-        let nrows = if nc == 0 { 0 } else { f.values.len() / nc };
+        let nrows = f.values.len().checked_div(nc).unwrap_or(0);
         for i in 0..nrows {
             for c in 0..nc {
                 if c > 0 {
