@@ -442,6 +442,20 @@ fn dump_tool() {
     let (rc, s) = cli_run(&["compare", ps, d.to_str().unwrap(), "--columns", "x,y"]);
     assert_eq!(rc, 0, "{s}");
 
+    let (u, ugz) = (
+        samples().join("dump.unscaled.lammpstrj"),
+        samples().join("dump.unscaled.lammpstrj.gz"),
+    );
+    if ugz.is_file() {
+        let (rc, s) = cli_run(&["compare", u.to_str().unwrap(), ugz.to_str().unwrap()]);
+        assert_eq!(rc, 0, "{s}");
+        let (rc, s) = cli_run(&[
+            "summary",
+            samples().join("dump.triclinic.lammpstrj").to_str().unwrap(),
+        ]);
+        assert_eq!(rc, 0, "{s}");
+        assert!(s.contains("tilt xy xz yz"), "{s}");
+    }
     assert_eq!(cli_run(&["summary", "/nonexistent/file"]).0, 2);
     assert_eq!(cli_run(&["bogus"]).0, 2);
     assert_eq!(cli_run(&[]).0, 2);

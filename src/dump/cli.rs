@@ -217,7 +217,7 @@ fn parse_slice(s: &str) -> Result<(usize, usize, usize), String> {
     };
     let a = num(parts[0], 0)?;
     let (b, st) = match parts.len() {
-        1 => (a + 1, 1),
+        1 => (a.saturating_add(1), 1),
         2 => (num(parts[1], usize::MAX)?, 1),
         _ => (num(parts[1], usize::MAX)?, num(parts[2], 1)?),
     };

@@ -45,7 +45,6 @@ struct IndexEntry {
 pub struct DumpReader {
     path: String,
     src: Source,
-    gz: bool,
     keep_text: bool,
     format: Format,
     /// Bytes consumed so far (of the decompressed stream).
@@ -97,19 +96,18 @@ impl DumpReader {
         } else {
             Source::Plain(BufReader::with_capacity(1 << 16, f))
         };
-        Ok(Self::with_source(path, src, gz))
+        Ok(Self::with_source(path, src))
     }
 
     /// Reads a dump held in memory (`name` is used in error messages).
     pub fn from_bytes(name: &str, bytes: Vec<u8>) -> DumpReader {
-        Self::with_source(name, Source::Mem(std::io::Cursor::new(bytes)), false)
+        Self::with_source(name, Source::Mem(std::io::Cursor::new(bytes)))
     }
 
-    fn with_source(path: &str, src: Source, gz: bool) -> DumpReader {
+    fn with_source(path: &str, src: Source) -> DumpReader {
         DumpReader {
             path: path.to_string(),
             src,
-            gz,
             keep_text: false,
             format: Format::Unknown,
             offset: 0,
@@ -395,7 +393,8 @@ impl DumpReader {
     ) -> Result<(), DumpError> {
         let nc = fr.columns.len();
         let n = fr.natoms;
-        let cap = (n.min(1 << 20) as usize).saturating_mul(nc);
+        // A corrupt count must not reserve huge memory: grow as rows actually arrive.
+        let cap = (n.min(1 << 14) as usize).saturating_mul(nc);
         fr.values = Vec::with_capacity(cap);
         let mut is_word: Vec<bool> = vec![false; nc];
         if fr.kind == DumpKind::Xyz {
@@ -644,7 +643,6 @@ impl DumpReader {
         self.frames = e.frame;
         self.peeked = None;
         self.done = false;
-        let _ = self.gz;
         Ok(())
     }
 }
