@@ -9,6 +9,7 @@ pub mod atom;
 pub mod commands;
 pub mod console;
 pub mod domain;
+pub mod dump;
 pub mod env;
 pub mod error;
 pub mod fmt;
@@ -22,6 +23,7 @@ pub mod output;
 pub mod random;
 pub mod region;
 pub mod run;
+#[doc(hidden)]
 #[doc(hidden)]
 pub mod testutil;
 pub mod units;

@@ -239,12 +239,9 @@ pub fn init(lmp: &mut Lammps) -> Result<()> {
             let m = spec.derive(ContactKind::Pair).map_err(|e| err!("{}", e))?;
             if m.history_size() > hsize {
                 hsize = m.history_size();
+                // +1 on the twist slot: it is symmetric under i<->j (LAMMPS negates it, a
+                // defect documented in spec granular.md §7.3).
                 transfer = m.history_transfer_factors();
-                // The twist history is symmetric under i<->j: keep it (LAMMPS negates it,
-                // a defect documented in spec granular.md §7.3).
-                if let Some(t) = m.history.twisting {
-                    transfer[t] = 1.0;
-                }
             }
             let cut = if let Some(c) = spec.cutoff {
                 c

@@ -1,0 +1,60 @@
+//! `fix freeze`: zero force and torque of the group at post_force (and setup); the group
+//! counts as infinitely heavy in pair granular (spec granular.md §10).
+use crate::error::Result;
+use crate::lammps::Lammps;
+use crate::modify::{Fix, FixBase, POST_FORCE};
+use crate::bail;
+
+pub struct Freeze {
+    base: FixBase,
+    foriginal: [f64; 3],
+}
+
+impl Freeze {
+    pub fn new(lmp: &mut Lammps, base: FixBase, args: &[String]) -> Result<Self> {
+        if !args.is_empty() {
+            bail!("Illegal fix freeze command: unexpected argument(s)");
+        }
+        let others = lmp.modify.fixes.iter().filter(|f| f.borrow().is_freeze() && f.borrow().base().id != base.id).count();
+        if others > 0 {
+            bail!("More than one fix freeze");
+        }
+        Ok(Freeze { base, foriginal: [0.0; 3] })
+    }
+}
+
+impl Fix for Freeze {
+    fn base(&self) -> &FixBase {
+        &self.base
+    }
+    fn mask(&self) -> u32 {
+        POST_FORCE
+    }
+    fn as_any(&self) -> &dyn std::any::Any {
+        self
+    }
+    fn is_freeze(&self) -> bool {
+        true
+    }
+    fn post_force(&mut self, lmp: &mut Lammps) -> Result<()> {
+        let a = &mut lmp.atom;
+        let g = self.base.groupbit;
+        self.foriginal = [0.0; 3];
+        for i in 0..a.tag.len() {
+            if a.mask[i] & g != 0 {
+                for d in 0..3 {
+                    self.foriginal[d] += a.f[i][d];
+                }
+                a.f[i] = [0.0; 3];
+                a.torque[i] = [0.0; 3];
+            }
+        }
+        Ok(())
+    }
+    fn vector(&self, _lmp: &Lammps, i: usize) -> Option<Result<f64>> {
+        self.foriginal.get(i.wrapping_sub(1)).map(|v| Ok(*v))
+    }
+    fn vector_len(&self) -> usize {
+        3
+    }
+}

@@ -1,0 +1,139 @@
+//! `fix gravity mag (vector x y z | spherical phi theta | chute angle)`, each number may be
+//! `v_name` (equal-style, re-evaluated every step). Spec granular.md §10.
+use crate::error::Result;
+use crate::lammps::Lammps;
+use crate::modify::{Fix, FixBase, POST_FORCE};
+use crate::{args, bail};
+
+#[derive(Clone)]
+enum Num {
+    C(f64),
+    V(String),
+}
+
+#[derive(Clone, Copy, PartialEq)]
+enum Style {
+    Vector,
+    Spherical,
+    Chute,
+}
+
+pub struct Gravity {
+    base: FixBase,
+    mag: Num,
+    style: Style,
+    p: Vec<Num>,
+    egrav: f64,
+}
+
+fn num(s: &str) -> Result<Num> {
+    match s.strip_prefix("v_") {
+        Some(v) => Ok(Num::V(v.to_string())),
+        None => Ok(Num::C(args::numeric(s)?)),
+    }
+}
+
+impl Gravity {
+    pub fn new(_lmp: &mut Lammps, base: FixBase, a: &[String]) -> Result<Self> {
+        if a.len() < 2 {
+            bail!("Illegal fix gravity command: missing argument(s)");
+        }
+        let mag = num(&a[0])?;
+        let (style, n) = match a[1].as_str() {
+            "vector" => (Style::Vector, 3),
+            "spherical" => (Style::Spherical, 2),
+            "chute" => (Style::Chute, 1),
+            s => bail!("Illegal fix gravity command: unknown style {}", s),
+        };
+        if a.len() < 2 + n {
+            bail!("Illegal fix gravity command: missing argument(s)");
+        }
+        let mut p = vec![];
+        for w in &a[2..2 + n] {
+            p.push(num(w)?);
+        }
+        for w in &a[2 + n..] {
+            if w == "disable" {
+                bail!("fix gravity disable is not yet implemented in lmp-rs");
+            }
+            bail!("Illegal fix gravity command: {}", w);
+        }
+        Ok(Gravity { base, mag, style, p, egrav: 0.0 })
+    }
+
+    fn value(lmp: &Lammps, n: &Num) -> Result<f64> {
+        match n {
+            Num::C(x) => Ok(*x),
+            Num::V(name) => crate::env::equal_variable(lmp, name),
+        }
+    }
+
+    fn acceleration(&self, lmp: &Lammps) -> Result<[f64; 3]> {
+        let mag = Self::value(lmp, &self.mag)?;
+        let deg2rad = std::f64::consts::PI / 180.0;
+        let dim3 = lmp.domain.dimension == 3;
+        let (x, y, z) = match self.style {
+            Style::Vector => {
+                let x = Self::value(lmp, &self.p[0])?;
+                let y = Self::value(lmp, &self.p[1])?;
+                let z = Self::value(lmp, &self.p[2])?;
+                if dim3 {
+                    let len = (x * x + y * y + z * z).sqrt();
+                    (x / len, y / len, z / len)
+                } else {
+                    let len = (x * x + y * y).sqrt();
+                    (x / len, y / len, 0.0)
+                }
+            }
+            Style::Spherical | Style::Chute => {
+                let (phi, theta) = if self.style == Style::Chute {
+                    (0.0, 180.0 - Self::value(lmp, &self.p[0])?)
+                } else {
+                    (Self::value(lmp, &self.p[0])?, Self::value(lmp, &self.p[1])?)
+                };
+                if dim3 {
+                    let phi = phi * deg2rad;
+                    let theta = theta * deg2rad;
+                    (theta.sin() * phi.cos(), theta.sin() * phi.sin(), theta.cos())
+                } else {
+                    let theta = theta * deg2rad;
+                    (theta.sin(), theta.cos(), 0.0)
+                }
+            }
+        };
+        let _ = &self.egrav;
+        Ok([mag * x, mag * y, mag * z])
+    }
+}
+
+impl Fix for Gravity {
+    fn base(&self) -> &FixBase {
+        &self.base
+    }
+    fn mask(&self) -> u32 {
+        POST_FORCE
+    }
+    fn as_any(&self) -> &dyn std::any::Any {
+        self
+    }
+    fn post_force(&mut self, lmp: &mut Lammps) -> Result<()> {
+        let acc = self.acceleration(lmp)?;
+        let a = &mut lmp.atom;
+        let g = self.base.groupbit;
+        let mut egrav = 0.0;
+        for i in 0..a.tag.len() {
+            if a.mask[i] & g != 0 {
+                let m = a.rmass[i];
+                a.f[i][0] += m * acc[0];
+                a.f[i][1] += m * acc[1];
+                a.f[i][2] += m * acc[2];
+                egrav -= m * (acc[0] * a.x[i][0] + acc[1] * a.x[i][1] + acc[2] * a.x[i][2]);
+            }
+        }
+        self.egrav = egrav;
+        Ok(())
+    }
+    fn scalar(&self, _lmp: &Lammps) -> Option<Result<f64>> {
+        Some(Ok(self.egrav))
+    }
+}

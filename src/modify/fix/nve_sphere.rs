@@ -1,0 +1,109 @@
+//! `fix nve/sphere [disc]`: velocity-Verlet for x, v and ω of spheres (spec granular.md §9).
+use crate::error::Result;
+use crate::lammps::Lammps;
+use crate::modify::{Fix, FixBase, FINAL_INTEGRATE, INITIAL_INTEGRATE};
+use crate::{bail};
+
+pub struct NveSphere {
+    base: FixBase,
+    inertia: f64,
+}
+
+impl NveSphere {
+    pub fn new(lmp: &mut Lammps, base: FixBase, args: &[String]) -> Result<Self> {
+        let mut inertia = 0.4;
+        let mut i = 0;
+        while i < args.len() {
+            match args[i].as_str() {
+                "disc" => {
+                    if lmp.domain.dimension != 2 {
+                        bail!("Fix nve/sphere disc requires 2d simulation");
+                    }
+                    inertia = 0.5;
+                    i += 1;
+                }
+                "update" => bail!("fix nve/sphere update dipole is not supported by lmp-rs (no dipoles)"),
+                w => bail!("Illegal fix nve/sphere command: {}", w),
+            }
+        }
+        Ok(NveSphere { base, inertia })
+    }
+}
+
+impl Fix for NveSphere {
+    fn base(&self) -> &FixBase {
+        &self.base
+    }
+    fn mask(&self) -> u32 {
+        INITIAL_INTEGRATE | FINAL_INTEGRATE
+    }
+    fn as_any(&self) -> &dyn std::any::Any {
+        self
+    }
+    fn init(&mut self, lmp: &mut Lammps) -> Result<()> {
+        let a = &lmp.atom;
+        for i in 0..a.nlocal() {
+            if a.mask[i] & self.base.groupbit != 0 && a.radius[i] == 0.0 {
+                bail!("Fix nve/sphere requires extended particles");
+            }
+        }
+        Ok(())
+    }
+    fn initial_integrate(&mut self, lmp: &mut Lammps) -> Result<()> {
+        let dt = lmp.update.dt;
+        let dtv = dt;
+        let dtf = 0.5 * dt * lmp.units.ftm2v;
+        let dtfrot = dtf / self.inertia;
+        let a = &mut lmp.atom;
+        let g = self.base.groupbit;
+        for i in 0..a.tag.len() {
+            if a.mask[i] & g == 0 {
+                continue;
+            }
+            let dtfm = dtf / a.rmass[i];
+            let v = &mut a.v[i];
+            let f = a.f[i];
+            v[0] += dtfm * f[0];
+            v[1] += dtfm * f[1];
+            v[2] += dtfm * f[2];
+            let x = &mut a.x[i];
+            x[0] += dtv * v[0];
+            x[1] += dtv * v[1];
+            x[2] += dtv * v[2];
+            let r = a.radius[i];
+            let dtirotate = dtfrot / (r * r * a.rmass[i]);
+            let t = a.torque[i];
+            let w = &mut a.omega[i];
+            w[0] += dtirotate * t[0];
+            w[1] += dtirotate * t[1];
+            w[2] += dtirotate * t[2];
+        }
+        Ok(())
+    }
+    fn final_integrate(&mut self, lmp: &mut Lammps) -> Result<()> {
+        let dt = lmp.update.dt;
+        let dtf = 0.5 * dt * lmp.units.ftm2v;
+        let dtfrot = dtf / self.inertia;
+        let a = &mut lmp.atom;
+        let g = self.base.groupbit;
+        for i in 0..a.tag.len() {
+            if a.mask[i] & g == 0 {
+                continue;
+            }
+            let dtfm = dtf / a.rmass[i];
+            let f = a.f[i];
+            let v = &mut a.v[i];
+            v[0] += dtfm * f[0];
+            v[1] += dtfm * f[1];
+            v[2] += dtfm * f[2];
+            let r = a.radius[i];
+            let dtirotate = dtfrot / (r * r * a.rmass[i]);
+            let t = a.torque[i];
+            let w = &mut a.omega[i];
+            w[0] += dtirotate * t[0];
+            w[1] += dtirotate * t[1];
+            w[2] += dtirotate * t[2];
+        }
+        Ok(())
+    }
+}

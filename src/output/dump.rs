@@ -1,0 +1,459 @@
+//! The `dump`, `dump_modify`, `undump` and `write_dump` commands: what to write and when;
+//! the byte layout is `crate::dump`'s writer (spec formats.md §2).
+use crate::dump::{resolve_formats, DumpKind, DumpWriter, Frame};
+use crate::error::Result;
+use crate::lammps::Lammps;
+use crate::modify::compute::{atom_input_values, parse_atom_input, AtomInput};
+use crate::{args, bail, err};
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Style {
+    Atom,
+    Custom,
+    Xyz,
+    Local,
+}
+
+pub struct Dump {
+    pub id: String,
+    pub groupbit: u32,
+    pub style: Style,
+    pub every: i64,
+    pub file: String,
+    pub columns: Vec<String>,
+    pub inputs: Vec<AtomInput>,
+    pub writer: Option<DumpWriter>,
+    pub next: i64,
+    pub last: i64,
+    pub sort: i64, // 0 off, k>0 ascending col k (id = 1 special), <0 descending
+    pub sort_id: bool,
+    pub first: bool,
+    pub pad: usize,
+    pub units: bool,
+    pub time: bool,
+    pub scale: bool,
+    pub image: bool,
+    pub header: bool,
+    pub append: bool,
+    pub elements: Vec<String>,
+    pub fmt_line: Option<String>,
+    pub fmt_int: Option<String>,
+    pub fmt_float: Option<String>,
+    pub fmt_col: Vec<(usize, String)>,
+    pub colnames: Vec<(usize, String)>,
+    pub wrote_units: bool,
+}
+
+impl Dump {
+    fn header_columns(&self) -> Vec<String> {
+        let mut c = self.columns.clone();
+        for (k, n) in &self.colnames {
+            if *k >= 1 && *k <= c.len() {
+                c[*k - 1] = n.clone();
+            }
+        }
+        c
+    }
+
+    fn open(&mut self, ts: i64) -> Result<()> {
+        let name = if self.file.contains('*') {
+            let s = if self.pad > 0 { format!("{:0w$}", ts, w = self.pad) } else { ts.to_string() };
+            self.file.replace('*', &s)
+        } else {
+            self.file.clone()
+        };
+        let w = if self.append { DumpWriter::append(&name) } else { DumpWriter::create(&name) };
+        let mut w = w.map_err(|e| err_one_open(&name, e))?;
+        w.header = self.header;
+        w.elements = self.elements.clone();
+        self.writer = Some(w);
+        Ok(())
+    }
+}
+
+fn err_one_open(name: &str, e: std::io::Error) -> crate::error::LmpError {
+    crate::err_one!("Cannot open dump file {}: {}", name, e)
+}
+
+/// `dump ID group style N file args`.
+pub fn dump_command(lmp: &mut Lammps, words: &[String]) -> Result<()> {
+    if words.len() < 5 {
+        bail!("Illegal dump command: missing argument(s)");
+    }
+    let id = words[0].clone();
+    if lmp.output.dumps.iter().any(|d| d.id == id) {
+        bail!("Reuse of dump ID {}", id);
+    }
+    let groupbit = lmp.groups.bit(&words[1])?;
+    let (style, gz) = match words[2].as_str() {
+        "atom" => (Style::Atom, false),
+        "custom" => (Style::Custom, false),
+        "xyz" => (Style::Xyz, false),
+        "local" => (Style::Local, false),
+        "atom/gz" => (Style::Atom, true),
+        "custom/gz" => (Style::Custom, true),
+        "xyz/gz" => (Style::Xyz, true),
+        "local/gz" => (Style::Local, true),
+        s => bail!("Unrecognized dump style '{}'", s),
+    };
+    let every = args::inumeric(&words[3])?;
+    if every <= 0 {
+        bail!("Illegal dump command: dump frequency must be > 0");
+    }
+    let file = words[4].clone();
+    if gz && !file.ends_with(".gz") {
+        bail!("Dump {} output file must end in .gz", words[2]);
+    }
+    if file.ends_with(".bin") || file.ends_with(".zst") || file.ends_with(".bz2") || file.ends_with(".xz") {
+        bail!("dump output format of {} is not yet implemented in lmp-rs", file);
+    }
+    if file.contains('%') {
+        bail!("Dump file name with '%' (one file per processor) is not supported by lmp-rs");
+    }
+    let mut columns: Vec<String> = match style {
+        Style::Atom => ["id", "type", "xs", "ys", "zs"].iter().map(|s| s.to_string()).collect(),
+        Style::Xyz => vec!["type".into(), "x".into(), "y".into(), "z".into()],
+        Style::Custom | Style::Local => words[5..].to_vec(),
+    };
+    if matches!(style, Style::Atom | Style::Xyz) && words.len() > 5 {
+        bail!("Illegal dump {} command: too many arguments", words[2]);
+    }
+    if style == Style::Custom && columns.is_empty() {
+        bail!("Illegal dump custom command: no attributes");
+    }
+    if style == Style::Local {
+        bail!("dump local is not yet implemented in lmp-rs");
+    }
+    let mut inputs = vec![];
+    for c in &columns {
+        let inp = parse_atom_input(c);
+        if let AtomInput::Attr(a) = &inp {
+            crate::modify::compute::atom_attr(lmp, a).map_err(|_| err!("Invalid attribute {} in dump {} command", a, words[2]))?;
+        }
+        if let AtomInput::Compute(cid, _) = &inp {
+            if lmp.modify.find_compute(cid).is_none() {
+                bail!("Could not find dump {} compute ID {}", words[2], cid);
+            }
+        }
+        inputs.push(inp);
+    }
+    if style == Style::Atom {
+        columns = ["id", "type", "xs", "ys", "zs"].iter().map(|s| s.to_string()).collect();
+    }
+    let d = Dump {
+        id,
+        groupbit,
+        style,
+        every,
+        file,
+        columns,
+        inputs,
+        writer: None,
+        next: 0,
+        last: -1,
+        sort: 0,
+        sort_id: style == Style::Xyz,
+        first: false,
+        pad: 0,
+        units: false,
+        time: false,
+        scale: true,
+        image: false,
+        header: true,
+        append: false,
+        elements: vec![],
+        fmt_line: None,
+        fmt_int: None,
+        fmt_float: None,
+        fmt_col: vec![],
+        colnames: vec![],
+        wrote_units: false,
+    };
+    lmp.output.dumps.push(d);
+    Ok(())
+}
+
+pub fn dump_modify(lmp: &mut Lammps, words: &[String]) -> Result<()> {
+    if words.len() < 2 {
+        bail!("Illegal dump_modify command: missing argument(s)");
+    }
+    let ntypes = lmp.atom.ntypes;
+    let d = lmp
+        .output
+        .dumps
+        .iter_mut()
+        .find(|d| d.id == words[0])
+        .ok_or_else(|| err!("Could not find dump_modify ID {}", words[0]))?;
+    let w = &words[1..];
+    let mut i = 0;
+    while i < w.len() {
+        let need = |k: usize| -> Result<&String> {
+            w.get(i + k).ok_or_else(|| err!("Illegal dump_modify {} command: missing argument", w[i]))
+        };
+        match w[i].as_str() {
+            "sort" => {
+                let v = need(1)?;
+                match v.as_str() {
+                    "off" => {
+                        d.sort = 0;
+                        d.sort_id = false;
+                    }
+                    "id" => {
+                        d.sort = 0;
+                        d.sort_id = true;
+                    }
+                    n => {
+                        let k = args::inumeric(n)?;
+                        if k == 0 || k.unsigned_abs() as usize > d.columns.len() {
+                            bail!("Illegal dump_modify sort column: {}", n);
+                        }
+                        d.sort = k;
+                        d.sort_id = false;
+                    }
+                }
+                i += 2;
+            }
+            "format" => {
+                let what = need(1)?.clone();
+                if what == "none" {
+                    d.fmt_line = None;
+                    d.fmt_int = None;
+                    d.fmt_float = None;
+                    d.fmt_col.clear();
+                    i += 2;
+                    continue;
+                }
+                let f = need(2)?.clone();
+                match what.as_str() {
+                    "line" => d.fmt_line = Some(f),
+                    "int" => d.fmt_int = Some(f),
+                    "float" => d.fmt_float = Some(f),
+                    n => {
+                        let k = args::inumeric(n)?;
+                        d.fmt_col.push((k as usize, f));
+                    }
+                }
+                // validate now
+                resolve_formats(&d.columns, d.fmt_line.as_deref(), d.fmt_int.as_deref(), d.fmt_float.as_deref(), &d.fmt_col)
+                    .map_err(|e| err!("{}", e))?;
+                i += 3;
+            }
+            "every" => {
+                let n = args::inumeric(need(1)?)?;
+                if n <= 0 {
+                    bail!("Illegal dump_modify every value: {}", n);
+                }
+                d.every = n;
+                i += 2;
+            }
+            "first" => {
+                d.first = args::logical(need(1)?)?;
+                i += 2;
+            }
+            "pad" => {
+                d.pad = args::inumeric(need(1)?)?.max(0) as usize;
+                i += 2;
+            }
+            "units" => {
+                d.units = args::logical(need(1)?)?;
+                i += 2;
+            }
+            "time" => {
+                d.time = args::logical(need(1)?)?;
+                i += 2;
+            }
+            "scale" => {
+                d.scale = args::logical(need(1)?)?;
+                i += 2;
+            }
+            "image" => {
+                d.image = args::logical(need(1)?)?;
+                i += 2;
+            }
+            "header" => {
+                d.header = args::logical(need(1)?)?;
+                i += 2;
+            }
+            "append" => {
+                d.append = args::logical(need(1)?)?;
+                i += 2;
+            }
+            "flush" => {
+                need(1)?;
+                i += 2;
+            }
+            "colname" => {
+                let what = need(1)?.clone();
+                if what == "default" {
+                    d.colnames.clear();
+                    i += 2;
+                    continue;
+                }
+                let name = need(2)?.clone();
+                let k = match what.parse::<i64>() {
+                    Ok(n) if n < 0 => (d.columns.len() as i64 + n + 1) as usize,
+                    Ok(n) => n as usize,
+                    Err(_) => d
+                        .columns
+                        .iter()
+                        .position(|c| *c == what)
+                        .map(|p| p + 1)
+                        .ok_or_else(|| err!("Dump_modify colname column {} not found", what))?,
+                };
+                d.colnames.push((k, name));
+                i += 3;
+            }
+            "element" => {
+                if w.len() < i + 1 + ntypes {
+                    bail!("Dump modify element names do not match atom types");
+                }
+                d.elements = w[i + 1..i + 1 + ntypes].to_vec();
+                i += 1 + ntypes;
+            }
+            k => bail!("dump_modify keyword '{}' is not yet implemented in lmp-rs", k),
+        }
+    }
+    // dump atom with scale/image options changes its columns
+    if d.style == Style::Atom {
+        let mut c: Vec<String> = vec!["id".into(), "type".into()];
+        if d.scale {
+            c.extend(["xs", "ys", "zs"].iter().map(|s| s.to_string()));
+        } else {
+            c.extend(["x", "y", "z"].iter().map(|s| s.to_string()));
+        }
+        if d.image {
+            c.extend(["ix", "iy", "iz"].iter().map(|s| s.to_string()));
+        }
+        d.inputs = c.iter().map(|s| parse_atom_input(s)).collect();
+        d.columns = c;
+    }
+    Ok(())
+}
+
+pub fn undump(lmp: &mut Lammps, words: &[String]) -> Result<()> {
+    if words.len() != 1 {
+        bail!("Illegal undump command");
+    }
+    let k = lmp
+        .output
+        .dumps
+        .iter()
+        .position(|d| d.id == words[0])
+        .ok_or_else(|| err!("Could not find undump ID {}", words[0]))?;
+    let d = lmp.output.dumps.remove(k);
+    if let Some(w) = d.writer {
+        w.finish().map_err(|e| err!("Error closing dump file: {}", e))?;
+    }
+    Ok(())
+}
+
+/// Build the snapshot of dump `k` at the current step and write it.
+fn write_one(lmp: &mut Lammps, k: usize) -> Result<()> {
+    let ts = lmp.update.ntimestep;
+    let d = &lmp.output.dumps[k];
+    let a = &lmp.atom;
+    let mut sel: Vec<usize> = (0..a.nlocal()).filter(|&i| a.mask[i] & d.groupbit != 0).collect();
+    let mut cols: Vec<Vec<f64>> = Vec::with_capacity(d.inputs.len());
+    for inp in &d.inputs {
+        cols.push(atom_input_values(lmp, inp)?);
+    }
+    if d.sort_id {
+        sel.sort_by_key(|&i| a.tag[i]);
+    } else if d.sort != 0 {
+        let c = (d.sort.unsigned_abs() - 1) as usize;
+        let desc = d.sort < 0;
+        sel.sort_by(|&p, &q| {
+            let o = cols[c][p].partial_cmp(&cols[c][q]).unwrap_or(std::cmp::Ordering::Equal);
+            if desc {
+                o.reverse()
+            } else {
+                o
+            }
+        });
+    }
+    let ncol = cols.len();
+    let mut values = Vec::with_capacity(sel.len() * ncol);
+    for &i in &sel {
+        for c in &cols {
+            values.push(c[i]);
+        }
+    }
+    let dom = &lmp.domain;
+    let frame = Frame {
+        kind: if d.style == Style::Xyz { DumpKind::Xyz } else { DumpKind::Atom },
+        timestep: ts,
+        natoms: sel.len() as u64,
+        boundary: Some(dom.boundary_string()),
+        triclinic: None,
+        bounds: [
+            [dom.boxlo[0], dom.boxhi[0]],
+            [dom.boxlo[1], dom.boxhi[1]],
+            [dom.boxlo[2], dom.boxhi[2]],
+        ],
+        columns: d.header_columns(),
+        values,
+        strings: vec![],
+        units: if d.units && !d.wrote_units { Some(lmp.units.style.to_string()) } else { None },
+        time: if d.time { Some(lmp.update.time()) } else { None },
+        raw: None,
+    };
+    let formats = resolve_formats(&d.columns, d.fmt_line.as_deref(), d.fmt_int.as_deref(), d.fmt_float.as_deref(), &d.fmt_col)
+        .map_err(|e| err!("{}", e))?;
+    let multi = d.file.contains('*');
+    let dm = &mut lmp.output.dumps[k];
+    if dm.writer.is_none() || multi {
+        if let Some(w) = dm.writer.take() {
+            w.finish().map_err(|e| err!("Error closing dump file: {}", e))?;
+        }
+        dm.open(ts)?;
+        dm.wrote_units = false;
+    }
+    let w = dm.writer.as_mut().expect("opened above");
+    w.formats = formats;
+    w.write_frame(&frame).map_err(|e| crate::err_one!("Error writing dump file {}: {}", dm.file, e))?;
+    w.flush().map_err(|e| crate::err_one!("Error writing dump file {}: {}", dm.file, e))?;
+    if frame.units.is_some() {
+        dm.wrote_units = true;
+    }
+    dm.last = ts;
+    Ok(())
+}
+
+/// At run setup: write dumps due on this step, compute their next step.
+pub fn setup(lmp: &mut Lammps) -> Result<()> {
+    let ts = lmp.update.ntimestep;
+    for k in 0..lmp.output.dumps.len() {
+        let d = &lmp.output.dumps[k];
+        let due = (ts % d.every == 0 || d.first) && d.last != ts;
+        if due {
+            write_one(lmp, k)?;
+            lmp.output.dumps[k].first = false;
+        }
+        let d = &mut lmp.output.dumps[k];
+        d.next = (ts / d.every) * d.every + d.every;
+    }
+    Ok(())
+}
+
+pub fn write_due(lmp: &mut Lammps) -> Result<()> {
+    let ts = lmp.update.ntimestep;
+    for k in 0..lmp.output.dumps.len() {
+        if lmp.output.dumps[k].next == ts {
+            if lmp.output.dumps[k].last != ts {
+                write_one(lmp, k)?;
+            }
+            let d = &mut lmp.output.dumps[k];
+            d.next = (ts / d.every) * d.every + d.every;
+        }
+    }
+    Ok(())
+}
+
+/// Close all dump files (end of input or `clear`).
+pub fn close_all(lmp: &mut Lammps) {
+    for d in lmp.output.dumps.iter_mut() {
+        if let Some(w) = d.writer.take() {
+            let _ = w.finish();
+        }
+    }
+}
