@@ -1,0 +1,152 @@
+#!/usr/bin/env python3
+"""Time LAMMPS and lmp-rs on the same input, alternating the two programs.
+
+usage: bench.py INPUT [-var NAME VALUE ...] [--steps N] [--repeat N] [--group-type T]
+                [--group NAME] [--threads N] [--record] [--bench-file FILE]
+
+Wall time is that of the whole process (start-up, setup and output included). LAMMPS runs
+with OMP_NUM_THREADS=1 (the `lmp` executable of the PyPI package when present, else the Python
+module in a subprocess: the runner is printed); lmp-rs with RAYON_NUM_THREADS=--threads (default 1).
+Throughput: atom-steps/s = sum over runs of (steps x atoms) from the `Loop time ... for N steps
+with M atoms` lines of the LAMMPS log, divided by the median wall time. Particle-steps/s of a
+named subset: --group-type T counts atoms of type T in the first frame of the first dump;
+--group NAME takes the last `K atoms in group NAME` line of the log; multiplied by the total steps.
+--record appends a markdown row to BENCHMARKS.md (created with a header if missing).
+"""
+import argparse
+import datetime
+import os
+import platform
+import shutil
+import statistics
+import sys
+import tempfile
+from pathlib import Path
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+
+import lmp_harness as H  # noqa: E402
+import lmpio  # noqa: E402
+
+
+def machine():
+    model = platform.processor() or "unknown CPU"
+    try:
+        for line in open("/proc/cpuinfo"):
+            if line.startswith("model name"):
+                model = line.split(":", 1)[1].strip()
+                break
+    except OSError:
+        pass
+    return model, os.cpu_count()
+
+
+def subset_count(folder, files, log_text, gtype, gname):
+    if gname:
+        import re
+        hits = re.findall(rf"^(\d+) atoms in group {re.escape(gname)}\s*$", log_text, re.M)
+        return int(hits[-1]) if hits else None
+    if gtype is not None:
+        for f in files:
+            p = Path(folder) / f
+            if lmpio.is_dump_file(p):
+                fr = lmpio.read_dump(p)
+                if fr and "type" in fr[0].cols:
+                    j = fr[0].cols.index("type")
+                    return sum(1 for r in fr[0].rows if int(r[j]) == gtype)
+    return None
+
+
+def main(argv=None):
+    argv = sys.argv[1:] if argv is None else argv
+    variables, rest, i = [], [], 0
+    while i < len(argv):
+        if argv[i] in ("-var", "-v"):
+            variables.append((argv[i + 1], argv[i + 2]))
+            i += 3
+        else:
+            rest.append(argv[i])
+            i += 1
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("input")
+    ap.add_argument("--steps", type=int)
+    ap.add_argument("--repeat", type=int, default=3)
+    ap.add_argument("--group-type", type=int)
+    ap.add_argument("--group")
+    ap.add_argument("--threads", type=int, default=1, help="RAYON_NUM_THREADS for lmp-rs")
+    ap.add_argument("--record", action="store_true")
+    ap.add_argument("--bench-file", default=str(H.REPO / "BENCHMARKS.md"))
+    ap.add_argument("--timeout", type=float, default=3600)
+    a = ap.parse_args(rest)
+    if a.steps is not None:
+        variables.append(("steps", str(a.steps)))
+    inp = Path(a.input).resolve()
+    have_rs = H.find_lmp_rs() is not None
+    progs = ["lammps"] + (["lmp-rs"] if have_rs else [])
+    if not have_rs:
+        print("bench: lmp-rs binary not found (LMP_RS or target/release/lmp-rs): timing LAMMPS only")
+    times = {p: [] for p in progs}
+    info = {}
+    tmp = Path(tempfile.mkdtemp(prefix="bench-"))
+    try:
+        for k in range(a.repeat):
+            for p in progs:
+                d = tmp / f"{p}-{k}"
+                staged, before = H.stage(inp, d)
+                env = {"OMP_NUM_THREADS": "1"} if p == "lammps" else {"RAYON_NUM_THREADS": str(a.threads)}
+                r = H.run_program(p, staged, d, variables, timeout=a.timeout, extra_env=env)
+                if not r.ok:
+                    print(f"bench: {p} failed (rc={r.rc})\n{r.error_tail()}")
+                    return 2
+                times[p].append(r.wall)
+                print(f"  run {k + 1}/{a.repeat} {p:7s} {r.wall:9.3f} s", flush=True)
+                if p == "lammps" and k == 0:
+                    text = (d / H.LOG).read_text(errors="replace")
+                    log = lmpio.parse_log_text(text)
+                    info["atom_steps"] = sum(st * n for _, _, st, n in log["loops"])
+                    info["steps"] = sum(st for _, _, st, _ in log["loops"])
+                    info["subset"] = subset_count(d, H.outputs(d, before), text, a.group_type, a.group)
+                shutil.rmtree(d, ignore_errors=True)
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
+    model, ncpu = machine()
+    med = {p: statistics.median(t) for p, t in times.items()}
+    runner = H.lammps_command()[1]
+    print(f"input: {inp.name}  vars: {variables}  repeat: {a.repeat}")
+    print(f"machine: {model}, {ncpu} cores; LAMMPS via {runner}, OMP_NUM_THREADS=1; "
+          f"lmp-rs RAYON_NUM_THREADS={a.threads}")
+    label = f"type {a.group_type}" if a.group_type is not None else (f"group {a.group}" if a.group else None)
+    rows = {}
+    for p in progs:
+        aps = info["atom_steps"] / med[p] if med[p] > 0 else float("nan")
+        sub = info["subset"] * info["steps"] / med[p] if info.get("subset") is not None else None
+        rows[p] = (med[p], aps, sub)
+        print(f"{p:7s} median wall {med[p]:9.3f} s   {aps:12.4g} atom-steps/s"
+              + (f"   {sub:12.4g} particle-steps/s ({label}, {info['subset']} particles)" if sub is not None else ""))
+    ratio = med["lammps"] / med["lmp-rs"] if have_rs else None
+    if ratio:
+        print(f"speed-up lmp-rs vs LAMMPS (LAMMPS time / lmp-rs time): {ratio:.3f}x")
+    if a.record:
+        bf = Path(a.bench_file)
+        if not bf.exists():
+            bf.write_text("# Benchmarks\n\nGenerated by `tools/bench.py --record`. Wall time = median of whole-process "
+                          "runs; throughput from the LAMMPS log's Loop lines.\n\n"
+                          "| date | input | vars | repeat | machine | LAMMPS runner | lmp-rs threads | LAMMPS s | lmp-rs s "
+                          "| speed-up | LAMMPS atom-steps/s | lmp-rs atom-steps/s | subset | lmp-rs particle-steps/s |\n"
+                          "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n")
+        rs = rows.get("lmp-rs")
+        row = (f"| {datetime.date.today()} | {inp.name} | {' '.join(f'{n}={v}' for n, v in variables) or '-'} | "
+               f"{a.repeat} | {model} ({ncpu} cores) | {runner.split(' /')[0]} | {a.threads} | {rows['lammps'][0]:.3f} | "
+               f"{rs[0]:.3f} | {ratio:.3f} | " if rs else
+               f"| {datetime.date.today()} | {inp.name} | {' '.join(f'{n}={v}' for n, v in variables) or '-'} | "
+               f"{a.repeat} | {model} ({ncpu} cores) | {runner.split(' /')[0]} | - | {rows['lammps'][0]:.3f} | - | - | ")
+        row += f"{rows['lammps'][1]:.4g} | {rs[1]:.4g} | " if rs else f"{rows['lammps'][1]:.4g} | - | "
+        row += f"{label or '-'} ({info.get('subset')}) | {rs[2]:.4g} |" if rs and rs[2] is not None else f"{label or '-'} | - |"
+        with open(bf, "a") as fh:
+            fh.write(row + "\n")
+        print(f"recorded in {bf}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
