@@ -22,10 +22,20 @@ pub type Result<T> = std::result::Result<T, LmpError>;
 
 impl LmpError {
     pub fn all(msg: impl Into<String>, location: &'static str, line: u32) -> Self {
-        LmpError { kind: ErrorKind::All, msg: msg.into(), location, line }
+        LmpError {
+            kind: ErrorKind::All,
+            msg: msg.into(),
+            location,
+            line,
+        }
     }
     pub fn one(msg: impl Into<String>, location: &'static str, line: u32) -> Self {
-        LmpError { kind: ErrorKind::One, msg: msg.into(), location, line }
+        LmpError {
+            kind: ErrorKind::One,
+            msg: msg.into(),
+            location,
+            line,
+        }
     }
 }
 
@@ -34,7 +44,11 @@ impl fmt::Display for LmpError {
         match self.kind {
             ErrorKind::All => write!(f, "ERROR: {} ({}:{})", self.msg, self.location, self.line),
             ErrorKind::One => {
-                write!(f, "ERROR on proc 0: {} ({}:{})", self.msg, self.location, self.line)
+                write!(
+                    f,
+                    "ERROR on proc 0: {} ({}:{})",
+                    self.msg, self.location, self.line
+                )
             }
         }
     }
