@@ -1,6 +1,7 @@
 //! Golden replays of the input-language scripts that need no simulation
 //! (`shared/golden/formats/parse`, constant and mock-atom parts of `formulas`), driven by a
 //! tiny dispatcher over the reader, substitution, splitting, variables and `if`.
+#![allow(clippy::excessive_precision)]
 use lmp_rs::error::Result;
 use lmp_rs::input::env::{Env, StepInfo};
 use lmp_rs::input::ifexpr;
@@ -344,4 +345,38 @@ fn error_texts() {
         let got = run_script(script, |_| {});
         assert_eq!(got.last().map(String::as_str), Some(want), "{}", script);
     }
+}
+
+#[test]
+fn atom_style_with_mask_and_round_trip() {
+    let mut v = Variables::new();
+    let env = MockEnv {
+        step: 0,
+        box_exists: true,
+    };
+    for d in [
+        "inv atom 1/(x-0.004)",
+        "r atom 4.0/3.0*PI*radius^3",
+        "c equal 2",
+        "t atom v_c*type",
+    ] {
+        let a: Vec<String> = d.split_whitespace().map(String::from).collect();
+        v.command(&a, &env, &mut |_| {}).unwrap();
+    }
+    // Atom 2 sits at x = 0.004: excluded by the mask, so no divide-by-zero error.
+    let got = v
+        .compute_atom("inv", &env, Some(&[true, false, true]))
+        .unwrap();
+    assert_eq!(got[1], 0.0);
+    assert_eq!(
+        v.compute_atom("inv", &env, None).unwrap_err().msg,
+        "Variable inv: Divide by 0 in variable formula"
+    );
+    let r = v.compute_atom("r", &env, None).unwrap();
+    assert_eq!(r[2], 4.0 / 3.0 * std::f64::consts::PI * 0.0005f64.powf(3.0));
+    assert_eq!(v.compute_atom("t", &env, None).unwrap(), [2.0, 2.0, 4.0]);
+    assert_eq!(
+        v.evaluate("x", Some("e"), &env).unwrap_err().msg,
+        "Variable e: Atom vector in equal-style variable formula"
+    );
 }

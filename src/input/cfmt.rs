@@ -279,7 +279,7 @@ mod tests {
         assert_eq!(sprintf1("%10.3e", 2e-7), " 2.000e-07");
         assert_eq!(sprintf1("%10.4e", std::f64::consts::PI), "3.1416e+00");
         assert_eq!(sprintf1("%.6g", std::f64::consts::PI), "3.14159");
-        assert_eq!(sprintf1("%08.2f", -3.14159), "-0003.14");
+        assert_eq!(sprintf1("%08.2f", -1.23456), "-0001.23");
         assert!(lammps_float_format_ok("%.6g"));
         assert!(lammps_float_format_ok("%10.3e"));
         assert!(!lammps_float_format_ok("%g"));

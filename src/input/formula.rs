@@ -556,7 +556,7 @@ impl Ctx<'_> {
         let n = self.env.nlocal();
         let mut out = vec![0.0; n];
         for (i, o) in out.iter_mut().enumerate() {
-            if mask.map_or(true, |m| m.get(i).copied().unwrap_or(false)) {
+            if mask.is_none_or(|m| m.get(i).copied().unwrap_or(false)) {
                 *o = self.eval_at(&t, i)?;
             }
         }

@@ -311,7 +311,7 @@ impl Variables {
                                 args[1]
                             ),
                         };
-                        if last <= 0 || first <= 0 && nums.len() == 1 || first > last {
+                        if last <= 0 || first < 0 || first > last {
                             bail!(
                                 "Illegal variable {} command: invalid range {} {}",
                                 args[1],
