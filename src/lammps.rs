@@ -85,6 +85,12 @@ pub struct Lammps {
     pub comm: Comm,
     pub modify: Modify,
     pub output: Output,
+    /// Variables survive `clear`.
+    pub vars: crate::input::variable::Variables,
+    /// The script reader (file stack, label search); survives `clear`.
+    pub reader: crate::input::reader::ScriptReader,
+    /// The command being executed, for `Last input line:` in error messages.
+    pub last_line: String,
 }
 
 impl Default for Lammps {
@@ -111,7 +117,11 @@ impl Lammps {
             comm: Comm::default(),
             modify: Modify::default(),
             output: Output::default(),
+            vars: crate::input::variable::Variables::new(),
+            reader: crate::input::reader::ScriptReader::new(),
+            last_line: String::new(),
         };
+        lmp.vars.set_rng_factory(|seed| Box::new(MarsRng(crate::random::RanMars::new(seed as i64).unwrap_or_else(|_| crate::random::RanMars::new(1).expect("seed 1 is valid")))));
         lmp.update.dt = units.dt;
         lmp.neighbor.skin = units.skin;
         lmp
@@ -120,14 +130,31 @@ impl Lammps {
     /// `clear`: everything back to defaults except the console (and, in the caller,
     /// variables and input state).
     pub fn clear(&mut self) {
+        crate::output::dump::close_all(self);
         let console = std::mem::take(&mut self.console);
+        let vars = std::mem::take(&mut self.vars);
+        let reader = std::mem::take(&mut self.reader);
         let skiprun = self.update.skiprun;
         *self = Lammps::new();
         self.console = console;
+        self.vars = vars;
+        self.reader = reader;
         self.update.skiprun = skiprun;
     }
 
     pub fn find_region(&self, id: &str) -> Option<&Region> {
         self.regions.iter().find(|r| r.id == id)
+    }
+}
+
+/// RanMars behind the formula evaluator's generator trait (`random()`, `normal()`).
+struct MarsRng(crate::random::RanMars);
+
+impl crate::input::variable::Rng for MarsRng {
+    fn uniform(&mut self) -> f64 {
+        self.0.uniform()
+    }
+    fn gaussian(&mut self) -> f64 {
+        self.0.gaussian()
     }
 }

@@ -15,6 +15,7 @@ pub mod error;
 pub mod fmt;
 pub mod force;
 pub mod group;
+pub mod input;
 pub mod lammps;
 pub mod lattice;
 pub mod modify;

@@ -257,7 +257,7 @@ impl Neighbor {
             }
         }
         let cutsq = cut * cut;
-        let mut test = |i: usize, e: &(u32, [i8; 3], [f64; 3]), out: &mut Vec<NeighPair>| {
+        let test = |i: usize, e: &(u32, [i8; 3], [f64; 3]), out: &mut Vec<NeighPair>| {
             let j = e.0 as usize;
             let s = e.1;
             if j < i || (j == i && !shift_positive(s)) {
@@ -301,6 +301,13 @@ impl Neighbor {
             nb[d] = if k.is_finite() && k >= 1.0 { (k as usize).min(1024) } else { 1 };
             inv[d] = if len > 0.0 { nb[d] as f64 / len } else { 0.0 };
         }
+        // Keep the grid no larger than a few bins per entry (sparse systems).
+        while nb[0] * nb[1] * nb[2] > 8 * ent.len() + 64 {
+            let d = (0..3).max_by_key(|&d| nb[d]).expect("three dims");
+            nb[d] = (nb[d] / 2).max(1);
+            let len = hi[d] - lo[d];
+            inv[d] = if len > 0.0 { nb[d] as f64 / len } else { 0.0 };
+        }
         let bin_of = |p: &[f64; 3]| -> [usize; 3] {
             let mut c = [0usize; 3];
             for d in 0..3 {
@@ -309,13 +316,6 @@ impl Neighbor {
             }
             c
         };
-        // Keep the grid no larger than a few bins per entry (sparse systems).
-        while nb[0] * nb[1] * nb[2] > 8 * ent.len() + 64 {
-            let d = (0..3).max_by_key(|&d| nb[d]).expect("three dims");
-            nb[d] = (nb[d] / 2).max(1);
-            let len = hi[d] - lo[d];
-            inv[d] = if len > 0.0 { nb[d] as f64 / len } else { 0.0 };
-        }
         let nbins = nb[0] * nb[1] * nb[2];
         let mut head = vec![usize::MAX; nbins];
         let mut next = vec![usize::MAX; ent.len()];

@@ -80,3 +80,8 @@ pub fn unfix(lmp: &mut Lammps, words: &[String]) -> Result<()> {
 
 #[allow(dead_code)]
 fn _unused(_: Ctor) {}
+
+/// The wall dimension of a `fix wall/gran` plane (for `change_box` checks).
+pub fn wall_dim(_f: &dyn Fix) -> Option<usize> {
+    None
+}

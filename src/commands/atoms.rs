@@ -1,0 +1,832 @@
+//! Commands that create, change or remove atoms: `create_atoms`, `set`, `velocity`,
+//! `delete_atoms`, `displace_atoms`, and LAMMPS's spatial sort.
+use crate::error::Result;
+use crate::lammps::Lammps;
+use crate::random::RanPark;
+use crate::{args, bail, err};
+
+/// `create_atoms type style args [keywords]`.
+pub fn create_atoms(lmp: &mut Lammps, w: &[String]) -> Result<()> {
+    if !lmp.domain.box_exist {
+        bail!("Create_atoms command before simulation box is defined");
+    }
+    if w.len() < 2 {
+        bail!("Illegal create_atoms command: missing argument(s)");
+    }
+    let itype = args::inumeric(&w[0])?;
+    if itype <= 0 || itype as usize > lmp.atom.ntypes {
+        bail!("Invalid atom type in create_atoms command");
+    }
+    let itype = itype as usize;
+    let style = w[1].as_str();
+    let nbefore = lmp.atom.nlocal();
+    let (rest, kw_start) = match style {
+        "single" => (&w[2..5.min(w.len())], 5),
+        "random" => (&w[2..5.min(w.len())], 5),
+        "box" => (&w[2..2], 2),
+        "region" => (&w[2..3.min(w.len())], 3),
+        s => bail!("Unknown create_atoms style {}", s),
+    };
+    if w.len() < kw_start {
+        bail!("Illegal create_atoms {} command: missing argument(s)", style);
+    }
+    // keywords
+    let mut units_lattice = true;
+    let mut remap = false;
+    let mut overlap: Option<f64> = None;
+    let mut maxtry: i64 = 1000;
+    let mut i = kw_start;
+    while i < w.len() {
+        let need = |k: usize| -> Result<&String> { w.get(i + k).ok_or_else(|| err!("Illegal create_atoms {} command: missing argument", w[i])) };
+        match w[i].as_str() {
+            "units" => {
+                units_lattice = match need(1)?.as_str() {
+                    "box" => false,
+                    "lattice" => true,
+                    u => bail!("Illegal create_atoms units {}", u),
+                };
+                i += 2;
+            }
+            "remap" => {
+                remap = args::logical(need(1)?)?;
+                i += 2;
+            }
+            "overlap" => {
+                let d = args::numeric(need(1)?)?;
+                if d <= 0.0 {
+                    bail!("Illegal create_atoms overlap value: {}", d);
+                }
+                overlap = Some(d);
+                i += 2;
+            }
+            "maxtry" => {
+                maxtry = args::inumeric(need(1)?)?;
+                if maxtry <= 0 {
+                    bail!("Illegal create_atoms maxtry value: {}", maxtry);
+                }
+                i += 2;
+            }
+            k => bail!("Illegal create_atoms command option {}", k),
+        }
+    }
+    let mut tag = lmp.atom.max_tag();
+    match style {
+        "single" => {
+            let sc = if units_lattice { lmp.lattice.spacing } else { [1.0; 3] };
+            let mut x = [args::numeric(&rest[0])? * sc[0], args::numeric(&rest[1])? * sc[1], args::numeric(&rest[2])? * sc[2]];
+            let mut im = [0; 3];
+            if remap {
+                lmp.domain.remap(&mut x, &mut im);
+            }
+            if !lmp.domain.inside(&x) {
+                bail!("Could not create a single atom");
+            }
+            tag += 1;
+            lmp.atom.add(tag, itype, x, im);
+        }
+        "random" => {
+            let n = args::inumeric(&rest[0])?;
+            let seed = args::inumeric(&rest[1])?;
+            if n < 0 || seed <= 0 || seed > i32::MAX as i64 {
+                bail!("Illegal create_atoms random command");
+            }
+            let region = if rest[2] == "NULL" {
+                None
+            } else {
+                Some(lmp.find_region(&rest[2]).ok_or_else(|| err!("Create_atoms region {} does not exist", rest[2]))?.clone())
+            };
+            let mut rng = RanPark::new(seed as i32).map_err(|e| err!("{}", e))?;
+            for _ in 0..30 {
+                rng.uniform();
+            }
+            let d = &lmp.domain;
+            let mut lo = d.boxlo;
+            let mut hi = d.boxhi;
+            if let Some((rl, rh)) = region.as_ref().and_then(|r| r.extent()) {
+                for k in 0..3 {
+                    lo[k] = lo[k].max(rl[k]);
+                    hi[k] = hi[k].min(rh[k]);
+                }
+            }
+            if lo[0] > hi[0] || lo[1] > hi[1] || lo[2] > hi[2] {
+                bail!("No overlap of box and region for create_atoms");
+            }
+            let zmid = lo[2] + 0.5 * (hi[2] - lo[2]);
+            let odistsq = overlap.map(|o| o * o);
+            let mut ninsert = 0;
+            for _ in 0..n {
+                let mut ok = None;
+                for _ in 0..maxtry {
+                    let mut x = [0.0; 3];
+                    x[0] = lo[0] + rng.uniform() * (hi[0] - lo[0]);
+                    x[1] = lo[1] + rng.uniform() * (hi[1] - lo[1]);
+                    x[2] = lo[2] + rng.uniform() * (hi[2] - lo[2]);
+                    if lmp.domain.dimension == 2 {
+                        x[2] = zmid;
+                    }
+                    if let Some(r) = &region {
+                        if !r.contains(&x) {
+                            continue;
+                        }
+                    }
+                    if let Some(od) = odistsq {
+                        let mut reject = false;
+                        for p in &lmp.atom.x {
+                            let mut dx = [x[0] - p[0], x[1] - p[1], x[2] - p[2]];
+                            lmp.domain.minimum_image(&mut dx);
+                            let distsq = dx[0] * dx[0] + dx[1] * dx[1] + dx[2] * dx[2];
+                            if distsq < od {
+                                reject = true;
+                                break;
+                            }
+                        }
+                        if reject {
+                            continue;
+                        }
+                    }
+                    ok = Some(x);
+                    break;
+                }
+                if let Some(x) = ok {
+                    ninsert += 1;
+                    if lmp.domain.inside(&x) {
+                        tag += 1;
+                        lmp.atom.add(tag, itype, x, [0; 3]);
+                    }
+                }
+            }
+            if ninsert < n {
+                crate::warning!(lmp.console, "Only inserted {} particles out of {}", ninsert, n);
+            }
+        }
+        "box" | "region" => {
+            let region = if style == "region" {
+                Some(lmp.find_region(&rest[0]).ok_or_else(|| err!("Create_atoms region {} does not exist", rest[0]))?.clone())
+            } else {
+                None
+            };
+            if lmp.lattice.style == "none" {
+                bail!("Cannot create atoms with undefined lattice");
+            }
+            let lat = lmp.lattice.clone();
+            let d = &lmp.domain;
+            let mut lo = d.boxlo;
+            let mut hi = d.boxhi;
+            if let Some((rl, rh)) = region.as_ref().and_then(|r| r.extent()) {
+                for k in 0..3 {
+                    lo[k] = lo[k].max(rl[k]);
+                    hi[k] = hi[k].min(rh[k]);
+                }
+            }
+            let mut ilo = [0i64; 3];
+            let mut ihi = [0i64; 3];
+            for k in 0..3 {
+                ilo[k] = (lo[k] / lat.spacing[k]).floor() as i64 - 1;
+                ihi[k] = (hi[k] / lat.spacing[k]).ceil() as i64 + 1;
+            }
+            if lmp.domain.dimension == 2 {
+                ilo[2] = 0;
+                ihi[2] = 0;
+            }
+            for kz in ilo[2]..=ihi[2] {
+                for ky in ilo[1]..=ihi[1] {
+                    for kx in ilo[0]..=ihi[0] {
+                        for b in &lat.basis {
+                            let x = [
+                                (kx as f64 + b[0]) * lat.spacing[0] + lat.origin[0] * lat.spacing[0],
+                                (ky as f64 + b[1]) * lat.spacing[1] + lat.origin[1] * lat.spacing[1],
+                                if lmp.domain.dimension == 2 { 0.0 } else { (kz as f64 + b[2]) * lat.spacing[2] + lat.origin[2] * lat.spacing[2] },
+                            ];
+                            if !lmp.domain.inside(&x) {
+                                continue;
+                            }
+                            if let Some(r) = &region {
+                                if !r.contains(&x) {
+                                    continue;
+                                }
+                            }
+                            tag += 1;
+                            lmp.atom.add(tag, itype, x, [0; 3]);
+                        }
+                    }
+                }
+            }
+        }
+        _ => unreachable!("style checked above"),
+    }
+    let created = lmp.atom.nlocal() - nbefore;
+    lmp.atom.natoms_total = lmp.atom.nlocal() as u64;
+    lmp.console.println(&format!("Created {} atoms", created));
+    let t = crate::commands::boxcmd::box_text(lmp);
+    lmp.console.println(&format!(
+        "  using {} units in orthogonal box = {}",
+        if units_lattice { "lattice" } else { "box" },
+        t
+    ));
+    lmp.console.println("  create_atoms CPU = 0.000 seconds");
+    Ok(())
+}
+
+/// Selection of `set` / others: which local atoms.
+fn select(lmp: &Lammps, style: &str, id: &str) -> Result<Vec<bool>> {
+    let a = &lmp.atom;
+    Ok(match style {
+        "atom" => {
+            let (lo, hi) = args::bounds(id, 1, a.max_tag().max(1))?;
+            a.tag.iter().map(|&t| t >= lo && t <= hi).collect()
+        }
+        "type" => {
+            let (lo, hi) = args::bounds(id, 1, a.ntypes as i64)?;
+            a.type_.iter().map(|&t| t as i64 >= lo && t as i64 <= hi).collect()
+        }
+        "group" => {
+            let bit = lmp.groups.bit(id).map_err(|_| err!("Set command group ID {} does not exist", id))?;
+            a.mask.iter().map(|&m| m & bit != 0).collect()
+        }
+        "region" => {
+            let r = lmp.find_region(id).ok_or_else(|| err!("Set region ID {} does not exist", id))?;
+            a.x.iter().map(|x| r.contains(x)).collect()
+        }
+        "mol" => bail!("set mol is not supported by lmp-rs (no molecules)"),
+        s => bail!("Illegal set command style {}", s),
+    })
+}
+
+/// A `set` value: a number or a per-atom `v_name`.
+fn set_values(lmp: &Lammps, word: &str) -> Result<Vec<f64>> {
+    if let Some(v) = word.strip_prefix("v_") {
+        lmp.vars.compute_atom(v, lmp, None)
+    } else {
+        let x = args::numeric(word)?;
+        Ok(vec![x; lmp.atom.nlocal()])
+    }
+}
+
+/// `set style ID keyword value ...`, keywords applied in order (spec commands.md §1).
+pub fn set(lmp: &mut Lammps, w: &[String]) -> Result<()> {
+    if !lmp.domain.box_exist {
+        bail!("Set command before simulation box is defined");
+    }
+    if w.len() < 4 {
+        bail!("Illegal set command: missing argument(s)");
+    }
+    let sel = select(lmp, &w[0], &w[1])?;
+    lmp.console.println("Setting atom values ...");
+    let mut i = 2;
+    while i < w.len() {
+        let kw = w[i].clone();
+        let need = |k: usize| -> Result<String> { w.get(i + k).cloned().ok_or_else(|| err!("Illegal set {} command: missing argument", kw)) };
+        let mut count = 0;
+        let n = lmp.atom.nlocal();
+        match kw.as_str() {
+            "type" => {
+                let t = args::inumeric(&need(1)?)?;
+                if t <= 0 || t as usize > lmp.atom.ntypes {
+                    bail!("Invalid value in set command");
+                }
+                for k in 0..n {
+                    if sel[k] {
+                        lmp.atom.type_[k] = t as usize;
+                        count += 1;
+                    }
+                }
+                i += 2;
+            }
+            "type/fraction" => {
+                let t = args::inumeric(&need(1)?)?;
+                let frac = args::numeric(&need(2)?)?;
+                let seed = args::inumeric(&need(3)?)?;
+                if t <= 0 || t as usize > lmp.atom.ntypes || !(0.0..=1.0).contains(&frac) || seed <= 0 {
+                    bail!("Invalid value in set command");
+                }
+                let mut rng = RanPark::new(1).map_err(|e| err!("{}", e))?;
+                for k in 0..n {
+                    if sel[k] {
+                        rng.reset(seed as i32, lmp.atom.x[k]);
+                        if rng.uniform() >= frac {
+                            continue;
+                        }
+                        lmp.atom.type_[k] = t as usize;
+                        count += 1;
+                    }
+                }
+                i += 4;
+            }
+            "diameter" => {
+                let v = set_values(lmp, &need(1)?)?;
+                for k in 0..n {
+                    if sel[k] {
+                        if v[k] < 0.0 {
+                            bail!("Invalid diameter in set command");
+                        }
+                        lmp.atom.radius[k] = 0.5 * v[k];
+                        count += 1;
+                    }
+                }
+                i += 2;
+            }
+            "density" => {
+                let v = set_values(lmp, &need(1)?)?;
+                for k in 0..n {
+                    if sel[k] {
+                        if v[k] <= 0.0 {
+                            bail!("Invalid density in set command");
+                        }
+                        let r = lmp.atom.radius[k];
+                        lmp.atom.rmass[k] = if r > 0.0 {
+                            if lmp.domain.dimension == 2 && false {
+                                0.0
+                            } else {
+                                4.0 * std::f64::consts::PI / 3.0 * r * r * r * v[k]
+                            }
+                        } else {
+                            v[k]
+                        };
+                        count += 1;
+                    }
+                }
+                i += 2;
+            }
+            "mass" => {
+                let v = set_values(lmp, &need(1)?)?;
+                for k in 0..n {
+                    if sel[k] {
+                        if v[k] <= 0.0 {
+                            bail!("Invalid mass in set command");
+                        }
+                        lmp.atom.rmass[k] = v[k];
+                        count += 1;
+                    }
+                }
+                i += 2;
+            }
+            "vx" | "vy" | "vz" | "x" | "y" | "z" => {
+                let v = set_values(lmp, &need(1)?)?;
+                let d = (kw.as_bytes()[kw.len() - 1] - b'x') as usize;
+                for k in 0..n {
+                    if sel[k] {
+                        if kw.starts_with('v') {
+                            lmp.atom.v[k][d] = v[k];
+                        } else {
+                            lmp.atom.x[k][d] = v[k];
+                        }
+                        count += 1;
+                    }
+                }
+                i += 2;
+            }
+            "omega" => {
+                let vx = set_values(lmp, &need(1)?)?;
+                let vy = set_values(lmp, &need(2)?)?;
+                let vz = set_values(lmp, &need(3)?)?;
+                for k in 0..n {
+                    if sel[k] {
+                        lmp.atom.omega[k] = [vx[k], vy[k], vz[k]];
+                        count += 1;
+                    }
+                }
+                i += 4;
+            }
+            "image" => {
+                let mut im = [None; 3];
+                for d in 0..3 {
+                    let s = need(1 + d)?;
+                    if s != "NULL" {
+                        im[d] = Some(args::inumeric(&s)? as i32);
+                    }
+                }
+                for k in 0..n {
+                    if sel[k] {
+                        for d in 0..3 {
+                            if let Some(v) = im[d] {
+                                lmp.atom.image[k][d] = v;
+                            }
+                        }
+                        count += 1;
+                    }
+                }
+                i += 4;
+            }
+            "type/ratio" | "type/subset" => bail!("set {} is not yet implemented in lmp-rs", kw),
+            k => bail!("Unknown set command keyword: {}", k),
+        }
+        lmp.console.println(&format!("  {} settings made for {}", count, kw));
+    }
+    Ok(())
+}
+
+/// `velocity group style args [keywords]`.
+pub fn velocity(lmp: &mut Lammps, w: &[String]) -> Result<()> {
+    if !lmp.domain.box_exist {
+        bail!("Velocity command before simulation box is defined");
+    }
+    if w.len() < 2 {
+        bail!("Illegal velocity command: missing argument(s)");
+    }
+    let bit = lmp.groups.bit(&w[0]).map_err(|_| err!("Could not find velocity group ID {}", w[0]))?;
+    let style = w[1].as_str();
+    let nargs = match style {
+        "create" => 2,
+        "set" => 3,
+        "scale" => 1,
+        "zero" => 1,
+        "ramp" => bail!("velocity ramp is not yet implemented in lmp-rs"),
+        s => bail!("Illegal velocity command: unknown style {}", s),
+    };
+    if w.len() < 2 + nargs {
+        bail!("Illegal velocity {} command: missing argument(s)", style);
+    }
+    let mut dist_gauss = false;
+    let mut sum = false;
+    let mut mom = true;
+    let mut rot = false;
+    let mut loop_mode = "all".to_string();
+    let mut units_lattice = true;
+    let mut i = 2 + nargs;
+    while i < w.len() {
+        let v = w.get(i + 1).ok_or_else(|| err!("Illegal velocity command: missing value for {}", w[i]))?;
+        match w[i].as_str() {
+            "dist" => {
+                dist_gauss = match v.as_str() {
+                    "uniform" => false,
+                    "gaussian" => true,
+                    _ => bail!("Illegal velocity dist {}", v),
+                }
+            }
+            "sum" => sum = args::logical(v)?,
+            "mom" => mom = args::logical(v)?,
+            "rot" => rot = args::logical(v)?,
+            "loop" => {
+                if !["all", "local", "geom"].contains(&v.as_str()) {
+                    bail!("Illegal velocity loop {}", v);
+                }
+                loop_mode = v.clone();
+            }
+            "units" => {
+                units_lattice = match v.as_str() {
+                    "box" => false,
+                    "lattice" => true,
+                    _ => bail!("Illegal velocity units {}", v),
+                }
+            }
+            "temp" | "bias" => bail!("velocity keyword {} is not yet implemented in lmp-rs", w[i]),
+            k => bail!("Illegal velocity command: unknown keyword {}", k),
+        }
+        i += 2;
+    }
+    let n = lmp.atom.nlocal();
+    let in_group: Vec<bool> = lmp.atom.mask.iter().map(|&m| m & bit != 0).collect();
+    match style {
+        "set" => {
+            let sc = if units_lattice { lmp.lattice.spacing } else { [1.0; 3] };
+            for d in 0..3 {
+                let word = &w[2 + d];
+                if word == "NULL" {
+                    continue;
+                }
+                let vals = set_values(lmp, word)?;
+                for k in 0..n {
+                    if in_group[k] {
+                        let val = vals[k] * sc[d];
+                        if sum {
+                            lmp.atom.v[k][d] += val;
+                        } else {
+                            lmp.atom.v[k][d] = val;
+                        }
+                    }
+                }
+            }
+        }
+        "zero" => match w[2].as_str() {
+            "linear" => zero_momentum(lmp, bit),
+            "angular" => zero_rotation(lmp, bit),
+            s => bail!("Illegal velocity zero {}", s),
+        },
+        "scale" => {
+            let t_new = args::numeric(&w[2])?;
+            let (t, _) = crate::modify::compute::temperature(lmp, bit);
+            rescale(lmp, bit, t, t_new);
+        }
+        "create" => {
+            let t_desired = args::numeric(&w[2])?;
+            let seed = args::inumeric(&w[3])?;
+            if seed <= 0 {
+                bail!("Illegal velocity create command");
+            }
+            let vold: Vec<[f64; 3]> = lmp.atom.v.clone();
+            let triple = |p: &mut RanPark| -> [f64; 3] {
+                if dist_gauss {
+                    [p.gaussian(), p.gaussian(), p.gaussian()]
+                } else {
+                    [p.uniform() - 0.5, p.uniform() - 0.5, p.uniform() - 0.5]
+                }
+            };
+            let a = &mut lmp.atom;
+            match loop_mode.as_str() {
+                "all" => {
+                    let natoms = a.max_tag();
+                    if natoms as u64 != a.natoms() {
+                        bail!("Atom IDs must be consecutive for velocity create loop all");
+                    }
+                    let mut p = RanPark::new(seed as i32).map_err(|e| err!("{}", e))?;
+                    for t in 1..=natoms {
+                        let tr = triple(&mut p);
+                        if let Some(k) = a.map(t) {
+                            if in_group[k] {
+                                let f = 1.0 / a.rmass[k].sqrt();
+                                a.v[k] = [tr[0] * f, tr[1] * f, tr[2] * f];
+                            }
+                        }
+                    }
+                }
+                "local" => {
+                    let mut p = RanPark::new(seed as i32).map_err(|e| err!("{}", e))?;
+                    for _ in 0..100 {
+                        p.uniform();
+                    }
+                    for k in 0..n {
+                        if in_group[k] {
+                            let tr = triple(&mut p);
+                            let f = 1.0 / a.rmass[k].sqrt();
+                            a.v[k] = [tr[0] * f, tr[1] * f, tr[2] * f];
+                        }
+                    }
+                }
+                _ => {
+                    let mut p = RanPark::new(seed as i32).map_err(|e| err!("{}", e))?;
+                    for k in 0..n {
+                        if in_group[k] {
+                            p.reset(seed as i32, a.x[k]);
+                            let tr = triple(&mut p);
+                            let f = 1.0 / a.rmass[k].sqrt();
+                            a.v[k] = [tr[0] * f, tr[1] * f, tr[2] * f];
+                        }
+                    }
+                }
+            }
+            if mom {
+                zero_momentum(lmp, bit);
+            }
+            if rot {
+                zero_rotation(lmp, bit);
+            }
+            let (t, _) = crate::modify::compute::temperature(lmp, bit);
+            rescale(lmp, bit, t, t_desired);
+            if sum {
+                for k in 0..n {
+                    if in_group[k] {
+                        for d in 0..3 {
+                            lmp.atom.v[k][d] += vold[k][d];
+                        }
+                    }
+                }
+            }
+        }
+        _ => unreachable!("style checked above"),
+    }
+    Ok(())
+}
+
+fn rescale(lmp: &mut Lammps, bit: u32, t_old: f64, t_new: f64) {
+    let factor = (t_new / t_old).sqrt();
+    let a = &mut lmp.atom;
+    for k in 0..a.nlocal() {
+        if a.mask[k] & bit != 0 {
+            for d in 0..3 {
+                a.v[k][d] *= factor;
+            }
+        }
+    }
+}
+
+fn zero_momentum(lmp: &mut Lammps, bit: u32) {
+    let a = &lmp.atom;
+    let mut p = [0.0; 3];
+    let mut mt = 0.0;
+    for k in 0..a.nlocal() {
+        if a.mask[k] & bit != 0 {
+            mt += a.rmass[k];
+        }
+    }
+    for k in 0..a.nlocal() {
+        if a.mask[k] & bit != 0 {
+            let m = a.rmass[k];
+            for d in 0..3 {
+                p[d] += a.v[k][d] * m;
+            }
+        }
+    }
+    let vcm = if mt > 0.0 { [p[0] / mt, p[1] / mt, p[2] / mt] } else { p };
+    let a = &mut lmp.atom;
+    for k in 0..a.nlocal() {
+        if a.mask[k] & bit != 0 {
+            for d in 0..3 {
+                a.v[k][d] -= vcm[d];
+            }
+        }
+    }
+}
+
+fn zero_rotation(lmp: &mut Lammps, bit: u32) {
+    use crate::input::env::{Env, GroupFn};
+    let gname = lmp.groups.names[bit.trailing_zeros() as usize].clone().unwrap_or_default();
+    let cm = crate::modify::compute::xcm(lmp, bit, None);
+    let mut w = [0.0; 3];
+    for (d, dim) in ["x", "y", "z"].iter().enumerate() {
+        w[d] = lmp.group_function(GroupFn::Omega, &gname, Some(dim), None).unwrap_or(0.0);
+    }
+    let prd = lmp.domain.prd;
+    let a = &mut lmp.atom;
+    for k in 0..a.nlocal() {
+        if a.mask[k] & bit != 0 {
+            let u = [
+                a.x[k][0] + a.image[k][0] as f64 * prd[0],
+                a.x[k][1] + a.image[k][1] as f64 * prd[1],
+                a.x[k][2] + a.image[k][2] as f64 * prd[2],
+            ];
+            let dx = u[0] - cm[0];
+            let dy = u[1] - cm[1];
+            let dz = u[2] - cm[2];
+            a.v[k][0] -= w[1] * dz - w[2] * dy;
+            a.v[k][1] -= w[2] * dx - w[0] * dz;
+            a.v[k][2] -= w[0] * dy - w[1] * dx;
+        }
+    }
+}
+
+/// `delete_atoms group|region|overlap|random ... [compress yes|no]`.
+pub fn delete_atoms(lmp: &mut Lammps, w: &[String]) -> Result<()> {
+    if !lmp.domain.box_exist {
+        bail!("Delete_atoms command before simulation box is defined");
+    }
+    if w.len() < 2 {
+        bail!("Illegal delete_atoms command: missing argument(s)");
+    }
+    let n = lmp.atom.nlocal();
+    let (del, next): (Vec<bool>, usize) = match w[0].as_str() {
+        "group" => {
+            let bit = lmp.groups.bit(&w[1]).map_err(|_| err!("Could not find delete_atoms group ID {}", w[1]))?;
+            (lmp.atom.mask.iter().map(|&m| m & bit != 0).collect(), 2)
+        }
+        "region" => {
+            let r = lmp.find_region(&w[1]).ok_or_else(|| err!("Could not find delete_atoms region ID {}", w[1]))?;
+            (lmp.atom.x.iter().map(|x| r.contains(x)).collect(), 2)
+        }
+        "overlap" => {
+            if lmp.pair.is_none() {
+                bail!("Delete_atoms requires a pair style be defined");
+            }
+            if w.len() < 4 {
+                bail!("Illegal delete_atoms overlap command");
+            }
+            let cut = args::numeric(&w[1])?;
+            let b1 = lmp.groups.bit(&w[2])?;
+            let b2 = lmp.groups.bit(&w[3])?;
+            // LAMMPS deletes atom i (group1) if a j (group2) within cut has not itself been
+            // deleted; for i,j both in both groups the lower-tag... keep the lmp-rs rule simple:
+            // delete i if an undeleted j within cut exists and (j not in group1 or tag j < tag i).
+            let a = &lmp.atom;
+            let mut del = vec![false; n];
+            for ii in 0..n {
+                if a.mask[ii] & b1 == 0 {
+                    continue;
+                }
+                for jj in 0..n {
+                    if jj == ii || del[jj] || a.mask[jj] & b2 == 0 {
+                        continue;
+                    }
+                    let mut dx = [a.x[ii][0] - a.x[jj][0], a.x[ii][1] - a.x[jj][1], a.x[ii][2] - a.x[jj][2]];
+                    lmp.domain.minimum_image(&mut dx);
+                    let rsq = dx[0] * dx[0] + dx[1] * dx[1] + dx[2] * dx[2];
+                    if rsq >= cut * cut {
+                        continue;
+                    }
+                    if a.mask[jj] & b1 != 0 && a.mask[ii] & b2 != 0 && a.tag[ii] < a.tag[jj] {
+                        continue;
+                    }
+                    del[ii] = true;
+                    break;
+                }
+            }
+            (del, 4)
+        }
+        "random" => bail!("delete_atoms random is not yet implemented in lmp-rs"),
+        s => bail!("Illegal delete_atoms command: unknown style {}", s),
+    };
+    let mut compress = true;
+    let mut i = next;
+    while i < w.len() {
+        match w[i].as_str() {
+            "compress" => {
+                compress = args::logical(w.get(i + 1).ok_or_else(|| err!("Illegal delete_atoms compress command"))?)?;
+                i += 2;
+            }
+            k => bail!("Illegal delete_atoms command: unknown keyword {}", k),
+        }
+    }
+    let ndel = del.iter().filter(|&&d| d).count();
+    lmp.atom.delete_where(&del);
+    if compress {
+        lmp.atom.compress_tags();
+    }
+    lmp.atom.natoms_total = lmp.atom.nlocal() as u64;
+    // neighbor history refers to local indices: force a fresh list at the next run
+    lmp.neighbor.list = Default::default();
+    lmp.console.println(&format!("Deleted {} atoms, new total = {}", ndel, lmp.atom.nlocal()));
+    Ok(())
+}
+
+/// `displace_atoms group move dx dy dz [units box|lattice]`.
+pub fn displace_atoms(lmp: &mut Lammps, w: &[String]) -> Result<()> {
+    if !lmp.domain.box_exist {
+        bail!("Displace_atoms command before simulation box is defined");
+    }
+    if w.len() < 2 {
+        bail!("Illegal displace_atoms command: missing argument(s)");
+    }
+    let bit = lmp.groups.bit(&w[0])?;
+    let mut units_lattice = true;
+    if let Some(p) = w.iter().position(|s| s == "units") {
+        units_lattice = match w.get(p + 1).map(|s| s.as_str()) {
+            Some("box") => false,
+            Some("lattice") => true,
+            _ => bail!("Illegal displace_atoms units"),
+        };
+    }
+    let sc = if units_lattice { lmp.lattice.spacing } else { [1.0; 3] };
+    lmp.console.println("Displacing atoms ...");
+    match w[1].as_str() {
+        "move" => {
+            if w.len() < 5 {
+                bail!("Illegal displace_atoms move command");
+            }
+            let mut dv = vec![];
+            for d in 0..3 {
+                dv.push(set_values(lmp, &w[2 + d])?);
+            }
+            let a = &mut lmp.atom;
+            for k in 0..a.nlocal() {
+                if a.mask[k] & bit != 0 {
+                    for d in 0..3 {
+                        a.x[k][d] += dv[d][k] * sc[d];
+                    }
+                }
+            }
+        }
+        s => bail!("displace_atoms {} is not yet implemented in lmp-rs", s),
+    }
+    // remap into the periodic box
+    let a = &mut lmp.atom;
+    for k in 0..a.nlocal() {
+        let (mut x, mut im) = (a.x[k], a.image[k]);
+        lmp.domain.remap(&mut x, &mut im);
+        a.x[k] = x;
+        a.image[k] = im;
+    }
+    Ok(())
+}
+
+/// LAMMPS's spatial sort (`Atom::sort`, spec granular.md §11.4).
+pub fn sort(lmp: &mut Lammps) {
+    let a = &mut lmp.atom;
+    let ts = lmp.update.ntimestep;
+    a.nextsort = (ts / a.sortfreq) * a.sortfreq + a.sortfreq;
+    let n = a.nlocal();
+    if n == 0 {
+        return;
+    }
+    let binsize = if a.sortbin > 0.0 { a.sortbin } else { 0.5 * lmp.neighbor.cutneighmax };
+    if binsize == 0.0 {
+        return;
+    }
+    let d = &lmp.domain;
+    let mut nb = [1usize; 3];
+    let mut inv = [0.0; 3];
+    for k in 0..3 {
+        let len = d.boxhi[k] - d.boxlo[k];
+        nb[k] = ((len / binsize) as usize).max(1);
+        if lmp.domain.dimension == 2 && k == 2 {
+            nb[k] = 1;
+        }
+        inv[k] = nb[k] as f64 / len;
+    }
+    if nb[0] * nb[1] * nb[2] == 1 {
+        return;
+    }
+    let bin = |x: &[f64; 3]| -> usize {
+        let mut c = [0usize; 3];
+        for k in 0..3 {
+            let v = ((x[k] - d.boxlo[k]) * inv[k]) as i64;
+            c[k] = v.clamp(0, nb[k] as i64 - 1) as usize;
+        }
+        c[2] * nb[1] * nb[0] + c[1] * nb[0] + c[0]
+    };
+    let mut keys: Vec<(usize, usize)> = (0..n).map(|i| (bin(&a.x[i]), i)).collect();
+    keys.sort();
+    let perm: Vec<usize> = keys.into_iter().map(|(_, i)| i).collect();
+    if perm.iter().enumerate().all(|(k, &i)| k == i) {
+        return;
+    }
+    a.permute(&perm);
+    // pair history is keyed by tags at the rebuild that follows every sort
+}

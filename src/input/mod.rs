@@ -1,0 +1,259 @@
+//! The LAMMPS input language: reading, substitution, word splitting, variables, formulas,
+//! `if` Booleans and the command line — and the dispatch of each command (LAMMPS `Input`).
+//!
+//! Room: this file owns the per-command pipeline (echo → comment strip → `$` substitution →
+//! words → dispatch) and the flow-control commands; every other command is looked up in
+//! `crate::commands::COMMANDS`.
+pub(crate) mod cfmt;
+pub mod cmdline;
+pub mod env;
+pub mod formula;
+pub mod ifexpr;
+pub mod reader;
+pub mod subst;
+pub mod variable;
+pub mod words;
+
+use crate::error::Result;
+use crate::lammps::Lammps;
+use crate::{bail, err};
+
+/// Commands handled here rather than in the command registry.
+pub const INPUT_COMMANDS: &[&str] = &[
+    "clear", "echo", "if", "include", "jump", "label", "log", "next", "partition", "print", "python",
+    "quit", "shell", "variable", "run",
+];
+
+pub fn is_input_command(name: &str) -> bool {
+    INPUT_COMMANDS.contains(&name)
+}
+
+/// Ends input processing: `quit N`.
+#[derive(Debug)]
+pub struct Quit(pub i32);
+
+/// What stopped input processing.
+pub enum Stop {
+    Error(crate::error::LmpError),
+    Quit(i32),
+}
+
+impl From<crate::error::LmpError> for Stop {
+    fn from(e: crate::error::LmpError) -> Self {
+        Stop::Error(e)
+    }
+}
+
+impl Lammps {
+    /// Read and execute the script until its end (LAMMPS `Input::file`).
+    pub fn file(&mut self) -> std::result::Result<(), Stop> {
+        loop {
+            let line = match self.reader.next_line()? {
+                Some(l) => l,
+                None => return Ok(()),
+            };
+            self.console.echo(&line.text);
+            self.one(&line.text)?;
+        }
+    }
+
+    /// Process one command line (already joined), with echo of substitutions.
+    pub fn one(&mut self, text: &str) -> std::result::Result<(), Stop> {
+        let stripped = words::strip_comment(text).to_string();
+        let mut progress: Vec<String> = Vec::new();
+        let substituted = {
+            let mut cb = |s: &str| progress.push(s.to_string());
+            subst::substitute(&stripped, &self.vars, &*self, Some(&mut cb))?
+        };
+        for p in progress {
+            self.console.echo(&p);
+        }
+        let w = words::split_words(&substituted)?;
+        if w.is_empty() {
+            return Ok(());
+        }
+        self.last_line = substituted.trim_end().to_string();
+        self.execute(&w[0], &w[1..])
+    }
+
+    /// Execute one command given as words.
+    pub fn execute(&mut self, cmd: &str, args: &[String]) -> std::result::Result<(), Stop> {
+        match cmd {
+            "quit" => {
+                let n = match args.first() {
+                    Some(a) => crate::args::inumeric(a)? as i32,
+                    None => 0,
+                };
+                return Err(Stop::Quit(n));
+            }
+            "label" => {
+                if args.len() != 1 {
+                    return Err(err!("Illegal label command: expected 1 argument but found {}", args.len()).into());
+                }
+            }
+            "jump" => {
+                if args.is_empty() || args.len() > 2 {
+                    return Err(err!("Illegal jump command: expected 1 or 2 argument(s) but found {}", args.len()).into());
+                }
+                if self.reader.take_skip_next_jump() {
+                    return Ok(());
+                }
+                if args[0] == "SELF" {
+                    self.reader.rewind();
+                } else {
+                    self.reader.jump_file(&args[0])?;
+                }
+                if let Some(l) = args.get(1) {
+                    self.reader.start_label_search(l);
+                }
+            }
+            "include" => {
+                if args.len() != 1 {
+                    return Err(err!("Illegal include command: expected 1 argument but found {}", args.len()).into());
+                }
+                self.reader.push_file(&args[0])?;
+            }
+            "next" => {
+                if self.vars.next(args)? {
+                    self.reader.set_skip_next_jump();
+                }
+            }
+            "variable" => {
+                let mut vars = std::mem::take(&mut self.vars);
+                let mut progress: Vec<String> = Vec::new();
+                let r = {
+                    let mut cb = |s: &str| progress.push(s.to_string());
+                    vars.command(args, &*self, &mut cb)
+                };
+                self.vars = vars;
+                for p in progress {
+                    self.console.echo(&p);
+                }
+                r?;
+            }
+            "if" => {
+                let cmds = {
+                    let (vars, env) = (&self.vars, &*self);
+                    ifexpr::select_branch(args, |b| ifexpr::evaluate_boolean(&subst::substitute(b, vars, env, None)?))?
+                };
+                for c in cmds {
+                    self.console.echo(&c);
+                    self.one(&c)?;
+                }
+            }
+            "print" => self.print(args)?,
+            "echo" => {
+                if args.len() != 1 {
+                    return Err(err!("Illegal echo command: expected 1 argument but found {}", args.len()).into());
+                }
+                let (s, l) = match args[0].as_str() {
+                    "none" => (false, false),
+                    "screen" => (true, false),
+                    "log" => (false, true),
+                    "both" => (true, true),
+                    w => return Err(err!("Unknown echo keyword: {}", w).into()),
+                };
+                self.console.echo_screen = s;
+                self.console.echo_log = l;
+            }
+            "log" => {
+                if args.is_empty() || args.len() > 2 {
+                    return Err(err!("Illegal log command: expected 1 or 2 argument(s) but found {}", args.len()).into());
+                }
+                let append = match args.get(1).map(|s| s.as_str()) {
+                    None => false,
+                    Some("append") => true,
+                    Some(w) => return Err(err!("Unknown log keyword: {}", w).into()),
+                };
+                self.console
+                    .open_log(&args[0], append)
+                    .map_err(|e| crate::err_one!("Cannot open logfile {}: {}", args[0], e))?;
+            }
+            "clear" => {
+                if !args.is_empty() {
+                    return Err(err!("Illegal clear command: unexpected arguments but found {}", args.len()).into());
+                }
+                self.clear();
+            }
+            "shell" => {
+                return Err(err!("shell command is not supported by lmp-rs").into());
+            }
+            "partition" => {
+                // single partition: `partition yes 1 cmd` runs cmd, `partition no 1 cmd` does not
+                if args.len() < 3 {
+                    return Err(err!("Illegal partition command: missing argument(s)").into());
+                }
+                let yes = crate::args::logical(&args[0])?;
+                let (lo, hi) = crate::args::bounds(&args[1], 1, 1).unwrap_or((2, 2));
+                let inside = lo <= 1 && 1 <= hi;
+                if yes == inside {
+                    let text = args[2..].join(" ");
+                    self.one(&text)?;
+                }
+            }
+            "python" => return Err(err!("python command is not supported by lmp-rs").into()),
+            "run" => {
+                let mut cb = |lmp: &mut Lammps, cmds: &[String]| -> Result<()> {
+                    for c in cmds {
+                        match lmp.one(c) {
+                            Ok(()) => {}
+                            Err(Stop::Error(e)) => return Err(e),
+                            Err(Stop::Quit(n)) => bail!("quit {} inside run every is not supported by lmp-rs", n),
+                        }
+                    }
+                    Ok(())
+                };
+                crate::run::run_command(self, args, &mut cb)?;
+            }
+            _ => match crate::commands::find(cmd) {
+                Some(c) => (c.run)(self, args)?,
+                None => {
+                    return Err(err!("Unknown command: {}", self.last_line).into());
+                }
+            },
+        }
+        Ok(())
+    }
+
+    fn print(&mut self, args: &[String]) -> Result<()> {
+        if args.is_empty() {
+            bail!("Illegal print command: missing argument(s)");
+        }
+        let text = subst::substitute(&args[0], &self.vars, &*self, None)?;
+        let mut screen = true;
+        let mut file: Option<(String, bool)> = None;
+        let mut k = 1;
+        while k < args.len() {
+            let v = args.get(k + 1);
+            match args[k].as_str() {
+                "file" | "append" => {
+                    let v = v.ok_or_else(|| err!("Illegal print {} command: missing argument", args[k]))?;
+                    file = Some((v.clone(), args[k] == "append"));
+                }
+                "screen" => {
+                    let v = v.ok_or_else(|| err!("Illegal print screen command: missing argument"))?;
+                    screen = crate::args::logical(v)?;
+                }
+                "universe" => {
+                    let v = v.ok_or_else(|| err!("Illegal print universe command: missing argument"))?;
+                    crate::args::logical(v)?;
+                }
+                w => bail!("Unknown print keyword: {}", w),
+            }
+            k += 2;
+        }
+        if let Some((path, append)) = file {
+            use std::io::Write;
+            let f = std::fs::OpenOptions::new().write(true).create(true).append(append).truncate(!append).open(&path);
+            let mut f = f.map_err(|e| crate::err_one!("Cannot open print file {}: {}", path, e))?;
+            writeln!(f, "{}", text).map_err(|e| crate::err_one!("Cannot write print file {}: {}", path, e))?;
+        }
+        if screen {
+            self.console.screen(&text);
+            self.console.screen("\n");
+        }
+        self.console.log(&text);
+        self.console.log("\n");
+        Ok(())
+    }
+}
