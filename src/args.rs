@@ -63,12 +63,22 @@ pub fn numeric(s: &str) -> Result<f64> {
 /// An integer argument (LAMMPS `utils::inumeric` / `bnumeric`).
 pub fn inumeric(s: &str) -> Result<i64> {
     let b = s.as_bytes();
-    let digits = if !b.is_empty() && (b[0] == b'+' || b[0] == b'-') { &b[1..] } else { b };
+    let digits = if !b.is_empty() && (b[0] == b'+' || b[0] == b'-') {
+        &b[1..]
+    } else {
+        b
+    };
     if digits.is_empty() || !digits.iter().all(|c| c.is_ascii_digit()) {
-        bail!("Expected integer parameter instead of '{}' in input script or data file", s);
+        bail!(
+            "Expected integer parameter instead of '{}' in input script or data file",
+            s
+        );
     }
     s.parse::<i64>().map_err(|_| {
-        crate::err!("Expected integer parameter instead of '{}' in input script or data file", s)
+        crate::err!(
+            "Expected integer parameter instead of '{}' in input script or data file",
+            s
+        )
     })
 }
 
@@ -132,7 +142,12 @@ impl<'a> Args<'a> {
     }
     pub fn exactly(&self, n: usize) -> Result<()> {
         if self.words.len() != n {
-            bail!("Illegal {} command: expected {} argument(s) but found {}", self.cmd, n, self.words.len());
+            bail!(
+                "Illegal {} command: expected {} argument(s) but found {}",
+                self.cmd,
+                n,
+                self.words.len()
+            );
         }
         Ok(())
     }

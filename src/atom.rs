@@ -87,7 +87,8 @@ impl Atom {
         self.omega.push([0.0; 3]);
         self.torque.push([0.0; 3]);
         self.radius.push(0.5);
-        self.rmass.push(4.0 * std::f64::consts::PI / 3.0 * 0.5 * 0.5 * 0.5);
+        self.rmass
+            .push(4.0 * std::f64::consts::PI / 3.0 * 0.5 * 0.5 * 0.5);
         self.map.insert(tag, self.tag.len() - 1);
     }
 

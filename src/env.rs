@@ -27,9 +27,15 @@ struct Sel<'a> {
 
 impl<'a> Sel<'a> {
     fn new(lmp: &'a Lammps, group: &str, region: Option<&str>) -> Result<Sel<'a>> {
-        let bit = lmp.groups.bit(group).map_err(|_| err!("Group {} in variable formula does not exist", group))?;
+        let bit = lmp
+            .groups
+            .bit(group)
+            .map_err(|_| err!("Group {} in variable formula does not exist", group))?;
         let region = match region {
-            Some(r) => Some(lmp.find_region(r).ok_or_else(|| err!("Region {} in variable formula does not exist", r))?),
+            Some(r) => Some(
+                lmp.find_region(r)
+                    .ok_or_else(|| err!("Region {} in variable formula does not exist", r))?,
+            ),
             None => None,
         };
         Ok(Sel { lmp, bit, region })
@@ -137,7 +143,13 @@ impl Env for Lammps {
             return Some(Err(err!(
                 "Thermo keyword {} in variable requires thermo to use/init {}",
                 word,
-                if word == "press" { "press" } else if word == "pe" { "pe" } else { "temp" }
+                if word == "press" {
+                    "press"
+                } else if word == "pe" {
+                    "pe"
+                } else {
+                    "temp"
+                }
             )));
         }
         Some(r.map(|v| match v {
@@ -164,7 +176,13 @@ impl Env for Lammps {
         self.atom.nlocal()
     }
 
-    fn group_function(&self, func: GroupFn, group: &str, arg: Option<&str>, region: Option<&str>) -> Result<f64> {
+    fn group_function(
+        &self,
+        func: GroupFn,
+        group: &str,
+        arg: Option<&str>,
+        region: Option<&str>,
+    ) -> Result<f64> {
         let s = Sel::new(self, group, region)?;
         let a = &self.atom;
         Ok(match func {
@@ -205,7 +223,11 @@ impl Env for Lammps {
                 };
                 let mut v = if max { -f64::MAX } else { f64::MAX };
                 for i in s.iter() {
-                    v = if max { v.max(a.x[i][k]) } else { v.min(a.x[i][k]) };
+                    v = if max {
+                        v.max(a.x[i][k])
+                    } else {
+                        v.min(a.x[i][k])
+                    };
                 }
                 v
             }
@@ -260,7 +282,9 @@ impl Env for Lammps {
                 let cm = s.xcm();
                 let l = s.angmom(&cm);
                 let i = s.inertia(&cm);
-                let det = i[0][0] * i[1][1] * i[2][2] + i[0][1] * i[1][2] * i[2][0] + i[0][2] * i[1][0] * i[2][1]
+                let det = i[0][0] * i[1][1] * i[2][2]
+                    + i[0][1] * i[1][2] * i[2][0]
+                    + i[0][2] * i[1][0] * i[2][1]
                     - i[0][0] * i[1][2] * i[2][1]
                     - i[0][1] * i[1][0] * i[2][2]
                     - i[2][0] * i[1][1] * i[0][2];
@@ -291,12 +315,17 @@ impl Env for Lammps {
     }
 
     fn group_mask(&self, group: &str) -> Result<Vec<bool>> {
-        let bit = self.groups.bit(group).map_err(|_| err!("Group {} in variable formula does not exist", group))?;
+        let bit = self
+            .groups
+            .bit(group)
+            .map_err(|_| err!("Group {} in variable formula does not exist", group))?;
         Ok(self.atom.mask.iter().map(|m| m & bit != 0).collect())
     }
 
     fn region_mask(&self, region: &str) -> Result<Vec<bool>> {
-        let r = self.find_region(region).ok_or_else(|| err!("Region {} in variable formula does not exist", region))?;
+        let r = self
+            .find_region(region)
+            .ok_or_else(|| err!("Region {} in variable formula does not exist", region))?;
         Ok(self.atom.x.iter().map(|x| r.contains(x)).collect())
     }
 
@@ -307,7 +336,12 @@ impl Env for Lammps {
                 let scalar = c.scalar(self).is_some();
                 let vector = c.vector(self).and_then(|v| v.ok()).map(|v| v.len());
                 let peratom = c.peratom(self, None).is_some().then(|| c.peratom_cols());
-                Some(Provides { scalar, vector, array: None, peratom })
+                Some(Provides {
+                    scalar,
+                    vector,
+                    array: None,
+                    peratom,
+                })
             }
             Provider::Fix => {
                 let f = &self.modify.fixes[self.modify.find_fix(id)?];
@@ -315,7 +349,12 @@ impl Env for Lammps {
                 let scalar = b.scalar(self).is_some();
                 let vector = (b.vector_len() > 0).then(|| b.vector_len());
                 let peratom = b.peratom(self, None).is_some().then_some(0);
-                Some(Provides { scalar, vector, array: None, peratom })
+                Some(Provides {
+                    scalar,
+                    vector,
+                    array: None,
+                    peratom,
+                })
             }
         }
     }
@@ -323,16 +362,28 @@ impl Env for Lammps {
     fn scalar(&self, kind: Provider, id: &str) -> Result<f64> {
         match kind {
             Provider::Compute => {
-                let c = &self.modify.computes[self.modify.find_compute(id).ok_or_else(|| err!("Invalid compute ID '{}' in variable formula", id))?];
+                let c = &self.modify.computes[self
+                    .modify
+                    .find_compute(id)
+                    .ok_or_else(|| err!("Invalid compute ID '{}' in variable formula", id))?];
                 if !self.update.first_run_done {
-                    bail!("Variable formula compute cannot be invoked before initialization by a run");
+                    bail!(
+                        "Variable formula compute cannot be invoked before initialization by a run"
+                    );
                 }
-                c.scalar(self).ok_or_else(|| err!("Mismatched compute in variable formula"))?
+                c.scalar(self)
+                    .ok_or_else(|| err!("Mismatched compute in variable formula"))?
             }
             Provider::Fix => {
-                let f = &self.modify.fixes[self.modify.find_fix(id).ok_or_else(|| err!("Invalid fix ID '{}' in variable formula", id))?];
-                let b = f.try_borrow().map_err(|_| err!("Fix {} in variable is busy", id))?;
-                b.scalar(self).ok_or_else(|| err!("Mismatched fix in variable formula"))?
+                let f = &self.modify.fixes[self
+                    .modify
+                    .find_fix(id)
+                    .ok_or_else(|| err!("Invalid fix ID '{}' in variable formula", id))?];
+                let b = f
+                    .try_borrow()
+                    .map_err(|_| err!("Fix {} in variable is busy", id))?;
+                b.scalar(self)
+                    .ok_or_else(|| err!("Mismatched fix in variable formula"))?
             }
         }
     }
@@ -341,33 +392,61 @@ impl Env for Lammps {
         match kind {
             Provider::Compute => {
                 let v = self.global_vector(kind, id, None)?;
-                v.get(i.wrapping_sub(1)).copied().ok_or_else(|| err!("Variable formula compute vector is accessed out-of-range"))
+                v.get(i.wrapping_sub(1))
+                    .copied()
+                    .ok_or_else(|| err!("Variable formula compute vector is accessed out-of-range"))
             }
             Provider::Fix => {
-                let f = &self.modify.fixes[self.modify.find_fix(id).ok_or_else(|| err!("Invalid fix ID '{}' in variable formula", id))?];
-                let b = f.try_borrow().map_err(|_| err!("Fix {} in variable is busy", id))?;
-                b.vector(self, i).ok_or_else(|| err!("Variable formula fix vector is accessed out-of-range"))?
+                let f = &self.modify.fixes[self
+                    .modify
+                    .find_fix(id)
+                    .ok_or_else(|| err!("Invalid fix ID '{}' in variable formula", id))?];
+                let b = f
+                    .try_borrow()
+                    .map_err(|_| err!("Fix {} in variable is busy", id))?;
+                b.vector(self, i)
+                    .ok_or_else(|| err!("Variable formula fix vector is accessed out-of-range"))?
             }
         }
     }
 
     fn global_vector(&self, kind: Provider, id: &str, col: Option<usize>) -> Result<Vec<f64>> {
         if col.is_some() {
-            bail!("Global arrays of {} {} are not available in lmp-rs", kind.word(), id);
+            bail!(
+                "Global arrays of {} {} are not available in lmp-rs",
+                kind.word(),
+                id
+            );
         }
         match kind {
             Provider::Compute => {
-                let c = &self.modify.computes[self.modify.find_compute(id).ok_or_else(|| err!("Invalid compute ID '{}' in variable formula", id))?];
+                let c = &self.modify.computes[self
+                    .modify
+                    .find_compute(id)
+                    .ok_or_else(|| err!("Invalid compute ID '{}' in variable formula", id))?];
                 if !self.update.first_run_done {
-                    bail!("Variable formula compute cannot be invoked before initialization by a run");
+                    bail!(
+                        "Variable formula compute cannot be invoked before initialization by a run"
+                    );
                 }
-                c.vector(self).ok_or_else(|| err!("Mismatched compute in variable formula"))?
+                c.vector(self)
+                    .ok_or_else(|| err!("Mismatched compute in variable formula"))?
             }
             Provider::Fix => {
-                let f = &self.modify.fixes[self.modify.find_fix(id).ok_or_else(|| err!("Invalid fix ID '{}' in variable formula", id))?];
-                let b = f.try_borrow().map_err(|_| err!("Fix {} in variable is busy", id))?;
+                let f = &self.modify.fixes[self
+                    .modify
+                    .find_fix(id)
+                    .ok_or_else(|| err!("Invalid fix ID '{}' in variable formula", id))?];
+                let b = f
+                    .try_borrow()
+                    .map_err(|_| err!("Fix {} in variable is busy", id))?;
                 let n = b.vector_len();
-                (1..=n).map(|i| b.vector(self, i).unwrap_or_else(|| Err(err!("Mismatched fix in variable formula")))).collect()
+                (1..=n)
+                    .map(|i| {
+                        b.vector(self, i)
+                            .unwrap_or_else(|| Err(err!("Mismatched fix in variable formula")))
+                    })
+                    .collect()
             }
         }
     }
@@ -387,7 +466,10 @@ impl Env for Lammps {
             "group" => self.groups.find(id).is_some(),
             "region" => self.find_region(id).is_some(),
             "dump" => self.output.dumps.iter().any(|d| d.id == id),
-            _ => bail!("Invalid is_defined() argument in variable formula: {}", category),
+            _ => bail!(
+                "Invalid is_defined() argument in variable formula: {}",
+                category
+            ),
         })
     }
 
@@ -397,23 +479,40 @@ impl Env for Lammps {
             "newton" => match name {
                 "pair" | "any" => self.newton_pair,
                 "bond" => true,
-                _ => bail!("Invalid is_active() argument in variable formula: newton {}", name),
+                _ => bail!(
+                    "Invalid is_active() argument in variable formula: newton {}",
+                    name
+                ),
             },
             "pair" => false,
             "comm_style" => name == "brick",
             "min_style" => false,
             "run_style" => name == "verlet",
             "atom_style" => name == "sphere" && self.atom.style.is_some(),
-            "pair_style" => self.pair.as_ref().map(|p| p.style_name == name).unwrap_or(false),
-            _ => bail!("Invalid is_active() argument in variable formula: {}", category),
+            "pair_style" => self
+                .pair
+                .as_ref()
+                .map(|p| p.style_name == name)
+                .unwrap_or(false),
+            _ => bail!(
+                "Invalid is_active() argument in variable formula: {}",
+                category
+            ),
         })
     }
 
     fn is_available(&self, category: &str, name: &str) -> Result<bool> {
         Ok(match category {
-            "command" => crate::commands::find(name).is_some() || crate::input::is_input_command(name),
-            "fix" => crate::modify::fix::FIX_STYLES.iter().any(|f| f.name == name),
-            "pair_style" => matches!(name, "granular" | "gran/hooke" | "gran/hooke/history" | "gran/hertz/history" | "zero"),
+            "command" => {
+                crate::commands::find(name).is_some() || crate::input::is_input_command(name)
+            }
+            "fix" => crate::modify::fix::FIX_STYLES
+                .iter()
+                .any(|f| f.name == name),
+            "pair_style" => matches!(
+                name,
+                "granular" | "gran/hooke" | "gran/hooke/history" | "gran/hertz/history" | "zero"
+            ),
             "feature" => false,
             _ => false,
         })

@@ -121,7 +121,12 @@ impl Lammps {
             reader: crate::input::reader::ScriptReader::new(),
             last_line: String::new(),
         };
-        lmp.vars.set_rng_factory(|seed| Box::new(MarsRng(crate::random::RanMars::new(seed as i64).unwrap_or_else(|_| crate::random::RanMars::new(1).expect("seed 1 is valid")))));
+        lmp.vars.set_rng_factory(|seed| {
+            Box::new(MarsRng(
+                crate::random::RanMars::new(seed as i64)
+                    .unwrap_or_else(|_| crate::random::RanMars::new(1).expect("seed 1 is valid")),
+            ))
+        });
         lmp.update.dt = units.dt;
         lmp.neighbor.skin = units.skin;
         lmp

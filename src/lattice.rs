@@ -14,7 +14,12 @@ pub struct Lattice {
 
 impl Default for Lattice {
     fn default() -> Self {
-        Lattice { style: "none".into(), spacing: [1.0; 3], basis: vec![], origin: [0.0; 3] }
+        Lattice {
+            style: "none".into(),
+            spacing: [1.0; 3],
+            basis: vec![],
+            origin: [0.0; 3],
+        }
     }
 }
 
@@ -31,12 +36,22 @@ impl Lattice {
             bail!("Illegal lattice command: scale must be > 0");
         }
         if style == "none" {
-            return Ok(Lattice { style: "none".into(), spacing: [scale; 3], basis: vec![], origin: [0.0; 3] });
+            return Ok(Lattice {
+                style: "none".into(),
+                spacing: [scale; 3],
+                basis: vec![],
+                origin: [0.0; 3],
+            });
         }
         let basis: Vec<[f64; 3]> = match style {
             "sc" => vec![[0.0, 0.0, 0.0]],
             "bcc" => vec![[0.0, 0.0, 0.0], [0.5, 0.5, 0.5]],
-            "fcc" => vec![[0.0, 0.0, 0.0], [0.5, 0.5, 0.0], [0.5, 0.0, 0.5], [0.0, 0.5, 0.5]],
+            "fcc" => vec![
+                [0.0, 0.0, 0.0],
+                [0.5, 0.5, 0.0],
+                [0.5, 0.0, 0.5],
+                [0.0, 0.5, 0.5],
+            ],
             "sq" if dimension == 2 => vec![[0.0, 0.0, 0.0]],
             "sq2" if dimension == 2 => vec![[0.0, 0.0, 0.0], [0.5, 0.5, 0.0]],
             _ => bail!("lattice style '{}' is not yet implemented in lmp-rs", style),
@@ -44,7 +59,12 @@ impl Lattice {
         if units_lj {
             bail!("lattice with units lj (reduced density) is not yet implemented in lmp-rs");
         }
-        let mut lat = Lattice { style: style.into(), spacing: [scale; 3], basis, origin: [0.0; 3] };
+        let mut lat = Lattice {
+            style: style.into(),
+            spacing: [scale; 3],
+            basis,
+            origin: [0.0; 3],
+        };
         let mut i = 2;
         while i < words.len() {
             match words[i].as_str() {

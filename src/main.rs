@@ -21,7 +21,10 @@ fn print_help() {
     println!("{}", names.join(" "));
     println!();
     println!("* Fix styles:");
-    let f: Vec<&str> = lmp_rs::modify::fix::FIX_STYLES.iter().map(|f| f.name).collect();
+    let f: Vec<&str> = lmp_rs::modify::fix::FIX_STYLES
+        .iter()
+        .map(|f| f.name)
+        .collect();
     println!("{}", f.join(" "));
     println!();
     println!("* Pair styles:\ngranular gran/hooke gran/hooke/history gran/hertz/history zero");
@@ -104,7 +107,10 @@ fn main() {
     lmp_rs::output::dump::close_all(&mut lmp);
     let code = match result {
         Ok(()) => {
-            lmp.console.println(&format!("Total wall time: {}", wall_time(start.elapsed().as_secs())));
+            lmp.console.println(&format!(
+                "Total wall time: {}",
+                wall_time(start.elapsed().as_secs())
+            ));
             0
         }
         Err(Stop::Quit(n)) => n,

@@ -7,11 +7,30 @@ use crate::{bail, err};
 
 #[derive(Debug, Clone)]
 pub enum Shape {
-    Block { lo: [f64; 3], hi: [f64; 3] },
-    Sphere { c: [f64; 3], r: f64 },
+    Block {
+        lo: [f64; 3],
+        hi: [f64; 3],
+    },
+    Sphere {
+        c: [f64; 3],
+        r: f64,
+    },
     /// axis 0/1/2; c1, c2 the other two coordinates (in axis order y,z / x,z / x,y).
-    Cylinder { axis: usize, c1: f64, c2: f64, r: f64, lo: f64, hi: f64 },
-    Prism { lo: [f64; 3], hi: [f64; 3], xy: f64, xz: f64, yz: f64 },
+    Cylinder {
+        axis: usize,
+        c1: f64,
+        c2: f64,
+        r: f64,
+        lo: f64,
+        hi: f64,
+    },
+    Prism {
+        lo: [f64; 3],
+        hi: [f64; 3],
+        xy: f64,
+        xz: f64,
+        yz: f64,
+    },
 }
 
 #[derive(Debug, Clone)]
@@ -34,7 +53,14 @@ impl Region {
                 let r2 = dx * dx + dy * dy + dz * dz;
                 r2 <= r * r
             }
-            Shape::Cylinder { axis, c1, c2, r, lo, hi } => {
+            Shape::Cylinder {
+                axis,
+                c1,
+                c2,
+                r,
+                lo,
+                hi,
+            } => {
                 let (a, b) = match axis {
                     0 => (x[1], x[2]),
                     1 => (x[0], x[2]),
@@ -71,7 +97,14 @@ impl Region {
                 [c[0] - r, c[1] - r, c[2] - r],
                 [c[0] + r, c[1] + r, c[2] + r],
             )),
-            Shape::Cylinder { axis, c1, c2, r, lo, hi } => {
+            Shape::Cylinder {
+                axis,
+                c1,
+                c2,
+                r,
+                lo,
+                hi,
+            } => {
                 let mut l = [0.0; 3];
                 let mut h = [0.0; 3];
                 let others: [usize; 2] = match axis {
@@ -115,7 +148,11 @@ fn bound(word: &str, dim: usize, is_lo: bool, ctx: &RegionCtx, scale: f64) -> Re
             if !ctx.box_exist {
                 bail!("Cannot use region INF or EDGE when box does not exist");
             }
-            Ok(if is_lo { ctx.boxlo[dim] } else { ctx.boxhi[dim] })
+            Ok(if is_lo {
+                ctx.boxlo[dim]
+            } else {
+                ctx.boxhi[dim]
+            })
         }
         _ => Ok(crate::args::numeric(word)? * scale),
     }
@@ -167,7 +204,10 @@ pub fn parse_region(id: &str, args: &[String], ctx: &RegionCtx) -> Result<Region
                 i += 2;
             }
             "open" | "move" | "rotate" => {
-                bail!("region keyword '{}' is not yet implemented in lmp-rs", args[i])
+                bail!(
+                    "region keyword '{}' is not yet implemented in lmp-rs",
+                    args[i]
+                )
             }
             w => bail!("Illegal region command: unknown keyword {}", w),
         }
@@ -184,7 +224,11 @@ pub fn parse_region(id: &str, args: &[String], ctx: &RegionCtx) -> Result<Region
             }
             for d in 0..3 {
                 if lo[d] > hi[d] {
-                    bail!("Illegal region block {}lo > {}hi", ['x', 'y', 'z'][d], ['x', 'y', 'z'][d]);
+                    bail!(
+                        "Illegal region block {}lo > {}hi",
+                        ['x', 'y', 'z'][d],
+                        ['x', 'y', 'z'][d]
+                    );
                 }
             }
             Shape::Block { lo, hi }
@@ -218,7 +262,14 @@ pub fn parse_region(id: &str, args: &[String], ctx: &RegionCtx) -> Result<Region
             let r = crate::args::numeric(&a[3])? * s1;
             let lo = bound(&a[4], axis, true, ctx, sc[axis])?;
             let hi = bound(&a[5], axis, false, ctx, sc[axis])?;
-            Shape::Cylinder { axis, c1, c2, r, lo, hi }
+            Shape::Cylinder {
+                axis,
+                c1,
+                c2,
+                r,
+                lo,
+                hi,
+            }
         }
         "prism" => {
             let mut lo = [0.0; 3];
@@ -234,5 +285,10 @@ pub fn parse_region(id: &str, args: &[String], ctx: &RegionCtx) -> Result<Region
         }
         _ => unreachable!("style checked above"),
     };
-    Ok(Region { id: id.to_string(), style: style.to_string(), shape, inside })
+    Ok(Region {
+        id: id.to_string(),
+        style: style.to_string(),
+        shape,
+        inside,
+    })
 }

@@ -21,7 +21,12 @@ struct Hooks {
 impl Hooks {
     fn new(lmp: &Lammps) -> Hooks {
         let pick = |bit: u32| -> Vec<FixRef> {
-            lmp.modify.fixes.iter().filter(|f| f.borrow().mask() & bit != 0).cloned().collect()
+            lmp.modify
+                .fixes
+                .iter()
+                .filter(|f| f.borrow().mask() & bit != 0)
+                .cloned()
+                .collect()
         };
         Hooks {
             initial: pick(modify::INITIAL_INTEGRATE),
@@ -68,7 +73,9 @@ pub fn parse_run(lmp: &Lammps, words: &[String]) -> Result<RunArgs> {
     let mut i = 1;
     while i < words.len() {
         let need = |k: usize| -> Result<&String> {
-            words.get(i + k).ok_or_else(|| err!("Illegal run {} command: missing argument", words[i]))
+            words
+                .get(i + k)
+                .ok_or_else(|| err!("Illegal run {} command: missing argument", words[i]))
         };
         match words[i].as_str() {
             "upto" => {
@@ -97,7 +104,11 @@ pub fn parse_run(lmp: &Lammps, words: &[String]) -> Result<RunArgs> {
                     bail!("Invalid run every argument: {}", m);
                 }
                 let cmds: Vec<String> = words[i + 2..].to_vec();
-                let cmds = if cmds.len() == 1 && cmds[0] == "NULL" { vec![] } else { cmds };
+                let cmds = if cmds.len() == 1 && cmds[0] == "NULL" {
+                    vec![]
+                } else {
+                    cmds
+                };
                 every = Some((m, cmds));
                 i = words.len();
             }
@@ -107,7 +118,11 @@ pub fn parse_run(lmp: &Lammps, words: &[String]) -> Result<RunArgs> {
     if upto {
         let target = n;
         if target < lmp.update.ntimestep {
-            bail!("Invalid run command upto value: {}. Must be >= {}", target, lmp.update.ntimestep);
+            bail!(
+                "Invalid run command upto value: {}. Must be >= {}",
+                target,
+                lmp.update.ntimestep
+            );
         }
         n = target - lmp.update.ntimestep;
     }
@@ -124,7 +139,14 @@ pub fn parse_run(lmp: &Lammps, words: &[String]) -> Result<RunArgs> {
             bail!("Run command stop value is before end of run");
         }
     }
-    Ok(RunArgs { nsteps: n, start, stop, pre, post, every })
+    Ok(RunArgs {
+        nsteps: n,
+        start,
+        stop,
+        pre,
+        post,
+        every,
+    })
 }
 
 /// Everything `init` does before a run: pair mixing and cutoffs, neighbor cutoff, fix init.
@@ -185,7 +207,11 @@ pub fn reneighbor(lmp: &mut Lammps, setup: bool) -> Result<()> {
     Ok(())
 }
 
-fn run_hook(list: &[FixRef], lmp: &mut Lammps, f: fn(&mut dyn modify::Fix, &mut Lammps) -> Result<()>) -> Result<()> {
+fn run_hook(
+    list: &[FixRef],
+    lmp: &mut Lammps,
+    f: fn(&mut dyn modify::Fix, &mut Lammps) -> Result<()>,
+) -> Result<()> {
     for fx in list {
         let mut b = fx.borrow_mut();
         f(&mut *b, lmp)?;
@@ -281,7 +307,11 @@ pub fn run_command(
     let mut nleft = ra.nsteps;
     let mut iter = 0;
     while nleft > 0 || iter == 0 {
-        let n = if nevery > 0 { nleft.min(nevery) } else { ra.nsteps };
+        let n = if nevery > 0 {
+            nleft.min(nevery)
+        } else {
+            ra.nsteps
+        };
         let u = &mut lmp.update;
         u.nsteps = n;
         u.firststep = u.ntimestep;
@@ -307,7 +337,11 @@ pub fn run_command(
         let u = &mut lmp.update;
         u.atime += (u.ntimestep - u.atimestep) as f64 * u.dt;
         u.atimestep = u.ntimestep;
-        let full = if nevery > 0 { ra.post || nleft <= n } else { ra.post };
+        let full = if nevery > 0 {
+            ra.post || nleft <= n
+        } else {
+            ra.post
+        };
         crate::output::finish(lmp, n, &timing, full)?;
         if nevery > 0 && !cmds.is_empty() {
             every_cb(lmp, &cmds)?;

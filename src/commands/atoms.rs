@@ -28,7 +28,10 @@ pub fn create_atoms(lmp: &mut Lammps, w: &[String]) -> Result<()> {
         s => bail!("Unknown create_atoms style {}", s),
     };
     if w.len() < kw_start {
-        bail!("Illegal create_atoms {} command: missing argument(s)", style);
+        bail!(
+            "Illegal create_atoms {} command: missing argument(s)",
+            style
+        );
     }
     // keywords
     let mut units_lattice = true;
@@ -37,7 +40,10 @@ pub fn create_atoms(lmp: &mut Lammps, w: &[String]) -> Result<()> {
     let mut maxtry: i64 = 1000;
     let mut i = kw_start;
     while i < w.len() {
-        let need = |k: usize| -> Result<&String> { w.get(i + k).ok_or_else(|| err!("Illegal create_atoms {} command: missing argument", w[i])) };
+        let need = |k: usize| -> Result<&String> {
+            w.get(i + k)
+                .ok_or_else(|| err!("Illegal create_atoms {} command: missing argument", w[i]))
+        };
         match w[i].as_str() {
             "units" => {
                 units_lattice = match need(1)?.as_str() {
@@ -72,8 +78,16 @@ pub fn create_atoms(lmp: &mut Lammps, w: &[String]) -> Result<()> {
     let mut tag = lmp.atom.max_tag();
     match style {
         "single" => {
-            let sc = if units_lattice { lmp.lattice.spacing } else { [1.0; 3] };
-            let mut x = [args::numeric(&rest[0])? * sc[0], args::numeric(&rest[1])? * sc[1], args::numeric(&rest[2])? * sc[2]];
+            let sc = if units_lattice {
+                lmp.lattice.spacing
+            } else {
+                [1.0; 3]
+            };
+            let mut x = [
+                args::numeric(&rest[0])? * sc[0],
+                args::numeric(&rest[1])? * sc[1],
+                args::numeric(&rest[2])? * sc[2],
+            ];
             let mut im = [0; 3];
             if remap {
                 lmp.domain.remap(&mut x, &mut im);
@@ -93,7 +107,11 @@ pub fn create_atoms(lmp: &mut Lammps, w: &[String]) -> Result<()> {
             let region = if rest[2] == "NULL" {
                 None
             } else {
-                Some(lmp.find_region(&rest[2]).ok_or_else(|| err!("Create_atoms region {} does not exist", rest[2]))?.clone())
+                Some(
+                    lmp.find_region(&rest[2])
+                        .ok_or_else(|| err!("Create_atoms region {} does not exist", rest[2]))?
+                        .clone(),
+                )
             };
             let mut rng = RanPark::new(seed as i32).map_err(|e| err!("{}", e))?;
             for _ in 0..30 {
@@ -156,12 +174,21 @@ pub fn create_atoms(lmp: &mut Lammps, w: &[String]) -> Result<()> {
                 }
             }
             if ninsert < n {
-                crate::warning!(lmp.console, "Only inserted {} particles out of {}", ninsert, n);
+                crate::warning!(
+                    lmp.console,
+                    "Only inserted {} particles out of {}",
+                    ninsert,
+                    n
+                );
             }
         }
         "box" | "region" => {
             let region = if style == "region" {
-                Some(lmp.find_region(&rest[0]).ok_or_else(|| err!("Create_atoms region {} does not exist", rest[0]))?.clone())
+                Some(
+                    lmp.find_region(&rest[0])
+                        .ok_or_else(|| err!("Create_atoms region {} does not exist", rest[0]))?
+                        .clone(),
+                )
             } else {
                 None
             };
@@ -193,9 +220,16 @@ pub fn create_atoms(lmp: &mut Lammps, w: &[String]) -> Result<()> {
                     for kx in ilo[0]..=ihi[0] {
                         for b in &lat.basis {
                             let x = [
-                                (kx as f64 + b[0]) * lat.spacing[0] + lat.origin[0] * lat.spacing[0],
-                                (ky as f64 + b[1]) * lat.spacing[1] + lat.origin[1] * lat.spacing[1],
-                                if lmp.domain.dimension == 2 { 0.0 } else { (kz as f64 + b[2]) * lat.spacing[2] + lat.origin[2] * lat.spacing[2] },
+                                (kx as f64 + b[0]) * lat.spacing[0]
+                                    + lat.origin[0] * lat.spacing[0],
+                                (ky as f64 + b[1]) * lat.spacing[1]
+                                    + lat.origin[1] * lat.spacing[1],
+                                if lmp.domain.dimension == 2 {
+                                    0.0
+                                } else {
+                                    (kz as f64 + b[2]) * lat.spacing[2]
+                                        + lat.origin[2] * lat.spacing[2]
+                                },
                             ];
                             if !lmp.domain.inside(&x) {
                                 continue;
@@ -237,14 +271,22 @@ fn select(lmp: &Lammps, style: &str, id: &str) -> Result<Vec<bool>> {
         }
         "type" => {
             let (lo, hi) = args::bounds(id, 1, a.ntypes as i64)?;
-            a.type_.iter().map(|&t| t as i64 >= lo && t as i64 <= hi).collect()
+            a.type_
+                .iter()
+                .map(|&t| t as i64 >= lo && t as i64 <= hi)
+                .collect()
         }
         "group" => {
-            let bit = lmp.groups.bit(id).map_err(|_| err!("Set command group ID {} does not exist", id))?;
+            let bit = lmp
+                .groups
+                .bit(id)
+                .map_err(|_| err!("Set command group ID {} does not exist", id))?;
             a.mask.iter().map(|&m| m & bit != 0).collect()
         }
         "region" => {
-            let r = lmp.find_region(id).ok_or_else(|| err!("Set region ID {} does not exist", id))?;
+            let r = lmp
+                .find_region(id)
+                .ok_or_else(|| err!("Set region ID {} does not exist", id))?;
             a.x.iter().map(|x| r.contains(x)).collect()
         }
         "mol" => bail!("set mol is not supported by lmp-rs (no molecules)"),
@@ -275,7 +317,11 @@ pub fn set(lmp: &mut Lammps, w: &[String]) -> Result<()> {
     let mut i = 2;
     while i < w.len() {
         let kw = w[i].clone();
-        let need = |k: usize| -> Result<String> { w.get(i + k).cloned().ok_or_else(|| err!("Illegal set {} command: missing argument", kw)) };
+        let need = |k: usize| -> Result<String> {
+            w.get(i + k)
+                .cloned()
+                .ok_or_else(|| err!("Illegal set {} command: missing argument", kw))
+        };
         let mut count = 0;
         let n = lmp.atom.nlocal();
         match kw.as_str() {
@@ -296,7 +342,11 @@ pub fn set(lmp: &mut Lammps, w: &[String]) -> Result<()> {
                 let t = args::inumeric(&need(1)?)?;
                 let frac = args::numeric(&need(2)?)?;
                 let seed = args::inumeric(&need(3)?)?;
-                if t <= 0 || t as usize > lmp.atom.ntypes || !(0.0..=1.0).contains(&frac) || seed <= 0 {
+                if t <= 0
+                    || t as usize > lmp.atom.ntypes
+                    || !(0.0..=1.0).contains(&frac)
+                    || seed <= 0
+                {
                     bail!("Invalid value in set command");
                 }
                 let mut rng = RanPark::new(1).map_err(|e| err!("{}", e))?;
@@ -410,7 +460,8 @@ pub fn set(lmp: &mut Lammps, w: &[String]) -> Result<()> {
             "type/ratio" | "type/subset" => bail!("set {} is not yet implemented in lmp-rs", kw),
             k => bail!("Unknown set command keyword: {}", k),
         }
-        lmp.console.println(&format!("  {} settings made for {}", count, kw));
+        lmp.console
+            .println(&format!("  {} settings made for {}", count, kw));
     }
     Ok(())
 }
@@ -423,7 +474,10 @@ pub fn velocity(lmp: &mut Lammps, w: &[String]) -> Result<()> {
     if w.len() < 2 {
         bail!("Illegal velocity command: missing argument(s)");
     }
-    let bit = lmp.groups.bit(&w[0]).map_err(|_| err!("Could not find velocity group ID {}", w[0]))?;
+    let bit = lmp
+        .groups
+        .bit(&w[0])
+        .map_err(|_| err!("Could not find velocity group ID {}", w[0]))?;
     let style = w[1].as_str();
     let nargs = match style {
         "create" => 2,
@@ -444,7 +498,9 @@ pub fn velocity(lmp: &mut Lammps, w: &[String]) -> Result<()> {
     let mut units_lattice = true;
     let mut i = 2 + nargs;
     while i < w.len() {
-        let v = w.get(i + 1).ok_or_else(|| err!("Illegal velocity command: missing value for {}", w[i]))?;
+        let v = w
+            .get(i + 1)
+            .ok_or_else(|| err!("Illegal velocity command: missing value for {}", w[i]))?;
         match w[i].as_str() {
             "dist" => {
                 dist_gauss = match v.as_str() {
@@ -478,7 +534,11 @@ pub fn velocity(lmp: &mut Lammps, w: &[String]) -> Result<()> {
     let in_group: Vec<bool> = lmp.atom.mask.iter().map(|&m| m & bit != 0).collect();
     match style {
         "set" => {
-            let sc = if units_lattice { lmp.lattice.spacing } else { [1.0; 3] };
+            let sc = if units_lattice {
+                lmp.lattice.spacing
+            } else {
+                [1.0; 3]
+            };
             for d in 0..3 {
                 let word = &w[2 + d];
                 if word == "NULL" {
@@ -616,7 +676,11 @@ fn zero_momentum(lmp: &mut Lammps, bit: u32) {
             }
         }
     }
-    let vcm = if mt > 0.0 { [p[0] / mt, p[1] / mt, p[2] / mt] } else { p };
+    let vcm = if mt > 0.0 {
+        [p[0] / mt, p[1] / mt, p[2] / mt]
+    } else {
+        p
+    };
     let a = &mut lmp.atom;
     for k in 0..a.nlocal() {
         if a.mask[k] & bit != 0 {
@@ -629,11 +693,15 @@ fn zero_momentum(lmp: &mut Lammps, bit: u32) {
 
 fn zero_rotation(lmp: &mut Lammps, bit: u32) {
     use crate::input::env::{Env, GroupFn};
-    let gname = lmp.groups.names[bit.trailing_zeros() as usize].clone().unwrap_or_default();
+    let gname = lmp.groups.names[bit.trailing_zeros() as usize]
+        .clone()
+        .unwrap_or_default();
     let cm = crate::modify::compute::xcm(lmp, bit, None);
     let mut w = [0.0; 3];
     for (d, dim) in ["x", "y", "z"].iter().enumerate() {
-        w[d] = lmp.group_function(GroupFn::Omega, &gname, Some(dim), None).unwrap_or(0.0);
+        w[d] = lmp
+            .group_function(GroupFn::Omega, &gname, Some(dim), None)
+            .unwrap_or(0.0);
     }
     let prd = lmp.domain.prd;
     let a = &mut lmp.atom;
@@ -665,11 +733,16 @@ pub fn delete_atoms(lmp: &mut Lammps, w: &[String]) -> Result<()> {
     let n = lmp.atom.nlocal();
     let (del, next): (Vec<bool>, usize) = match w[0].as_str() {
         "group" => {
-            let bit = lmp.groups.bit(&w[1]).map_err(|_| err!("Could not find delete_atoms group ID {}", w[1]))?;
+            let bit = lmp
+                .groups
+                .bit(&w[1])
+                .map_err(|_| err!("Could not find delete_atoms group ID {}", w[1]))?;
             (lmp.atom.mask.iter().map(|&m| m & bit != 0).collect(), 2)
         }
         "region" => {
-            let r = lmp.find_region(&w[1]).ok_or_else(|| err!("Could not find delete_atoms region ID {}", w[1]))?;
+            let r = lmp
+                .find_region(&w[1])
+                .ok_or_else(|| err!("Could not find delete_atoms region ID {}", w[1]))?;
             (lmp.atom.x.iter().map(|x| r.contains(x)).collect(), 2)
         }
         "overlap" => {
@@ -695,7 +768,11 @@ pub fn delete_atoms(lmp: &mut Lammps, w: &[String]) -> Result<()> {
                     if jj == ii || del[jj] || a.mask[jj] & b2 == 0 {
                         continue;
                     }
-                    let mut dx = [a.x[ii][0] - a.x[jj][0], a.x[ii][1] - a.x[jj][1], a.x[ii][2] - a.x[jj][2]];
+                    let mut dx = [
+                        a.x[ii][0] - a.x[jj][0],
+                        a.x[ii][1] - a.x[jj][1],
+                        a.x[ii][2] - a.x[jj][2],
+                    ];
                     lmp.domain.minimum_image(&mut dx);
                     let rsq = dx[0] * dx[0] + dx[1] * dx[1] + dx[2] * dx[2];
                     if rsq >= cut * cut {
@@ -718,7 +795,10 @@ pub fn delete_atoms(lmp: &mut Lammps, w: &[String]) -> Result<()> {
     while i < w.len() {
         match w[i].as_str() {
             "compress" => {
-                compress = args::logical(w.get(i + 1).ok_or_else(|| err!("Illegal delete_atoms compress command"))?)?;
+                compress = args::logical(
+                    w.get(i + 1)
+                        .ok_or_else(|| err!("Illegal delete_atoms compress command"))?,
+                )?;
                 i += 2;
             }
             k => bail!("Illegal delete_atoms command: unknown keyword {}", k),
@@ -732,7 +812,11 @@ pub fn delete_atoms(lmp: &mut Lammps, w: &[String]) -> Result<()> {
     lmp.atom.natoms_total = lmp.atom.nlocal() as u64;
     // neighbor history refers to local indices: force a fresh list at the next run
     lmp.neighbor.list = Default::default();
-    lmp.console.println(&format!("Deleted {} atoms, new total = {}", ndel, lmp.atom.nlocal()));
+    lmp.console.println(&format!(
+        "Deleted {} atoms, new total = {}",
+        ndel,
+        lmp.atom.nlocal()
+    ));
     Ok(())
 }
 
@@ -753,7 +837,11 @@ pub fn displace_atoms(lmp: &mut Lammps, w: &[String]) -> Result<()> {
             _ => bail!("Illegal displace_atoms units"),
         };
     }
-    let sc = if units_lattice { lmp.lattice.spacing } else { [1.0; 3] };
+    let sc = if units_lattice {
+        lmp.lattice.spacing
+    } else {
+        [1.0; 3]
+    };
     lmp.console.println("Displacing atoms ...");
     match w[1].as_str() {
         "move" => {
@@ -795,7 +883,11 @@ pub fn sort(lmp: &mut Lammps) {
     if n == 0 {
         return;
     }
-    let binsize = if a.sortbin > 0.0 { a.sortbin } else { 0.5 * lmp.neighbor.cutneighmax };
+    let binsize = if a.sortbin > 0.0 {
+        a.sortbin
+    } else {
+        0.5 * lmp.neighbor.cutneighmax
+    };
     if binsize == 0.0 {
         return;
     }

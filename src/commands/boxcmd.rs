@@ -33,7 +33,10 @@ pub fn create_box(lmp: &mut Lammps, w: &[String]) -> Result<()> {
     if n <= 0 {
         bail!("Illegal create_box number of atom types: {}", n);
     }
-    let r = lmp.find_region(&w[1]).ok_or_else(|| err!("Create_box region {} does not exist", w[1]))?.clone();
+    let r = lmp
+        .find_region(&w[1])
+        .ok_or_else(|| err!("Create_box region {} does not exist", w[1]))?
+        .clone();
     if w.len() > 2 {
         // extra/... keywords reserve bond types etc.; nothing to reserve for spheres
         let mut i = 2;
@@ -57,7 +60,9 @@ pub fn create_box(lmp: &mut Lammps, w: &[String]) -> Result<()> {
             lmp.domain.boxlo = lo;
             lmp.domain.boxhi = hi;
         }
-        Shape::Prism { .. } => bail!("triclinic boxes (region prism) are not yet implemented in lmp-rs"),
+        Shape::Prism { .. } => {
+            bail!("triclinic boxes (region prism) are not yet implemented in lmp-rs")
+        }
         _ => bail!("Create_box region does not support a bounding box"),
     }
     if lmp.domain.dimension == 2 && (lmp.domain.boxlo[2] >= 0.0 || lmp.domain.boxhi[2] <= 0.0) {
@@ -69,7 +74,8 @@ pub fn create_box(lmp: &mut Lammps, w: &[String]) -> Result<()> {
     lmp.domain.box_exist = true;
     lmp.atom.ntypes = n as usize;
     let t = box_text(lmp);
-    lmp.console.println(&format!("Created orthogonal box = {}", t));
+    lmp.console
+        .println(&format!("Created orthogonal box = {}", t));
     lmp.console.println("  1 by 1 by 1 MPI processor grid");
     Ok(())
 }
@@ -95,7 +101,10 @@ pub fn change_box(lmp: &mut Lammps, w: &[String]) -> Result<()> {
     lmp.console.println("Changing box ...");
     let mut i = 1;
     while i < w.len() {
-        let need = |k: usize| -> Result<&String> { w.get(i + k).ok_or_else(|| err!("Illegal change_box {} command: missing argument", w[i])) };
+        let need = |k: usize| -> Result<&String> {
+            w.get(i + k)
+                .ok_or_else(|| err!("Illegal change_box {} command: missing argument", w[i]))
+        };
         match w[i].as_str() {
             "x" | "y" | "z" => {
                 let d = (w[i].as_bytes()[0] - b'x') as usize;
@@ -125,10 +134,15 @@ pub fn change_box(lmp: &mut Lammps, w: &[String]) -> Result<()> {
                     bail!("Change_box produced an invalid box (lo >= hi) in {}", w[i]);
                 }
                 lmp.domain.set_global_box();
-                lmp.console.println(&format!("  orthogonal box = {}", box_text(lmp)));
+                lmp.console
+                    .println(&format!("  orthogonal box = {}", box_text(lmp)));
             }
             "boundary" => {
-                let b = [parse_boundary_arg(need(1)?)?, parse_boundary_arg(need(2)?)?, parse_boundary_arg(need(3)?)?];
+                let b = [
+                    parse_boundary_arg(need(1)?)?,
+                    parse_boundary_arg(need(2)?)?,
+                    parse_boundary_arg(need(3)?)?,
+                ];
                 for d in 0..3 {
                     if b[d][0] == crate::domain::Face::P && !lmp.domain.periodic[d] {
                         // becoming periodic: image flags restart at 0 in that dimension
@@ -163,7 +177,9 @@ pub fn change_box(lmp: &mut Lammps, w: &[String]) -> Result<()> {
                 bail!("change_box remap is not yet implemented in lmp-rs");
             }
             "units" => i += 2,
-            "ortho" | "triclinic" | "xy" | "xz" | "yz" | "set" => bail!("change_box {} is not yet implemented in lmp-rs", w[i]),
+            "ortho" | "triclinic" | "xy" | "xz" | "yz" | "set" => {
+                bail!("change_box {} is not yet implemented in lmp-rs", w[i])
+            }
             o => bail!("Illegal change_box command: unknown operation {}", o),
         }
     }

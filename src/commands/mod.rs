@@ -19,7 +19,11 @@ pub struct Command {
 
 macro_rules! cmd {
     ($n:expr, $f:expr, $s:expr) => {
-        Command { name: $n, run: $f, summary: $s }
+        Command {
+            name: $n,
+            run: $f,
+            summary: $s,
+        }
     };
 }
 
@@ -30,22 +34,42 @@ pub static COMMANDS: &[Command] = &[
     cmd!("boundary", setup::boundary, "boundary conditions per face"),
     cmd!("atom_style", setup::atom_style, "atom style (sphere)"),
     cmd!("atom_modify", setup::atom_modify, "atom map and sorting"),
-    cmd!("lattice", setup::lattice, "lattice for units lattice and create_atoms"),
+    cmd!(
+        "lattice",
+        setup::lattice,
+        "lattice for units lattice and create_atoms"
+    ),
     cmd!("region", setup::region, "define a region"),
-    cmd!("create_box", boxcmd::create_box, "create the simulation box"),
-    cmd!("change_box", boxcmd::change_box, "change box size and boundaries"),
+    cmd!(
+        "create_box",
+        boxcmd::create_box,
+        "create the simulation box"
+    ),
+    cmd!(
+        "change_box",
+        boxcmd::change_box,
+        "change box size and boundaries"
+    ),
     cmd!("create_atoms", atoms::create_atoms, "create atoms"),
     cmd!("set", atoms::set, "set per-atom properties"),
     cmd!("group", setup::group, "define atom groups"),
     cmd!("mass", setup::mass, "per-type mass (rejected for sphere)"),
     cmd!("velocity", atoms::velocity, "set velocities"),
     cmd!("timestep", setup::timestep, "timestep size"),
-    cmd!("reset_timestep", setup::reset_timestep, "reset the step counter"),
+    cmd!(
+        "reset_timestep",
+        setup::reset_timestep,
+        "reset the step counter"
+    ),
     cmd!("neighbor", setup::neighbor, "neighbor skin and style"),
     cmd!("neigh_modify", setup::neigh_modify, "neighbor list options"),
     cmd!("comm_modify", setup::comm_modify, "communication options"),
     cmd!("pair_style", crate::force::pair::pair_style, "pair style"),
-    cmd!("pair_coeff", crate::force::pair::pair_coeff, "pair coefficients"),
+    cmd!(
+        "pair_coeff",
+        crate::force::pair::pair_coeff,
+        "pair coefficients"
+    ),
     cmd!("fix", crate::modify::fix::fix_command, "define a fix"),
     cmd!("unfix", crate::modify::fix::unfix, "delete a fix"),
     cmd!("compute", setup::compute, "define a compute"),
@@ -54,7 +78,11 @@ pub static COMMANDS: &[Command] = &[
     cmd!("thermo_style", setup::thermo_style, "thermo columns"),
     cmd!("thermo_modify", setup::thermo_modify, "thermo options"),
     cmd!("dump", crate::output::dump::dump_command, "define a dump"),
-    cmd!("dump_modify", crate::output::dump::dump_modify, "dump options"),
+    cmd!(
+        "dump_modify",
+        crate::output::dump::dump_modify,
+        "dump options"
+    ),
     cmd!("undump", crate::output::dump::undump, "close a dump"),
     cmd!("delete_atoms", atoms::delete_atoms, "delete atoms"),
     cmd!("displace_atoms", atoms::displace_atoms, "move atoms"),

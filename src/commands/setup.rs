@@ -10,7 +10,10 @@ use crate::{args, bail, err};
 
 pub fn units(lmp: &mut Lammps, w: &[String]) -> Result<()> {
     if w.len() != 1 {
-        bail!("Illegal units command: expected 1 argument but found {}", w.len());
+        bail!(
+            "Illegal units command: expected 1 argument but found {}",
+            w.len()
+        );
     }
     if lmp.domain.box_exist {
         bail!("Units command after simulation box is defined");
@@ -51,9 +54,16 @@ pub fn boundary(lmp: &mut Lammps, w: &[String]) -> Result<()> {
         bail!("Boundary command after simulation box is defined");
     }
     if w.len() != 3 {
-        bail!("Illegal boundary command: expected 3 arguments but found {}", w.len());
+        bail!(
+            "Illegal boundary command: expected 3 arguments but found {}",
+            w.len()
+        );
     }
-    let b = [parse_boundary_arg(&w[0])?, parse_boundary_arg(&w[1])?, parse_boundary_arg(&w[2])?];
+    let b = [
+        parse_boundary_arg(&w[0])?,
+        parse_boundary_arg(&w[1])?,
+        parse_boundary_arg(&w[2])?,
+    ];
     lmp.domain.set_boundary(b);
     Ok(())
 }
@@ -106,7 +116,10 @@ pub fn atom_modify(lmp: &mut Lammps, w: &[String]) -> Result<()> {
                 i += 3;
             }
             "id" => {
-                if !args::logical(w.get(i + 1).ok_or_else(|| err!("Illegal atom_modify id command"))?)? {
+                if !args::logical(
+                    w.get(i + 1)
+                        .ok_or_else(|| err!("Illegal atom_modify id command"))?,
+                )? {
                     bail!("atom_modify id no is not supported by lmp-rs");
                 }
                 i += 2;
@@ -139,7 +152,11 @@ pub fn region(lmp: &mut Lammps, w: &[String]) -> Result<()> {
     }
     let id = &w[0];
     if w[1] == "delete" {
-        let k = lmp.regions.iter().position(|r| &r.id == id).ok_or_else(|| err!("Delete region {} does not exist", id))?;
+        let k = lmp
+            .regions
+            .iter()
+            .position(|r| &r.id == id)
+            .ok_or_else(|| err!("Delete region {} does not exist", id))?;
         lmp.regions.remove(k);
         return Ok(());
     }
@@ -195,7 +212,10 @@ pub fn reset_timestep(lmp: &mut Lammps, w: &[String]) -> Result<()> {
     for f in &lmp.modify.fixes {
         let b = f.borrow();
         if b.time_depend() {
-            bail!("Cannot reset timestep with time-dependent fix {} defined", b.base().style);
+            bail!(
+                "Cannot reset timestep with time-dependent fix {} defined",
+                b.base().style
+            );
         }
     }
     let mut time = None;
@@ -217,7 +237,10 @@ pub fn reset_timestep(lmp: &mut Lammps, w: &[String]) -> Result<()> {
 
 pub fn neighbor(lmp: &mut Lammps, w: &[String]) -> Result<()> {
     if w.len() != 2 {
-        bail!("Illegal neighbor command: expected 2 arguments but found {}", w.len());
+        bail!(
+            "Illegal neighbor command: expected 2 arguments but found {}",
+            w.len()
+        );
     }
     let skin = args::numeric(&w[0])?;
     if skin < 0.0 {
@@ -243,7 +266,8 @@ pub fn neigh_modify(lmp: &mut Lammps, w: &[String]) -> Result<()> {
     }
     while i < w.len() {
         let need = |k: usize| -> Result<&String> {
-            w.get(i + k).ok_or_else(|| err!("Illegal neigh_modify {} command: missing argument", w[i]))
+            w.get(i + k)
+                .ok_or_else(|| err!("Illegal neigh_modify {} command: missing argument", w[i]))
         };
         match w[i].as_str() {
             "every" => {
@@ -313,7 +337,10 @@ pub fn neigh_modify(lmp: &mut Lammps, w: &[String]) -> Result<()> {
                         n.ex_groups.clear();
                         i += 2;
                     }
-                    "molecule/intra" | "molecule/inter" => bail!("neigh_modify exclude {} is not supported by lmp-rs (no molecules)", what),
+                    "molecule/intra" | "molecule/inter" => bail!(
+                        "neigh_modify exclude {} is not supported by lmp-rs (no molecules)",
+                        what
+                    ),
                     _ => bail!("Illegal neigh_modify exclude command: {}", what),
                 }
             }
@@ -322,7 +349,9 @@ pub fn neigh_modify(lmp: &mut Lammps, w: &[String]) -> Result<()> {
                 let mut cols = vec![];
                 let mut seen = vec![false; ntypes as usize + 1];
                 for k in 0..nc {
-                    let spec = w.get(i + 2 + k).ok_or_else(|| err!("Illegal neigh_modify collection/type command"))?;
+                    let spec = w
+                        .get(i + 2 + k)
+                        .ok_or_else(|| err!("Illegal neigh_modify collection/type command"))?;
                     let mut types = vec![];
                     for part in spec.split(',') {
                         let (lo, hi) = args::bounds(part, 1, ntypes)?;
@@ -344,7 +373,9 @@ pub fn neigh_modify(lmp: &mut Lammps, w: &[String]) -> Result<()> {
                 let nc = args::inumeric(need(1)?)? as usize;
                 let mut b = vec![];
                 for k in 0..nc {
-                    b.push(args::numeric(w.get(i + 2 + k).ok_or_else(|| err!("Illegal neigh_modify collection/interval command"))?)?);
+                    b.push(args::numeric(w.get(i + 2 + k).ok_or_else(|| {
+                        err!("Illegal neigh_modify collection/interval command")
+                    })?)?);
                 }
                 n.collection_interval = Some(b);
                 n.collection_types = None;
@@ -360,7 +391,8 @@ pub fn comm_modify(lmp: &mut Lammps, w: &[String]) -> Result<()> {
     let mut i = 0;
     while i < w.len() {
         let need = |k: usize| -> Result<&String> {
-            w.get(i + k).ok_or_else(|| err!("Illegal comm_modify {} command: missing argument", w[i]))
+            w.get(i + k)
+                .ok_or_else(|| err!("Illegal comm_modify {} command: missing argument", w[i]))
         };
         match w[i].as_str() {
             "vel" => {
@@ -411,7 +443,10 @@ pub fn uncompute(lmp: &mut Lammps, w: &[String]) -> Result<()> {
     if w.len() != 1 {
         bail!("Illegal uncompute command");
     }
-    let k = lmp.modify.find_compute(&w[0]).ok_or_else(|| err!("Could not find compute ID {} to delete", w[0]))?;
+    let k = lmp
+        .modify
+        .find_compute(&w[0])
+        .ok_or_else(|| err!("Could not find compute ID {} to delete", w[0]))?;
     lmp.modify.computes.remove(k);
     Ok(())
 }
@@ -455,7 +490,10 @@ pub fn thermo_style(lmp: &mut Lammps, w: &[String]) -> Result<()> {
     let modified = lmp.output.thermo.modified;
     lmp.output.thermo.set_style(w)?;
     if modified {
-        crate::warning!(lmp.console, "New thermo_style command, previous thermo_modify settings will be lost");
+        crate::warning!(
+            lmp.console,
+            "New thermo_style command, previous thermo_modify settings will be lost"
+        );
     }
     Ok(())
 }
@@ -507,18 +545,28 @@ pub fn group(lmp: &mut Lammps, w: &[String]) -> Result<()> {
             if w.len() != 3 {
                 bail!("Illegal group region command");
             }
-            let r = lmp.find_region(&w[2]).ok_or_else(|| err!("Group region {} does not exist", w[2]))?;
+            let r = lmp
+                .find_region(&w[2])
+                .ok_or_else(|| err!("Group region {} does not exist", w[2]))?;
             a.x.iter().map(|x| r.contains(x)).collect()
         }
         "type" | "id" => {
             if w.len() < 3 {
                 bail!("Illegal group {} command", style);
             }
-            let vals: Vec<i64> = if style == "type" { a.type_.iter().map(|&t| t as i64).collect() } else { a.tag.clone() };
+            let vals: Vec<i64> = if style == "type" {
+                a.type_.iter().map(|&t| t as i64).collect()
+            } else {
+                a.tag.clone()
+            };
             let mut s = vec![false; n];
             if ["<", ">", "<=", ">=", "==", "!=", "<>"].contains(&w[2].as_str()) {
                 let v1 = args::inumeric(w.get(3).ok_or_else(|| err!("Illegal group command"))?)?;
-                let v2 = if w[2] == "<>" { args::inumeric(w.get(4).ok_or_else(|| err!("Illegal group command"))?)? } else { 0 };
+                let v2 = if w[2] == "<>" {
+                    args::inumeric(w.get(4).ok_or_else(|| err!("Illegal group command"))?)?
+                } else {
+                    0
+                };
                 for (k, &v) in vals.iter().enumerate() {
                     s[k] = match w[2].as_str() {
                         "<" => v < v1,
@@ -537,10 +585,18 @@ pub fn group(lmp: &mut Lammps, w: &[String]) -> Result<()> {
                         let p: Vec<&str> = spec.split(':').collect();
                         let lo = args::inumeric(p[0])?;
                         let hi = args::inumeric(p.get(1).copied().unwrap_or("0"))?;
-                        let st = if p.len() > 2 { args::inumeric(p[2])? } else { 1 };
+                        let st = if p.len() > 2 {
+                            args::inumeric(p[2])?
+                        } else {
+                            1
+                        };
                         (lo, hi, st.max(1))
                     } else if spec.contains('*') {
-                        let maxv = if style == "type" { lmp.atom.ntypes as i64 } else { lmp.atom.max_tag() };
+                        let maxv = if style == "type" {
+                            lmp.atom.ntypes as i64
+                        } else {
+                            lmp.atom.max_tag()
+                        };
                         let (lo, hi) = args::bounds(spec, 1, maxv.max(1))?;
                         (lo, hi, 1)
                     } else {
@@ -562,7 +618,11 @@ pub fn group(lmp: &mut Lammps, w: &[String]) -> Result<()> {
             }
             let mut bits = vec![];
             for gname in &w[2..] {
-                bits.push(lmp.groups.bit(gname).map_err(|_| err!("Group ID {} does not exist", gname))?);
+                bits.push(
+                    lmp.groups
+                        .bit(gname)
+                        .map_err(|_| err!("Group ID {} does not exist", gname))?,
+                );
             }
             a.mask
                 .iter()
@@ -574,8 +634,12 @@ pub fn group(lmp: &mut Lammps, w: &[String]) -> Result<()> {
                 .collect()
         }
         "variable" => {
-            let name = w.get(2).ok_or_else(|| err!("Illegal group variable command"))?;
-            let vals = lmp.vars.compute_atom(name.strip_prefix("v_").unwrap_or(name), &*lmp, None)?;
+            let name = w
+                .get(2)
+                .ok_or_else(|| err!("Illegal group variable command"))?;
+            let vals =
+                lmp.vars
+                    .compute_atom(name.strip_prefix("v_").unwrap_or(name), &*lmp, None)?;
             vals.iter().map(|&v| v != 0.0).collect()
         }
         "dynamic" | "static" => bail!("group {} is not yet implemented in lmp-rs", style),
@@ -593,6 +657,7 @@ pub fn group(lmp: &mut Lammps, w: &[String]) -> Result<()> {
         }
     }
     let count = a.mask.iter().filter(|&&m| m & bit != 0).count();
-    lmp.console.println(&format!("{} atoms in group {}", count, name));
+    lmp.console
+        .println(&format!("{} atoms in group {}", count, name));
     Ok(())
 }

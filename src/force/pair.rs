@@ -2,7 +2,9 @@
 //! `gran/hertz/history`, and `zero`. Parsing of `pair_style`/`pair_coeff`, init-time mixing
 //! and cutoffs (LAMMPS `init_one`), and the force loop over the neighbor list.
 use crate::error::Result;
-use crate::force::granular::{self, compute_contact, ContactInput, ContactKind, GranularModel, ModelSpec};
+use crate::force::granular::{
+    self, compute_contact, ContactInput, ContactKind, GranularModel, ModelSpec,
+};
 use crate::lammps::Lammps;
 use crate::{args, bail, err};
 
@@ -122,7 +124,10 @@ pub fn pair_coeff(lmp: &mut Lammps, words: &[String]) -> Result<()> {
         bail!("Pair_coeff command before simulation box is defined");
     }
     let ntypes = lmp.atom.ntypes;
-    let p = lmp.pair.as_mut().ok_or_else(|| err!("Pair_coeff command without a pair style"))?;
+    let p = lmp
+        .pair
+        .as_mut()
+        .ok_or_else(|| err!("Pair_coeff command without a pair style"))?;
     if words.len() < 2 {
         bail!("Incorrect args for pair coefficients");
     }
@@ -251,7 +256,9 @@ pub fn init(lmp: &mut Lammps) -> Result<()> {
                 || (maxrad_dyn[i] > 0.0 && maxrad_frz[j] > 0.0)
                 || (maxrad_frz[i] > 0.0 && maxrad_dyn[j] > 0.0)
             {
-                (maxrad_dyn[i] + maxrad_dyn[j]).max(maxrad_dyn[i] + maxrad_frz[j]).max(maxrad_frz[i] + maxrad_dyn[j])
+                (maxrad_dyn[i] + maxrad_dyn[j])
+                    .max(maxrad_dyn[i] + maxrad_frz[j])
+                    .max(maxrad_frz[i] + maxrad_dyn[j])
             } else {
                 let mut c: f64 = 0.0;
                 for t in 1..=nt {
@@ -321,7 +328,9 @@ pub fn compute(lmp: &mut Lammps, history_update: bool) -> Result<()> {
             }
             continue;
         }
-        let m = p.models[atom.type_[i] * nt1 + atom.type_[j]].as_ref().expect("models derived at init");
+        let m = p.models[atom.type_[i] * nt1 + atom.type_[j]]
+            .as_ref()
+            .expect("models derived at init");
         let mi = atom.rmass[i];
         let mj = atom.rmass[j];
         let mut meff = mi * mj / (mi + mj);

@@ -20,8 +20,21 @@ use crate::{bail, err};
 
 /// Commands handled here rather than in the command registry.
 pub const INPUT_COMMANDS: &[&str] = &[
-    "clear", "echo", "if", "include", "jump", "label", "log", "next", "partition", "print", "python",
-    "quit", "shell", "variable", "run",
+    "clear",
+    "echo",
+    "if",
+    "include",
+    "jump",
+    "label",
+    "log",
+    "next",
+    "partition",
+    "print",
+    "python",
+    "quit",
+    "shell",
+    "variable",
+    "run",
 ];
 
 pub fn is_input_command(name: &str) -> bool {
@@ -88,12 +101,20 @@ impl Lammps {
             }
             "label" => {
                 if args.len() != 1 {
-                    return Err(err!("Illegal label command: expected 1 argument but found {}", args.len()).into());
+                    return Err(err!(
+                        "Illegal label command: expected 1 argument but found {}",
+                        args.len()
+                    )
+                    .into());
                 }
             }
             "jump" => {
                 if args.is_empty() || args.len() > 2 {
-                    return Err(err!("Illegal jump command: expected 1 or 2 argument(s) but found {}", args.len()).into());
+                    return Err(err!(
+                        "Illegal jump command: expected 1 or 2 argument(s) but found {}",
+                        args.len()
+                    )
+                    .into());
                 }
                 if self.reader.take_skip_next_jump() {
                     return Ok(());
@@ -109,7 +130,11 @@ impl Lammps {
             }
             "include" => {
                 if args.len() != 1 {
-                    return Err(err!("Illegal include command: expected 1 argument but found {}", args.len()).into());
+                    return Err(err!(
+                        "Illegal include command: expected 1 argument but found {}",
+                        args.len()
+                    )
+                    .into());
                 }
                 self.reader.push_file(&args[0])?;
             }
@@ -134,7 +159,9 @@ impl Lammps {
             "if" => {
                 let cmds = {
                     let (vars, env) = (&self.vars, &*self);
-                    ifexpr::select_branch(args, |b| ifexpr::evaluate_boolean(&subst::substitute(b, vars, env, None)?))?
+                    ifexpr::select_branch(args, |b| {
+                        ifexpr::evaluate_boolean(&subst::substitute(b, vars, env, None)?)
+                    })?
                 };
                 for c in cmds {
                     self.console.echo(&c);
@@ -144,7 +171,11 @@ impl Lammps {
             "print" => self.print(args)?,
             "echo" => {
                 if args.len() != 1 {
-                    return Err(err!("Illegal echo command: expected 1 argument but found {}", args.len()).into());
+                    return Err(err!(
+                        "Illegal echo command: expected 1 argument but found {}",
+                        args.len()
+                    )
+                    .into());
                 }
                 let (s, l) = match args[0].as_str() {
                     "none" => (false, false),
@@ -158,7 +189,11 @@ impl Lammps {
             }
             "log" => {
                 if args.is_empty() || args.len() > 2 {
-                    return Err(err!("Illegal log command: expected 1 or 2 argument(s) but found {}", args.len()).into());
+                    return Err(err!(
+                        "Illegal log command: expected 1 or 2 argument(s) but found {}",
+                        args.len()
+                    )
+                    .into());
                 }
                 let append = match args.get(1).map(|s| s.as_str()) {
                     None => false,
@@ -171,7 +206,11 @@ impl Lammps {
             }
             "clear" => {
                 if !args.is_empty() {
-                    return Err(err!("Illegal clear command: unexpected arguments but found {}", args.len()).into());
+                    return Err(err!(
+                        "Illegal clear command: unexpected arguments but found {}",
+                        args.len()
+                    )
+                    .into());
                 }
                 self.clear();
             }
@@ -198,7 +237,9 @@ impl Lammps {
                         match lmp.one(c) {
                             Ok(()) => {}
                             Err(Stop::Error(e)) => return Err(e),
-                            Err(Stop::Quit(n)) => bail!("quit {} inside run every is not supported by lmp-rs", n),
+                            Err(Stop::Quit(n)) => {
+                                bail!("quit {} inside run every is not supported by lmp-rs", n)
+                            }
                         }
                     }
                     Ok(())
@@ -227,15 +268,19 @@ impl Lammps {
             let v = args.get(k + 1);
             match args[k].as_str() {
                 "file" | "append" => {
-                    let v = v.ok_or_else(|| err!("Illegal print {} command: missing argument", args[k]))?;
+                    let v = v.ok_or_else(|| {
+                        err!("Illegal print {} command: missing argument", args[k])
+                    })?;
                     file = Some((v.clone(), args[k] == "append"));
                 }
                 "screen" => {
-                    let v = v.ok_or_else(|| err!("Illegal print screen command: missing argument"))?;
+                    let v =
+                        v.ok_or_else(|| err!("Illegal print screen command: missing argument"))?;
                     screen = crate::args::logical(v)?;
                 }
                 "universe" => {
-                    let v = v.ok_or_else(|| err!("Illegal print universe command: missing argument"))?;
+                    let v =
+                        v.ok_or_else(|| err!("Illegal print universe command: missing argument"))?;
                     crate::args::logical(v)?;
                 }
                 w => bail!("Unknown print keyword: {}", w),
@@ -244,9 +289,15 @@ impl Lammps {
         }
         if let Some((path, append)) = file {
             use std::io::Write;
-            let f = std::fs::OpenOptions::new().write(true).create(true).append(append).truncate(!append).open(&path);
+            let f = std::fs::OpenOptions::new()
+                .write(true)
+                .create(true)
+                .append(append)
+                .truncate(!append)
+                .open(&path);
             let mut f = f.map_err(|e| crate::err_one!("Cannot open print file {}: {}", path, e))?;
-            writeln!(f, "{}", text).map_err(|e| crate::err_one!("Cannot write print file {}: {}", path, e))?;
+            writeln!(f, "{}", text)
+                .map_err(|e| crate::err_one!("Cannot write print file {}: {}", path, e))?;
         }
         if screen {
             self.console.screen(&text);

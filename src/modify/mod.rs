@@ -145,8 +145,13 @@ pub fn call_hook(
     bit: u32,
     f: fn(&mut dyn Fix, &mut Lammps) -> Result<()>,
 ) -> Result<()> {
-    let list: Vec<FixRef> =
-        lmp.modify.fixes.iter().filter(|x| x.borrow().mask() & bit != 0).cloned().collect();
+    let list: Vec<FixRef> = lmp
+        .modify
+        .fixes
+        .iter()
+        .filter(|x| x.borrow().mask() & bit != 0)
+        .cloned()
+        .collect();
     for fx in list {
         let mut b = fx.borrow_mut();
         f(&mut *b, lmp)?;

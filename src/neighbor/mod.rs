@@ -273,7 +273,11 @@ impl Neighbor {
             let rsq = dx * dx + dy * dy + dz * dz;
             let radsum = inp.radius[i] + inp.radius[j] + skin;
             if rsq <= radsum * radsum && rsq <= cutsq {
-                out.push(NeighPair { i: i as u32, j: j as u32, shift: s });
+                out.push(NeighPair {
+                    i: i as u32,
+                    j: j as u32,
+                    shift: s,
+                });
             }
         };
         if self.style == NeighStyle::Nsq || ent.len() < 64 {
@@ -298,7 +302,11 @@ impl Neighbor {
         for d in 0..3 {
             let len = hi[d] - lo[d];
             let k = (len / cut).floor();
-            nb[d] = if k.is_finite() && k >= 1.0 { (k as usize).min(1024) } else { 1 };
+            nb[d] = if k.is_finite() && k >= 1.0 {
+                (k as usize).min(1024)
+            } else {
+                1
+            };
             inv[d] = if len > 0.0 { nb[d] as f64 / len } else { 0.0 };
         }
         // Keep the grid no larger than a few bins per entry (sparse systems).

@@ -57,12 +57,20 @@ impl Dump {
 
     fn open(&mut self, ts: i64) -> Result<()> {
         let name = if self.file.contains('*') {
-            let s = if self.pad > 0 { format!("{:0w$}", ts, w = self.pad) } else { ts.to_string() };
+            let s = if self.pad > 0 {
+                format!("{:0w$}", ts, w = self.pad)
+            } else {
+                ts.to_string()
+            };
             self.file.replace('*', &s)
         } else {
             self.file.clone()
         };
-        let w = if self.append { DumpWriter::append(&name) } else { DumpWriter::create(&name) };
+        let w = if self.append {
+            DumpWriter::append(&name)
+        } else {
+            DumpWriter::create(&name)
+        };
         let mut w = w.map_err(|e| err_one_open(&name, e))?;
         w.header = self.header;
         w.elements = self.elements.clone();
@@ -104,14 +112,24 @@ pub fn dump_command(lmp: &mut Lammps, words: &[String]) -> Result<()> {
     if gz && !file.ends_with(".gz") {
         bail!("Dump {} output file must end in .gz", words[2]);
     }
-    if file.ends_with(".bin") || file.ends_with(".zst") || file.ends_with(".bz2") || file.ends_with(".xz") {
-        bail!("dump output format of {} is not yet implemented in lmp-rs", file);
+    if file.ends_with(".bin")
+        || file.ends_with(".zst")
+        || file.ends_with(".bz2")
+        || file.ends_with(".xz")
+    {
+        bail!(
+            "dump output format of {} is not yet implemented in lmp-rs",
+            file
+        );
     }
     if file.contains('%') {
         bail!("Dump file name with '%' (one file per processor) is not supported by lmp-rs");
     }
     let mut columns: Vec<String> = match style {
-        Style::Atom => ["id", "type", "xs", "ys", "zs"].iter().map(|s| s.to_string()).collect(),
+        Style::Atom => ["id", "type", "xs", "ys", "zs"]
+            .iter()
+            .map(|s| s.to_string())
+            .collect(),
         Style::Xyz => vec!["type".into(), "x".into(), "y".into(), "z".into()],
         Style::Custom | Style::Local => words[5..].to_vec(),
     };
@@ -128,7 +146,8 @@ pub fn dump_command(lmp: &mut Lammps, words: &[String]) -> Result<()> {
     for c in &columns {
         let inp = parse_atom_input(c);
         if let AtomInput::Attr(a) = &inp {
-            crate::modify::compute::atom_attr(lmp, a).map_err(|_| err!("Invalid attribute {} in dump {} command", a, words[2]))?;
+            crate::modify::compute::atom_attr(lmp, a)
+                .map_err(|_| err!("Invalid attribute {} in dump {} command", a, words[2]))?;
         }
         if let AtomInput::Compute(cid, _) = &inp {
             if lmp.modify.find_compute(cid).is_none() {
@@ -138,7 +157,10 @@ pub fn dump_command(lmp: &mut Lammps, words: &[String]) -> Result<()> {
         inputs.push(inp);
     }
     if style == Style::Atom {
-        columns = ["id", "type", "xs", "ys", "zs"].iter().map(|s| s.to_string()).collect();
+        columns = ["id", "type", "xs", "ys", "zs"]
+            .iter()
+            .map(|s| s.to_string())
+            .collect();
     }
     let d = Dump {
         id,
@@ -188,7 +210,8 @@ pub fn dump_modify(lmp: &mut Lammps, words: &[String]) -> Result<()> {
     let mut i = 0;
     while i < w.len() {
         let need = |k: usize| -> Result<&String> {
-            w.get(i + k).ok_or_else(|| err!("Illegal dump_modify {} command: missing argument", w[i]))
+            w.get(i + k)
+                .ok_or_else(|| err!("Illegal dump_modify {} command: missing argument", w[i]))
         };
         match w[i].as_str() {
             "sort" => {
@@ -234,8 +257,14 @@ pub fn dump_modify(lmp: &mut Lammps, words: &[String]) -> Result<()> {
                     }
                 }
                 // validate now
-                resolve_formats(&d.columns, d.fmt_line.as_deref(), d.fmt_int.as_deref(), d.fmt_float.as_deref(), &d.fmt_col)
-                    .map_err(|e| err!("{}", e))?;
+                resolve_formats(
+                    &d.columns,
+                    d.fmt_line.as_deref(),
+                    d.fmt_int.as_deref(),
+                    d.fmt_float.as_deref(),
+                    &d.fmt_col,
+                )
+                .map_err(|e| err!("{}", e))?;
                 i += 3;
             }
             "every" => {
@@ -310,7 +339,10 @@ pub fn dump_modify(lmp: &mut Lammps, words: &[String]) -> Result<()> {
                 d.elements = w[i + 1..i + 1 + ntypes].to_vec();
                 i += 1 + ntypes;
             }
-            k => bail!("dump_modify keyword '{}' is not yet implemented in lmp-rs", k),
+            k => bail!(
+                "dump_modify keyword '{}' is not yet implemented in lmp-rs",
+                k
+            ),
         }
     }
     // dump atom with scale/image options changes its columns
@@ -342,7 +374,8 @@ pub fn undump(lmp: &mut Lammps, words: &[String]) -> Result<()> {
         .ok_or_else(|| err!("Could not find undump ID {}", words[0]))?;
     let d = lmp.output.dumps.remove(k);
     if let Some(w) = d.writer {
-        w.finish().map_err(|e| err!("Error closing dump file: {}", e))?;
+        w.finish()
+            .map_err(|e| err!("Error closing dump file: {}", e))?;
     }
     Ok(())
 }
@@ -352,7 +385,9 @@ fn write_one(lmp: &mut Lammps, k: usize) -> Result<()> {
     let ts = lmp.update.ntimestep;
     let d = &lmp.output.dumps[k];
     let a = &lmp.atom;
-    let mut sel: Vec<usize> = (0..a.nlocal()).filter(|&i| a.mask[i] & d.groupbit != 0).collect();
+    let mut sel: Vec<usize> = (0..a.nlocal())
+        .filter(|&i| a.mask[i] & d.groupbit != 0)
+        .collect();
     let mut cols: Vec<Vec<f64>> = Vec::with_capacity(d.inputs.len());
     for inp in &d.inputs {
         cols.push(atom_input_values(lmp, inp)?);
@@ -363,7 +398,9 @@ fn write_one(lmp: &mut Lammps, k: usize) -> Result<()> {
         let c = (d.sort.unsigned_abs() - 1) as usize;
         let desc = d.sort < 0;
         sel.sort_by(|&p, &q| {
-            let o = cols[c][p].partial_cmp(&cols[c][q]).unwrap_or(std::cmp::Ordering::Equal);
+            let o = cols[c][p]
+                .partial_cmp(&cols[c][q])
+                .unwrap_or(std::cmp::Ordering::Equal);
             if desc {
                 o.reverse()
             } else {
@@ -380,7 +417,11 @@ fn write_one(lmp: &mut Lammps, k: usize) -> Result<()> {
     }
     let dom = &lmp.domain;
     let frame = Frame {
-        kind: if d.style == Style::Xyz { DumpKind::Xyz } else { DumpKind::Atom },
+        kind: if d.style == Style::Xyz {
+            DumpKind::Xyz
+        } else {
+            DumpKind::Atom
+        },
         timestep: ts,
         natoms: sel.len() as u64,
         boundary: Some(dom.boundary_string()),
@@ -393,25 +434,42 @@ fn write_one(lmp: &mut Lammps, k: usize) -> Result<()> {
         columns: d.header_columns(),
         values,
         strings: vec![],
-        units: if d.units && !d.wrote_units { Some(lmp.units.style.to_string()) } else { None },
-        time: if d.time { Some(lmp.update.time()) } else { None },
+        units: if d.units && !d.wrote_units {
+            Some(lmp.units.style.to_string())
+        } else {
+            None
+        },
+        time: if d.time {
+            Some(lmp.update.time())
+        } else {
+            None
+        },
         raw: None,
     };
-    let formats = resolve_formats(&d.columns, d.fmt_line.as_deref(), d.fmt_int.as_deref(), d.fmt_float.as_deref(), &d.fmt_col)
-        .map_err(|e| err!("{}", e))?;
+    let formats = resolve_formats(
+        &d.columns,
+        d.fmt_line.as_deref(),
+        d.fmt_int.as_deref(),
+        d.fmt_float.as_deref(),
+        &d.fmt_col,
+    )
+    .map_err(|e| err!("{}", e))?;
     let multi = d.file.contains('*');
     let dm = &mut lmp.output.dumps[k];
     if dm.writer.is_none() || multi {
         if let Some(w) = dm.writer.take() {
-            w.finish().map_err(|e| err!("Error closing dump file: {}", e))?;
+            w.finish()
+                .map_err(|e| err!("Error closing dump file: {}", e))?;
         }
         dm.open(ts)?;
         dm.wrote_units = false;
     }
     let w = dm.writer.as_mut().expect("opened above");
     w.formats = formats;
-    w.write_frame(&frame).map_err(|e| crate::err_one!("Error writing dump file {}: {}", dm.file, e))?;
-    w.flush().map_err(|e| crate::err_one!("Error writing dump file {}: {}", dm.file, e))?;
+    w.write_frame(&frame)
+        .map_err(|e| crate::err_one!("Error writing dump file {}: {}", dm.file, e))?;
+    w.flush()
+        .map_err(|e| crate::err_one!("Error writing dump file {}: {}", dm.file, e))?;
     if frame.units.is_some() {
         dm.wrote_units = true;
     }

@@ -46,14 +46,25 @@ pub fn keyword_value(lmp: &Lammps, kw: &str) -> Option<Result<Val>> {
     let u = &lmp.update;
     let natoms = lmp.atom.natoms();
     let norm = lmp.output.thermo.norm.unwrap_or(lmp.units.style == "lj");
-    let ext = |x: f64| if norm && natoms > 0 { x / natoms as f64 } else { x };
+    let ext = |x: f64| {
+        if norm && natoms > 0 {
+            x / natoms as f64
+        } else {
+            x
+        }
+    };
     let v = match kw {
         "step" => Val::I(u.ntimestep),
         "elapsed" => Val::I(u.ntimestep - u.firststep),
         "elaplong" => Val::I(u.ntimestep - u.beginstep),
         "dt" => Val::F(u.dt),
         "time" => Val::F(u.time()),
-        "cpu" => Val::F(lmp.output.run_start.map(|t| t.elapsed().as_secs_f64()).unwrap_or(0.0)),
+        "cpu" => Val::F(
+            lmp.output
+                .run_start
+                .map(|t| t.elapsed().as_secs_f64())
+                .unwrap_or(0.0),
+        ),
         "tpcpu" | "spcpu" | "cpuremain" | "timeremain" => Val::F(0.0),
         "part" => Val::I(0),
         "atoms" => Val::I(natoms as i64),
@@ -62,16 +73,24 @@ pub fn keyword_value(lmp: &Lammps, kw: &str) -> Option<Result<Val>> {
             let (t, dof) = crate::modify::compute::temperature(lmp, 1);
             Val::F(ext(t * (0.5 * dof * lmp.units.boltz)))
         }
-        "pe" | "evdwl" | "ecoul" | "epair" | "ebond" | "eangle" | "edihed" | "eimp" | "emol" | "elong" | "etail" | "ecouple" => Val::F(0.0),
+        "pe" | "evdwl" | "ecoul" | "epair" | "ebond" | "eangle" | "edihed" | "eimp" | "emol"
+        | "elong" | "etail" | "ecouple" => Val::F(0.0),
         "etotal" | "econserve" => {
             let (t, dof) = crate::modify::compute::temperature(lmp, 1);
             Val::F(ext(t * (0.5 * dof * lmp.units.boltz)))
         }
-        "enthalpy" => return Some(Err(err!("thermo keyword enthalpy is not yet implemented in lmp-rs"))),
+        "enthalpy" => {
+            return Some(Err(err!(
+                "thermo keyword enthalpy is not yet implemented in lmp-rs"
+            )))
+        }
         "press" => Val::F(crate::modify::compute::pressure(lmp)[0]),
         "pxx" | "pyy" | "pzz" | "pxy" | "pxz" | "pyz" => {
             let p = crate::modify::compute::pressure(lmp);
-            let k = ["", "pxx", "pyy", "pzz", "pxy", "pxz", "pyz"].iter().position(|s| *s == kw).unwrap_or(0);
+            let k = ["", "pxx", "pyy", "pzz", "pxy", "pxz", "pyz"]
+                .iter()
+                .position(|s| *s == kw)
+                .unwrap_or(0);
             Val::F(p[k])
         }
         "vol" => Val::F(d.volume()),
@@ -118,35 +137,60 @@ pub fn keyword_value(lmp: &Lammps, kw: &str) -> Option<Result<Val>> {
         _ => return None,
     };
     if !d.box_exist {
-        return Some(Err(err!("Variable evaluation before simulation box is defined")));
+        return Some(Err(err!(
+            "Variable evaluation before simulation box is defined"
+        )));
     }
     Some(Ok(v))
 }
 
 fn item_value(lmp: &Lammps, it: &Item) -> Result<Val> {
     match it {
-        Item::Keyword(kw) => keyword_value(lmp, kw).unwrap_or_else(|| Err(err!("Unknown thermo keyword {}", kw))),
+        Item::Keyword(kw) => {
+            keyword_value(lmp, kw).unwrap_or_else(|| Err(err!("Unknown thermo keyword {}", kw)))
+        }
         Item::Compute(id, idx) => {
-            let k = lmp.modify.find_compute(id).ok_or_else(|| err!("Could not find thermo compute with ID {}", id))?;
+            let k = lmp
+                .modify
+                .find_compute(id)
+                .ok_or_else(|| err!("Could not find thermo compute with ID {}", id))?;
             let c = lmp.modify.computes[k].clone();
             let v = match idx {
-                None => c.scalar(lmp).ok_or_else(|| err!("Thermo compute {} does not compute scalar", id))??,
+                None => c
+                    .scalar(lmp)
+                    .ok_or_else(|| err!("Thermo compute {} does not compute scalar", id))??,
                 Some(i) => {
-                    let v = c.vector(lmp).ok_or_else(|| err!("Thermo compute {} does not compute vector", id))??;
-                    *v.get(i - 1).ok_or_else(|| err!("Thermo compute vector is accessed out-of-range"))?
+                    let v = c
+                        .vector(lmp)
+                        .ok_or_else(|| err!("Thermo compute {} does not compute vector", id))??;
+                    *v.get(i - 1)
+                        .ok_or_else(|| err!("Thermo compute vector is accessed out-of-range"))?
                 }
             };
             let natoms = lmp.atom.natoms();
             let norm = lmp.output.thermo.norm.unwrap_or(lmp.units.style == "lj");
-            Ok(Val::F(if norm && idx.is_none() && c.extscalar() && natoms > 0 { v / natoms as f64 } else { v }))
+            Ok(Val::F(
+                if norm && idx.is_none() && c.extscalar() && natoms > 0 {
+                    v / natoms as f64
+                } else {
+                    v
+                },
+            ))
         }
         Item::Fix(id, idx) => {
-            let k = lmp.modify.find_fix(id).ok_or_else(|| err!("Could not find thermo fix ID {}", id))?;
+            let k = lmp
+                .modify
+                .find_fix(id)
+                .ok_or_else(|| err!("Could not find thermo fix ID {}", id))?;
             let f = lmp.modify.fixes[k].clone();
             let b = f.try_borrow().map_err(|_| err!("Fix {} is busy", id))?;
             let v = match idx {
-                None => b.scalar(lmp).ok_or_else(|| err!("Thermo fix {} does not compute scalar", id))??,
-                Some(i) => b.vector(lmp, *i).ok_or_else(|| err!("Thermo fix {} does not compute vector", id))??,
+                None => b
+                    .scalar(lmp)
+                    .ok_or_else(|| err!("Thermo fix {} does not compute scalar", id))??,
+                Some(i) => b
+                    .vector(lmp, *i)
+                    .ok_or_else(|| err!("Thermo fix {} does not compute vector", id))??,
             };
             Ok(Val::F(v))
         }
@@ -167,7 +211,11 @@ pub fn thermo_compute(lmp: &mut Lammps) -> Result<()> {
     for it in &items {
         vals.push(item_value(lmp, it)?);
     }
-    let cpu = lmp.output.run_start.map(|t| t.elapsed().as_secs_f64()).unwrap_or(0.0);
+    let cpu = lmp
+        .output
+        .run_start
+        .map(|t| t.elapsed().as_secs_f64())
+        .unwrap_or(0.0);
     thermo::row(lmp, &vals, cpu);
     lmp.output.last_thermo = lmp.update.ntimestep;
     Ok(())
@@ -209,7 +257,11 @@ pub fn setup(lmp: &mut Lammps) -> Result<()> {
     thermo::header(lmp);
     thermo_compute(lmp)?;
     let every = lmp.output.thermo.every;
-    lmp.output.next_thermo = if every > 0 { next_multiple(ts, every).min(last) } else { last };
+    lmp.output.next_thermo = if every > 0 {
+        next_multiple(ts, every).min(last)
+    } else {
+        last
+    };
     recompute_next(lmp);
     Ok(())
 }
@@ -230,7 +282,11 @@ pub fn write(lmp: &mut Lammps) -> Result<()> {
         thermo_compute(lmp)?;
         let every = lmp.output.thermo.every;
         let last = lmp.update.laststep;
-        lmp.output.next_thermo = if every > 0 { next_multiple(ts, every).min(last) } else { last };
+        lmp.output.next_thermo = if every > 0 {
+            next_multiple(ts, every).min(last)
+        } else {
+            last
+        };
     }
     recompute_next(lmp);
     Ok(())
@@ -253,19 +309,42 @@ pub fn finish(lmp: &mut Lammps, nsteps: i64, t: &crate::run::Timing, full: bool)
         return Ok(());
     }
     let pct = 100.0;
-    s.push_str(&format!("{:.1}% CPU use with 1 MPI tasks x 1 OpenMP threads\n\n", pct));
+    s.push_str(&format!(
+        "{:.1}% CPU use with 1 MPI tasks x 1 OpenMP threads\n\n",
+        pct
+    ));
     if t.total > 0.0 || nsteps >= 0 {
         s.push_str("MPI task timing breakdown:\n");
         s.push_str("Section |  min time  |  avg time  |  max time  |%varavg| %total\n");
         s.push_str("---------------------------------------------------------------\n");
         let other = (t.total - t.pair - t.neigh - t.comm - t.output - t.modify).max(0.0);
         let tot = if t.total > 0.0 { t.total } else { 1.0 };
-        for (name, v) in [("Pair", t.pair), ("Neigh", t.neigh), ("Comm", t.comm), ("Output", t.output), ("Modify", t.modify)] {
-            let g = crate::fmt::sprintf("%-10.5g", &[crate::fmt::CArg::Float(v)]).unwrap_or_default();
-            s.push_str(&format!("{:<8}| {} | {} | {} |{:6.1} |{:6.2}\n", name, g, g, g, 0.0, v / tot * 100.0));
+        for (name, v) in [
+            ("Pair", t.pair),
+            ("Neigh", t.neigh),
+            ("Comm", t.comm),
+            ("Output", t.output),
+            ("Modify", t.modify),
+        ] {
+            let g =
+                crate::fmt::sprintf("%-10.5g", &[crate::fmt::CArg::Float(v)]).unwrap_or_default();
+            s.push_str(&format!(
+                "{:<8}| {} | {} | {} |{:6.1} |{:6.2}\n",
+                name,
+                g,
+                g,
+                g,
+                0.0,
+                v / tot * 100.0
+            ));
         }
-        let g = crate::fmt::sprintf("%-10.5g", &[crate::fmt::CArg::Float(other)]).unwrap_or_default();
-        s.push_str(&format!("Other   |            | {} |            |       |{:6.2}\n\n", g, other / tot * 100.0));
+        let g =
+            crate::fmt::sprintf("%-10.5g", &[crate::fmt::CArg::Float(other)]).unwrap_or_default();
+        s.push_str(&format!(
+            "Other   |            | {} |            |       |{:6.2}\n\n",
+            g,
+            other / tot * 100.0
+        ));
     }
     let nlocal = lmp.atom.nlocal();
     let npairs = lmp.neighbor.list.pairs.len();
@@ -285,8 +364,15 @@ pub fn finish(lmp: &mut Lammps, nsteps: i64, t: &crate::run::Timing, full: bool)
     s.push_str(&hist("Neighs:", npairs as f64));
     s.push('\n');
     s.push_str(&format!("Total # of neighbors = {}\n", npairs));
-    let ave = if nlocal > 0 { npairs as f64 / nlocal as f64 } else { 0.0 };
-    s.push_str(&format!("Ave neighs/atom = {}\n", crate::fmt::fmt_g(ave, 8)));
+    let ave = if nlocal > 0 {
+        npairs as f64 / nlocal as f64
+    } else {
+        0.0
+    };
+    s.push_str(&format!(
+        "Ave neighs/atom = {}\n",
+        crate::fmt::fmt_g(ave, 8)
+    ));
     s.push_str(&format!("Neighbor list builds = {}\n", lmp.neighbor.ncalls));
     s.push_str(&format!("Dangerous builds = {}\n", lmp.neighbor.ndanger));
     lmp.console.print(&s);

@@ -48,8 +48,17 @@ pub enum Lost {
 }
 
 const INT_KEYWORDS: &[&str] = &[
-    "step", "elapsed", "elaplong", "part", "atoms", "bonds", "angles", "dihedrals", "impropers",
-    "nbuild", "ndanger",
+    "step",
+    "elapsed",
+    "elaplong",
+    "part",
+    "atoms",
+    "bonds",
+    "angles",
+    "dihedrals",
+    "impropers",
+    "nbuild",
+    "ndanger",
 ];
 
 pub fn header_name(kw: &str) -> String {
@@ -175,15 +184,24 @@ impl Thermo {
     pub fn set_style(&mut self, words: &[String]) -> Result<()> {
         let style = words.first().map(|s| s.as_str()).unwrap_or("");
         let kws: Vec<String> = match style {
-            "one" => ["step", "temp", "epair", "emol", "etotal", "press"].iter().map(|s| s.to_string()).collect(),
-            "multi" => ["etotal", "ke", "temp", "pe", "ebond", "eangle", "edihed", "eimp", "evdwl", "ecoul", "elong", "press"]
+            "one" => ["step", "temp", "epair", "emol", "etotal", "press"]
                 .iter()
                 .map(|s| s.to_string())
                 .collect(),
-            "yaml" => ["step", "temp", "ke", "pe", "ebond", "eangle", "edihed", "eimp", "evdwl", "ecoul", "elong", "press"]
-                .iter()
-                .map(|s| s.to_string())
-                .collect(),
+            "multi" => [
+                "etotal", "ke", "temp", "pe", "ebond", "eangle", "edihed", "eimp", "evdwl",
+                "ecoul", "elong", "press",
+            ]
+            .iter()
+            .map(|s| s.to_string())
+            .collect(),
+            "yaml" => [
+                "step", "temp", "ke", "pe", "ebond", "eangle", "edihed", "eimp", "evdwl", "ecoul",
+                "elong", "press",
+            ]
+            .iter()
+            .map(|s| s.to_string())
+            .collect(),
             "custom" => {
                 if words.len() < 2 {
                     bail!("Illegal thermo_style custom command");
@@ -236,7 +254,9 @@ impl Thermo {
         }
         while i < words.len() {
             let need = |k: usize| -> Result<&String> {
-                words.get(i + k).ok_or_else(|| err!("Illegal thermo_modify command: missing argument"))
+                words
+                    .get(i + k)
+                    .ok_or_else(|| err!("Illegal thermo_modify command: missing argument"))
             };
             match words[i].as_str() {
                 "norm" => {
@@ -282,10 +302,15 @@ impl Thermo {
                     let f = need(2)?.clone();
                     match what.as_str() {
                         "line" => {
-                            self.format_line = Some(CFormat::split_line(&f).map_err(|e| err!("{}", e))?)
+                            self.format_line =
+                                Some(CFormat::split_line(&f).map_err(|e| err!("{}", e))?)
                         }
-                        "int" => self.format_int = Some(CFormat::parse(&f).map_err(|e| err!("{}", e))?),
-                        "float" => self.format_float = Some(CFormat::parse(&f).map_err(|e| err!("{}", e))?),
+                        "int" => {
+                            self.format_int = Some(CFormat::parse(&f).map_err(|e| err!("{}", e))?)
+                        }
+                        "float" => {
+                            self.format_float = Some(CFormat::parse(&f).map_err(|e| err!("{}", e))?)
+                        }
                         n => {
                             let col = args::inumeric(n)?;
                             if col < 1 || col as usize > self.items.len() {
@@ -349,9 +374,16 @@ pub fn row(lmp: &mut Lammps, vals: &[Val], cpu: f64) {
     let mut s = String::new();
     match t.line {
         LineStyle::One => {
-            let user = t.format_line.is_some() || t.format_int.is_some() || t.format_float.is_some() || !t.format_col.is_empty();
+            let user = t.format_line.is_some()
+                || t.format_int.is_some()
+                || t.format_float.is_some()
+                || !t.format_col.is_empty();
             for (k, v) in vals.iter().enumerate() {
-                let col = t.format_col.iter().find(|(c, _)| *c == k + 1).map(|(_, f)| f);
+                let col = t
+                    .format_col
+                    .iter()
+                    .find(|(c, _)| *c == k + 1)
+                    .map(|(_, f)| f);
                 let line = t.format_line.as_ref().and_then(|l| l.get(k));
                 let typed = match v {
                     Val::I(_) => t.format_int.as_ref(),

@@ -20,7 +20,11 @@ pub fn temperature(lmp: &Lammps, groupbit: u32) -> (f64, f64) {
     }
     let dim = lmp.domain.dimension as f64;
     let dof = dim * count as f64 - dim;
-    let tfactor = if dof > 0.0 { lmp.units.mvv2e / (dof * lmp.units.boltz) } else { 0.0 };
+    let tfactor = if dof > 0.0 {
+        lmp.units.mvv2e / (dof * lmp.units.boltz)
+    } else {
+        0.0
+    };
     (t * tfactor, dof)
 }
 
@@ -116,7 +120,10 @@ impl Compute for ERotateSphere {
         for i in 0..a.nlocal() {
             if a.mask[i] & self.0.groupbit != 0 {
                 let w = a.omega[i];
-                e += (w[0] * w[0] + w[1] * w[1] + w[2] * w[2]) * a.radius[i] * a.radius[i] * a.rmass[i];
+                e += (w[0] * w[0] + w[1] * w[1] + w[2] * w[2])
+                    * a.radius[i]
+                    * a.radius[i]
+                    * a.rmass[i];
             }
         }
         Some(Ok(e * (0.5 * lmp.units.mvv2e * 0.4)))
@@ -270,11 +277,15 @@ pub fn atom_attr(lmp: &Lammps, name: &str) -> Result<Vec<f64>> {
         "z" => col3(&a.x, 2),
         "xu" | "yu" | "zu" => {
             let k = (name.as_bytes()[0] - b'x') as usize;
-            (0..n).map(|i| a.x[i][k] + a.image[i][k] as f64 * d.prd[k]).collect()
+            (0..n)
+                .map(|i| a.x[i][k] + a.image[i][k] as f64 * d.prd[k])
+                .collect()
         }
         "xs" | "ys" | "zs" => {
             let k = (name.as_bytes()[0] - b'x') as usize;
-            (0..n).map(|i| (a.x[i][k] - d.boxlo[k]) / d.prd[k]).collect()
+            (0..n)
+                .map(|i| (a.x[i][k] - d.boxlo[k]) / d.prd[k])
+                .collect()
         }
         "ix" | "iy" | "iz" => {
             let k = (name.as_bytes()[1] - b'x') as usize;
@@ -303,15 +314,23 @@ pub fn atom_input_values(lmp: &Lammps, inp: &AtomInput) -> Result<Vec<f64>> {
     match inp {
         AtomInput::Attr(a) => atom_attr(lmp, a),
         AtomInput::Compute(id, col) => {
-            let k = lmp.modify.find_compute(id).ok_or_else(|| err!("Compute ID {} does not exist", id))?;
+            let k = lmp
+                .modify
+                .find_compute(id)
+                .ok_or_else(|| err!("Compute ID {} does not exist", id))?;
             let c = lmp.modify.computes[k].clone();
-            c.peratom(lmp, *col).ok_or_else(|| err!("Compute {} does not calculate per-atom values", id))?
+            c.peratom(lmp, *col)
+                .ok_or_else(|| err!("Compute {} does not calculate per-atom values", id))?
         }
         AtomInput::Fix(id, col) => {
-            let k = lmp.modify.find_fix(id).ok_or_else(|| err!("Fix ID {} does not exist", id))?;
+            let k = lmp
+                .modify
+                .find_fix(id)
+                .ok_or_else(|| err!("Fix ID {} does not exist", id))?;
             let f = lmp.modify.fixes[k].clone();
             let b = f.try_borrow().map_err(|_| err!("Fix {} is busy", id))?;
-            b.peratom(lmp, *col).ok_or_else(|| err!("Fix {} does not calculate per-atom values", id))?
+            b.peratom(lmp, *col)
+                .ok_or_else(|| err!("Fix {} does not calculate per-atom values", id))?
         }
         AtomInput::Var(name) => crate::env::atom_variable(lmp, name),
     }
@@ -343,7 +362,10 @@ impl Compute for Reduce {
         &self.base.style
     }
     fn extscalar(&self) -> bool {
-        matches!(self.mode, ReduceMode::Sum | ReduceMode::SumSq | ReduceMode::SumAbs)
+        matches!(
+            self.mode,
+            ReduceMode::Sum | ReduceMode::SumSq | ReduceMode::SumAbs
+        )
     }
     fn scalar(&self, lmp: &Lammps) -> Option<Result<f64>> {
         if self.inputs.len() != 1 {
@@ -355,7 +377,12 @@ impl Compute for Reduce {
         if self.inputs.len() < 2 {
             return None;
         }
-        Some(self.inputs.iter().map(|i| self.reduce_one(lmp, i)).collect())
+        Some(
+            self.inputs
+                .iter()
+                .map(|i| self.reduce_one(lmp, i))
+                .collect(),
+        )
     }
 }
 
@@ -383,7 +410,10 @@ impl Reduce {
                 ReduceMode::Max => acc = acc.max(v),
             }
         }
-        if matches!(self.mode, ReduceMode::Ave | ReduceMode::AveSq | ReduceMode::AveAbs) {
+        if matches!(
+            self.mode,
+            ReduceMode::Ave | ReduceMode::AveSq | ReduceMode::AveAbs
+        ) {
             if count > 0 {
                 acc /= count as f64;
             } else {
@@ -446,7 +476,11 @@ pub fn create(lmp: &Lammps, words: &[String]) -> Result<std::rc::Rc<dyn Compute>
     }
     let groupbit = lmp.groups.bit(&words[1])?;
     let style = words[2].clone();
-    let base = Base { id, style: style.clone(), groupbit };
+    let base = Base {
+        id,
+        style: style.clone(),
+        groupbit,
+    };
     let rest = &words[3..];
     Ok(match style.as_str() {
         "ke" => std::rc::Rc::new(Ke(base)),
@@ -477,7 +511,10 @@ pub fn create(lmp: &Lammps, words: &[String]) -> Result<std::rc::Rc<dyn Compute>
             let mut inputs = vec![];
             for w in &rest[1..] {
                 if w == "replace" || w == "inputs" {
-                    bail!("compute reduce keyword {} is not yet implemented in lmp-rs", w);
+                    bail!(
+                        "compute reduce keyword {} is not yet implemented in lmp-rs",
+                        w
+                    );
                 }
                 inputs.push(parse_atom_input(w));
             }
@@ -488,9 +525,13 @@ pub fn create(lmp: &Lammps, words: &[String]) -> Result<std::rc::Rc<dyn Compute>
                 bail!("Illegal compute property/atom command: missing argument(s)");
             }
             for w in rest {
-                atom_attr(lmp, w).map_err(|_| err!("Compute property/atom {} is not available", w))?;
+                atom_attr(lmp, w)
+                    .map_err(|_| err!("Compute property/atom {} is not available", w))?;
             }
-            std::rc::Rc::new(PropertyAtom { base, inputs: rest.to_vec() })
+            std::rc::Rc::new(PropertyAtom {
+                base,
+                inputs: rest.to_vec(),
+            })
         }
         s => bail!("Unrecognized compute style '{}'", s),
     })

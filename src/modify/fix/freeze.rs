@@ -1,9 +1,9 @@
 //! `fix freeze`: zero force and torque of the group at post_force (and setup); the group
 //! counts as infinitely heavy in pair granular (spec granular.md §10).
+use crate::bail;
 use crate::error::Result;
 use crate::lammps::Lammps;
 use crate::modify::{Fix, FixBase, POST_FORCE};
-use crate::bail;
 
 pub struct Freeze {
     base: FixBase,
@@ -15,11 +15,19 @@ impl Freeze {
         if !args.is_empty() {
             bail!("Illegal fix freeze command: unexpected argument(s)");
         }
-        let others = lmp.modify.fixes.iter().filter(|f| f.borrow().is_freeze() && f.borrow().base().id != base.id).count();
+        let others = lmp
+            .modify
+            .fixes
+            .iter()
+            .filter(|f| f.borrow().is_freeze() && f.borrow().base().id != base.id)
+            .count();
         if others > 0 {
             bail!("More than one fix freeze");
         }
-        Ok(Freeze { base, foriginal: [0.0; 3] })
+        Ok(Freeze {
+            base,
+            foriginal: [0.0; 3],
+        })
     }
 }
 

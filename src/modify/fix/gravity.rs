@@ -58,7 +58,13 @@ impl Gravity {
             }
             bail!("Illegal fix gravity command: {}", w);
         }
-        Ok(Gravity { base, mag, style, p, egrav: 0.0 })
+        Ok(Gravity {
+            base,
+            mag,
+            style,
+            p,
+            egrav: 0.0,
+        })
     }
 
     fn value(lmp: &Lammps, n: &Num) -> Result<f64> {
@@ -94,7 +100,11 @@ impl Gravity {
                 if dim3 {
                     let phi = phi * deg2rad;
                     let theta = theta * deg2rad;
-                    (theta.sin() * phi.cos(), theta.sin() * phi.sin(), theta.cos())
+                    (
+                        theta.sin() * phi.cos(),
+                        theta.sin() * phi.sin(),
+                        theta.cos(),
+                    )
                 } else {
                     let theta = theta * deg2rad;
                     (theta.sin(), theta.cos(), 0.0)

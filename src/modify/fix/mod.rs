@@ -3,10 +3,10 @@ pub mod freeze;
 pub mod gravity;
 pub mod nve_sphere;
 
+use crate::bail;
 use crate::error::Result;
 use crate::lammps::Lammps;
 use crate::modify::{Fix, FixBase};
-use crate::bail;
 
 type Ctor = fn(&mut Lammps, FixBase, &[String]) -> Result<Box<dyn FixCreate>>;
 
@@ -17,22 +17,36 @@ impl<T: Fix> FixCreate for T {}
 pub struct FixStyle {
     pub name: &'static str,
     pub summary: &'static str,
-    pub create: fn(&mut Lammps, FixBase, &[String]) -> Result<std::rc::Rc<std::cell::RefCell<dyn Fix>>>,
+    pub create:
+        fn(&mut Lammps, FixBase, &[String]) -> Result<std::rc::Rc<std::cell::RefCell<dyn Fix>>>,
 }
 
 macro_rules! ctor {
     ($t:ty) => {
         |lmp, base, args| {
             let f = <$t>::new(lmp, base, args)?;
-            Ok(std::rc::Rc::new(std::cell::RefCell::new(f)) as std::rc::Rc<std::cell::RefCell<dyn Fix>>)
+            Ok(std::rc::Rc::new(std::cell::RefCell::new(f))
+                as std::rc::Rc<std::cell::RefCell<dyn Fix>>)
         }
     };
 }
 
 pub static FIX_STYLES: &[FixStyle] = &[
-    FixStyle { name: "nve/sphere", summary: "velocity-Verlet for finite-size spheres", create: ctor!(nve_sphere::NveSphere) },
-    FixStyle { name: "freeze", summary: "zero force and torque; frozen for pair granular", create: ctor!(freeze::Freeze) },
-    FixStyle { name: "gravity", summary: "gravitational acceleration", create: ctor!(gravity::Gravity) },
+    FixStyle {
+        name: "nve/sphere",
+        summary: "velocity-Verlet for finite-size spheres",
+        create: ctor!(nve_sphere::NveSphere),
+    },
+    FixStyle {
+        name: "freeze",
+        summary: "zero force and torque; frozen for pair granular",
+        create: ctor!(freeze::Freeze),
+    },
+    FixStyle {
+        name: "gravity",
+        summary: "gravitational acceleration",
+        create: ctor!(gravity::Gravity),
+    },
 ];
 
 /// `fix ID group style args`.
@@ -50,7 +64,12 @@ pub fn fix_command(lmp: &mut Lammps, words: &[String]) -> Result<()> {
     let Some(fs) = FIX_STYLES.iter().find(|f| f.name == style) else {
         bail!("Unrecognized fix style '{}'", style);
     };
-    let base = FixBase { id: id.clone(), style: style.to_string(), group, groupbit };
+    let base = FixBase {
+        id: id.clone(),
+        style: style.to_string(),
+        group,
+        groupbit,
+    };
     let existing = lmp.modify.find_fix(&id);
     if let Some(k) = existing {
         if lmp.modify.fixes[k].borrow().base().style != style {

@@ -1,8 +1,8 @@
 //! `fix nve/sphere [disc]`: velocity-Verlet for x, v and ω of spheres (spec granular.md §9).
+use crate::bail;
 use crate::error::Result;
 use crate::lammps::Lammps;
 use crate::modify::{Fix, FixBase, FINAL_INTEGRATE, INITIAL_INTEGRATE};
-use crate::{bail};
 
 pub struct NveSphere {
     base: FixBase,
@@ -22,7 +22,9 @@ impl NveSphere {
                     inertia = 0.5;
                     i += 1;
                 }
-                "update" => bail!("fix nve/sphere update dipole is not supported by lmp-rs (no dipoles)"),
+                "update" => {
+                    bail!("fix nve/sphere update dipole is not supported by lmp-rs (no dipoles)")
+                }
                 w => bail!("Illegal fix nve/sphere command: {}", w),
             }
         }
