@@ -21,12 +21,21 @@ struct Case {
 fn parse_header(path: &Path) -> Case {
     let text = std::fs::read_to_string(path).expect("read case");
     let name = path.file_stem().unwrap().to_string_lossy().to_string();
-    let mut c = Case { name, mode: "exact".into(), atol: 0.0, rtol: 0.0 };
+    let mut c = Case {
+        name,
+        mode: "exact".into(),
+        atol: 0.0,
+        rtol: 0.0,
+    };
     let mut tol_given = (false, false);
     for line in text.lines() {
-        let Some(rest) = line.strip_prefix("# validate:") else { continue };
+        let Some(rest) = line.strip_prefix("# validate:") else {
+            continue;
+        };
         for kv in rest.split_whitespace() {
-            let Some((k, v)) = kv.split_once('=') else { continue };
+            let Some((k, v)) = kv.split_once('=') else {
+                continue;
+            };
             match k {
                 "mode" => c.mode = v.to_string(),
                 "atol" => {
@@ -75,14 +84,26 @@ fn compare_dumps(a: &Path, b: &Path, atol: f64, rtol: f64) -> Result<(), String>
     let fa = read_dump(a)?;
     let fb = read_dump(b)?;
     if fa.len() != fb.len() {
-        return Err(format!("{}: {} frames vs {} in LAMMPS", a.display(), fb.len(), fa.len()));
+        return Err(format!(
+            "{}: {} frames vs {} in LAMMPS",
+            a.display(),
+            fb.len(),
+            fa.len()
+        ));
     }
     for ((ta, ca, ra), (tb, cb, rb)) in fa.iter().zip(fb.iter()) {
         if ta != tb || ca != cb || ra.len() != rb.len() {
-            return Err(format!("{}: frame layout differs at step {} / {}", a.display(), ta, tb));
+            return Err(format!(
+                "{}: frame layout differs at step {} / {}",
+                a.display(),
+                ta,
+                tb
+            ));
         }
         for (id, va) in ra {
-            let vb = rb.get(id).ok_or_else(|| format!("atom {} missing at step {}", id, ta))?;
+            let vb = rb
+                .get(id)
+                .ok_or_else(|| format!("atom {} missing at step {}", id, ta))?;
             for (k, (x, y)) in va.iter().zip(vb.iter()).enumerate() {
                 let ok = if atol == 0.0 && rtol == 0.0 {
                     x.to_bits() == y.to_bits() || (x.is_nan() && y.is_nan())
@@ -107,7 +128,11 @@ fn compare_dumps(a: &Path, b: &Path, atol: f64, rtol: f64) -> Result<(), String>
 }
 
 fn run_case(root: &Path, case: &Case) -> Result<(), String> {
-    let dir = std::env::temp_dir().join(format!("lmp-rs-replay-{}-{}", std::process::id(), case.name));
+    let dir = std::env::temp_dir().join(format!(
+        "lmp-rs-replay-{}-{}",
+        std::process::id(),
+        case.name
+    ));
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).map_err(|e| e.to_string())?;
     for e in std::fs::read_dir(root.join("inputs/validation")).unwrap() {
@@ -117,7 +142,15 @@ fn run_case(root: &Path, case: &Case) -> Result<(), String> {
         }
     }
     let out = Command::new(env!("CARGO_BIN_EXE_lmp-rs"))
-        .args(["-in", &format!("{}.in", case.name), "-log", "log.lammps", "-screen", "none", "-nocite"])
+        .args([
+            "-in",
+            &format!("{}.in", case.name),
+            "-log",
+            "log.lammps",
+            "-screen",
+            "none",
+            "-nocite",
+        ])
         .current_dir(&dir)
         .output()
         .map_err(|e| e.to_string())?;
@@ -169,7 +202,10 @@ fn validation_cases_against_reference() {
         .filter(|p| p.extension().map(|x| x == "in").unwrap_or(false))
         .collect();
     cases.sort();
-    assert!(cases.len() >= 25, "issue 5 asks for at least 25 validation cases");
+    assert!(
+        cases.len() >= 25,
+        "issue 5 asks for at least 25 validation cases"
+    );
     let mut failures = vec![];
     for p in &cases {
         let c = parse_header(p);
@@ -177,7 +213,13 @@ fn validation_cases_against_reference() {
             Ok(()) => println!("agree    {} ({})", c.name, c.mode),
             Err(e) => {
                 let required = passing.contains(&c.name);
-                println!("{} {} ({}): {}", if required { "FAIL    " } else { "pending " }, c.name, c.mode, e);
+                println!(
+                    "{} {} ({}): {}",
+                    if required { "FAIL    " } else { "pending " },
+                    c.name,
+                    c.mode,
+                    e
+                );
                 if required {
                     failures.push(c.name.clone());
                 }
@@ -185,7 +227,17 @@ fn validation_cases_against_reference() {
         }
     }
     for name in &passing {
-        assert!(cases.iter().any(|p| p.file_stem().unwrap().to_string_lossy() == *name), "PASSING lists unknown case {}", name);
+        assert!(
+            cases
+                .iter()
+                .any(|p| p.file_stem().unwrap().to_string_lossy() == *name),
+            "PASSING lists unknown case {}",
+            name
+        );
     }
-    assert!(failures.is_empty(), "required validation cases disagree with LAMMPS: {:?}", failures);
+    assert!(
+        failures.is_empty(),
+        "required validation cases disagree with LAMMPS: {:?}",
+        failures
+    );
 }

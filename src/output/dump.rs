@@ -139,11 +139,29 @@ pub fn dump_command(lmp: &mut Lammps, words: &[String]) -> Result<()> {
     if style == Style::Custom && columns.is_empty() {
         bail!("Illegal dump custom command: no attributes");
     }
-    if style == Style::Local {
-        bail!("dump local is not yet implemented in lmp-rs");
-    }
     let mut inputs = vec![];
-    for c in &columns {
+    if style == Style::Local {
+        for c in &columns {
+            if c == "index" {
+                inputs.push(AtomInput::Attr("index".into()));
+                continue;
+            }
+            match crate::output::thermo::parse_ref(c) {
+                Some(('c', id, col)) => {
+                    let k = lmp
+                        .modify
+                        .find_compute(&id)
+                        .ok_or_else(|| err!("Could not find dump local compute ID {}", id))?;
+                    if lmp.modify.computes[k].local(lmp).is_none() {
+                        bail!("Dump local compute {} does not compute local info", id);
+                    }
+                    inputs.push(AtomInput::Compute(id, col));
+                }
+                _ => bail!("Invalid attribute {} in dump local command", c),
+            }
+        }
+    }
+    for c in columns.iter().filter(|_| style != Style::Local) {
         let inp = parse_atom_input(c);
         if let AtomInput::Attr(a) = &inp {
             crate::modify::compute::atom_attr(lmp, a)
@@ -380,9 +398,81 @@ pub fn undump(lmp: &mut Lammps, words: &[String]) -> Result<()> {
     Ok(())
 }
 
+/// Rows of a local dump: `index` and compute local columns.
+fn local_rows(lmp: &Lammps, d: &Dump) -> Result<(usize, Vec<f64>)> {
+    let mut tables: Vec<Option<Vec<Vec<f64>>>> = vec![];
+    let mut nrows = None;
+    for inp in &d.inputs {
+        if let AtomInput::Compute(id, _) = inp {
+            let k = lmp
+                .modify
+                .find_compute(id)
+                .ok_or_else(|| err!("Could not find dump local compute ID {}", id))?;
+            let rows = lmp.modify.computes[k]
+                .local(lmp)
+                .ok_or_else(|| err!("Dump local compute {} does not compute local info", id))??;
+            if let Some(n) = nrows {
+                if n != rows.len() {
+                    bail!("Dump local count is not consistent across input fields");
+                }
+            }
+            nrows = Some(rows.len());
+            tables.push(Some(rows));
+        } else {
+            tables.push(None);
+        }
+    }
+    let n = nrows.unwrap_or(0);
+    let mut values = Vec::with_capacity(n * d.inputs.len());
+    for r in 0..n {
+        for (c, inp) in d.inputs.iter().enumerate() {
+            match (inp, &tables[c]) {
+                (AtomInput::Compute(_, col), Some(t)) => {
+                    let k = col.unwrap_or(1) - 1;
+                    values.push(
+                        *t[r]
+                            .get(k)
+                            .ok_or_else(|| err!("Dump local compute column out of range"))?,
+                    );
+                }
+                _ => values.push((r + 1) as f64),
+            }
+        }
+    }
+    Ok((n, values))
+}
+
 /// Build the snapshot of dump `k` at the current step and write it.
 fn write_one(lmp: &mut Lammps, k: usize) -> Result<()> {
     let ts = lmp.update.ntimestep;
+    if lmp.output.dumps[k].style == Style::Local {
+        let d = &lmp.output.dumps[k];
+        let (n, values) = local_rows(lmp, d)?;
+        let dom = &lmp.domain;
+        let frame = Frame {
+            kind: DumpKind::local(),
+            timestep: ts,
+            natoms: n as u64,
+            boundary: Some(dom.boundary_string()),
+            triclinic: None,
+            bounds: [
+                [dom.boxlo[0], dom.boxhi[0]],
+                [dom.boxlo[1], dom.boxhi[1]],
+                [dom.boxlo[2], dom.boxhi[2]],
+            ],
+            columns: d.header_columns(),
+            values,
+            strings: vec![],
+            units: None,
+            time: if d.time {
+                Some(lmp.update.time())
+            } else {
+                None
+            },
+            raw: None,
+        };
+        return emit(lmp, k, frame);
+    }
     let d = &lmp.output.dumps[k];
     let a = &lmp.atom;
     let mut sel: Vec<usize> = (0..a.nlocal())
@@ -446,6 +536,13 @@ fn write_one(lmp: &mut Lammps, k: usize) -> Result<()> {
         },
         raw: None,
     };
+    emit(lmp, k, frame)
+}
+
+/// Open (per `*` file names) and write one frame of dump `k`.
+fn emit(lmp: &mut Lammps, k: usize, frame: Frame) -> Result<()> {
+    let ts = lmp.update.ntimestep;
+    let d = &lmp.output.dumps[k];
     let formats = resolve_formats(
         &d.columns,
         d.fmt_line.as_deref(),

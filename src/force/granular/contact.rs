@@ -46,6 +46,13 @@ pub struct ContactOutput {
     /// The normal used for the force direction (half-step with sync).
     pub n: V3,
     pub delta: f64,
+    /// Elastic normal force before damping (LAMMPS `Fnormal`, for compute pair/local).
+    pub fn_normal: f64,
+    /// Rolling resistance force (zero without a rolling model) and its magnitude.
+    pub fr: V3,
+    pub fr_mag: f64,
+    /// Twisting torque magnitude (LAMMPS `magtortwist`).
+    pub twist: f64,
 }
 
 /// Evaluates one contact. Returns `None` and zeroes `history` when not touching
@@ -130,6 +137,8 @@ pub fn compute_contact(
     };
 
     let relrot = sub(c.omegai, c.omegaj);
+    let mut fr_out = [0.0; 3];
+    let mut twist_out = 0.0;
     if let RollingLaw::Sds { k, gamma, mu } = m.rolling {
         let vrl = [
             reff * (relrot[1] * n[2] - relrot[2] * n[1]),
@@ -150,6 +159,7 @@ pub fn compute_contact(
             c.history_update,
             &mut history[ri0..ri0 + 3],
         );
+        fr_out = fr;
         let troll = scale(reff, cross(n, fr));
         ti = add(ti, troll);
         if !wall {
@@ -169,6 +179,7 @@ pub fn compute_contact(
             c.history_update,
             &mut history[wi],
         );
+        twist_out = mt;
         let tw = scale(mt, n);
         ti = add(ti, tw);
         if !wall {
@@ -183,6 +194,10 @@ pub fn compute_contact(
         fs,
         n,
         delta,
+        fn_normal: fnormal,
+        fr: fr_out,
+        fr_mag: len(fr_out),
+        twist: twist_out,
     })
 }
 

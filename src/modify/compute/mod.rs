@@ -462,6 +462,135 @@ impl Compute for PropertyAtom {
     }
 }
 
+/// `compute pair/local dist eng force fx fy fz pN ... [cutoff type|radius]`: one row per
+/// neighbor-list pair of group atoms within the cutoff, values from the pair style's
+/// `single()` (LAMMPS: fforce = Fnormal/r, p1..p12 = fs, |fs|, fr, |fr|, twist, dx).
+/// Unlike LAMMPS (whose `single` can rescale a sliding contact's stored history), the
+/// evaluation works on a copy of the history.
+pub struct PairLocal {
+    base: Base,
+    values: Vec<PairValue>,
+    cut_radius: bool,
+}
+
+#[derive(Debug, Clone, Copy)]
+enum PairValue {
+    Dist,
+    Eng,
+    Force,
+    Fx,
+    Fy,
+    Fz,
+    P(usize),
+}
+
+impl Compute for PairLocal {
+    fn id(&self) -> &str {
+        &self.base.id
+    }
+    fn style(&self) -> &str {
+        &self.base.style
+    }
+    fn local(&self, lmp: &Lammps) -> Option<Result<Vec<Vec<f64>>>> {
+        Some(self.rows(lmp))
+    }
+    fn peratom_cols(&self) -> usize {
+        self.values.len()
+    }
+}
+
+impl PairLocal {
+    fn rows(&self, lmp: &Lammps) -> Result<Vec<Vec<f64>>> {
+        use crate::force::granular::{compute_contact, ContactInput};
+        let Some(pair) = lmp.pair.as_ref() else {
+            bail!("No pair style is defined for compute pair/local");
+        };
+        let a = &lmp.atom;
+        let prd = lmp.domain.prd;
+        let list = &lmp.neighbor.list;
+        let g = self.base.groupbit;
+        let mut rows = vec![];
+        for (k, p) in list.pairs.iter().enumerate() {
+            let (i, j) = (p.i as usize, p.j as usize);
+            if a.mask[i] & g == 0 || a.mask[j] & g == 0 {
+                continue;
+            }
+            let xj = [
+                a.x[j][0] + p.shift[0] as f64 * prd[0],
+                a.x[j][1] + p.shift[1] as f64 * prd[1],
+                a.x[j][2] + p.shift[2] as f64 * prd[2],
+            ];
+            let dx = [a.x[i][0] - xj[0], a.x[i][1] - xj[1], a.x[i][2] - xj[2]];
+            let rsq = dx[0] * dx[0] + dx[1] * dx[1] + dx[2] * dx[2];
+            let (ti, tj) = (a.type_[i], a.type_[j]);
+            if self.cut_radius {
+                let rs = a.radius[i] + a.radius[j];
+                if rsq >= rs * rs {
+                    continue;
+                }
+            } else {
+                let c = pair.cut[ti * (pair.ntypes + 1) + tj];
+                if rsq >= c * c {
+                    continue;
+                }
+            }
+            let mut fpair = 0.0;
+            let mut sv = [0.0; 12];
+            if let Some(m) = pair.model(ti, tj) {
+                let mut hist: Vec<f64> = if list.hsize > 0 {
+                    list.history[k * list.hsize..k * list.hsize + m.history_size()].to_vec()
+                } else {
+                    vec![]
+                };
+                let (mi, mj) = (a.rmass[i], a.rmass[j]);
+                let mut meff = mi * mj / (mi + mj);
+                if a.mask[i] & pair.freeze_bit != 0 {
+                    meff = mj;
+                }
+                if a.mask[j] & pair.freeze_bit != 0 {
+                    meff = mi;
+                }
+                let inp = ContactInput {
+                    dx,
+                    vi: a.v[i],
+                    vj: a.v[j],
+                    omegai: a.omega[i],
+                    omegaj: a.omega[j],
+                    ri: a.radius[i],
+                    rj: a.radius[j],
+                    meff,
+                    dt: lmp.update.dt,
+                    history_update: false,
+                };
+                if let Some(o) = compute_contact(m, &inp, &mut hist) {
+                    fpair = o.fn_normal / rsq.sqrt();
+                    let fsm = (o.fs[0] * o.fs[0] + o.fs[1] * o.fs[1] + o.fs[2] * o.fs[2]).sqrt();
+                    sv = [
+                        o.fs[0], o.fs[1], o.fs[2], fsm, o.fr[0], o.fr[1], o.fr[2], o.fr_mag,
+                        o.twist, dx[0], dx[1], dx[2],
+                    ];
+                }
+            }
+            let r = rsq.sqrt();
+            rows.push(
+                self.values
+                    .iter()
+                    .map(|v| match v {
+                        PairValue::Dist => r,
+                        PairValue::Eng => 0.0,
+                        PairValue::Force => r * fpair,
+                        PairValue::Fx => dx[0] * fpair,
+                        PairValue::Fy => dx[1] * fpair,
+                        PairValue::Fz => dx[2] * fpair,
+                        PairValue::P(n) => sv[n - 1],
+                    })
+                    .collect(),
+            );
+        }
+        Ok(rows)
+    }
+}
+
 /// `compute ID group style args` → a compute object.
 pub fn create(lmp: &Lammps, words: &[String]) -> Result<std::rc::Rc<dyn Compute>> {
     if words.len() < 3 {
@@ -519,6 +648,46 @@ pub fn create(lmp: &Lammps, words: &[String]) -> Result<std::rc::Rc<dyn Compute>
                 inputs.push(parse_atom_input(w));
             }
             std::rc::Rc::new(Reduce { base, mode, inputs })
+        }
+        "pair/local" => {
+            let mut values = vec![];
+            let mut cut_radius = false;
+            let mut i = 0;
+            while i < rest.len() {
+                let w = rest[i].as_str();
+                let v = match w {
+                    "dist" => PairValue::Dist,
+                    "eng" => PairValue::Eng,
+                    "force" => PairValue::Force,
+                    "fx" => PairValue::Fx,
+                    "fy" => PairValue::Fy,
+                    "fz" => PairValue::Fz,
+                    "cutoff" => {
+                        cut_radius = match rest.get(i + 1).map(|s| s.as_str()) {
+                            Some("type") => false,
+                            Some("radius") => true,
+                            _ => bail!("Illegal compute pair/local cutoff keyword"),
+                        };
+                        i += 2;
+                        continue;
+                    }
+                    _ => match w.strip_prefix('p').and_then(|n| n.parse::<usize>().ok()) {
+                        Some(n) if (1..=12).contains(&n) => PairValue::P(n),
+                        Some(_) => bail!("Invalid keyword {} in compute pair/local command", w),
+                        None => bail!("Invalid keyword {} in compute pair/local command", w),
+                    },
+                };
+                values.push(v);
+                i += 1;
+            }
+            if values.is_empty() {
+                bail!("Illegal compute pair/local command: no values");
+            }
+            std::rc::Rc::new(PairLocal {
+                base,
+                values,
+                cut_radius,
+            })
         }
         "property/atom" => {
             if rest.is_empty() {
