@@ -3,7 +3,7 @@
 //! and cutoffs (LAMMPS `init_one`), and the force loop over the neighbor list.
 use crate::error::Result;
 use crate::force::granular::{
-    self, compute_contact, ContactInput, ContactKind, GranularModel, ModelSpec,
+    self, ClassicPair, ContactInput, ContactKind, GranularModel, ModelSpec,
 };
 use crate::lammps::Lammps;
 use crate::{args, bail, err};
@@ -34,6 +34,9 @@ pub struct Pair {
     pub virial: [f64; 6],
     /// Per-type-pair cutoffs from init (for the master neighbor cutoff).
     pub cut: Vec<f64>,
+    /// Classic styles: LAMMPS's own kernel parameters (`models` then only give the
+    /// history layout).
+    pub classic: Option<ClassicPair>,
 }
 
 impl Pair {
@@ -78,6 +81,7 @@ pub fn pair_style(lmp: &mut Lammps, words: &[String]) -> Result<()> {
         freeze_bit: 0,
         virial: [0.0; 6],
         cut: vec![0.0; n2],
+        classic: None,
     };
     match name {
         "granular" => {
@@ -96,6 +100,7 @@ pub fn pair_style(lmp: &mut Lammps, words: &[String]) -> Result<()> {
         }
         "gran/hooke" | "gran/hooke/history" | "gran/hertz/history" => {
             let rest: Vec<&str> = words[1..].iter().map(|s| s.as_str()).collect();
+            p.classic = Some(ClassicPair::parse(name, &rest).map_err(|e| err!("{}", e))?);
             let spec = granular::classic_model(name, &rest).map_err(|e| err!("{}", e))?;
             p.style = Style::Classic(name.to_string());
             for i in 1..=ntypes {
@@ -353,7 +358,7 @@ pub fn compute(lmp: &mut Lammps, history_update: bool) -> Result<()> {
             history_update,
         };
         let msize = m.history_size();
-        let out = compute_contact(m, &inp, &mut hist[..msize]);
+        let out = granular::pair_contact(m, p.classic.as_ref(), &inp, &mut hist[..msize]);
         list.touch[k] = true;
         if let Some(o) = out {
             let f = o.f;

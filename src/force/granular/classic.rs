@@ -1,12 +1,33 @@
-//! Classic pair styles `gran/hooke`, `gran/hooke/history`, `gran/hertz/history` mapped onto
-//! granular sub-models the way LAMMPS's `GranularModel::define_classic_model` maps them.
+//! The classic granular styles: `pair_style gran/hooke`, `gran/hooke/history`,
+//! `gran/hertz/history`, and the classic words of `fix wall/gran`.
 //!
-//! Room: argument parsing and the mapping only. Caveat: LAMMPS's own `pair_style gran/*`
-//! classes evaluate with separate code; this mapping reproduces the physics of those
-//! styles (and LAMMPS's classic `fix wall/gran hooke ...`), not necessarily their last bit.
+//! Room: two different things that LAMMPS 22Jul2025 keeps apart, both verified bitwise
+//! against it with two-sphere cases (inputs/validation/two_gran_*, two_hooke_history_classic,
+//! two_hertz_mindlin_classic).
+//!
+//! * **Pair styles** ([`ClassicPair`], [`pair_contact`]): LAMMPS evaluates `gran/hooke`,
+//!   `gran/hooke/history` and `gran/hertz/history` with their own classes
+//!   (PairGranHooke, PairGranHookeHistory, PairGranHertzHistory), not with the
+//!   `GranularModel`. Their arithmetic differs from the sub-model mapping at round-off level
+//!   and more: the normal force is built as a coefficient `ccel` times `dx` (no unit normal),
+//!   the rolling velocity uses `wr/r` crossed with `dx`, the torque lever is the full radius,
+//!   and the slip rebuild of the shear history uses `meff*gammat*vtr/kt`.
+//! * **Walls** ([`classic_model`], [`wall_model`], [`wall_contact`]): `fix wall/gran hooke
+//!   ...` in 22Jul2025 goes through `GranularModel::define_classic_model`, i.e. the
+//!   granular kernel ([`super::compute_contact`]) with `hooke`+`mass_velocity`+
+//!   `linear_nohistory`, `hooke`+`mass_velocity`+`linear_history_classic`, or
+//!   `hertz`+`viscoelastic`+`mindlin_classic`. Note that 22Jul2025's
+//!   `linear_history_classic` scales kt by the contact radius (see
+//!   [`super::tangential::TangentialLaw::Classic`]), so a `fix wall/gran hooke/history` wall
+//!   does NOT reproduce `pair_style gran/hooke/history` physics. That is LAMMPS's behaviour.
+//!
+//! Units: LAMMPS divides the hertz/history kn, kt by `force->nktv2p`; every units style
+//! lmp-rs supports has nktv2p = 1, so that division is the identity and is left out.
 
+use super::contact::{ContactInput, ContactOutput};
 use super::damping::DampingSpec;
 use super::model::ModelSpec;
+use super::model::{ContactKind, GranularModel};
 use super::normal::NormalSpec;
 use super::rolling::RollingSpec;
 use super::tangential::TangentialSpec;
@@ -18,10 +39,11 @@ fn num(w: &str) -> Result<f64, String> {
     })
 }
 
+/// The sub-model mapping of LAMMPS's `GranularModel::define_classic_model` (used by
+/// `fix wall/gran`; the classic pair styles use it only for their history layout).
 /// `style` is `gran/hooke`, `gran/hooke/history` or `gran/hertz/history` (the `gran/`
 /// prefix is optional); `args` are `Kn Kt gamma_n gamma_t xmu dampflag [limit_damping]`.
-/// Kt NULL = 2/7 Kn, gamma_t NULL = 0.5 gamma_n, dampflag 0 zeroes gamma_t; SI units
-/// (nktv2p = 1).
+/// Kt NULL = 2/7 Kn, gamma_t NULL = 0.5 gamma_n, dampflag 0 zeroes gamma_t.
 pub fn classic_model(style: &str, args: &[&str]) -> Result<ModelSpec, String> {
     let name = style.strip_prefix("gran/").unwrap_or(style);
     if args.len() < 6 {
@@ -108,5 +130,266 @@ pub fn classic_model(style: &str, args: &[&str]) -> Result<ModelSpec, String> {
         limit_damping,
         synchronized_verlet: false,
         cutoff: None,
+    })
+}
+
+/// `fix wall/gran <classic words> ...`: `words` start at the model name
+/// (`hooke`, `hooke/history`, `hertz/history`) followed by `Kn Kt gamma_n gamma_t xmu
+/// dampflag` and an optional `limit_damping`. Returns the model and the number of words
+/// consumed; the wall geometry follows. Derive it with `ContactKind::Wall` and evaluate
+/// each contact with [`wall_contact`].
+pub fn wall_model(words: &[&str]) -> Result<(ModelSpec, usize), String> {
+    // LAMMPS: `iarg + 6 >= narg` -> error, i.e. something must follow dampflag
+    if words.len() < 8 {
+        return Err("Insufficient arguments provided for classic gran model command".into());
+    }
+    let mut n = 7;
+    let mut args: Vec<&str> = words[1..7].to_vec();
+    if words[7] == "limit_damping" {
+        args.push("limit_damping");
+        n = 8;
+    }
+    let spec = classic_model(words[0], &args).map_err(|e| {
+        if e == "Illegal pair_style command" {
+            "Illegal classic gran model command".to_string()
+        } else {
+            e
+        }
+    })?;
+    Ok((spec, n))
+}
+
+/// One particle-wall contact of a classic `fix wall/gran` model: the granular kernel with
+/// the model from [`wall_model`] derived for `ContactKind::Wall`. `c.dx` = particle minus
+/// wall point, `c.rj` = 0 for a flat wall, `c.vj` = wall velocity, `c.omegaj` = 0,
+/// `c.meff` = the particle mass. `history` has `m.history_size()` values (0 for hooke,
+/// 3 otherwise) and is zeroed when not touching.
+pub fn wall_contact(
+    m: &GranularModel,
+    c: &ContactInput,
+    history: &mut [f64],
+) -> Option<ContactOutput> {
+    debug_assert_eq!(m.kind, ContactKind::Wall);
+    super::compute_contact(m, c, history)
+}
+
+/// Which classic pair style.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ClassicStyle {
+    /// `gran/hooke`: no shear history, tangential damping capped by Coulomb.
+    Hooke,
+    /// `gran/hooke/history`: linear spring-dashpot with 3 shear-history values.
+    HookeHistory,
+    /// `gran/hertz/history`: hooke/history scaled by sqrt(δ·Reff).
+    HertzHistory,
+}
+
+/// Parameters of a classic pair style (`pair_style gran/... Kn Kt gamma_n gamma_t xmu
+/// dampflag [limit_damping]`), after NULL resolution and dampflag.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ClassicPair {
+    pub style: ClassicStyle,
+    pub kn: f64,
+    pub kt: f64,
+    pub gamman: f64,
+    pub gammat: f64,
+    pub xmu: f64,
+    pub limit_damping: bool,
+}
+
+impl ClassicPair {
+    /// LAMMPS's `PairGranHookeHistory::settings` (and the hertz override). `style` with or
+    /// without the `gran/` prefix.
+    pub fn parse(style: &str, args: &[&str]) -> Result<ClassicPair, String> {
+        let style = match style.strip_prefix("gran/").unwrap_or(style) {
+            "hooke" => ClassicStyle::Hooke,
+            "hooke/history" => ClassicStyle::HookeHistory,
+            "hertz/history" => ClassicStyle::HertzHistory,
+            other => return Err(format!("Unrecognized pair style 'gran/{other}'")),
+        };
+        if args.len() != 6 && args.len() != 7 {
+            return Err("Illegal pair_style command".into());
+        }
+        let kn = num(args[0])?;
+        let kt = if args[1] == "NULL" {
+            kn * 2.0 / 7.0
+        } else {
+            num(args[1])?
+        };
+        let gamman = num(args[2])?;
+        let mut gammat = if args[3] == "NULL" {
+            0.5 * gamman
+        } else {
+            num(args[3])?
+        };
+        let xmu = num(args[4])?;
+        let dampflag: i64 = args[5].parse().map_err(|_| {
+            format!(
+                "Expected integer parameter instead of {} in input script or data file",
+                args[5]
+            )
+        })?;
+        if dampflag == 0 {
+            gammat = 0.0;
+        }
+        let limit_damping = match args.get(6) {
+            None => false,
+            Some(&"limit_damping") => true,
+            Some(_) => return Err("Illegal pair_style command".into()),
+        };
+        if kn < 0.0
+            || kt < 0.0
+            || gamman < 0.0
+            || gammat < 0.0
+            || xmu < 0.0
+            || xmu > 10000.0
+            || !(0..=1).contains(&dampflag)
+        {
+            return Err("Illegal pair_style command".into());
+        }
+        Ok(ClassicPair {
+            style,
+            kn,
+            kt,
+            gamman,
+            gammat,
+            xmu,
+            limit_damping,
+        })
+    }
+
+    /// Shear-history values per contact: 0 for `gran/hooke`, else 3. Transfer factor −1
+    /// for all of them (LAMMPS's default `history[i][j] = -history[j][i]`).
+    pub fn history_size(&self) -> usize {
+        match self.style {
+            ClassicStyle::Hooke => 0,
+            _ => 3,
+        }
+    }
+}
+
+/// One pair contact of a classic pair style, in LAMMPS's arithmetic order. Uses
+/// `c.dx` (xi − xj), velocities, spins, radii, `c.meff` (frozen partner rule applied by the
+/// caller), `c.dt` and `c.history_update` (false at setup: no increment and no rotation;
+/// the slip rebuild still writes the shear). Returns `None` and zeroes `shear` when not
+/// touching. `shear.len()` must be [`ClassicPair::history_size`].
+pub fn pair_contact(p: &ClassicPair, c: &ContactInput, shear: &mut [f64]) -> Option<ContactOutput> {
+    let [delx, dely, delz] = c.dx;
+    let (radi, radj) = (c.ri, c.rj);
+    let rsq = delx * delx + dely * dely + delz * delz;
+    let radsum = radi + radj;
+    // written as LAMMPS's test so that NaN counts as not touching
+    if !(rsq < radsum * radsum) {
+        shear.iter_mut().for_each(|h| *h = 0.0);
+        return None;
+    }
+    let r = rsq.sqrt();
+    let rinv = 1.0 / r;
+    let rsqinv = 1.0 / rsq;
+    let del = c.dx;
+
+    let vr = [c.vi[0] - c.vj[0], c.vi[1] - c.vj[1], c.vi[2] - c.vj[2]];
+    let vnnr = vr[0] * delx + vr[1] * dely + vr[2] * delz;
+    let vt = [
+        vr[0] - delx * vnnr * rsqinv,
+        vr[1] - dely * vnnr * rsqinv,
+        vr[2] - delz * vnnr * rsqinv,
+    ];
+    let wr = [
+        (radi * c.omegai[0] + radj * c.omegaj[0]) * rinv,
+        (radi * c.omegai[1] + radj * c.omegaj[1]) * rinv,
+        (radi * c.omegai[2] + radj * c.omegaj[2]) * rinv,
+    ];
+    let meff = c.meff;
+
+    // normal force coefficient (force = ccel*dx)
+    let damp = meff * p.gamman * vnnr * rsqinv;
+    let mut ccel = p.kn * (radsum - r) * rinv - damp;
+    let mut polyhertz = 1.0;
+    if p.style == ClassicStyle::HertzHistory {
+        polyhertz = ((radsum - r) * radi * radj / radsum).sqrt();
+        ccel *= polyhertz;
+    }
+    if p.limit_damping && ccel < 0.0 {
+        ccel = 0.0;
+    }
+
+    let vtr = [
+        vt[0] - (delz * wr[1] - dely * wr[2]),
+        vt[1] - (delx * wr[2] - delz * wr[0]),
+        vt[2] - (dely * wr[0] - delx * wr[1]),
+    ];
+    let fnmax = p.xmu * (ccel * r).abs();
+
+    let mut fs = [0.0; 3];
+    match p.style {
+        ClassicStyle::Hooke => {
+            let vrel = (vtr[0] * vtr[0] + vtr[1] * vtr[1] + vtr[2] * vtr[2]).sqrt();
+            let fsd = meff * p.gammat * vrel;
+            let ft = if vrel != 0.0 {
+                (if fnmax < fsd { fnmax } else { fsd }) / vrel
+            } else {
+                0.0
+            };
+            for k in 0..3 {
+                fs[k] = -ft * vtr[k];
+            }
+        }
+        ClassicStyle::HookeHistory | ClassicStyle::HertzHistory => {
+            if c.history_update {
+                for k in 0..3 {
+                    shear[k] += vtr[k] * c.dt;
+                }
+            }
+            let shrmag = (shear[0] * shear[0] + shear[1] * shear[1] + shear[2] * shear[2]).sqrt();
+            if c.history_update {
+                let rsht = (shear[0] * delx + shear[1] * dely + shear[2] * delz) * rsqinv;
+                for k in 0..3 {
+                    shear[k] -= rsht * del[k];
+                }
+            }
+            let mgt = meff * p.gammat;
+            for k in 0..3 {
+                let t = p.kt * shear[k] + mgt * vtr[k];
+                fs[k] = if p.style == ClassicStyle::HertzHistory {
+                    -polyhertz * t
+                } else {
+                    -t
+                };
+            }
+            let fsmag = (fs[0] * fs[0] + fs[1] * fs[1] + fs[2] * fs[2]).sqrt();
+            if fsmag > fnmax {
+                if shrmag != 0.0 {
+                    let ratio = fnmax / fsmag;
+                    for k in 0..3 {
+                        let d = mgt * vtr[k] / p.kt;
+                        shear[k] = ratio * (shear[k] + d) - d;
+                        fs[k] *= ratio;
+                    }
+                } else {
+                    fs = [0.0; 3];
+                }
+            }
+        }
+    }
+
+    let f = [
+        delx * ccel + fs[0],
+        dely * ccel + fs[1],
+        delz * ccel + fs[2],
+    ];
+    let tor = [
+        rinv * (dely * fs[2] - delz * fs[1]),
+        rinv * (delz * fs[0] - delx * fs[2]),
+        rinv * (delx * fs[1] - dely * fs[0]),
+    ];
+    Some(ContactOutput {
+        f,
+        torque_i: [-(radi * tor[0]), -(radi * tor[1]), -(radi * tor[2])],
+        torque_j: [-(radj * tor[0]), -(radj * tor[1]), -(radj * tor[2])],
+        fn_tot: ccel * r,
+        fs,
+        n: [delx * rinv, dely * rinv, delz * rinv],
+        delta: radsum - r,
     })
 }

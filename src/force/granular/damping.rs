@@ -35,8 +35,6 @@ const ROOT_THREE_BY_TWO: f64 = 1.22474487139158894067;
 const TWO_ROOT_FIVE_BY_SIX: f64 = 1.82574185835055380345;
 /// Same double as LAMMPS's `MY_PI` literal.
 const PI: f64 = std::f64::consts::PI;
-/// Same double as LAMMPS's `MY_SQRT2` literal.
-const SQRT2: f64 = std::f64::consts::SQRT_2;
 
 /// LAMMPS's `MathSpecial::powint`: binary powering.
 fn powint(x: f64, n: u32) -> f64 {
@@ -91,12 +89,13 @@ impl DampingSpec {
             DampingSpec::MassVelocity => (DampingLaw::MassVelocity, damp),
             DampingSpec::Viscoelastic => (DampingLaw::Viscoelastic, damp),
             DampingSpec::Tsuji => {
-                // Marshall (2009) eq. 53 polynomial in e, times sqrt(2)  (source only)
+                // Marshall (2009) eq. 53 polynomial in e. 22Jul2025 uses it as is; the
+                // later develop branch multiplies by sqrt(2) (verified: two_tsuji_* cases
+                // agree bitwise only without the factor).
                 let cor = damp;
                 let mut d = 1.2728 - 4.2783 * cor + 11.087 * (cor * cor);
                 d += -22.348 * (cor * cor * cor) + 27.467 * powint(cor, 4);
                 d += -18.022 * powint(cor, 5) + 4.8218 * powint(cor, 6);
-                d *= SQRT2;
                 (DampingLaw::Tsuji, d)
             }
             DampingSpec::CoeffRestitution => {

@@ -67,10 +67,9 @@ pub enum TangentialSpec {
 pub enum TangentialLaw {
     LinearNoHistory,
     LinearHistory,
-    /// The classic (pre-`granular`) update order; `scale_area` multiplies k by a.
-    Classic {
-        scale_area: bool,
-    },
+    /// `linear_history_classic` / `mindlin_classic`: the pre-`granular` update order
+    /// (increment, measure, project without rescaling), force stiffness k·a.
+    Classic,
     Mindlin {
         force: bool,
         rescale: bool,
@@ -259,23 +258,14 @@ impl TangentialSpec {
                 check(c(kt), c(xt), c(mu), "linear")?;
                 Ok((TangentialLaw::LinearHistory, c(kt), c(xt), c(mu)))
             }
-            T::LinearHistoryClassic { kt, xt, mu } => {
+            // LAMMPS 22Jul2025 flags BOTH classic variants as scaled by the contact
+            // radius (k·a in the force, plain k in the slip rebuild), so
+            // `linear_history_classic` (and `fix wall/gran hooke/history`) is not the
+            // arithmetic of `pair_style gran/hooke/history`. Verified bitwise by the
+            // two_hooke_history_classic case; the unscaled form fails it at the first step.
+            T::LinearHistoryClassic { kt, xt, mu } | T::MindlinClassic { kt, xt, mu } => {
                 check(c(kt), c(xt), c(mu), "linear")?;
-                Ok((
-                    TangentialLaw::Classic { scale_area: false },
-                    c(kt),
-                    c(xt),
-                    c(mu),
-                ))
-            }
-            T::MindlinClassic { kt, xt, mu } => {
-                check(c(kt), c(xt), c(mu), "linear")?;
-                Ok((
-                    TangentialLaw::Classic { scale_area: true },
-                    c(kt),
-                    c(xt),
-                    c(mu),
-                ))
+                Ok((TangentialLaw::Classic, c(kt), c(xt), c(mu)))
             }
             T::Mindlin {
                 variant,
@@ -347,7 +337,7 @@ pub(crate) fn tangential_force(
             (scale(-ft, s.vtr), damp)
         }
         TangentialLaw::LinearHistory => (linear_history(kt, mu, damp, s, h), damp),
-        TangentialLaw::Classic { scale_area } => (classic(kt, mu, damp, scale_area, s, h), damp),
+        TangentialLaw::Classic => (classic(kt, mu, damp, s, h), damp),
         TangentialLaw::Mindlin { force, rescale } => {
             (mindlin(kt, mu, damp, force, rescale, s, h), damp)
         }
@@ -486,9 +476,10 @@ fn linear_history(k: f64, mu: f64, damp: f64, s: &TangentialInput, h: &mut [f64]
     fs
 }
 
-/// Classic order (source only): increment, measure, project without rescaling; the slip
-/// branch divides by the unscaled k, as in the LAMMPS sources read.
-fn classic(k: f64, mu: f64, damp: f64, scale_area: bool, s: &TangentialInput, h: &mut [f64]) -> V3 {
+/// Classic order (verified bitwise, two_hooke_history_classic and
+/// two_hertz_mindlin_classic): increment, measure |H|, project without rescaling; the
+/// force uses k·a but the slip branch rebuilds H with the unscaled k, as 22Jul2025 does.
+fn classic(k: f64, mu: f64, damp: f64, s: &TangentialInput, h: &mut [f64]) -> V3 {
     let fscrit = s.fncrit * mu;
     let mut hv = get3(h);
     if s.history_update {
@@ -499,11 +490,7 @@ fn classic(k: f64, mu: f64, damp: f64, scale_area: bool, s: &TangentialInput, h:
         let rsht = dot(hv, s.n);
         hv = sub(hv, scale(rsht, s.n));
     }
-    let mut fs = if scale_area {
-        scale(-k * s.a, hv)
-    } else {
-        scale(-k, hv)
-    };
+    let mut fs = scale(-k * s.a, hv);
     fs = sub(fs, scale(damp, s.vtr));
     let m = len(fs);
     if m > fscrit {
