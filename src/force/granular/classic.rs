@@ -2,15 +2,18 @@
 //! `gran/hertz/history`, and the classic words of `fix wall/gran`.
 //!
 //! Room: two different things that LAMMPS 22Jul2025 keeps apart, both verified bitwise
-//! against it with two-sphere cases (inputs/validation/two_gran_*, two_hooke_history_classic,
-//! two_hertz_mindlin_classic).
+//! against it: the pair kernels by two-sphere validation cases (inputs/validation/two_gran_*),
+//! the wall path by the one-sphere cases inputs/validation/one_wall_*.in, replayed in this
+//! module's tests with [`wall_contact`] (plus two_hooke_history_classic and
+//! two_hertz_mindlin_classic for the same sub-models between two spheres).
 //!
 //! * **Pair styles** ([`ClassicPair`], [`pair_contact`]): LAMMPS evaluates `gran/hooke`,
 //!   `gran/hooke/history` and `gran/hertz/history` with their own classes
 //!   (PairGranHooke, PairGranHookeHistory, PairGranHertzHistory), not with the
 //!   `GranularModel`. Their arithmetic differs from the sub-model mapping at round-off level
 //!   and more: the normal force is built as a coefficient `ccel` times `dx` (no unit normal),
-//!   the rolling velocity uses `wr/r` crossed with `dx`, the torque lever is the full radius,
+//!   the rotational contact velocity uses `wr/r` crossed with `dx`, the torque lever is the
+//!   full radius,
 //!   and the slip rebuild of the shear history uses `meff*gammat*vtr/kt`.
 //! * **Walls** ([`classic_model`], [`wall_model`], [`wall_contact`]): `fix wall/gran hooke
 //!   ...` in 22Jul2025 goes through `GranularModel::define_classic_model`, i.e. the
@@ -392,4 +395,196 @@ pub fn pair_contact(p: &ClassicPair, c: &ContactInput, shear: &mut [f64]) -> Opt
         n: [delx * rinv, dely * rinv, delz * rinv],
         delta: radsum - r,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::dump::DumpReader;
+
+    fn w(s: &str) -> Vec<&str> {
+        s.split_whitespace().collect()
+    }
+
+    #[test]
+    fn parse_matches_lammps_rules() {
+        let p = ClassicPair::parse("gran/hooke/history", &w("2e5 NULL 50 NULL 0.5 1")).unwrap();
+        assert_eq!(p.kt, 2e5 * 2.0 / 7.0);
+        assert_eq!(p.gammat, 0.5 * 50.0);
+        assert!(!p.limit_damping);
+        assert_eq!(p.history_size(), 3);
+        let p = ClassicPair::parse("gran/hooke", &w("2e5 1 50 9 0.5 0 limit_damping")).unwrap();
+        assert_eq!(
+            (p.gammat, p.limit_damping, p.history_size()),
+            (0.0, true, 0)
+        );
+        let e = |s: &str, a: &str| ClassicPair::parse(s, &w(a)).unwrap_err();
+        assert_eq!(
+            e("gran/hertz/history", "1 1 1 1 0.5 1 foo"),
+            "Illegal pair_style command"
+        );
+        assert_eq!(e("gran/hooke", "1 1 1 1 0.5"), "Illegal pair_style command");
+        assert_eq!(
+            e("gran/hooke", "1 1 1 1 0.5 2"),
+            "Illegal pair_style command"
+        );
+        assert_eq!(
+            e("gran/hooke", "1 1 1 1 -0.5 1"),
+            "Illegal pair_style command"
+        );
+        assert!(e("gran/hooke", "1 x 1 1 0.5 1").starts_with("Expected floating point"));
+        // the history layout of the mapping agrees with the pair kernel
+        for s in ["gran/hooke", "gran/hooke/history", "gran/hertz/history"] {
+            let a = w("2e5 NULL 50 NULL 0.5 1");
+            let m = classic_model(s, &a).unwrap();
+            let g = m.derive(ContactKind::Pair).unwrap();
+            assert_eq!(
+                g.history_size(),
+                ClassicPair::parse(s, &a).unwrap().history_size()
+            );
+        }
+    }
+
+    #[test]
+    fn wall_words() {
+        let words = w("hooke/history 2000 NULL 50 NULL 0.3 1 limit_damping zplane 0 NULL");
+        let (spec, n) = wall_model(&words).unwrap();
+        assert_eq!((words[n], spec.limit_damping), ("zplane", true));
+        let words = w("hertz/history 2000 NULL 50 NULL 0.3 1 yplane 0 NULL");
+        assert_eq!(wall_model(&words).unwrap().1, 7);
+        assert_eq!(
+            wall_model(&w("hooke 1 1 1 1 0.3 1")).unwrap_err(),
+            "Insufficient arguments provided for classic gran model command"
+        );
+        assert_eq!(
+            wall_model(&w("hooke 1 1 1 1 0.3 3 zplane")).unwrap_err(),
+            "Illegal classic gran model command"
+        );
+        assert_eq!(
+            wall_model(&w("hookey 1 1 1 1 0.3 1 zplane")).unwrap_err(),
+            "Invalid classic gran model"
+        );
+    }
+
+    /// Replays the one-sphere wall cases (inputs/validation/one_wall_*.in: one sphere, fix
+    /// nve/sphere, a classic `fix wall/gran` plane, `run 150` + `run 350`) with
+    /// [`wall_contact`] and nve/sphere written out here, and requires the LAMMPS 22Jul2025
+    /// reference dumps bit for bit. This pins the wall kernel for the `fix wall/gran` author.
+    #[test]
+    fn classic_walls_replay_lammps_bitwise() {
+        let root = env!("CARGO_MANIFEST_DIR");
+        // case, model words, wall axis, lo, hi
+        let cases = [
+            (
+                "one_wall_hooke",
+                "hooke 2000.0 NULL 50.0 NULL 0.3 1",
+                1,
+                0.0,
+                1e20,
+            ),
+            (
+                "one_wall_hooke_history",
+                "hooke/history 2000.0 600.0 50.0 25.0 0.3 1",
+                1,
+                0.0,
+                1e20,
+            ),
+            (
+                "one_wall_hooke_history_limit",
+                "hooke/history 2000.0 NULL 3000.0 NULL 0.3 1 limit_damping",
+                2,
+                -1e20,
+                0.02,
+            ),
+            (
+                "one_wall_hertz_history",
+                "hertz/history 5e6 NULL 2e4 NULL 0.3 1",
+                1,
+                0.0,
+                1e20,
+            ),
+        ];
+        for (name, words, axis, lo, hi) in cases {
+            let path = format!("{root}/reference/{name}/dump.{name}");
+            let mut rd = DumpReader::open(&path).expect("reference dump");
+            let mut frames = vec![];
+            while let Some(f) = rd.next_frame().unwrap() {
+                frames.push(f);
+            }
+            let mut ws = w(words);
+            ws.push("yplane"); // any geometry word: wall_model stops there
+            let (spec, _) = wall_model(&ws).unwrap();
+            let m = spec.derive(ContactKind::Wall).unwrap();
+            let mut hist = vec![0.0; m.history_size()];
+            let col = |f: &crate::dump::Frame, n: &str| f.get(0, f.col(n).unwrap());
+            let get3 =
+                |f: &crate::dump::Frame, a: [&str; 3]| [col(f, a[0]), col(f, a[1]), col(f, a[2])];
+            let f0 = &frames[0];
+            let mut x = get3(f0, ["x", "y", "z"]);
+            let mut v = get3(f0, ["vx", "vy", "vz"]);
+            let mut om = get3(f0, ["omegax", "omegay", "omegaz"]);
+            let r = 0.5 * 0.002;
+            let mass = 4.0 * std::f64::consts::PI / 3.0 * r * r * r * 2500.0;
+            let dt = 1e-6;
+            let dtf = 0.5 * dt;
+            let dtfrot = dtf / 0.4;
+            let force = |x: [f64; 3], v: [f64; 3], om: [f64; 3], h: &mut [f64], upd: bool| {
+                let mut dx = [0.0; 3];
+                let (d1, d2) = (x[axis] - lo, hi - x[axis]);
+                dx[axis] = if d1 < d2 { d1 } else { -d2 };
+                let c = ContactInput {
+                    dx,
+                    vi: v,
+                    vj: [0.0; 3],
+                    omegai: om,
+                    omegaj: [0.0; 3],
+                    ri: r,
+                    rj: 0.0,
+                    meff: mass,
+                    dt,
+                    history_update: upd,
+                };
+                match wall_contact(&m, &c, h) {
+                    Some(o) => (o.f, o.torque_i),
+                    None => ([0.0; 3], [0.0; 3]),
+                }
+            };
+            let (mut f, mut t) = force(x, v, om, &mut hist, false);
+            let mut fi = 0;
+            for step in 0..=500i64 {
+                if step == 151 {
+                    // setup of the second run (after the step-150 dump): forces again
+                    // from the full-step v, no history increment
+                    (f, t) = force(x, v, om, &mut hist, false);
+                }
+                if step > 0 {
+                    let dtfm = dtf / mass;
+                    let dtir = dtfrot / (r * r * mass);
+                    for k in 0..3 {
+                        v[k] += dtfm * f[k];
+                        x[k] += dt * v[k];
+                        om[k] += dtir * t[k];
+                    }
+                    (f, t) = force(x, v, om, &mut hist, true);
+                    for k in 0..3 {
+                        v[k] += dtfm * f[k];
+                        om[k] += dtir * t[k];
+                    }
+                }
+                if fi < frames.len() && frames[fi].timestep == step {
+                    let fr = &frames[fi];
+                    let want = [
+                        get3(fr, ["x", "y", "z"]),
+                        get3(fr, ["vx", "vy", "vz"]),
+                        get3(fr, ["omegax", "omegay", "omegaz"]),
+                        get3(fr, ["fx", "fy", "fz"]),
+                        get3(fr, ["tqx", "tqy", "tqz"]),
+                    ];
+                    assert_eq!(want, [x, v, om, f, t], "{name} step {step}");
+                    fi += 1;
+                }
+            }
+            assert_eq!(fi, frames.len(), "{name}: every frame compared");
+        }
+    }
 }
