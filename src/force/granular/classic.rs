@@ -394,6 +394,11 @@ pub fn pair_contact(p: &ClassicPair, c: &ContactInput, shear: &mut [f64]) -> Opt
         fs,
         n: [delx * rinv, dely * rinv, delz * rinv],
         delta: radsum - r,
+        // classic single(): fforce = ccel (normal force incl. damping, over r)
+        fn_normal: ccel * r,
+        fr: [0.0; 3],
+        fr_mag: 0.0,
+        twist: 0.0,
     })
 }
 
