@@ -192,13 +192,19 @@ pub fn reneighbor(lmp: &mut Lammps, setup: bool) -> Result<()> {
         type_: &atom.type_,
         mask: &atom.mask,
         tag: &atom.tag,
+        ntypes: atom.ntypes,
         boxlo: lmp.domain.boxlo,
         boxhi: lmp.domain.boxhi,
         prd: lmp.domain.prd,
         periodic: lmp.domain.periodic,
+        dimension: lmp.domain.dimension,
+        triclinic: lmp.domain.triclinic,
+        newton: lmp.newton_pair,
+        cutghostuser: lmp.comm.cutghostuser,
+        beyond_contact: false,
     };
     if lmp.pair.is_some() {
-        lmp.neighbor.build(&inp, hsize, &transfer);
+        lmp.neighbor.build(&inp, hsize, &transfer)?;
     } else {
         lmp.neighbor.xhold = atom.x.clone();
         lmp.neighbor.ago = 0;

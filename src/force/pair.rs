@@ -166,6 +166,17 @@ pub fn pair_coeff(lmp: &mut Lammps, words: &[String]) -> Result<()> {
     Ok(())
 }
 
+/// One type pair's neighbor cutoff as LAMMPS `Neighbor::init` forms it from the pair's
+/// `cutsq = cut*cut`: `sqrt(cutsq) + skin`, no skin for a zero cutoff.
+fn neigh_cutoff(cut: f64, skin: f64) -> f64 {
+    let c = (cut * cut).sqrt();
+    if c > 0.0 {
+        c + skin
+    } else {
+        c
+    }
+}
+
 /// Init-time work (LAMMPS `Pair::init` / `init_one`): mixing, derivation, history layout,
 /// and the per-type cutoffs that set the master neighbor cutoff.
 pub fn init(lmp: &mut Lammps) -> Result<()> {
@@ -191,7 +202,6 @@ pub fn init(lmp: &mut Lammps) -> Result<()> {
     };
     let nt = p.ntypes;
     p.freeze_bit = freeze_bit;
-    let mut cutmax: f64 = 0.0;
     if p.style == Style::Zero {
         for i in 1..=nt {
             for j in i..=nt {
@@ -200,17 +210,18 @@ pub fn init(lmp: &mut Lammps) -> Result<()> {
                 }
             }
         }
-        cutmax = p.global_cutoff.unwrap_or(0.0);
+        let cutmax = p.global_cutoff.unwrap_or(0.0);
         lmp.console.println(&format!(
             "Generated 0 of {} mixed pair_coeff terms from geometric mixing rule",
             nt * (nt - 1) / 2
         ));
-        lmp.neighbor.cutneighmax = cutmax + skin;
+        lmp.neighbor.cutneighmax = neigh_cutoff(cutmax, skin);
         return Ok(());
     }
     if !lmp.comm.ghost_velocity {
         bail!("Pair granular requires ghost atoms store velocity");
     }
+    let mut cutneighmax: f64 = 0.0;
     let mut nmixed = 0;
     let mut hsize = 0;
     let mut transfer = vec![];
@@ -248,17 +259,23 @@ pub fn init(lmp: &mut Lammps) -> Result<()> {
                 // defect documented in spec granular.md §7.3).
                 transfer = m.history_transfer_factors();
             }
+            // LAMMPS init_one. pair granular: the explicit cutoff, else the sum of the two
+            // types' largest *dynamic* radii when either type has radius data (the classic
+            // styles take the largest dynamic-dynamic or dynamic-frozen sum), else the
+            // largest diameter of any type.
+            let known = (maxrad_dyn[i] > 0.0 && maxrad_dyn[j] > 0.0)
+                || (maxrad_dyn[i] > 0.0 && maxrad_frz[j] > 0.0)
+                || (maxrad_frz[i] > 0.0 && maxrad_dyn[j] > 0.0);
             let cut = if let Some(c) = spec.cutoff {
                 c
             } else if let Some(c) = p.global_cutoff {
                 c
-            } else if (maxrad_dyn[i] > 0.0 && maxrad_dyn[j] > 0.0)
-                || (maxrad_dyn[i] > 0.0 && maxrad_frz[j] > 0.0)
-                || (maxrad_frz[i] > 0.0 && maxrad_dyn[j] > 0.0)
-            {
+            } else if matches!(p.style, Style::Classic(_)) {
                 (maxrad_dyn[i] + maxrad_dyn[j])
-                    .max(maxrad_dyn[i] + maxrad_frz[j])
                     .max(maxrad_frz[i] + maxrad_dyn[j])
+                    .max(maxrad_dyn[i] + maxrad_frz[j])
+            } else if known {
+                maxrad_dyn[i] + maxrad_dyn[j]
             } else {
                 let mut c: f64 = 0.0;
                 for t in 1..=nt {
@@ -271,7 +288,7 @@ pub fn init(lmp: &mut Lammps) -> Result<()> {
             p.models[kji] = Some(m);
             p.cut[k] = cut;
             p.cut[kji] = cut;
-            cutmax = cutmax.max(cut);
+            cutneighmax = cutneighmax.max(neigh_cutoff(cut, skin));
         }
     }
     p.hsize = hsize;
@@ -281,7 +298,7 @@ pub fn init(lmp: &mut Lammps) -> Result<()> {
         nmixed,
         nt * (nt - 1) / 2
     ));
-    lmp.neighbor.cutneighmax = cutmax + skin;
+    lmp.neighbor.cutneighmax = cutneighmax;
     // A changed history layout invalidates stored history.
     if lmp.neighbor.list.hsize != hsize {
         lmp.neighbor.list = Default::default();
@@ -289,7 +306,10 @@ pub fn init(lmp: &mut Lammps) -> Result<()> {
     Ok(())
 }
 
-/// The force loop. `history_update` is false during setup (spec §2).
+/// The force loop (LAMMPS `PairGranular::compute` + the reverse communication that
+/// follows it). Pairs are visited in list order; forces on ghost partners are summed per
+/// ghost and then added to their atoms last swap first, so every atom's force is the same
+/// sequence of additions as in LAMMPS. `history_update` is false during setup (spec §2).
 pub fn compute(lmp: &mut Lammps, history_update: bool) -> Result<()> {
     let Some(p) = lmp.pair.as_mut() else {
         return Ok(());
@@ -299,77 +319,128 @@ pub fn compute(lmp: &mut Lammps, history_update: bool) -> Result<()> {
         return Ok(());
     }
     let dt = lmp.update.dt;
-    let prd = lmp.domain.prd;
     let atom = &mut lmp.atom;
-    let list = &mut lmp.neighbor.list;
+    let nlocal = atom.nlocal();
+    let nb = &mut lmp.neighbor;
+    if !nb.list.fits(nlocal) || (nb.ghosts.nghost() > 0 && nb.ghosts.nlocal != nlocal) {
+        bail!("Pair compute with an out-of-date neighbor list");
+    }
+    let list = &mut nb.list;
+    let gh = &mut nb.ghosts;
+    // forward communication: ghost positions follow their atoms
+    if gh.nlocal == nlocal {
+        gh.forward(&atom.x);
+    }
+    let ng = gh.nghost();
+    gh.f.clear();
+    gh.f.resize(ng, [0.0; 3]);
+    gh.torque.clear();
+    gh.torque.resize(ng, [0.0; 3]);
+    let newton = list.newton;
     let hs = list.hsize;
     let fb = p.freeze_bit;
     let nt1 = p.ntypes + 1;
     let mut vir = [0.0; 6];
-    for k in 0..list.pairs.len() {
-        let np = list.pairs[k];
-        let (i, j) = (np.i as usize, np.j as usize);
+    for i in 0..nlocal {
         let xi = atom.x[i];
-        let xj = [
-            atom.x[j][0] + np.shift[0] as f64 * prd[0],
-            atom.x[j][1] + np.shift[1] as f64 * prd[1],
-            atom.x[j][2] + np.shift[2] as f64 * prd[2],
-        ];
-        let dx = [xi[0] - xj[0], xi[1] - xj[1], xi[2] - xj[2]];
         let ri = atom.radius[i];
-        let rj = atom.radius[j];
-        let rsq = dx[0] * dx[0] + dx[1] * dx[1] + dx[2] * dx[2];
-        let radsum = ri + rj;
-        let hist = &mut list.history[k * hs..(k + 1) * hs];
-        if rsq >= radsum * radsum {
-            if list.touch[k] {
-                hist.iter_mut().for_each(|h| *h = 0.0);
-                list.touch[k] = false;
+        let ti = atom.type_[i];
+        for k in list.range(i) {
+            let j = list.pairs[k] as usize;
+            let (xj, jo) = if j < nlocal {
+                (atom.x[j], j)
+            } else {
+                (gh.x[j - nlocal], gh.owner[j - nlocal] as usize)
+            };
+            let dx = [xi[0] - xj[0], xi[1] - xj[1], xi[2] - xj[2]];
+            let rj = atom.radius[jo];
+            let rsq = dx[0] * dx[0] + dx[1] * dx[1] + dx[2] * dx[2];
+            let radsum = ri + rj;
+            let hist = &mut list.history[k * hs..(k + 1) * hs];
+            if rsq >= radsum * radsum {
+                if list.touch[k] {
+                    hist.iter_mut().for_each(|h| *h = 0.0);
+                    list.touch[k] = false;
+                }
+                continue;
             }
-            continue;
-        }
-        let m = p.models[atom.type_[i] * nt1 + atom.type_[j]]
-            .as_ref()
-            .expect("models derived at init");
-        let mi = atom.rmass[i];
-        let mj = atom.rmass[j];
-        let mut meff = mi * mj / (mi + mj);
-        if atom.mask[i] & fb != 0 {
-            meff = mj;
-        }
-        if atom.mask[j] & fb != 0 {
-            meff = mi;
-        }
-        let inp = ContactInput {
-            dx,
-            vi: atom.v[i],
-            vj: atom.v[j],
-            omegai: atom.omega[i],
-            omegaj: atom.omega[j],
-            ri,
-            rj,
-            meff,
-            dt,
-            history_update,
-        };
-        let msize = m.history_size();
-        let out = compute_contact(m, &inp, &mut hist[..msize]);
-        list.touch[k] = true;
-        if let Some(o) = out {
+            let m = p.models[ti * nt1 + atom.type_[jo]]
+                .as_ref()
+                .expect("models derived at init");
+            let mi = atom.rmass[i];
+            let mj = atom.rmass[jo];
+            let mut meff = mi * mj / (mi + mj);
+            if atom.mask[i] & fb != 0 {
+                meff = mj;
+            }
+            if atom.mask[jo] & fb != 0 {
+                meff = mi;
+            }
+            let inp = ContactInput {
+                dx,
+                vi: atom.v[i],
+                vj: atom.v[jo],
+                omegai: atom.omega[i],
+                omegaj: atom.omega[jo],
+                ri,
+                rj,
+                meff,
+                dt,
+                history_update,
+            };
+            let msize = m.history_size();
+            let out = compute_contact(m, &inp, &mut hist[..msize]);
+            list.touch[k] = true;
+            let Some(o) = out else { continue };
             let f = o.f;
             for d in 0..3 {
                 atom.f[i][d] += f[d];
-                atom.f[j][d] -= f[d];
                 atom.torque[i][d] += o.torque_i[d];
-                atom.torque[j][d] += o.torque_j[d];
             }
-            vir[0] += dx[0] * f[0];
-            vir[1] += dx[1] * f[1];
-            vir[2] += dx[2] * f[2];
-            vir[3] += dx[0] * f[1];
-            vir[4] += dx[0] * f[2];
-            vir[5] += dx[1] * f[2];
+            if j < nlocal {
+                for d in 0..3 {
+                    atom.f[j][d] -= f[d];
+                    atom.torque[j][d] += o.torque_j[d];
+                }
+            } else if newton {
+                let g = j - nlocal;
+                for d in 0..3 {
+                    gh.f[g][d] -= f[d];
+                    gh.torque[g][d] += o.torque_j[d];
+                }
+            }
+            // LAMMPS ev_tally_xyz: half a ghost pair's virial per side with newton off
+            let v = [
+                dx[0] * f[0],
+                dx[1] * f[1],
+                dx[2] * f[2],
+                dx[0] * f[1],
+                dx[0] * f[2],
+                dx[1] * f[2],
+            ];
+            if newton {
+                for n in 0..6 {
+                    vir[n] += v[n];
+                }
+            } else {
+                for n in 0..6 {
+                    vir[n] += 0.5 * v[n];
+                }
+                if j < nlocal {
+                    for n in 0..6 {
+                        vir[n] += 0.5 * v[n];
+                    }
+                }
+            }
         }
+    }
+    if newton && ng > 0 {
+        let mut gf = std::mem::take(&mut gh.f);
+        let mut gt = std::mem::take(&mut gh.torque);
+        gh.reverse(&mut atom.f, &mut gf);
+        gh.reverse(&mut atom.torque, &mut gt);
+        gh.f = gf;
+        gh.torque = gt;
     }
     p.virial = vir;
     Ok(())

@@ -1,16 +1,26 @@
 //! Neighbor lists for finite-size (granular) pair styles, and their rebuild decisions.
 //!
 //! Room: decides when to rebuild (`every`/`delay`/`check`/`once`, the skin/2 trigger of
-//! LAMMPS `Neighbor::decide`), finds every pair whose centres are within ri + rj + skin
-//! (and within the master cutoff fixed at run setup, as LAMMPS's bins/stencils are), applies
-//! exclusions, and carries per-pair contact history across rebuilds by atom tags.
+//! LAMMPS `Neighbor::decide`), makes the ghost atoms of the periodic boundaries
+//! ([`comm`], LAMMPS `CommBrick::borders`), bins owned and ghost atoms ([`bin`]), builds the
+//! half size list ([`npair`]) and carries per-pair contact history across rebuilds by atom
+//! tags (LAMMPS `FixNeighHistory`). The pair loop (`force::pair`) sums forces in list order
+//! into owned atoms and ghosts and then folds the ghosts back with [`comm::Ghosts::reverse`];
+//! with the same list order as LAMMPS the sums are the same sequence of additions.
 //!
-//! Algorithm (ours, not LAMMPS's): periodic images are explicit ghost entries (owner index plus
-//! an integer image shift); owned atoms and ghosts are binned on one grid of edge >= the master
-//! cutoff and each owned atom searches the 27 surrounding bins. Each physical pair is stored once
-//! with i < j in local order (a self-image pair keeps the positive shift). `bin`, `nsq` and
-//! `multi` all use this search; `multi` collections are accepted and validated.
+//! Styles: `bin` reproduces LAMMPS's order exactly (newton on and off). `multi` and `nsq` are
+//! accepted and currently use the `bin` search over the same ghosts: the same pairs, but not
+//! LAMMPS's order, so their sums agree with LAMMPS to round-off only.
+pub mod bin;
+pub mod comm;
+pub mod npair;
+
+use bin::{BinGrid, Binned};
+use comm::{BorderBox, Ghosts};
+use npair::{AllAtoms, Built, Exclusion};
 use std::collections::HashMap;
+
+use crate::error::Result;
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum NeighStyle {
@@ -19,23 +29,59 @@ pub enum NeighStyle {
     Multi,
 }
 
-/// One pair in the list. The partner's position is `x[j] + shift * prd`.
-#[derive(Debug, Clone, Copy)]
-pub struct NeighPair {
-    pub i: u32,
-    pub j: u32,
-    pub shift: [i8; 3],
-}
-
+/// The pair list (LAMMPS `NeighList` plus the `FixNeighHistory` per-pair data).
+///
+/// Owned atom i's pairs are `firstneigh[i]..firstneigh[i + 1]`; `pairs[k]` is the partner j
+/// as an index over owned + ghost atoms (`j >= nlocal` is ghost `j - nlocal`).
 #[derive(Debug, Clone, Default)]
 pub struct NeighList {
-    pub pairs: Vec<NeighPair>,
+    pub nlocal: usize,
+    /// Built with newton on (each pair once) or off (pairs with ghosts kept by both atoms).
+    pub newton: bool,
+    pub firstneigh: Vec<u32>,
+    pub pairs: Vec<u32>,
     /// `hsize` history values per pair (zero when not touching).
     pub history: Vec<f64>,
+    /// LAMMPS's per-pair history flag: set while the pair touches.
     pub touch: Vec<bool>,
     pub hsize: usize,
-    /// (tag_i, tag_j) of each pair, to carry history across the next rebuild.
-    pub tags: Vec<(i64, i64)>,
+    /// Tags of each owned atom and of each pair's partner, for carrying history by tags.
+    pub itag: Vec<i64>,
+    pub jtag: Vec<i64>,
+}
+
+impl NeighList {
+    /// Range of owned atom i's pairs.
+    #[inline]
+    pub fn range(&self, i: usize) -> std::ops::Range<usize> {
+        self.firstneigh[i] as usize..self.firstneigh[i + 1] as usize
+    }
+
+    /// True when the list was built for `nlocal` atoms (or is empty and there are none).
+    pub fn fits(&self, nlocal: usize) -> bool {
+        if self.firstneigh.is_empty() {
+            nlocal == 0
+        } else {
+            self.nlocal == nlocal && self.firstneigh.len() == nlocal + 1
+        }
+    }
+}
+
+/// History saved before a rebuild, keyed by (tag of atom, tag of partner); the first value
+/// stored under a key wins, as LAMMPS's partner lookup takes the first match.
+#[derive(Default)]
+struct Saved {
+    at: HashMap<(i64, i64), usize>,
+    values: Vec<f64>,
+}
+
+impl Saved {
+    fn put(&mut self, key: (i64, i64), v: &[f64]) {
+        if let std::collections::hash_map::Entry::Vacant(e) = self.at.entry(key) {
+            e.insert(self.values.len());
+            self.values.extend_from_slice(v);
+        }
+    }
 }
 
 #[derive(Debug, Clone)]
@@ -56,15 +102,22 @@ pub struct Neighbor {
     pub collection_types: Option<Vec<Vec<usize>>>,
     pub collection_interval: Option<Vec<f64>>,
     // ---- state ----
+    /// Largest pair cutoff + skin (LAMMPS `cutneighmax`), set by the pair style's init.
     pub cutneighmax: f64,
+    /// Ghost cutoff of the last build (LAMMPS `comm->cutghost`).
+    pub cutghost: f64,
     pub ago: i64,
     pub ncalls: i64,
     pub ndanger: i64,
     pub lastcall: i64,
     pub xhold: Vec<[f64; 3]>,
     pub list: NeighList,
+    pub ghosts: Ghosts,
     /// Boundary crossing check needs positions at the last build.
     pub last_setup_cut: f64,
+    grid: BinGrid,
+    binned: Binned,
+    built: Built,
 }
 
 impl Default for Neighbor {
@@ -84,28 +137,42 @@ impl Default for Neighbor {
             collection_types: None,
             collection_interval: None,
             cutneighmax: 0.0,
+            cutghost: 0.0,
             ago: -1,
             ncalls: 0,
             ndanger: 0,
             lastcall: -1,
             xhold: vec![],
             list: NeighList::default(),
+            ghosts: Ghosts::default(),
             last_setup_cut: 0.0,
+            grid: BinGrid::default(),
+            binned: Binned::default(),
+            built: Built::default(),
         }
     }
 }
 
-/// What the list build needs to know about atoms and box.
+/// What the list build needs to know about atoms, box and communication settings.
 pub struct BuildInput<'a> {
     pub x: &'a [[f64; 3]],
     pub radius: &'a [f64],
     pub type_: &'a [usize],
     pub mask: &'a [u32],
     pub tag: &'a [i64],
+    pub ntypes: usize,
     pub boxlo: [f64; 3],
     pub boxhi: [f64; 3],
     pub prd: [f64; 3],
     pub periodic: [bool; 3],
+    pub dimension: usize,
+    pub triclinic: bool,
+    pub newton: bool,
+    /// `comm_modify cutoff`.
+    pub cutghostuser: f64,
+    /// The pair style interacts beyond contact (LAMMPS `beyond_contact`): history is
+    /// restored for every listed pair, not only those touching at the build.
+    pub beyond_contact: bool,
 }
 
 impl Neighbor {
@@ -162,209 +229,198 @@ impl Neighbor {
         false
     }
 
-    /// Build the list. `hsize` history values per pair; `transfer` gives the factor applied to
-    /// each history value when a pair's orientation is reversed relative to the saved one.
-    pub fn build(&mut self, inp: &BuildInput, hsize: usize, transfer: &[f64]) {
-        // Save the history of touching pairs, keyed by (tag_i, tag_j).
-        let mut saved: HashMap<(i64, i64), usize> = HashMap::new();
-        let old = std::mem::take(&mut self.list);
-        if old.hsize == hsize && hsize > 0 {
-            for k in 0..old.pairs.len() {
-                if old.touch[k] {
-                    saved.insert(old.tags[k], k);
-                }
+    /// Number of ghost atoms of the last build.
+    pub fn nghost(&self) -> usize {
+        self.ghosts.nghost()
+    }
+
+    /// Rebuild: save history by tags (LAMMPS `FixNeighHistory::pre_exchange`), make the
+    /// ghosts (`Comm::borders`), bin, build the list (`Neighbor::build`), and restore history
+    /// (`FixNeighHistory::post_neighbor`). `hsize` history values per pair; `transfer` is
+    /// the factor applied to each value for the partner's copy.
+    pub fn build(&mut self, inp: &BuildInput, hsize: usize, transfer: &[f64]) -> Result<()> {
+        if inp.triclinic {
+            crate::bail!("Neighbor lists for triclinic boxes are not yet implemented in lmp-rs");
+        }
+        let saved = if hsize > 0 && self.list.hsize == hsize {
+            self.save_history(transfer)
+        } else {
+            Saved::default()
+        };
+        let nlocal = inp.x.len();
+
+        // ghosts (CommBrick::setup + borders, comm mode single)
+        let cutghost = self.cutneighmax.max(inp.cutghostuser);
+        self.cutghost = cutghost;
+        let bx = BorderBox {
+            sublo: inp.boxlo,
+            subhi: inp.boxhi,
+            prd: inp.prd,
+            periodic: inp.periodic,
+            dimension: inp.dimension,
+        };
+        self.ghosts.borders(inp.x, &bx, cutghost, &|_| cutghost);
+        let ng = self.ghosts.nghost();
+        let own = |j: usize| -> usize {
+            if j < nlocal {
+                j
+            } else {
+                self.ghosts.owner[j - nlocal] as usize
+            }
+        };
+        let mut xall = Vec::with_capacity(nlocal + ng);
+        xall.extend_from_slice(inp.x);
+        xall.extend_from_slice(&self.ghosts.x);
+        let radius: Vec<f64> = (0..nlocal + ng).map(|j| inp.radius[own(j)]).collect();
+        let type_: Vec<usize> = (0..nlocal + ng).map(|j| inp.type_[own(j)]).collect();
+        let mask: Vec<u32> = (0..nlocal + ng).map(|j| inp.mask[own(j)]).collect();
+        let all = AllAtoms {
+            nlocal,
+            x: &xall,
+            radius: &radius,
+            type_: &type_,
+            mask: &mask,
+        };
+
+        // exclusion table
+        let nt1 = inp.ntypes + 1;
+        let mut extypes = vec![false; nt1 * nt1];
+        for &(a, b) in &self.ex_types {
+            if a < nt1 && b < nt1 {
+                extypes[a * nt1 + b] = true;
+                extypes[b * nt1 + a] = true;
             }
         }
-        let pairs = self.find_pairs(inp);
-        let n = pairs.len();
+        let ex = Exclusion {
+            types: &extypes,
+            ntypes1: nt1,
+            groups: &self.ex_groups,
+            any: !self.ex_types.is_empty() || !self.ex_groups.is_empty(),
+        };
+
+        // bins and stencil (NBinStandard, NStencilBin), then pairs (NPairBin)
+        let binsize = if self.binsize_user > 0.0 {
+            self.binsize_user
+        } else {
+            0.5 * self.cutneighmax
+        };
+        self.grid = BinGrid::setup(
+            inp.boxlo,
+            inp.boxhi,
+            inp.boxlo,
+            inp.boxhi,
+            cutghost,
+            binsize,
+            inp.dimension,
+        )?;
+        self.binned
+            .bin_atoms(std::slice::from_ref(&self.grid), &xall, &|_| 0)?;
+        let stencil = self
+            .grid
+            .stencil(self.cutneighmax, inp.newton, inp.dimension);
+        let one = self.one.max(0) as usize;
+        npair::half_size_bin(
+            &mut self.built,
+            &all,
+            &self.grid,
+            &self.binned,
+            &stencil,
+            inp.newton,
+            &ex,
+            self.skin,
+            one,
+        )?;
+
+        // the new list, with history restored by tags
+        let b = &self.built;
+        let n = b.j.len();
         let mut list = NeighList {
-            pairs,
+            nlocal,
+            newton: inp.newton,
+            firstneigh: b.first.clone(),
+            pairs: b.j.clone(),
             history: vec![0.0; n * hsize],
             touch: vec![false; n],
             hsize,
-            tags: Vec::with_capacity(n),
+            itag: inp.tag.to_vec(),
+            jtag: b.j.iter().map(|&j| inp.tag[own(j as usize)]).collect(),
         };
-        for (k, p) in list.pairs.iter().enumerate() {
-            let (i, j) = (p.i as usize, p.j as usize);
-            let ti = inp.tag[i];
-            let tj = inp.tag[j];
-            list.tags.push((ti, tj));
-            if hsize == 0 {
-                continue;
-            }
-            if let Some(&ko) = saved.get(&(ti, tj)) {
-                list.history[k * hsize..(k + 1) * hsize]
-                    .copy_from_slice(&old.history[ko * hsize..(ko + 1) * hsize]);
-                list.touch[k] = true;
-            } else if let Some(&ko) = saved.get(&(tj, ti)) {
-                for m in 0..hsize {
-                    list.history[k * hsize + m] = old.history[ko * hsize + m] * transfer[m];
+        if hsize > 0 && !saved.at.is_empty() {
+            for i in 0..nlocal {
+                let ti = inp.tag[i];
+                for k in list.range(i) {
+                    if !(b.touch[k] || inp.beyond_contact) {
+                        continue;
+                    }
+                    if let Some(&o) = saved.at.get(&(ti, list.jtag[k])) {
+                        list.history[k * hsize..(k + 1) * hsize]
+                            .copy_from_slice(&saved.values[o..o + hsize]);
+                        list.touch[k] = true;
+                    }
                 }
-                list.touch[k] = true;
             }
         }
         self.list = list;
         self.xhold = inp.x.to_vec();
         self.ago = 0;
         self.ncalls += 1;
+        Ok(())
     }
 
-    fn find_pairs(&self, inp: &BuildInput) -> Vec<NeighPair> {
-        let n = inp.x.len();
-        let mut out = Vec::new();
-        if n == 0 {
-            return out;
+    /// LAMMPS `FixNeighHistory::pre_exchange`: the history of every touching pair under
+    /// (i, j) as stored and under (j, i) transformed by `transfer`. With newton on, the copy
+    /// for a ghost partner reaches its owner through reverse communication, after the
+    /// owner's direct entries; with newton off the partner keeps its own copy of the pair.
+    fn save_history(&self, transfer: &[f64]) -> Saved {
+        let l = &self.list;
+        let hs = l.hsize;
+        let mut saved = Saved::default();
+        if l.firstneigh.len() != l.nlocal + 1 || l.itag.len() != l.nlocal {
+            return saved;
         }
-        let cut = self.cutneighmax.max(1e-300);
-        let skin = self.skin;
-        // Ghost images: owned atoms within `cut` of a periodic face, shifted by one period.
-        // (Several periods are added if the cutoff exceeds the box length.)
-        let mut nimg = [0i32; 3];
-        for d in 0..3 {
-            if inp.periodic[d] {
-                nimg[d] = (cut / inp.prd[d]).ceil() as i32;
-            }
+        let nlocal = l.nlocal;
+        let ghosts_ok = self.ghosts.nlocal == nlocal;
+        let mut via_ghost: Vec<Vec<(i64, Vec<f64>)>> = Vec::new();
+        if l.newton && ghosts_ok {
+            via_ghost.resize(self.ghosts.nghost(), Vec::new());
         }
-        // Entries: (atom index, shift, position).
-        let mut ent: Vec<(u32, [i8; 3], [f64; 3])> = Vec::with_capacity(n);
-        for i in 0..n {
-            ent.push((i as u32, [0; 3], inp.x[i]));
-        }
-        for sx in -nimg[0]..=nimg[0] {
-            for sy in -nimg[1]..=nimg[1] {
-                for sz in -nimg[2]..=nimg[2] {
-                    if sx == 0 && sy == 0 && sz == 0 {
-                        continue;
-                    }
-                    let s = [sx, sy, sz];
-                    for i in 0..n {
-                        let mut p = inp.x[i];
-                        let mut keep = true;
-                        for d in 0..3 {
-                            if s[d] != 0 {
-                                p[d] += s[d] as f64 * inp.prd[d];
-                                if p[d] < inp.boxlo[d] - cut || p[d] >= inp.boxhi[d] + cut {
-                                    keep = false;
-                                    break;
-                                }
-                            }
-                        }
-                        if keep {
-                            ent.push((i as u32, [sx as i8, sy as i8, sz as i8], p));
-                        }
-                    }
-                }
-            }
-        }
-        let cutsq = cut * cut;
-        let test = |i: usize, e: &(u32, [i8; 3], [f64; 3]), out: &mut Vec<NeighPair>| {
-            let j = e.0 as usize;
-            let s = e.1;
-            if j < i || (j == i && !shift_positive(s)) {
-                return;
-            }
-            if self.excluded(inp.type_[i], inp.type_[j], inp.mask[i], inp.mask[j]) {
-                return;
-            }
-            let xi = inp.x[i];
-            let dx = xi[0] - e.2[0];
-            let dy = xi[1] - e.2[1];
-            let dz = xi[2] - e.2[2];
-            let rsq = dx * dx + dy * dy + dz * dz;
-            let radsum = inp.radius[i] + inp.radius[j] + skin;
-            if rsq <= radsum * radsum && rsq <= cutsq {
-                out.push(NeighPair {
-                    i: i as u32,
-                    j: j as u32,
-                    shift: s,
-                });
-            }
-        };
-        if self.style == NeighStyle::Nsq || ent.len() < 64 {
-            for i in 0..n {
-                for e in &ent {
-                    test(i, e, &mut out);
-                }
-            }
-            return out;
-        }
-        // Bin all entries on a grid of edge >= cut.
-        let mut lo = [f64::INFINITY; 3];
-        let mut hi = [f64::NEG_INFINITY; 3];
-        for e in &ent {
-            for d in 0..3 {
-                lo[d] = lo[d].min(e.2[d]);
-                hi[d] = hi[d].max(e.2[d]);
-            }
-        }
-        let mut nb = [1usize; 3];
-        let mut inv = [0.0; 3];
-        for d in 0..3 {
-            let len = hi[d] - lo[d];
-            let k = (len / cut).floor();
-            nb[d] = if k.is_finite() && k >= 1.0 {
-                (k as usize).min(1024)
-            } else {
-                1
-            };
-            inv[d] = if len > 0.0 { nb[d] as f64 / len } else { 0.0 };
-        }
-        // Keep the grid no larger than a few bins per entry (sparse systems).
-        while nb[0] * nb[1] * nb[2] > 8 * ent.len() + 64 {
-            let d = (0..3).max_by_key(|&d| nb[d]).expect("three dims");
-            nb[d] = (nb[d] / 2).max(1);
-            let len = hi[d] - lo[d];
-            inv[d] = if len > 0.0 { nb[d] as f64 / len } else { 0.0 };
-        }
-        let bin_of = |p: &[f64; 3]| -> [usize; 3] {
-            let mut c = [0usize; 3];
-            for d in 0..3 {
-                let v = ((p[d] - lo[d]) * inv[d]) as isize;
-                c[d] = v.clamp(0, nb[d] as isize - 1) as usize;
-            }
-            c
-        };
-        let nbins = nb[0] * nb[1] * nb[2];
-        let mut head = vec![usize::MAX; nbins];
-        let mut next = vec![usize::MAX; ent.len()];
-        // Insert in reverse so each bin's chain is in increasing entry order.
-        for k in (0..ent.len()).rev() {
-            let c = bin_of(&ent[k].2);
-            let b = (c[2] * nb[1] + c[1]) * nb[0] + c[0];
-            next[k] = head[b];
-            head[b] = k;
-        }
-        for i in 0..n {
-            let c = bin_of(&inp.x[i]);
-            for oz in -1i64..=1 {
-                let z = c[2] as i64 + oz;
-                if z < 0 || z >= nb[2] as i64 {
+        let mut flipped = vec![0.0; hs];
+        for i in 0..nlocal {
+            let ti = l.itag[i];
+            for k in l.range(i) {
+                if !l.touch[k] {
                     continue;
                 }
-                for oy in -1i64..=1 {
-                    let y = c[1] as i64 + oy;
-                    if y < 0 || y >= nb[1] as i64 {
-                        continue;
-                    }
-                    for ox in -1i64..=1 {
-                        let x = c[0] as i64 + ox;
-                        if x < 0 || x >= nb[0] as i64 {
-                            continue;
-                        }
-                        let b = ((z as usize) * nb[1] + y as usize) * nb[0] + x as usize;
-                        let mut k = head[b];
-                        while k != usize::MAX {
-                            test(i, &ent[k], &mut out);
-                            k = next[k];
-                        }
-                    }
+                let h = &l.history[k * hs..(k + 1) * hs];
+                let j = l.pairs[k] as usize;
+                let tj = l.jtag[k];
+                saved.put((ti, tj), h);
+                for m in 0..hs {
+                    flipped[m] = h[m] * transfer.get(m).copied().unwrap_or(-1.0);
+                }
+                if j < nlocal {
+                    saved.put((tj, ti), &flipped);
+                } else if l.newton && ghosts_ok && j - nlocal < via_ghost.len() {
+                    via_ghost[j - nlocal].push((ti, flipped.clone()));
                 }
             }
         }
-        out
+        if l.newton && ghosts_ok {
+            for (g, src) in self.ghosts.reverse_order() {
+                if via_ghost[g].is_empty() {
+                    continue;
+                }
+                let items = std::mem::take(&mut via_ghost[g]);
+                if src < nlocal {
+                    let ts = l.itag[src];
+                    for (ti, v) in &items {
+                        saved.put((ts, *ti), v);
+                    }
+                } else {
+                    via_ghost[src - nlocal].extend(items);
+                }
+            }
+        }
+        saved
     }
-}
-
-fn shift_positive(s: [i8; 3]) -> bool {
-    (s[2], s[1], s[0]) > (0, 0, 0)
 }

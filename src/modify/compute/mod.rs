@@ -211,32 +211,53 @@ impl Compute for ContactAtom {
         0
     }
     fn peratom(&self, lmp: &Lammps, _col: Option<usize>) -> Option<Result<Vec<f64>>> {
-        // count touching neighbors: ri + rj > |dx| (LAMMPS compute contact/atom)
+        // LAMMPS compute contact/atom: count pairs of the current list with
+        // |dx| <= ri + rj for both atoms; with newton on, counts on ghosts go to their atoms
         let a = &lmp.atom;
-        let mut c = vec![0.0; a.nlocal()];
-        let prd = lmp.domain.prd;
-        for p in &lmp.neighbor.list.pairs {
-            let (i, j) = (p.i as usize, p.j as usize);
-            let xj = [
-                a.x[j][0] + p.shift[0] as f64 * prd[0],
-                a.x[j][1] + p.shift[1] as f64 * prd[1],
-                a.x[j][2] + p.shift[2] as f64 * prd[2],
-            ];
-            let dx = a.x[i][0] - xj[0];
-            let dy = a.x[i][1] - xj[1];
-            let dz = a.x[i][2] - xj[2];
-            let rsq = dx * dx + dy * dy + dz * dz;
-            let radsum = a.radius[i] + a.radius[j];
-            if rsq <= radsum * radsum {
-                let gi = a.mask[i] & self.0.groupbit != 0;
-                let gj = a.mask[j] & self.0.groupbit != 0;
-                if gi {
-                    c[i] += 1.0;
+        let nlocal = a.nlocal();
+        let nb = &lmp.neighbor;
+        let list = &nb.list;
+        let mut c = vec![0.0; nlocal];
+        if !list.fits(nlocal) || nb.ghosts.nlocal != nlocal {
+            return Some(Ok(c));
+        }
+        let gx = nb.ghosts.positions(&a.x);
+        let mut cg = vec![0.0; gx.len()];
+        let bit = self.0.groupbit;
+        for i in 0..nlocal {
+            let gi = a.mask[i] & bit != 0;
+            for k in list.range(i) {
+                let j = list.pairs[k] as usize;
+                let (xj, jo) = if j < nlocal {
+                    (a.x[j], j)
+                } else {
+                    (gx[j - nlocal], nb.ghosts.owner[j - nlocal] as usize)
+                };
+                let gj = a.mask[jo] & bit != 0;
+                if !gi && !gj {
+                    continue;
                 }
-                if gj {
-                    c[j] += 1.0;
+                let dx = a.x[i][0] - xj[0];
+                let dy = a.x[i][1] - xj[1];
+                let dz = a.x[i][2] - xj[2];
+                let rsq = dx * dx + dy * dy + dz * dz;
+                let radsum = a.radius[i] + a.radius[jo];
+                if rsq <= radsum * radsum {
+                    if gi {
+                        c[i] += 1.0;
+                    }
+                    if gj {
+                        if j < nlocal {
+                            c[j] += 1.0;
+                        } else {
+                            cg[j - nlocal] += 1.0;
+                        }
+                    }
                 }
             }
+        }
+        if list.newton {
+            nb.ghosts.reverse_scalar(&mut c, &mut cg);
         }
         Some(Ok(c))
     }

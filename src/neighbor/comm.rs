@@ -1,0 +1,247 @@
+//! Ghost atoms of a serial run: the periodic images LAMMPS's `CommBrick` makes on one rank.
+//!
+//! Room: which images exist and in which order (`borders`), their positions every step
+//! (`forward`) and the summing of forces on images back into their atoms (`reverse`). Reads
+//! owned positions, owns the ghost arrays; never touches the owned atoms except in `reverse`.
+//!
+//! LAMMPS order reproduced (`CommBrick::setup`/`borders`, one rank so every swap is with
+//! itself and crosses the periodic boundary): dimensions x, y, z in turn; in each periodic
+//! dimension `maxneed = int(cutghost/prd) + 1` pairs of swaps. The even swap of a pair sends
+//! atoms with `x[dim] <= sublo + cutghost` (from the second pair on, only those above the
+//! sub-box midpoint) shifted by `+prd`, the odd swap atoms with `x[dim] >= subhi - cutghost`
+//! shifted by `-prd`. The first pair of a dimension scans owned atoms and all ghosts made so
+//! far (so corner images come from images); later pairs scan only the ghosts made by the
+//! previous pair. New ghosts are appended in scan order. A ghost's position is always
+//! recomputed from its source's current position plus the shift, as LAMMPS's forward
+//! communication does; velocities and per-atom properties are those of the owning atom.
+//! Reverse communication walks the swaps backwards and adds each ghost's force and torque to
+//! its source (which may itself be a ghost, passed on by an earlier swap).
+
+/// One swap: ghosts `first..first + n` are copies of atoms shifted along `dim`.
+#[derive(Debug, Clone, Copy)]
+struct Swap {
+    first: usize,
+    n: usize,
+    /// `pbc * prd` in each dimension (LAMMPS adds all three; two are zero).
+    shift: [f64; 3],
+}
+
+/// Ghost atoms, indexed `0..nghost`; as a neighbor index ghost `g` is `nlocal + g`.
+#[derive(Debug, Clone, Default)]
+pub struct Ghosts {
+    pub nlocal: usize,
+    /// Atom each ghost copies (an index over owned + ghost atoms).
+    pub src: Vec<u32>,
+    /// Owned atom each ghost is an image of.
+    pub owner: Vec<u32>,
+    /// Current positions.
+    pub x: Vec<[f64; 3]>,
+    /// Force and torque accumulated on each ghost by the pair loop (scratch).
+    pub f: Vec<[f64; 3]>,
+    pub torque: Vec<[f64; 3]>,
+    swaps: Vec<Swap>,
+}
+
+/// What `borders` needs to know about the box.
+pub struct BorderBox {
+    pub sublo: [f64; 3],
+    pub subhi: [f64; 3],
+    pub prd: [f64; 3],
+    pub periodic: [bool; 3],
+    pub dimension: usize,
+}
+
+impl Ghosts {
+    pub fn nghost(&self) -> usize {
+        self.src.len()
+    }
+
+    /// LAMMPS `CommBrick::setup` + `borders` for one rank. `cut(i)` is the ghost cutoff of
+    /// (an image of) owned atom i: `cutghost` in comm mode single, its collection's cutoff
+    /// in mode multi. `cutmax` is the single-mode `cutghost` (it sets the number of swaps).
+    pub fn borders(
+        &mut self,
+        x: &[[f64; 3]],
+        bx: &BorderBox,
+        cutmax: f64,
+        cut: &dyn Fn(usize) -> f64,
+    ) {
+        let nlocal = x.len();
+        self.nlocal = nlocal;
+        self.src.clear();
+        self.owner.clear();
+        self.x.clear();
+        self.swaps.clear();
+        const BIG: f64 = 1.0e20;
+        for dim in 0..3 {
+            if !bx.periodic[dim] || (bx.dimension == 2 && dim == 2) {
+                continue;
+            }
+            let maxneed = (cutmax * 1.0 / bx.prd[dim]) as i64 + 1;
+            let mut nlast = 0usize;
+            let mut nfirst = 0usize;
+            for ineed in 0..2 * maxneed {
+                let even = ineed % 2 == 0;
+                let mid = 0.5 * (bx.sublo[dim] + bx.subhi[dim]);
+                if even {
+                    nfirst = nlast;
+                    nlast = nlocal + self.src.len();
+                }
+                let first = self.src.len();
+                for i in nfirst..nlast {
+                    let (xi, own) = if i < nlocal {
+                        (x[i], i as u32)
+                    } else {
+                        (self.x[i - nlocal], self.owner[i - nlocal])
+                    };
+                    let c = cut(own as usize);
+                    let (lo, hi) = if even {
+                        (if ineed < 2 { -BIG } else { mid }, bx.sublo[dim] + c)
+                    } else {
+                        (bx.subhi[dim] - c, if ineed < 2 { BIG } else { mid })
+                    };
+                    if xi[dim] >= lo && xi[dim] <= hi {
+                        self.src.push(i as u32);
+                        self.owner.push(own);
+                        self.x.push([0.0; 3]);
+                    }
+                }
+                let mut shift = [0.0; 3];
+                let pbc = if even { 1.0 } else { -1.0 };
+                shift[dim] = pbc * bx.prd[dim];
+                let sw = Swap {
+                    first,
+                    n: self.src.len() - first,
+                    shift,
+                };
+                self.swaps.push(sw);
+                // positions of this swap's ghosts are needed by later swaps' scans
+                self.forward_swap(x, sw);
+            }
+        }
+    }
+
+    fn forward_swap(&mut self, x: &[[f64; 3]], sw: Swap) {
+        let nlocal = self.nlocal;
+        for g in sw.first..sw.first + sw.n {
+            let s = self.src[g] as usize;
+            let p = if s < nlocal { x[s] } else { self.x[s - nlocal] };
+            self.x[g] = [p[0] + sw.shift[0], p[1] + sw.shift[1], p[2] + sw.shift[2]];
+        }
+    }
+
+    /// LAMMPS forward communication of positions: ghosts follow their atoms.
+    pub fn forward(&mut self, x: &[[f64; 3]]) {
+        debug_assert_eq!(
+            x.len(),
+            self.nlocal,
+            "invariant: ghosts built for these atoms"
+        );
+        for k in 0..self.swaps.len() {
+            let sw = self.swaps[k];
+            self.forward_swap(x, sw);
+        }
+    }
+
+    /// Ghost positions for `x` without storing them (for computes that read a `&Lammps`).
+    pub fn positions(&self, x: &[[f64; 3]]) -> Vec<[f64; 3]> {
+        let mut g = self.clone();
+        g.forward(x);
+        g.x
+    }
+
+    /// LAMMPS reverse communication: adds the ghosts' values (`gv`, per ghost) to their
+    /// sources, last swap first. `v` holds the owned atoms' values.
+    pub fn reverse(&self, v: &mut [[f64; 3]], gv: &mut [[f64; 3]]) {
+        let nlocal = self.nlocal;
+        for sw in self.swaps.iter().rev() {
+            for g in sw.first..sw.first + sw.n {
+                let s = self.src[g] as usize;
+                let a = gv[g];
+                let t = if s < nlocal {
+                    &mut v[s]
+                } else {
+                    &mut gv[s - nlocal]
+                };
+                t[0] += a[0];
+                t[1] += a[1];
+                t[2] += a[2];
+            }
+        }
+    }
+
+    /// Reverse communication of one number per atom (compute contact/atom).
+    pub fn reverse_scalar(&self, v: &mut [f64], gv: &mut [f64]) {
+        let nlocal = self.nlocal;
+        for sw in self.swaps.iter().rev() {
+            for g in sw.first..sw.first + sw.n {
+                let s = self.src[g] as usize;
+                let a = gv[g];
+                if s < nlocal {
+                    v[s] += a;
+                } else {
+                    gv[s - nlocal] += a;
+                }
+            }
+        }
+    }
+
+    /// Ghost ranges per swap in reverse order, for carrying per-ghost data (contact history
+    /// partners) back to the owners the way LAMMPS's reverse communication does.
+    pub fn reverse_order(&self) -> impl Iterator<Item = (usize, usize)> + '_ {
+        self.swaps
+            .iter()
+            .rev()
+            .flat_map(move |sw| (sw.first..sw.first + sw.n).map(move |g| (g, self.src[g] as usize)))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn bx(l: f64) -> BorderBox {
+        BorderBox {
+            sublo: [0.0; 3],
+            subhi: [l; 3],
+            prd: [l; 3],
+            periodic: [true, true, false],
+            dimension: 3,
+        }
+    }
+
+    #[test]
+    fn corner_images_come_from_images() {
+        // one atom near the lower x and y faces: x image, y image, then the xy image of the
+        // x image (LAMMPS scans earlier ghosts in later dimensions)
+        let x = vec![[0.1, 0.2, 0.5], [0.5, 0.5, 0.5]];
+        let mut g = Ghosts::default();
+        g.borders(&x, &bx(1.0), 0.3, &|_| 0.3);
+        assert_eq!(g.src, vec![0, 0, 2]);
+        assert_eq!(g.owner, vec![0, 0, 0]);
+        assert_eq!(g.x[0], [0.1 + 1.0, 0.2, 0.5]);
+        assert_eq!(g.x[1], [0.1, 0.2 + 1.0, 0.5]);
+        assert_eq!(g.x[2], [0.1 + 1.0, 0.2 + 1.0, 0.5]);
+        // reverse: ghost 2 -> ghost 0 -> atom 0, ghost 1 -> atom 0
+        let mut f = vec![[0.0; 3]; 2];
+        let mut gf = vec![[1.0; 3], [2.0; 3], [4.0; 3]];
+        g.reverse(&mut f, &mut gf);
+        assert_eq!(f[0], [7.0; 3]);
+    }
+
+    #[test]
+    fn cutoff_longer_than_box_makes_second_images() {
+        // cutghost 1.2 > prd 1: two pairs of swaps; the second pair scans only the images
+        // made by the first and keeps those still within reach (LAMMPS midpoint slabs)
+        let x = vec![[0.1, 0.5, 0.5]];
+        let mut g = Ghosts::default();
+        let b = BorderBox {
+            periodic: [true, false, false],
+            ..bx(1.0)
+        };
+        g.borders(&x, &b, 1.2, &|_| 1.2);
+        let xs: Vec<f64> = g.x.iter().map(|p| p[0]).collect();
+        assert_eq!(xs, vec![1.1, 0.1 - 1.0, 1.1 + 1.0]);
+        assert_eq!(g.src, vec![0, 0, 1]);
+    }
+}

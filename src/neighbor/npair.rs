@@ -1,0 +1,149 @@
+//! Half "size" neighbor lists from bins (LAMMPS `NPairBin<HALF=1, NEWTON, TRI=0, SIZE=1>`).
+//!
+//! Room: given binned owned + ghost atoms and a stencil, produce each owned atom's neighbors
+//! in LAMMPS's order, which is the order its contact forces are summed in:
+//! * newton on (half stencil, central bin first): the rest of i's own bin after i (owned
+//!   atoms, then ghosts that lie "above" i: larger z, then y, then x), then every atom of the
+//!   other stencil bins;
+//! * newton off (full stencil): every atom j > i (by index) of every stencil bin, so a pair
+//!   with an image is kept by both atoms.
+//!
+//! Within a bin atoms come in increasing index order (owned before ghosts). The exclusion
+//! test comes before the distance test; a pair is kept when `rsq <= (ri + rj + skin)²` and is
+//! flagged "touching" (the history bit) when `rsq < (ri + rj)²`.
+use super::bin::{BinGrid, Binned};
+use crate::bail;
+use crate::error::Result;
+
+/// Per-atom data over owned + ghost atoms (ghost attributes are their owner's).
+pub struct AllAtoms<'a> {
+    pub nlocal: usize,
+    pub x: &'a [[f64; 3]],
+    pub radius: &'a [f64],
+    pub type_: &'a [usize],
+    pub mask: &'a [u32],
+}
+
+/// Which pairs are never listed (`neigh_modify exclude`), as LAMMPS `NPair::exclusion`.
+pub struct Exclusion<'a> {
+    /// `(ntypes+1)²` table, `true` = excluded.
+    pub types: &'a [bool],
+    pub ntypes1: usize,
+    pub groups: &'a [(u32, u32)],
+    pub any: bool,
+}
+
+impl Exclusion<'_> {
+    #[inline]
+    pub fn excluded(&self, ti: usize, tj: usize, mi: u32, mj: u32) -> bool {
+        if self.types[ti * self.ntypes1 + tj] {
+            return true;
+        }
+        for &(g1, g2) in self.groups {
+            if (mi & g1 != 0 && mj & g2 != 0) || (mi & g2 != 0 && mj & g1 != 0) {
+                return true;
+            }
+        }
+        false
+    }
+}
+
+/// The list being built: `first[i]..first[i+1]` are i's entries in `j` (and `touch`).
+#[derive(Debug, Clone, Default)]
+pub struct Built {
+    pub first: Vec<u32>,
+    pub j: Vec<u32>,
+    pub touch: Vec<bool>,
+}
+
+impl Built {
+    pub fn clear(&mut self) {
+        self.first.clear();
+        self.j.clear();
+        self.touch.clear();
+        self.first.push(0);
+    }
+
+    /// Closes the list of the atom just scanned; LAMMPS's per-atom page limit.
+    #[inline]
+    pub fn close_atom(&mut self, one: usize) -> Result<()> {
+        let start = *self.first.last().expect("invariant: first starts with 0") as usize;
+        if self.j.len() - start > one {
+            bail!("Neighbor list overflow, boost neigh_modify one");
+        }
+        self.first.push(self.j.len() as u32);
+        Ok(())
+    }
+
+    /// Distance test of one candidate pair; appends it when within `ri + rj + skin`.
+    #[inline]
+    pub fn test(&mut self, a: &AllAtoms, i: usize, j: usize, skin: f64) {
+        let xi = a.x[i];
+        let xj = a.x[j];
+        let delx = xi[0] - xj[0];
+        let dely = xi[1] - xj[1];
+        let delz = xi[2] - xj[2];
+        let rsq = delx * delx + dely * dely + delz * delz;
+        let radsum = a.radius[i] + a.radius[j];
+        let cut = radsum + skin;
+        if rsq <= cut * cut {
+            self.j.push(j as u32);
+            self.touch.push(rsq < radsum * radsum);
+        }
+    }
+}
+
+/// Builds the half size list of style bin.
+#[allow(clippy::too_many_arguments)]
+pub fn half_size_bin(
+    out: &mut Built,
+    a: &AllAtoms,
+    grid: &BinGrid,
+    bins: &Binned,
+    stencil: &[isize],
+    newton: bool,
+    ex: &Exclusion,
+    skin: f64,
+    one: usize,
+) -> Result<()> {
+    debug_assert!(grid.mbins > 0);
+    out.clear();
+    let head = &bins.head[0];
+    let next = &bins.next;
+    for i in 0..a.nlocal {
+        let ibin = bins.atom2bin[i] as isize;
+        let xi = a.x[i];
+        let (ti, mi) = (a.type_[i], a.mask[i]);
+        for (k, &s) in stencil.iter().enumerate() {
+            let home = newton && k == 0;
+            let mut j = if home {
+                next[i]
+            } else {
+                head[(ibin + s) as usize]
+            };
+            while j >= 0 {
+                let ju = j as usize;
+                j = next[ju];
+                if !newton {
+                    if ju <= i {
+                        continue;
+                    }
+                } else if home && ju >= a.nlocal {
+                    let xj = a.x[ju];
+                    if xj[2] < xi[2] {
+                        continue;
+                    }
+                    if xj[2] == xi[2] && (xj[1] < xi[1] || (xj[1] == xi[1] && xj[0] < xi[0])) {
+                        continue;
+                    }
+                }
+                if ex.any && ex.excluded(ti, a.type_[ju], mi, a.mask[ju]) {
+                    continue;
+                }
+                out.test(a, i, ju, skin);
+            }
+        }
+        out.close_atom(one)?;
+    }
+    Ok(())
+}
