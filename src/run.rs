@@ -201,6 +201,9 @@ pub fn reneighbor(lmp: &mut Lammps, setup: bool) -> Result<()> {
         triclinic: lmp.domain.triclinic,
         newton: lmp.newton_pair,
         cutghostuser: lmp.comm.cutghostuser,
+        comm_multi: lmp.comm.mode_multi,
+        // not recorded by comm_modify yet (see report): reduce/multi only trims ghosts
+        multi_reduce: false,
         beyond_contact: false,
     };
     if lmp.pair.is_some() {

@@ -216,12 +216,16 @@ pub fn init(lmp: &mut Lammps) -> Result<()> {
             nt * (nt - 1) / 2
         ));
         lmp.neighbor.cutneighmax = neigh_cutoff(cutmax, skin);
+        let c = neigh_cutoff(cutmax, skin);
+        lmp.neighbor.cutneighsq = vec![c * c; (nt + 1) * (nt + 1)];
+        lmp.neighbor.finitecut = false;
         return Ok(());
     }
     if !lmp.comm.ghost_velocity {
         bail!("Pair granular requires ghost atoms store velocity");
     }
     let mut cutneighmax: f64 = 0.0;
+    let mut cutneighsq = vec![0.0; (nt + 1) * (nt + 1)];
     let mut nmixed = 0;
     let mut hsize = 0;
     let mut transfer = vec![];
@@ -288,7 +292,10 @@ pub fn init(lmp: &mut Lammps) -> Result<()> {
             p.models[kji] = Some(m);
             p.cut[k] = cut;
             p.cut[kji] = cut;
-            cutneighmax = cutneighmax.max(neigh_cutoff(cut, skin));
+            let cn = neigh_cutoff(cut, skin);
+            cutneighmax = cutneighmax.max(cn);
+            cutneighsq[i * (nt + 1) + j] = cn * cn;
+            cutneighsq[j * (nt + 1) + i] = cn * cn;
         }
     }
     p.hsize = hsize;
@@ -299,6 +306,8 @@ pub fn init(lmp: &mut Lammps) -> Result<()> {
         nt * (nt - 1) / 2
     ));
     lmp.neighbor.cutneighmax = cutneighmax;
+    lmp.neighbor.cutneighsq = cutneighsq;
+    lmp.neighbor.finitecut = true;
     // A changed history layout invalidates stored history.
     if lmp.neighbor.list.hsize != hsize {
         lmp.neighbor.list = Default::default();

@@ -28,7 +28,9 @@ pub struct BinGrid {
 
 impl BinGrid {
     /// `setup_bins` for one grid of preferred edge `binsize_optimal` over the box
-    /// `bboxlo..bboxhi`, covering the sub-box extended by `cutghost`.
+    /// `bboxlo..bboxhi`, covering the sub-box extended by `cutghost`. `check_flat_z`: also
+    /// reject a z bin much thinner than the cutoff in 2d (style bin does, multi does not).
+    #[allow(clippy::too_many_arguments)]
     pub fn setup(
         bboxlo: [f64; 3],
         bboxhi: [f64; 3],
@@ -37,6 +39,7 @@ impl BinGrid {
         cutghost: f64,
         binsize_optimal: f64,
         dimension: usize,
+        check_flat_z: bool,
     ) -> Result<BinGrid> {
         let mut g = BinGrid {
             bboxlo,
@@ -70,6 +73,9 @@ impl BinGrid {
             g.bininv[d] = 1.0 / g.binsize[d];
         }
         for d in 0..3 {
+            if d == 2 && dimension == 2 && !check_flat_z {
+                continue;
+            }
             if binsize_optimal * g.bininv[d] > CUT2BIN_RATIO {
                 bail!("Cannot use neighbor bins - box size << cutoff");
             }
@@ -148,11 +154,11 @@ impl BinGrid {
         s
     }
 
-    /// LAMMPS `NStencilBin::create` (orthogonal): bin offsets whose closest corner lies
-    /// within `cut`, in the grid `self` (`offsets` measured in this grid's mbin strides).
-    /// `half`: the central bin first, then only the "upper" bins (half list, newton on).
-    pub fn stencil(&self, cut: f64, half: bool, dimension: usize) -> Vec<isize> {
-        let cutsq = cut * cut;
+    /// LAMMPS `NStencilBin::create` / `NStencilMulti::create` (orthogonal): bin offsets
+    /// whose closest corner lies within `cut` (tested as `< cutsq`), in the grid `self`
+    /// (offsets in this grid's mbin strides). `half`: the central bin first, then only the
+    /// "upper" bins (half list, newton on).
+    pub fn stencil(&self, cut: f64, cutsq: f64, half: bool, dimension: usize) -> Vec<isize> {
         let [sx, sy, sz] = self.extent(cut, dimension);
         let dim3 = dimension == 3;
         let sy_min = if half && !dim3 { 0 } else { sy };
@@ -228,8 +234,17 @@ mod tests {
     use super::*;
 
     fn grid(cut: f64) -> BinGrid {
-        BinGrid::setup([0.0; 3], [1.0; 3], [0.0; 3], [1.0; 3], cut, 0.5 * cut, 3)
-            .expect("valid grid")
+        BinGrid::setup(
+            [0.0; 3],
+            [1.0; 3],
+            [0.0; 3],
+            [1.0; 3],
+            cut,
+            0.5 * cut,
+            3,
+            true,
+        )
+        .expect("valid grid")
     }
 
     #[test]
@@ -251,8 +266,8 @@ mod tests {
     #[test]
     fn half_stencil_starts_with_the_central_bin() {
         let g = grid(0.3);
-        let half = g.stencil(0.3, true, 3);
-        let full = g.stencil(0.3, false, 3);
+        let half = g.stencil(0.3, 0.09, true, 3);
+        let full = g.stencil(0.3, 0.09, false, 3);
         assert_eq!(half[0], 0);
         // the full stencil is symmetric and holds the centre once
         assert_eq!(full.len(), 2 * (half.len() - 1) + 1);

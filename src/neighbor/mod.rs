@@ -8,15 +8,17 @@
 //! into owned atoms and ghosts and then folds the ghosts back with [`comm::Ghosts::reverse`];
 //! with the same list order as LAMMPS the sums are the same sequence of additions.
 //!
-//! Styles: `bin` reproduces LAMMPS's order exactly (newton on and off). `multi` and `nsq` are
-//! accepted and currently use the `bin` search over the same ghosts: the same pairs, but not
-//! LAMMPS's order, so their sums agree with LAMMPS to round-off only.
+//! Styles: `bin` and `multi` ([`multi`]) reproduce LAMMPS's order (newton on and off, comm
+//! mode single or multi). `nsq` is accepted and uses the `bin` search: the same pairs, but
+//! not LAMMPS's order, so its sums agree with LAMMPS to round-off only.
 pub mod bin;
 pub mod comm;
+pub mod multi;
 pub mod npair;
 
 use bin::{BinGrid, Binned};
 use comm::{BorderBox, Ghosts};
+use multi::Collections;
 use npair::{AllAtoms, Built, Exclusion};
 use std::collections::HashMap;
 
@@ -104,6 +106,10 @@ pub struct Neighbor {
     // ---- state ----
     /// Largest pair cutoff + skin (LAMMPS `cutneighmax`), set by the pair style's init.
     pub cutneighmax: f64,
+    /// (pair cutoff + skin)² of every type pair, (ntypes+1)², set by the pair style's init.
+    pub cutneighsq: Vec<f64>,
+    /// The pair style's cutoffs follow particle sizes (LAMMPS `finitecutflag`).
+    pub finitecut: bool,
     /// Ghost cutoff of the last build (LAMMPS `comm->cutghost`).
     pub cutghost: f64,
     pub ago: i64,
@@ -115,7 +121,7 @@ pub struct Neighbor {
     pub ghosts: Ghosts,
     /// Boundary crossing check needs positions at the last build.
     pub last_setup_cut: f64,
-    grid: BinGrid,
+    grids: Vec<BinGrid>,
     binned: Binned,
     built: Built,
 }
@@ -137,6 +143,8 @@ impl Default for Neighbor {
             collection_types: None,
             collection_interval: None,
             cutneighmax: 0.0,
+            cutneighsq: vec![],
+            finitecut: false,
             cutghost: 0.0,
             ago: -1,
             ncalls: 0,
@@ -146,7 +154,7 @@ impl Default for Neighbor {
             list: NeighList::default(),
             ghosts: Ghosts::default(),
             last_setup_cut: 0.0,
-            grid: BinGrid::default(),
+            grids: Vec::new(),
             binned: Binned::default(),
             built: Built::default(),
         }
@@ -170,6 +178,9 @@ pub struct BuildInput<'a> {
     pub newton: bool,
     /// `comm_modify cutoff`.
     pub cutghostuser: f64,
+    /// `comm_modify mode multi` and its `reduce/multi` flag.
+    pub comm_multi: bool,
+    pub multi_reduce: bool,
     /// The pair style interacts beyond contact (LAMMPS `beyond_contact`): history is
     /// restored for every listed pair, not only those touching at the build.
     pub beyond_contact: bool,
@@ -249,8 +260,35 @@ impl Neighbor {
         };
         let nlocal = inp.x.len();
 
-        // ghosts (CommBrick::setup + borders, comm mode single)
-        let cutghost = self.cutneighmax.max(inp.cutghostuser);
+        // collections of style multi (Neighbor::init multi cutoffs)
+        let multi = self.style == NeighStyle::Multi;
+        let colls = if multi {
+            Some(Collections::new(
+                self.collection_types.as_ref(),
+                self.collection_interval.as_ref(),
+                inp.ntypes,
+                &self.cutneighsq,
+                self.skin,
+                self.finitecut,
+            )?)
+        } else {
+            None
+        };
+        let mut coll = Vec::new();
+        if let Some(c) = &colls {
+            coll.reserve(nlocal);
+            for i in 0..nlocal {
+                coll.push(c.of(inp.radius[i], inp.type_[i])?);
+            }
+        }
+
+        // ghosts (CommBrick::setup + borders); Comm::get_comm_cutoff
+        let mut cutghost = self.cutneighmax.max(inp.cutghostuser);
+        if let Some(b) = colls.as_ref().and_then(|c| c.bounds.as_ref()) {
+            for &v in b {
+                cutghost = cutghost.max(v);
+            }
+        }
         self.cutghost = cutghost;
         let bx = BorderBox {
             sublo: inp.boxlo,
@@ -259,7 +297,13 @@ impl Neighbor {
             periodic: inp.periodic,
             dimension: inp.dimension,
         };
-        self.ghosts.borders(inp.x, &bx, cutghost, &|_| cutghost);
+        match &colls {
+            Some(c) if inp.comm_multi => {
+                let cg = c.cutghost(inp.multi_reduce);
+                self.ghosts.borders(inp.x, &bx, cutghost, &|i| cg[coll[i]]);
+            }
+            _ => self.ghosts.borders(inp.x, &bx, cutghost, &|_| cutghost),
+        }
         let ng = self.ghosts.nghost();
         let own = |j: usize| -> usize {
             if j < nlocal {
@@ -297,39 +341,68 @@ impl Neighbor {
             groups: &self.ex_groups,
             any: !self.ex_types.is_empty() || !self.ex_groups.is_empty(),
         };
-
-        // bins and stencil (NBinStandard, NStencilBin), then pairs (NPairBin)
-        let binsize = if self.binsize_user > 0.0 {
-            self.binsize_user
-        } else {
-            0.5 * self.cutneighmax
-        };
-        self.grid = BinGrid::setup(
-            inp.boxlo,
-            inp.boxhi,
-            inp.boxlo,
-            inp.boxhi,
-            cutghost,
-            binsize,
-            inp.dimension,
-        )?;
-        self.binned
-            .bin_atoms(std::slice::from_ref(&self.grid), &xall, &|_| 0)?;
-        let stencil = self
-            .grid
-            .stencil(self.cutneighmax, inp.newton, inp.dimension);
         let one = self.one.max(0) as usize;
-        npair::half_size_bin(
-            &mut self.built,
-            &all,
-            &self.grid,
-            &self.binned,
-            &stencil,
-            inp.newton,
-            &ex,
-            self.skin,
-            one,
-        )?;
+
+        if let Some(c) = &colls {
+            // NBinMulti, NStencilMulti, NPairMulti
+            for g in nlocal..nlocal + ng {
+                coll.push(coll[own(g)]);
+            }
+            self.grids = c.grids(
+                inp.boxlo,
+                inp.boxhi,
+                cutghost,
+                self.binsize_user,
+                inp.dimension,
+            )?;
+            self.binned.bin_atoms(&self.grids, &xall, &|i| coll[i])?;
+            let st = c.stencils(&self.grids, inp.newton, inp.dimension);
+            multi::half_size_multi(
+                &mut self.built,
+                &all,
+                &coll,
+                &self.grids,
+                &self.binned,
+                &st,
+                inp.newton,
+                &ex,
+                self.skin,
+                one,
+            )?;
+        } else {
+            // NBinStandard, NStencilBin, NPairBin
+            let binsize = if self.binsize_user > 0.0 {
+                self.binsize_user
+            } else {
+                0.5 * self.cutneighmax
+            };
+            let grid = BinGrid::setup(
+                inp.boxlo,
+                inp.boxhi,
+                inp.boxlo,
+                inp.boxhi,
+                cutghost,
+                binsize,
+                inp.dimension,
+                true,
+            )?;
+            self.binned
+                .bin_atoms(std::slice::from_ref(&grid), &xall, &|_| 0)?;
+            let cut = self.cutneighmax;
+            let stencil = grid.stencil(cut, cut * cut, inp.newton, inp.dimension);
+            npair::half_size_bin(
+                &mut self.built,
+                &all,
+                &grid,
+                &self.binned,
+                &stencil,
+                inp.newton,
+                &ex,
+                self.skin,
+                one,
+            )?;
+            self.grids = vec![grid];
+        }
 
         // the new list, with history restored by tags
         let b = &self.built;
