@@ -202,7 +202,9 @@ pub fn reneighbor(lmp: &mut Lammps, setup: bool) -> Result<()> {
         newton: lmp.newton_pair,
         cutghostuser: lmp.comm.cutghostuser,
         comm_multi: lmp.comm.mode_multi,
-        // not recorded by comm_modify yet (see report): reduce/multi only trims ghosts
+        // comm_modify does not record reduce/multi yet. It only drops small-particle ghosts
+        // that no pair can use (it requires newton on, where larger collections never
+        // search smaller ones), so the list and every sum are the same without it.
         multi_reduce: false,
         beyond_contact: false,
     };
