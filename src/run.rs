@@ -192,13 +192,24 @@ pub fn reneighbor(lmp: &mut Lammps, setup: bool) -> Result<()> {
         type_: &atom.type_,
         mask: &atom.mask,
         tag: &atom.tag,
+        ntypes: atom.ntypes,
         boxlo: lmp.domain.boxlo,
         boxhi: lmp.domain.boxhi,
         prd: lmp.domain.prd,
         periodic: lmp.domain.periodic,
+        dimension: lmp.domain.dimension,
+        triclinic: lmp.domain.triclinic,
+        newton: lmp.newton_pair,
+        cutghostuser: lmp.comm.cutghostuser,
+        comm_multi: lmp.comm.mode_multi,
+        // comm_modify does not record reduce/multi yet. It only drops small-particle ghosts
+        // that no pair can use (it requires newton on, where larger collections never
+        // search smaller ones), so the list and every sum are the same without it.
+        multi_reduce: false,
+        beyond_contact: false,
     };
     if lmp.pair.is_some() {
-        lmp.neighbor.build(&inp, hsize, &transfer);
+        lmp.neighbor.build(&inp, hsize, &transfer)?;
     } else {
         lmp.neighbor.xhold = atom.x.clone();
         lmp.neighbor.ago = 0;
