@@ -68,6 +68,9 @@ pub struct Comm {
     pub ghost_velocity: bool,
     pub cutghostuser: f64,
     pub mode_multi: bool,
+    /// `comm_modify reduce/multi`: ghosts of a collection only as far as collections no
+    /// larger than it need (newton on only).
+    pub reduce_multi: bool,
 }
 
 pub struct Lammps {

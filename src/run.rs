@@ -202,10 +202,7 @@ pub fn reneighbor(lmp: &mut Lammps, setup: bool) -> Result<()> {
         newton: lmp.newton_pair,
         cutghostuser: lmp.comm.cutghostuser,
         comm_multi: lmp.comm.mode_multi,
-        // comm_modify does not record reduce/multi yet. It only drops small-particle ghosts
-        // that no pair can use (it requires newton on, where larger collections never
-        // search smaller ones), so the list and every sum are the same without it.
-        multi_reduce: false,
+        multi_reduce: lmp.comm.reduce_multi,
         beyond_contact: false,
     };
     if lmp.pair.is_some() {

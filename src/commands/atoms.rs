@@ -807,11 +807,23 @@ pub fn delete_atoms(lmp: &mut Lammps, w: &[String]) -> Result<()> {
     let ndel = del.iter().filter(|&&d| d).count();
     lmp.atom.delete_where(&del);
     if compress {
+        // renumber; the neighbor list's saved tags follow so history stays with its pairs
+        let remap: std::collections::HashMap<i64, i64> = lmp
+            .atom
+            .tag
+            .iter()
+            .enumerate()
+            .map(|(i, &t)| (t, i as i64 + 1))
+            .collect();
+        let l = &mut lmp.neighbor.list;
+        for t in l.itag.iter_mut().chain(l.jtag.iter_mut()) {
+            *t = remap.get(t).copied().unwrap_or(0);
+        }
         lmp.atom.compress_tags();
     }
     lmp.atom.natoms_total = lmp.atom.nlocal() as u64;
-    // neighbor history refers to local indices: force a fresh list at the next run
-    lmp.neighbor.list = Default::default();
+    // the neighbor list carries history by atom tags, so it survives the deletion (the
+    // next run rebuilds the list), as LAMMPS's history fix does
     lmp.console.println(&format!(
         "Deleted {} atoms, new total = {}",
         ndel,

@@ -415,6 +415,7 @@ pub fn comm_modify(lmp: &mut Lammps, w: &[String]) -> Result<()> {
                 if !lmp.newton_pair {
                     bail!("Cannot use multi/reduce communication with Newton off");
                 }
+                lmp.comm.reduce_multi = true;
                 i += 1;
             }
             "cutoff/multi" => {
