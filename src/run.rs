@@ -248,11 +248,17 @@ pub fn setup(lmp: &mut Lammps) -> Result<()> {
     Ok(())
 }
 
-/// `n` steps of the Verlet loop.
-pub fn verlet(lmp: &mut Lammps, n: i64, timing: &mut Timing) -> Result<()> {
+/// Up to `n` steps of the Verlet loop; returns the number of steps done (fewer when a fix
+/// forced a timeout, `Modify::timeout`, as LAMMPS's `timer->check_timeout`).
+pub fn verlet(lmp: &mut Lammps, n: i64, timing: &mut Timing) -> Result<i64> {
     let hooks = Hooks::new(lmp);
     let t_start = Instant::now();
+    let mut done = 0;
     for _ in 0..n {
+        if lmp.modify.timeout {
+            break;
+        }
+        done += 1;
         lmp.update.ntimestep += 1;
         let t0 = Instant::now();
         run_hook(&hooks.initial, lmp, |f, l| f.initial_integrate(l))?;
@@ -285,7 +291,7 @@ pub fn verlet(lmp: &mut Lammps, n: i64, timing: &mut Timing) -> Result<()> {
         }
     }
     timing.total += t_start.elapsed().as_secs_f64();
-    Ok(())
+    Ok(done)
 }
 
 /// The whole `run` command (LAMMPS `Run::command`). `every_cb` executes the commands of
@@ -295,6 +301,10 @@ pub fn run_command(
     words: &[String],
     every_cb: &mut dyn FnMut(&mut Lammps, &[String]) -> Result<()>,
 ) -> Result<()> {
+    // a forced timeout (fix halt) makes LAMMPS ignore further run commands
+    if lmp.modify.timeout && lmp.domain.box_exist && !words.is_empty() {
+        return Ok(());
+    }
     let ra = parse_run(lmp, words)?;
     if lmp.update.skiprun {
         lmp.console.println("Skipping run due to -skiprun flag");
@@ -307,6 +317,9 @@ pub fn run_command(
     let mut nleft = ra.nsteps;
     let mut iter = 0;
     while nleft > 0 || iter == 0 {
+        if lmp.modify.timeout {
+            break;
+        }
         let n = if nevery > 0 {
             nleft.min(nevery)
         } else {
@@ -328,7 +341,8 @@ pub fn run_command(
         let mut timing = Timing::default();
         let r = verlet(lmp, n, &mut timing);
         lmp.update.run_active = false;
-        r?;
+        let done = r?;
+        lmp.update.nsteps = done;
         // Verlet::cleanup
         let fixes = lmp.modify.fixes.clone();
         for f in fixes {
@@ -342,7 +356,7 @@ pub fn run_command(
         } else {
             ra.post
         };
-        crate::output::finish(lmp, n, &timing, full)?;
+        crate::output::finish(lmp, done, &timing, full)?;
         if nevery > 0 && !cmds.is_empty() {
             every_cb(lmp, &cmds)?;
         }

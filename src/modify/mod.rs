@@ -64,6 +64,11 @@ pub trait Fix {
     fn nevery(&self) -> i64 {
         1
     }
+    /// Steps between valid global outputs (LAMMPS `global_freq`): `f_ID` of a fix with
+    /// `global_freq() = N` is current only on multiples of N (thermo checks this at init).
+    fn global_freq(&self) -> i64 {
+        1
+    }
     fn post_run(&mut self, _lmp: &mut Lammps) -> Result<()> {
         Ok(())
     }
@@ -128,6 +133,10 @@ pub type ComputeRef = Rc<dyn Compute>;
 pub struct Modify {
     pub fixes: Vec<FixRef>,
     pub computes: Vec<ComputeRef>,
+    /// LAMMPS `timer->force_timeout()`: set by a fix (fix halt) to end the current run
+    /// before its next step; while set, `run` commands are skipped. Cleared by the fix
+    /// that wants later runs to proceed (`fix halt ... error continue`, in post_run).
+    pub timeout: bool,
 }
 
 impl Modify {

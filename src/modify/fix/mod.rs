@@ -1,7 +1,14 @@
 //! Fix styles and their registry (name → constructor).
+pub mod adapt;
+pub mod ave_time;
 pub mod freeze;
 pub mod gravity;
+pub mod halt;
+pub mod langevin;
 pub mod nve_sphere;
+pub mod print;
+pub mod viscous;
+pub mod wall_gran;
 
 use crate::bail;
 use crate::error::Result;
@@ -46,6 +53,41 @@ pub static FIX_STYLES: &[FixStyle] = &[
         name: "gravity",
         summary: "gravitational acceleration",
         create: ctor!(gravity::Gravity),
+    },
+    FixStyle {
+        name: "langevin",
+        summary: "Langevin thermostat (drag + random force, optional torque)",
+        create: ctor!(langevin::Langevin),
+    },
+    FixStyle {
+        name: "wall/gran",
+        summary: "granular planar or cylindrical wall",
+        create: ctor!(wall_gran::WallGran),
+    },
+    FixStyle {
+        name: "viscous",
+        summary: "viscous drag F = -gamma v",
+        create: ctor!(viscous::Viscous),
+    },
+    FixStyle {
+        name: "adapt",
+        summary: "change atom diameters from a variable",
+        create: ctor!(adapt::Adapt),
+    },
+    FixStyle {
+        name: "print",
+        summary: "print substituted text every N steps",
+        create: ctor!(print::Print),
+    },
+    FixStyle {
+        name: "ave/time",
+        summary: "time averages of global scalars",
+        create: ctor!(ave_time::AveTime),
+    },
+    FixStyle {
+        name: "halt",
+        summary: "end the run when a condition holds",
+        create: ctor!(halt::Halt),
     },
 ];
 
@@ -100,7 +142,56 @@ pub fn unfix(lmp: &mut Lammps, words: &[String]) -> Result<()> {
 #[allow(dead_code)]
 fn _unused(_: Ctor) {}
 
-/// The wall dimension of a `fix wall/gran` plane (for `change_box` checks).
-pub fn wall_dim(_f: &dyn Fix) -> Option<usize> {
-    None
+/// The wall dimension of a `fix wall/gran` plane (for `change_box` checks); for a
+/// `zcylinder` wall the first of its two dimensions (see [`wall_dims`]).
+pub fn wall_dim(f: &dyn Fix) -> Option<usize> {
+    wall_dims(f).first().copied()
+}
+
+/// Every dimension a `fix wall/gran` needs non-periodic (x and y for `zcylinder`).
+pub fn wall_dims(f: &dyn Fix) -> Vec<usize> {
+    match f.as_any().downcast_ref::<wall_gran::WallGran>() {
+        Some(w) => w.dims(),
+        None => vec![],
+    }
+}
+
+/// How a variable can be used by a fix (LAMMPS `equalstyle`/`atomstyle`/`vectorstyle`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum VarKind {
+    Equal,
+    Atom,
+    Vector,
+    Other,
+}
+
+/// The kind of variable `name`, or None when it does not exist.
+pub fn var_kind(lmp: &Lammps, name: &str) -> Option<VarKind> {
+    use crate::input::variable::Style;
+    Some(match lmp.vars.style_of(name)? {
+        Style::Equal | Style::Internal | Style::Timer => VarKind::Equal,
+        Style::Atom | Style::AtomFile => VarKind::Atom,
+        Style::Vector => VarKind::Vector,
+        _ => VarKind::Other,
+    })
+}
+
+/// Opens a fix output file (`file` truncates, `append` appends), with LAMMPS's message.
+pub fn open_output(path: &str, append: bool, what: &str) -> Result<std::fs::File> {
+    let r = if append {
+        std::fs::OpenOptions::new()
+            .create(true)
+            .append(true)
+            .open(path)
+    } else {
+        std::fs::File::create(path)
+    };
+    r.map_err(|e| {
+        let msg = e.to_string();
+        let msg = match msg.find(" (os error") {
+            Some(k) => msg[..k].to_string(),
+            None => msg,
+        };
+        crate::err_one!("Cannot open {} file {}: {}", what, path, msg)
+    })
 }
