@@ -160,6 +160,9 @@ pub fn init(lmp: &mut Lammps) -> Result<()> {
         f.borrow_mut().init(lmp)?;
     }
     crate::output::init(lmp)?;
+    // LAMMPS `Update::init` sets first_update: computes may be invoked from here on, e.g.
+    // by variables that fix print evaluates during setup
+    lmp.update.first_run_done = true;
     Ok(())
 }
 
@@ -243,7 +246,6 @@ pub fn setup(lmp: &mut Lammps) -> Result<()> {
     for f in &fixes {
         f.borrow_mut().setup(lmp)?;
     }
-    lmp.update.first_run_done = true;
     crate::output::setup(lmp)?;
     Ok(())
 }

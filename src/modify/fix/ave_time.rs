@@ -206,6 +206,9 @@ impl AveTime {
         {
             bail!("Inconsistent fix ave/time nevery/nrepeat/nfreq values");
         }
+        if overwrite && ave != Ave::Running {
+            bail!("Fix ave/time overwrite keyword requires ave running setting");
+        }
         let format = match format_user {
             Some(f) => {
                 crate::fmt::CFormat::parse(&f)
