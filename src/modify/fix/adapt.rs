@@ -72,6 +72,9 @@ impl Adapt {
         };
         let (mut scaleflag, mut resetflag, mut massflag) = (false, false, true);
         while i < a.len() {
+            if !matches!(a[i].as_str(), "reset" | "scale" | "mass") {
+                bail!("Unknown fix adapt keyword {}", a[i]);
+            }
             let Some(v) = a.get(i + 1) else {
                 bail!("Illegal fix adapt {} command: missing argument(s)", a[i]);
             };

@@ -98,6 +98,9 @@ impl Halt {
         let mut msgflag = true;
         let mut i = 4;
         while i < a.len() {
+            if !matches!(a[i].as_str(), "error" | "message" | "universe" | "path") {
+                bail!("Unknown fix halt keyword {}", a[i]);
+            }
             let Some(v) = a.get(i + 1) else {
                 bail!("Illegal fix halt {} command: missing argument(s)", a[i]);
             };

@@ -5,6 +5,7 @@
 //! The RanMars stream (seed + rank 0) is created at definition and consumed at setup and
 //! every step, atoms in local index order: first three draws per group atom for the force,
 //! then (omega) three per group atom for the torque.
+#![allow(clippy::needless_range_loop)] // x/y/z loops index several arrays in LAMMPS's order
 use crate::error::Result;
 use crate::lammps::Lammps;
 use crate::modify::fix::{var_kind, VarKind};

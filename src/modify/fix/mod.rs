@@ -21,11 +21,13 @@ type Ctor = fn(&mut Lammps, FixBase, &[String]) -> Result<Box<dyn FixCreate>>;
 pub trait FixCreate: Fix {}
 impl<T: Fix> FixCreate for T {}
 
+/// A registry constructor: parses the fix arguments into a shared, borrowable fix.
+pub type Create = fn(&mut Lammps, FixBase, &[String]) -> Result<crate::modify::FixRef>;
+
 pub struct FixStyle {
     pub name: &'static str,
     pub summary: &'static str,
-    pub create:
-        fn(&mut Lammps, FixBase, &[String]) -> Result<std::rc::Rc<std::cell::RefCell<dyn Fix>>>,
+    pub create: Create,
 }
 
 macro_rules! ctor {

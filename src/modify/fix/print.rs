@@ -41,6 +41,9 @@ impl Print {
         let mut title: Option<String> = None;
         let mut i = 2;
         while i < a.len() {
+            if !matches!(a[i].as_str(), "file" | "append" | "screen" | "title") {
+                bail!("Unknown fix print keyword: {}", a[i]);
+            }
             let Some(v) = a.get(i + 1) else {
                 bail!("Illegal fix print {} command: missing argument(s)", a[i]);
             };
