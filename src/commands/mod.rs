@@ -4,6 +4,8 @@
 //! `quit`, `clear`, `log`, `echo`, `shell`) are the input reader's and live in `input`.
 pub mod atoms;
 pub mod boxcmd;
+pub mod data;
+pub mod readdump;
 pub mod setup;
 
 use crate::error::Result;
@@ -86,6 +88,23 @@ pub static COMMANDS: &[Command] = &[
     cmd!("undump", crate::output::dump::undump, "close a dump"),
     cmd!("delete_atoms", atoms::delete_atoms, "delete atoms"),
     cmd!("displace_atoms", atoms::displace_atoms, "move atoms"),
+    cmd!(
+        "read_data",
+        data::read_data,
+        "read a data file (atom_style sphere)"
+    ),
+    cmd!("write_data", data::write_data, "write a data file"),
+    cmd!(
+        "read_dump",
+        readdump::read_dump,
+        "read one snapshot of a dump file"
+    ),
+    cmd!("rerun", readdump::rerun, "re-evaluate dump file snapshots"),
+    cmd!(
+        "write_dump",
+        readdump::write_dump,
+        "write one dump snapshot now"
+    ),
 ];
 
 pub fn find(name: &str) -> Option<&'static Command> {

@@ -477,6 +477,12 @@ fn write_one(lmp: &mut Lammps, k: usize) -> Result<()> {
     Ok(())
 }
 
+/// Write dump `k`'s snapshot of the current step now, whatever its schedule
+/// (`write_dump`).
+pub fn write_snapshot(lmp: &mut Lammps, k: usize) -> Result<()> {
+    write_one(lmp, k)
+}
+
 /// At run setup: write dumps due on this step, compute their next step.
 pub fn setup(lmp: &mut Lammps) -> Result<()> {
     let ts = lmp.update.ntimestep;

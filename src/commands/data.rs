@@ -1,0 +1,1328 @@
+//! `read_data` and `write_data` for `atom_style sphere` (spec formats.md §4).
+//!
+//! Room: the data-file text format, both directions. Reading follows LAMMPS's `ReadData` and
+//! `Atom::data_atoms`/`data_vels` line by line (header keywords, section keywords with the
+//! one line after each keyword skipped, per-chunk column counts, box ownership of atoms,
+//! the warnings and counts it prints); writing follows `WriteData` (init, wrap, exchange,
+//! then header, optional pair coefficients, `Atoms # sphere`, `Velocities`, every float in
+//! shortest round-trip form). Errors name the data file and line; nothing here panics on
+//! input.
+#![allow(clippy::needless_range_loop)]
+
+use crate::domain::Face;
+use crate::error::Result;
+use crate::fmt::write_shortest;
+use crate::lammps::Lammps;
+use crate::{args, bail, err, err_one};
+use std::io::{BufRead, BufReader, Write};
+use std::time::Instant;
+
+/// LAMMPS `MY_4PI3` (`4.0 * MY_PI / 3.0`, as computed, not the rounded literal).
+const MY_4PI3: f64 = 4.0 * std::f64::consts::PI / 3.0;
+/// Lines per chunk of `read_lines_from_file`; the column count is taken per chunk.
+const CHUNK: usize = 1024;
+/// `size_data_atom` and `size_data_vel` of atom_style sphere.
+const NWORDS_ATOM: usize = 7;
+const NWORDS_VEL: usize = 7;
+/// Relative slack of the periodic ownership test (`Atom::data_atoms` EPSILON).
+const EPSILON: f64 = 1.0e-6;
+/// `Domain::set_initial_box` margin for `s` faces.
+const SMALL: f64 = 1.0e-4;
+/// Version string written in the data file header.
+const VERSION: &str = "22 Jul 2025";
+
+const URL_SECTION: &str = "\nFor more information see https://docs.lammps.org/err0001";
+const URL_FORMAT: &str = "\nFor more information see https://docs.lammps.org/err0002";
+const URL_ASSIGN: &str = "\nFor more information see https://docs.lammps.org/err0016";
+const URL_BOX: &str = "\nFor more information see https://docs.lammps.org/err0034";
+
+#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+enum Add {
+    None,
+    Append,
+    Value,
+    Merge,
+}
+
+/// The text of one data file, line by line, with the line number for messages.
+struct Lines {
+    r: Box<dyn BufRead>,
+    file: String,
+    line: usize,
+    buf: Vec<u8>,
+}
+
+impl Lines {
+    fn open(path: &str) -> Result<Lines> {
+        let f = std::fs::File::open(path)
+            .map_err(|e| err_one!("Cannot open file {}: {}", path, sys_error(&e)))?;
+        let r: Box<dyn BufRead> = if path.ends_with(".gz") {
+            Box::new(BufReader::new(flate2::read::MultiGzDecoder::new(f)))
+        } else {
+            Box::new(BufReader::with_capacity(1 << 16, f))
+        };
+        Ok(Lines {
+            r,
+            file: path.to_string(),
+            line: 0,
+            buf: Vec::with_capacity(256),
+        })
+    }
+
+    /// The next line without its end of line; `None` at end of file.
+    fn next(&mut self) -> Result<Option<String>> {
+        self.buf.clear();
+        let n = self.r.read_until(b'\n', &mut self.buf).map_err(|e| {
+            err_one!(
+                "Error reading data file {} after line {}: {}",
+                self.file,
+                self.line,
+                e
+            )
+        })?;
+        if n == 0 {
+            return Ok(None);
+        }
+        self.line += 1;
+        let mut b = &self.buf[..];
+        if b.last() == Some(&b'\n') {
+            b = &b[..b.len() - 1];
+        }
+        if b.last() == Some(&b'\r') {
+            b = &b[..b.len() - 1];
+        }
+        Ok(Some(String::from_utf8_lossy(b).into_owned()))
+    }
+
+    /// The next line, or LAMMPS's `Unexpected end of data file`.
+    fn need(&mut self) -> Result<String> {
+        match self.next()? {
+            Some(l) => Ok(l),
+            None => Err(err!("Unexpected end of data file{}", self.at_eof())),
+        }
+    }
+
+    /// ` (data file F, line N)` for messages about the line just read.
+    fn at(&self) -> String {
+        format!(" (data file {}, line {})", self.file, self.line)
+    }
+
+    fn at_eof(&self) -> String {
+        format!(
+            " (data file {}, end of file after line {})",
+            self.file, self.line
+        )
+    }
+}
+
+/// `strerror` text for the common cases, as LAMMPS prints it.
+fn sys_error(e: &std::io::Error) -> String {
+    match e.kind() {
+        std::io::ErrorKind::NotFound => "No such file or directory".to_string(),
+        std::io::ErrorKind::PermissionDenied => "Permission denied".to_string(),
+        _ => {
+            let s = e.to_string();
+            match s.find(" (os error") {
+                Some(p) => s[..p].to_string(),
+                None => s,
+            }
+        }
+    }
+}
+
+/// Words of a line as LAMMPS's tokenizer splits them (blanks, tabs, CR, LF, FF).
+fn words(line: &str) -> Vec<&str> {
+    line.split([' ', '\t', '\r', '\n', '\x0c'])
+        .filter(|w| !w.is_empty())
+        .collect()
+}
+
+/// Number of words before the first word starting with `#`.
+fn nwords_before_comment(w: &[&str]) -> usize {
+    w.iter().position(|s| s.starts_with('#')).unwrap_or(w.len())
+}
+
+fn is_digits(s: &str) -> bool {
+    !s.is_empty() && s.bytes().all(|c| c.is_ascii_digit())
+}
+
+/// LAMMPS regex class `\f+`: a run of `[0-9.eE+-]`.
+fn is_float_chars(s: &str) -> bool {
+    !s.is_empty()
+        && s.bytes()
+            .all(|c| c.is_ascii_digit() || matches!(c, b'.' | b'e' | b'E' | b'+' | b'-'))
+}
+
+/// `utils::is_type`: 0 = a plain integer, 1 = a type label, -1 = invalid.
+fn is_type(s: &str) -> i32 {
+    if s.is_empty() {
+        return -1;
+    }
+    if s.bytes().all(|c| c.is_ascii_digit()) {
+        return 0;
+    }
+    if s.bytes().next().is_some_and(|c| c.is_ascii_digit()) || s.contains(char::is_whitespace) {
+        return -1;
+    }
+    1
+}
+
+fn one(e: crate::error::LmpError) -> crate::error::LmpError {
+    crate::error::LmpError::one(e.msg, e.location, e.line)
+}
+
+/// LAMMPS `ReadData::style_match`: an empty style hint matches anything.
+fn style_match(one: &str, two: &str) -> bool {
+    const SUFFIXES: &[&str] = &[
+        "/cuda",
+        "/gpu",
+        "/opt",
+        "/omp",
+        "/kk",
+        "/coul/cut",
+        "/coul/long",
+        "/coul/msm",
+        "/coul/dsf",
+        "/coul/debye",
+        "/coul/charmm",
+    ];
+    let mut len1 = one.len();
+    let mut len2 = two.len();
+    for s in SUFFIXES {
+        if len1 > s.len() && one.ends_with(s) {
+            len1 -= s.len();
+        }
+        if len2 > s.len() && two.ends_with(s) {
+            len2 -= s.len();
+        }
+    }
+    len1 == 0 || len1 == len2 || two.as_bytes().starts_with(&one.as_bytes()[..len1])
+}
+
+fn is_data_section(k: &str) -> bool {
+    matches!(
+        k,
+        "Atoms"
+            | "Velocities"
+            | "Ellipsoids"
+            | "Lines"
+            | "Triangles"
+            | "Bodies"
+            | "Bonds"
+            | "Angles"
+            | "Dihedrals"
+            | "Impropers"
+            | "Masses"
+            | "Pair Coeffs"
+            | "PairIJ Coeffs"
+            | "Bond Coeffs"
+            | "Angle Coeffs"
+            | "Dihedral Coeffs"
+            | "Improper Coeffs"
+            | "BondBond Coeffs"
+            | "BondAngle Coeffs"
+            | "MiddleBondTorsion Coeffs"
+            | "EndBondTorsion Coeffs"
+            | "AngleTorsion Coeffs"
+            | "AngleAngleTorsion Coeffs"
+            | "BondBond13 Coeffs"
+            | "AngleAngle Coeffs"
+            | "Atom Type Labels"
+            | "Bond Type Labels"
+            | "Angle Type Labels"
+            | "Dihedral Type Labels"
+            | "Improper Type Labels"
+    )
+}
+
+/// The next section keyword (LAMMPS `ReadData::parse_keyword`): skips blank and comment
+/// lines, splits off a `# style` hint, and consumes the one line after the keyword.
+/// `first` holds the line that ended the header. Empty keyword at end of file.
+fn parse_keyword(lines: &mut Lines, first: Option<String>) -> Result<(String, String)> {
+    let mut line = match first {
+        Some(l) => Some(l),
+        None => lines.next()?,
+    };
+    let kw_line = loop {
+        match line {
+            None => return Ok((String::new(), String::new())),
+            Some(l) => {
+                let t = l.trim_start_matches([' ', '\t', '\r', '\n']);
+                if t.is_empty() || t.starts_with('#') {
+                    line = lines.next()?;
+                } else {
+                    break l;
+                }
+            }
+        }
+    };
+    // the line after a section keyword is skipped (assumed blank)
+    if lines.next()?.is_none() {
+        return Ok((String::new(), String::new()));
+    }
+    let (kw, style) = match kw_line.find('#') {
+        Some(p) => (
+            &kw_line[..p],
+            kw_line[p + 1..].trim_matches([' ', '\t', '\r', '\n']),
+        ),
+        None => (&kw_line[..], ""),
+    };
+    Ok((
+        kw.trim_matches([' ', '\t', '\r', '\n']).to_string(),
+        style.to_string(),
+    ))
+}
+
+struct Opts {
+    file: String,
+    add: Add,
+    id_offset: i64,
+    coeff: bool,
+    offset: bool,
+    toffset: i64,
+    shift: Option<[f64; 3]>,
+    extra_types: usize,
+    groupbit: u32,
+}
+
+fn parse_opts(lmp: &mut Lammps, w: &[String]) -> Result<Opts> {
+    if w.is_empty() {
+        bail!("Illegal read_data command: missing argument(s)");
+    }
+    let mut o = Opts {
+        file: w[0].clone(),
+        add: Add::None,
+        id_offset: 0,
+        coeff: true,
+        offset: false,
+        toffset: 0,
+        shift: None,
+        extra_types: 0,
+        groupbit: 0,
+    };
+    let mut i = 1;
+    while i < w.len() {
+        let need = |n: usize| -> Result<()> {
+            if i + n >= w.len() {
+                bail!("Illegal read_data {} command: missing argument(s)", w[i]);
+            }
+            Ok(())
+        };
+        match w[i].as_str() {
+            "add" => {
+                need(1)?;
+                match w[i + 1].as_str() {
+                    "append" => o.add = Add::Append,
+                    "merge" => o.add = Add::Merge,
+                    s => {
+                        o.add = Add::Value;
+                        let n = args::inumeric(s)?;
+                        if n > i32::MAX as i64 {
+                            bail!("Read data add atomID offset {} is too big", n);
+                        }
+                        o.id_offset = n;
+                    }
+                }
+                i += 2;
+            }
+            "offset" => {
+                need(5)?;
+                o.offset = true;
+                let mut v = [0i64; 5];
+                for (k, x) in v.iter_mut().enumerate() {
+                    *x = args::inumeric(&w[i + 1 + k])?;
+                }
+                if v.iter().any(|&x| x < 0) {
+                    bail!("Illegal read_data offset value(s)");
+                }
+                o.toffset = v[0];
+                i += 6;
+            }
+            "shift" => {
+                need(3)?;
+                let s = [
+                    args::numeric(&w[i + 1])?,
+                    args::numeric(&w[i + 2])?,
+                    args::numeric(&w[i + 3])?,
+                ];
+                if lmp.domain.dimension == 2 && s[2] != 0.0 {
+                    bail!("Non-zero read_data shift z value for 2d simulation not allowed");
+                }
+                o.shift = Some(s);
+                i += 4;
+            }
+            "nocoeff" => {
+                o.coeff = false;
+                i += 1;
+            }
+            "extra/atom/types" => {
+                need(1)?;
+                let n = args::inumeric(&w[i + 1])?;
+                if n < 0 {
+                    bail!("Illegal read_data extra/atom/types value {}", n);
+                }
+                o.extra_types = n as usize;
+                i += 2;
+            }
+            "extra/bond/types"
+            | "extra/angle/types"
+            | "extra/dihedral/types"
+            | "extra/improper/types" => {
+                need(1)?;
+                let what = w[i].trim_start_matches("extra/").trim_end_matches("/types");
+                bail!("No {}s allowed with atom style sphere", what);
+            }
+            "extra/bond/per/atom"
+            | "extra/angle/per/atom"
+            | "extra/dihedral/per/atom"
+            | "extra/improper/per/atom" => {
+                need(1)?;
+                let what = w[i]
+                    .trim_start_matches("extra/")
+                    .trim_end_matches("/per/atom");
+                bail!("No {}s allowed with atom style sphere", what);
+            }
+            "extra/special/per/atom" => {
+                need(1)?;
+                bail!("No bonded interactions allowed with atom style sphere");
+            }
+            "group" => {
+                need(1)?;
+                let g = lmp.groups.find_or_create(&w[i + 1])?;
+                o.groupbit = 1u32 << g;
+                i += 2;
+            }
+            "fix" => {
+                need(3)?;
+                if is_data_section(&w[i + 3]) {
+                    bail!(
+                        "Custom data section name {} for fix {} collides with existing data section",
+                        w[i + 3],
+                        w[i + 1]
+                    );
+                }
+                let Some(k) = lmp.modify.find_fix(&w[i + 1]) else {
+                    bail!("Fix ID {} for read_data does not exist", w[i + 1]);
+                };
+                let style = lmp.modify.fixes[k].borrow().base().style.clone();
+                bail!(
+                    "read_data fix keyword: fix {} (style {}) has no data file header or section support in lmp-rs",
+                    w[i + 1],
+                    style
+                );
+            }
+            k => bail!("Unknown read_data keyword {}", k),
+        }
+    }
+    Ok(o)
+}
+
+/// Header values of one data file.
+struct Header {
+    natoms: i64,
+    ntypes: usize,
+    boxlo: [f64; 3],
+    boxhi: [f64; 3],
+    triclinic: bool,
+}
+
+/// Reads the header (LAMMPS `ReadData::header`) and returns it with the line that ended it.
+fn header(lmp: &mut Lammps, lines: &mut Lines, o: &Opts) -> Result<(Header, Option<String>)> {
+    let mut h = Header {
+        natoms: 0,
+        ntypes: 0,
+        boxlo: [-0.5; 3],
+        boxhi: [0.5; 3],
+        triclinic: false,
+    };
+    if o.add == Add::None {
+        lmp.atom.ntypes = o.extra_types;
+    }
+    if lines.next()?.is_none() {
+        bail!("Unexpected end of data file{}", lines.at_eof());
+    }
+    let mut topo = [0i64; 8];
+    let end = loop {
+        let Some(mut line) = lines.next()? else {
+            break None;
+        };
+        if let Some(p) = line.find('#') {
+            line.truncate(p);
+        }
+        let w = words(&line);
+        if w.is_empty() {
+            continue;
+        }
+        let count = |kw: &[&str]| -> bool {
+            w.len() > kw.len() && is_digits(w[0]) && w[1..=kw.len()] == *kw
+        };
+        let boxline = |kw: &[&str]| -> bool {
+            w.len() >= 2 + kw.len()
+                && is_float_chars(w[0])
+                && is_float_chars(w[1])
+                && w[2..2 + kw.len()] == *kw
+        };
+        let at = lines.at();
+        let int = |s: &str| args::inumeric(s).map_err(|e| err!("{}{}", e.msg, at));
+        let num = |s: &str| args::numeric(s).map_err(|e| err!("{}{}", e.msg, at));
+        if count(&["atoms"]) {
+            h.natoms = int(w[0])?;
+        } else if count(&["ellipsoids"]) {
+            bail!("No ellipsoids allowed with this atom style");
+        } else if count(&["lines"]) {
+            bail!("No lines allowed with this atom style");
+        } else if count(&["triangles"]) {
+            bail!("No triangles allowed with this atom style");
+        } else if count(&["bodies"]) {
+            bail!("No bodies allowed with this atom style");
+        } else if count(&["bonds"]) {
+            topo[0] = int(w[0])?;
+        } else if count(&["angles"]) {
+            topo[1] = int(w[0])?;
+        } else if count(&["dihedrals"]) {
+            topo[2] = int(w[0])?;
+        } else if count(&["impropers"]) {
+            topo[3] = int(w[0])?;
+        } else if count(&["atom", "types"]) {
+            let n = int(w[0])?;
+            h.ntypes = n.max(0) as usize;
+            if o.add == Add::None {
+                lmp.atom.ntypes = h.ntypes + o.extra_types;
+            }
+        } else if count(&["bond", "types"]) {
+            topo[4] = int(w[0])?;
+        } else if count(&["angle", "types"]) {
+            topo[5] = int(w[0])?;
+        } else if count(&["dihedral", "types"]) {
+            topo[6] = int(w[0])?;
+        } else if count(&["improper", "types"]) {
+            topo[7] = int(w[0])?;
+        } else if line.contains("extra bond per atom")
+            || line.contains("extra angle per atom")
+            || line.contains("extra dihedral per atom")
+            || line.contains("extra improper per atom")
+            || line.contains("extra special per atom")
+        {
+            if o.add == Add::None {
+                int(w[0])?;
+            }
+        } else if boxline(&["xlo", "xhi"]) {
+            h.boxlo[0] = num(w[0])?;
+            h.boxhi[0] = num(w[1])?;
+        } else if boxline(&["ylo", "yhi"]) {
+            h.boxlo[1] = num(w[0])?;
+            h.boxhi[1] = num(w[1])?;
+        } else if boxline(&["zlo", "zhi"]) {
+            h.boxlo[2] = num(w[0])?;
+            h.boxhi[2] = num(w[1])?;
+        } else if w.len() >= 6
+            && is_float_chars(w[0])
+            && is_float_chars(w[1])
+            && is_float_chars(w[2])
+            && w[3..6] == ["xy", "xz", "yz"]
+        {
+            h.triclinic = true;
+        } else {
+            break Some(line);
+        }
+    };
+    if h.natoms < 0 {
+        bail!("System in data file is too big");
+    }
+    let (kw, _style) = parse_keyword(lines, Some(end.unwrap_or_default()))?;
+    if !is_data_section(&kw) {
+        bail!("Unknown identifier in data file: {}{}", kw, lines.at());
+    }
+    let names = ["bonds", "angles", "dihedrals", "impropers"];
+    for k in 0..4 {
+        if topo[k] != 0 || topo[k + 4] != 0 {
+            bail!("No {} allowed with this atom style", names[k]);
+        }
+    }
+    Ok((h, Some(kw)))
+}
+
+/// The section keyword and its style hint, carried between sections.
+struct Section {
+    kw: String,
+    style: String,
+}
+
+/// `read_data file [keyword value ...]`.
+pub fn read_data(lmp: &mut Lammps, w: &[String]) -> Result<()> {
+    let t0 = Instant::now();
+    let mut o = parse_opts(lmp, w)?;
+    if lmp.domain.dimension == 2 && !lmp.domain.periodic[2] {
+        bail!("Cannot run 2d simulation with nonperiodic Z dimension");
+    }
+    if lmp.domain.box_exist && o.add == Add::None {
+        bail!(
+            "Cannot use read_data without add keyword after simulation box is defined{}",
+            URL_BOX
+        );
+    }
+    if !lmp.domain.box_exist && o.add != Add::None {
+        bail!("Cannot use read_data add before simulation box is defined");
+    }
+    if o.offset && o.add == Add::None {
+        bail!("Cannot use read_data offset without add keyword");
+    }
+    if o.shift.is_some() && o.add == Add::None {
+        bail!("Cannot use read_data shift without add keyword");
+    }
+    if o.add != Add::None && o.extra_types > 0 {
+        bail!("Cannot use any read_data extra/*/types keyword with add keyword");
+    }
+    if lmp.atom.style.is_none() {
+        bail!(
+            "lmp-rs needs 'atom_style sphere' before read_data (the only atom style it implements)"
+        );
+    }
+    if let Err(e) = std::fs::File::open(&o.file) {
+        bail!("Cannot open file {}: {}", o.file, sys_error(&e));
+    }
+    let mut reset_image = [false; 3];
+    if o.add == Add::None {
+        lmp.domain.box_exist = true;
+        lmp.update.ntimestep = 0;
+        lmp.update.atimestep = 0;
+        lmp.update.atime = 0.0;
+    }
+    if o.add == Add::Append {
+        o.id_offset = lmp.atom.max_tag();
+    }
+    let nlocal_previous = lmp.atom.nlocal();
+    lmp.console.println("Reading data file ...");
+    let mut lines = Lines::open(&o.file)?;
+    let (h, kw) = header(lmp, &mut lines, &o)?;
+    let natoms_before = if o.add == Add::None {
+        0
+    } else {
+        lmp.atom.natoms_total as i64
+    };
+    let natoms_expected = natoms_before + h.natoms;
+    if h.triclinic {
+        bail!(
+            "triclinic boxes (xy xz yz in data file {}) are not yet implemented in lmp-rs",
+            o.file
+        );
+    }
+    let small = setup_box(lmp, &h, &o)?;
+    fit_pair_to_ntypes(lmp)?;
+
+    let mut sec = Section {
+        kw: kw.unwrap_or_default(),
+        style: String::new(),
+    };
+    let mut atomflag = false;
+    while !sec.kw.is_empty() {
+        match sec.kw.as_str() {
+            "Atoms" => {
+                atomflag = true;
+                if !style_match(&sec.style, "sphere") {
+                    crate::warning!(
+                        lmp.console,
+                        "Atom style in data file differs from currently defined atom style"
+                    );
+                }
+                atoms(lmp, &mut lines, &o, &h, &mut reset_image)?;
+                for (d, name) in ["x", "y", "z"].iter().enumerate() {
+                    if reset_image[d] {
+                        crate::warning!(
+                            lmp.console,
+                            "Non-zero imageflag(s) in {} direction for non-periodic boundary reset to zero",
+                            name
+                        );
+                    }
+                }
+                let n = lmp.atom.nlocal() as i64;
+                let nassign = n - natoms_before;
+                lmp.console.println(&format!("  {} atoms", nassign));
+                if n != natoms_expected {
+                    bail!(
+                        "Did not assign all atoms correctly{} (data file {})",
+                        URL_ASSIGN,
+                        o.file
+                    );
+                }
+                tag_check(lmp)?;
+            }
+            "Velocities" => {
+                if !atomflag {
+                    bail!("Must read Atoms before Velocities{}", lines.at());
+                }
+                velocities(lmp, &mut lines, &o, &h)?;
+            }
+            "Masses" => {
+                for _ in 0..h.ntypes {
+                    lines.need()?;
+                }
+                bail!("Cannot set mass for atom style sphere{}", lines.at());
+            }
+            "Pair Coeffs" | "PairIJ Coeffs" => {
+                let ij = sec.kw == "PairIJ Coeffs";
+                let n = if ij {
+                    h.ntypes * (h.ntypes + 1) / 2
+                } else {
+                    h.ntypes
+                };
+                if !o.coeff {
+                    for _ in 0..n {
+                        lines.need()?;
+                    }
+                } else {
+                    let Some(p) = lmp.pair.as_ref() else {
+                        bail!("Must define pair_style before {}{}", sec.kw, lines.at());
+                    };
+                    if !style_match(&sec.style, &p.style_name) {
+                        crate::warning!(
+                            lmp.console,
+                            "Pair style in data file differs from currently defined pair style"
+                        );
+                    }
+                    for _ in 0..n {
+                        let mut l = lines.need()?;
+                        if let Some(q) = l.find('#') {
+                            l.truncate(q);
+                        }
+                        let ws = words(&l);
+                        if ws.is_empty() {
+                            bail!("Unexpected empty line in PairCoeffs section{}", lines.at());
+                        }
+                        let mut a: Vec<String> = ws.iter().map(|s| s.to_string()).collect();
+                        if !ij {
+                            a.insert(1, a[0].clone());
+                        }
+                        if o.toffset > 0 {
+                            for x in a.iter_mut().take(2) {
+                                if let Ok(t) = x.parse::<i64>() {
+                                    *x = (t + o.toffset).to_string();
+                                }
+                            }
+                        }
+                        let at = lines.at();
+                        crate::force::pair::pair_coeff(lmp, &a)
+                            .map_err(|e| err!("{}{}", e.msg, at))?;
+                    }
+                }
+            }
+            "Bond Coeffs"
+            | "Angle Coeffs"
+            | "Dihedral Coeffs"
+            | "Improper Coeffs"
+            | "BondBond Coeffs"
+            | "BondAngle Coeffs"
+            | "UreyBradley Coeffs"
+            | "MiddleBondTorsion Coeffs"
+            | "EndBondTorsion Coeffs"
+            | "AngleTorsion Coeffs"
+            | "AngleAngleTorsion Coeffs"
+            | "BondBond13 Coeffs"
+            | "AngleAngle Coeffs"
+            | "Bonds"
+            | "Angles"
+            | "Dihedrals"
+            | "Impropers"
+            | "Ellipsoids"
+            | "Lines"
+            | "Triangles"
+            | "Bodies" => {
+                bail!("Invalid data file section: {}{}", sec.kw, lines.at());
+            }
+            "Atom Type Labels" => {
+                bail!(
+                    "data file section Atom Type Labels (type labels) is not yet implemented in lmp-rs{}",
+                    lines.at()
+                );
+            }
+            "Bond Type Labels"
+            | "Angle Type Labels"
+            | "Dihedral Type Labels"
+            | "Improper Type Labels" => {
+                // zero such types in a sphere system: LAMMPS reads no lines
+            }
+            k => bail!(
+                "Unknown identifier in data file: {}{}{}",
+                k,
+                URL_SECTION,
+                lines.at()
+            ),
+        }
+        let (kw, style) = parse_keyword(&mut lines, None)?;
+        sec = Section { kw, style };
+    }
+    if h.natoms > 0 && !atomflag {
+        bail!("No valid atoms found in data file {}", o.file);
+    }
+    if o.groupbit != 0 {
+        let n = lmp.atom.nlocal();
+        for m in &mut lmp.atom.mask[nlocal_previous..n] {
+            *m |= o.groupbit;
+        }
+    }
+    reset_box(lmp, small);
+    lmp.atom.natoms_total = lmp.atom.nlocal() as u64;
+    lmp.console.println(&format!(
+        "  read_data CPU = {:.3} seconds",
+        t0.elapsed().as_secs_f64()
+    ));
+    Ok(())
+}
+
+/// Box from the header (first file) or the union with the shifted new box (`add`), printed
+/// and set up as LAMMPS does (`print_box`, `set_initial_box`, processor grid).
+fn setup_box(lmp: &mut Lammps, h: &Header, o: &Opts) -> Result<[f64; 3]> {
+    let d = &mut lmp.domain;
+    if o.add == Add::None {
+        d.boxlo = h.boxlo;
+        d.boxhi = h.boxhi;
+    } else {
+        let s = o.shift.unwrap_or([0.0; 3]);
+        let (olo, ohi) = (d.boxlo, d.boxhi);
+        for k in 0..3 {
+            d.boxlo[k] = d.boxlo[k].min(h.boxlo[k] + s[k]);
+            d.boxhi[k] = d.boxhi[k].max(h.boxhi[k] + s[k]);
+        }
+        if olo != d.boxlo || ohi != d.boxhi {
+            // LAMMPS warns whenever the box grows (its image flag test starts at 1)
+            crate::warning!(
+                lmp.console,
+                "Non-zero image flags with growing box can produce bad coordinates"
+            );
+        }
+    }
+    let t = crate::commands::boxcmd::box_text(lmp);
+    lmp.console.println(&format!("  orthogonal box = {}", t));
+    let d = &mut lmp.domain;
+    if (0..3).any(|k| d.boxlo[k] >= d.boxhi[k]) {
+        return Err(err_one!("Box bounds are invalid or missing"));
+    }
+    if d.dimension == 2 && (d.boxlo[2] >= 0.0 || d.boxhi[2] <= 0.0) {
+        bail!("Read_data zlo/zhi for 2d simulation must straddle 0.0");
+    }
+    let small = set_initial_box(d);
+    d.set_global_box();
+    lmp.console.println("  1 by 1 by 1 MPI processor grid");
+    Ok(small)
+}
+
+/// LAMMPS `Domain::set_initial_box(1)`: `s` faces get a margin of 1e-4 of the box
+/// length, `m` faces remember their extent as the minimum.
+/// Returns LAMMPS's `small` margins (fixed until the next initial box).
+pub(crate) fn set_initial_box(d: &mut crate::domain::Domain) -> [f64; 3] {
+    let mut small = [0.0; 3];
+    for k in 0..3 {
+        small[k] = SMALL * (d.boxhi[k] - d.boxlo[k]);
+    }
+    for k in 0..3 {
+        match d.boundary[k][0] {
+            Face::S => d.boxlo[k] -= small[k],
+            Face::M => d.minlo[k] = d.boxlo[k],
+            _ => {}
+        }
+        match d.boundary[k][1] {
+            Face::S => d.boxhi[k] += small[k],
+            Face::M => d.minhi[k] = d.boxhi[k],
+            _ => {}
+        }
+    }
+    small
+}
+
+/// LAMMPS `Domain::reset_box` with the `small` margins of the initial box: `s` faces wrap
+/// the atoms, `m` faces never move inside their initial extent.
+pub(crate) fn reset_box(lmp: &mut Lammps, small: [f64; 3]) {
+    let d = &mut lmp.domain;
+    let x = &lmp.atom.x;
+    if !d.shrinkwrap_any() || x.is_empty() {
+        return;
+    }
+    for k in 0..3 {
+        if d.periodic[k] {
+            continue;
+        }
+        let mut mn = f64::INFINITY;
+        let mut mx = f64::NEG_INFINITY;
+        for p in x {
+            mn = mn.min(p[k]);
+            mx = mx.max(p[k]);
+        }
+        match d.boundary[k][0] {
+            Face::S => d.boxlo[k] = mn - small[k],
+            Face::M => d.boxlo[k] = (mn - small[k]).min(d.minlo[k]),
+            _ => {}
+        }
+        match d.boundary[k][1] {
+            Face::S => d.boxhi[k] = mx + small[k],
+            Face::M => d.boxhi[k] = (mx + small[k]).max(d.minhi[k]),
+            _ => {}
+        }
+    }
+    d.set_global_box();
+}
+
+/// A pair style defined before the box was sized for zero atom types; give it the table
+/// size of the box now (coefficients cannot have been set before the box).
+fn fit_pair_to_ntypes(lmp: &mut Lammps) -> Result<()> {
+    let nt = lmp.atom.ntypes;
+    let Some(p) = lmp.pair.as_mut() else {
+        return Ok(());
+    };
+    if p.ntypes == nt {
+        return Ok(());
+    }
+    if matches!(p.style, crate::force::pair::Style::Classic(_)) {
+        bail!(
+            "pair_style {} defined before read_data cannot be resized by lmp-rs: define it after read_data",
+            p.style_name
+        );
+    }
+    if p.set.iter().any(|&s| s) || p.spec.iter().any(|s| s.is_some()) {
+        bail!(
+            "pair_style {} has coefficients for {} atom types but the data file defines {}",
+            p.style_name,
+            p.ntypes,
+            nt
+        );
+    }
+    let n2 = (nt + 1) * (nt + 1);
+    p.ntypes = nt;
+    p.spec = vec![None; n2];
+    p.set = vec![false; n2];
+    p.models = vec![None; n2];
+    p.cut = vec![0.0; n2];
+    Ok(())
+}
+
+/// The Atoms section (LAMMPS `ReadData::atoms` + `Atom::data_atoms` + `AtomVecSphere`).
+fn atoms(
+    lmp: &mut Lammps,
+    lines: &mut Lines,
+    o: &Opts,
+    h: &Header,
+    reset_image: &mut [bool; 3],
+) -> Result<()> {
+    lmp.console.println("  reading atoms ...");
+    let dom = lmp.domain.clone();
+    let ntypes = lmp.atom.ntypes as i64;
+    // ownership bounds of the single processor, with the periodic slack
+    let mut sublo = dom.boxlo;
+    let mut subhi = dom.boxhi;
+    for k in 0..3 {
+        if dom.periodic[k] {
+            let eps = dom.prd[k] * EPSILON;
+            sublo[k] -= eps;
+            subhi[k] += 2.0 * eps;
+        }
+    }
+    let natoms = h.natoms.max(0) as usize;
+    let mut nwords = 0;
+    for i in 0..natoms {
+        let line = lines.need()?;
+        let at = lines.at();
+        let w = words(&line);
+        if i % CHUNK == 0 {
+            nwords = nwords_before_comment(&w);
+            if nwords != NWORDS_ATOM && nwords != NWORDS_ATOM + 3 {
+                bail!(
+                    "Incorrect format in Atoms section of data file: {}{}{}",
+                    line,
+                    URL_FORMAT,
+                    at
+                );
+            }
+        }
+        if w.is_empty() || w[0].starts_with('#') {
+            continue;
+        }
+        if w.len() < nwords || (w.len() > nwords && !w[nwords].starts_with('#')) {
+            bail!(
+                "Incorrect format in Atoms section of data file: {}{}{}",
+                line,
+                URL_FORMAT,
+                at
+            );
+        }
+        let oneerr = |e: crate::error::LmpError| one(err!("{}{}", e.msg, at));
+        let mut image = [0i32; 3];
+        if nwords == NWORDS_ATOM + 3 {
+            for k in 0..3 {
+                let v = args::inumeric(w[7 + k]).map_err(oneerr)?;
+                image[k] = v as i32;
+            }
+            if dom.dimension == 2 && image[2] != 0 {
+                bail!("Z-direction image flag must be 0 for 2d-systems{}", at);
+            }
+            for k in 0..3 {
+                if !dom.periodic[k] && image[k] != 0 {
+                    reset_image[k] = true;
+                    image[k] = 0;
+                }
+            }
+        }
+        let mut x = [0.0; 3];
+        for k in 0..3 {
+            x[k] = args::numeric(w[4 + k]).map_err(oneerr)?;
+        }
+        if let Some(s) = o.shift {
+            for k in 0..3 {
+                x[k] += s[k];
+            }
+        }
+        dom.remap(&mut x, &mut image);
+        if !(0..3).all(|k| x[k] >= sublo[k] && x[k] < subhi[k]) {
+            continue;
+        }
+        let tag = args::inumeric(w[0]).map_err(oneerr)?;
+        if tag <= 0 {
+            return Err(err_one!(
+                "Invalid atom ID {} in line {} of Atoms section of data file{}",
+                tag,
+                lmp.atom.nlocal() + 1,
+                at
+            ));
+        }
+        let tstr = w[1];
+        if is_type(tstr) != 0 {
+            return Err(err_one!(
+                "Invalid line in Atoms section of data file: {}{}",
+                line.trim(),
+                at
+            ));
+        }
+        let itype = args::inumeric(tstr).map_err(oneerr)? + o.toffset;
+        if itype < 1 || itype > ntypes {
+            return Err(err_one!(
+                "Invalid atom type {} in Atoms section of data file: {}{}",
+                itype,
+                line.trim(),
+                at
+            ));
+        }
+        let diameter = args::numeric(w[2]).map_err(oneerr)?;
+        let density = args::numeric(w[3]).map_err(oneerr)?;
+        let radius = 0.5 * diameter;
+        let mut rmass = density;
+        if radius > 0.0 {
+            rmass *= MY_4PI3 * radius * radius * radius;
+        }
+        if rmass <= 0.0 || rmass.is_nan() {
+            return Err(err_one!(
+                "Invalid density in Atoms section of data file{}",
+                at
+            ));
+        }
+        let a = &mut lmp.atom;
+        a.add(tag + o.id_offset, itype as usize, x, image);
+        let n = a.nlocal() - 1;
+        a.radius[n] = radius;
+        a.rmass[n] = rmass;
+    }
+    Ok(())
+}
+
+/// LAMMPS `Atom::tag_check` for a system with atom IDs.
+pub(crate) fn tag_check(lmp: &Lammps) -> Result<()> {
+    let a = &lmp.atom;
+    if a.nlocal() == 0 {
+        return Ok(());
+    }
+    let min = a.tag.iter().copied().min().unwrap_or(0);
+    let max = a.tag.iter().copied().max().unwrap_or(0);
+    if min < 0 {
+        bail!("One or more atom IDs is negative");
+    }
+    if max >= i32::MAX as i64 {
+        bail!("One or more atom IDs is too big");
+    }
+    if max > 0 && min == 0 {
+        bail!("One or more atom IDs is zero");
+    }
+    if max < a.nlocal() as i64 {
+        bail!("Duplicate atom IDs exist");
+    }
+    Ok(())
+}
+
+/// The Velocities section (LAMMPS `Atom::data_vels`).
+fn velocities(lmp: &mut Lammps, lines: &mut Lines, o: &Opts, h: &Header) -> Result<()> {
+    lmp.console.println("  reading velocities ...");
+    let natoms = h.natoms.max(0) as usize;
+    let max_tag = lmp.atom.max_tag();
+    let mut nwords = 0;
+    for i in 0..natoms {
+        let line = lines.need()?;
+        let at = lines.at();
+        let w = words(&line);
+        if i % CHUNK == 0 {
+            nwords = nwords_before_comment(&w);
+            if nwords != NWORDS_VEL {
+                bail!(
+                    "Incorrect format in Velocities section of data file: {}{}{}",
+                    line,
+                    URL_FORMAT,
+                    at
+                );
+            }
+        }
+        if w.is_empty() || w[0].starts_with('#') {
+            continue;
+        }
+        if w.len() < nwords || (w.len() > nwords && !w[nwords].starts_with('#')) {
+            bail!(
+                "Incorrect format in Velocities section of data file: {}{}{}",
+                line,
+                URL_FORMAT,
+                at
+            );
+        }
+        let oneerr = |e: crate::error::LmpError| one(err!("{}{}", e.msg, at));
+        let tag = args::inumeric(w[0]).map_err(oneerr)? + o.id_offset;
+        if tag <= 0 || tag > max_tag {
+            return Err(err_one!(
+                "Invalid atom ID {} in Velocities section of data file: {}{}",
+                tag,
+                line,
+                at
+            ));
+        }
+        let mut v = [0.0; 6];
+        for k in 0..6 {
+            v[k] = args::numeric(w[1 + k]).map_err(oneerr)?;
+        }
+        if let Some(m) = lmp.atom.map(tag) {
+            lmp.atom.v[m] = [v[0], v[1], v[2]];
+            lmp.atom.omega[m] = [v[3], v[4], v[5]];
+        }
+    }
+    lmp.console.println(&format!("  {} velocities", natoms));
+    Ok(())
+}
+
+/// Which pair coefficient table `write_data` writes (`pair ii` or `pair ij`).
+#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+pub enum PairFlag {
+    II,
+    IJ,
+}
+
+/// `write_data file [nocoeff] [nofix] [nolabelmap] [pair ii|ij] [types numeric|labels]`.
+pub fn write_data(lmp: &mut Lammps, w: &[String]) -> Result<()> {
+    if !lmp.domain.box_exist {
+        bail!("Write_data command before simulation box is defined");
+    }
+    if w.is_empty() {
+        bail!("Illegal write_data command: missing argument(s)");
+    }
+    let file = match w[0].find('*') {
+        Some(_) => w[0].replacen('*', &lmp.update.ntimestep.to_string(), 1),
+        None => w[0].clone(),
+    };
+    let mut pairflag = PairFlag::II;
+    let mut coeff = true;
+    let mut noinit = false;
+    let mut i = 1;
+    while i < w.len() {
+        match w[i].as_str() {
+            "pair" => {
+                match w.get(i + 1).map(|s| s.as_str()) {
+                    Some("ii") => pairflag = PairFlag::II,
+                    Some("ij") => pairflag = PairFlag::IJ,
+                    Some(s) => bail!("Unknown write_data pair option: {}", s),
+                    None => bail!("Illegal write_data pair command: missing argument(s)"),
+                }
+                i += 2;
+            }
+            "noinit" => {
+                noinit = true;
+                i += 1;
+            }
+            "nocoeff" => {
+                coeff = false;
+                i += 1;
+            }
+            "nofix" | "nolabelmap" => i += 1,
+            "types" => {
+                match w.get(i + 1).map(|s| s.as_str()) {
+                    Some("numeric") => {}
+                    Some("labels") => {
+                        bail!("write_data types labels (type labels) is not yet implemented in lmp-rs")
+                    }
+                    Some(s) => bail!("Unknown write_data types option: {}", s),
+                    None => bail!("Illegal write_data types command: missing argument(s)"),
+                }
+                i += 2;
+            }
+            "triclinic/general" => {
+                bail!("write_data triclinic/general is not yet implemented in lmp-rs")
+            }
+            k => bail!("Unknown write_data keyword: {}", k),
+        }
+    }
+    if !noinit {
+        lmp.console.println("System init for write_data ...");
+        crate::run::init(lmp)?;
+        if lmp.neighbor.cutneighmax == 0.0 && lmp.comm.cutghostuser == 0.0 {
+            crate::warning!(
+                lmp.console,
+                "Communication cutoff is 0.0. No ghost atoms will be generated. Energies and forces may be wrong and atoms may get lost."
+            );
+        }
+        wrap_and_exchange(lmp);
+    }
+    let text = data_text(lmp, pairflag, coeff)?;
+    let mut f = std::fs::File::create(&file)
+        .map_err(|e| err_one!("Cannot open data file {}: {}", file, sys_error(&e)))?;
+    f.write_all(text.as_bytes())
+        .map_err(|e| err_one!("Error writing data file {}: {}", file, sys_error(&e)))?;
+    Ok(())
+}
+
+/// `domain->pbc()`, `reset_box()` and a serial `comm->exchange()`: atoms outside the box in
+/// a dimension are dropped, one dimension after the other, the last atom filling each hole.
+pub fn wrap_and_exchange(lmp: &mut Lammps) {
+    let a = &mut lmp.atom;
+    lmp.domain.pbc(&mut a.x, &mut a.image);
+    if lmp.domain.shrinkwrap_any() {
+        lmp.domain.shrink_wrap(&a.x);
+    }
+    for k in 0..3 {
+        let (lo, hi) = (lmp.domain.boxlo[k], lmp.domain.boxhi[k]);
+        let out: Vec<bool> = a.x.iter().map(|x| x[k] < lo || x[k] >= hi).collect();
+        if out.iter().any(|&b| b) {
+            a.delete_where(&out);
+        }
+    }
+}
+
+/// The whole data file as text.
+pub fn data_text(lmp: &Lammps, pairflag: PairFlag, coeff: bool) -> Result<String> {
+    let a = &lmp.atom;
+    let nlocal = a.nlocal();
+    if nlocal as u64 != a.natoms_total
+        && lmp.output.thermo.lost == crate::output::thermo::Lost::Error
+    {
+        bail!("Atom count is inconsistent, cannot write data file");
+    }
+    let d = &lmp.domain;
+    let mut s = String::with_capacity(256 + nlocal * 200);
+    s.push_str(&format!(
+        "LAMMPS data file via write_data, version {}, timestep = {}, units = {}\n\n",
+        VERSION, lmp.update.ntimestep, lmp.units.style
+    ));
+    s.push_str(&format!(
+        "{} atoms\n{} atom types\n\n",
+        a.natoms_total, a.ntypes
+    ));
+    for (k, name) in ["x", "y", "z"].iter().enumerate() {
+        write_shortest(&mut s, d.boxlo[k]);
+        s.push(' ');
+        write_shortest(&mut s, d.boxhi[k]);
+        s.push_str(&format!(" {}lo {}hi\n", name, name));
+    }
+    if d.triclinic {
+        write_shortest(&mut s, d.xy);
+        s.push(' ');
+        write_shortest(&mut s, d.xz);
+        s.push(' ');
+        write_shortest(&mut s, d.yz);
+        s.push_str(" xy xz yz\n");
+    }
+    if coeff {
+        if let Some(p) = &lmp.pair {
+            if p.style == crate::force::pair::Style::Zero {
+                let nt = a.ntypes;
+                let cut = p.global_cutoff.unwrap_or(0.0);
+                match pairflag {
+                    PairFlag::II => {
+                        s.push_str("\nPair Coeffs # zero\n\n");
+                        for t in 1..=nt {
+                            s.push_str(&format!("{}\n", t));
+                        }
+                    }
+                    PairFlag::IJ => {
+                        s.push_str("\nPairIJ Coeffs # zero\n\n");
+                        for t in 1..=nt {
+                            for u in t..=nt {
+                                s.push_str(&format!("{} {} {}\n", t, u, crate::fmt::fmt_g(cut, 6)));
+                            }
+                        }
+                    }
+                }
+            }
+        }
+    }
+    if nlocal > 0 {
+        s.push_str("\nAtoms # sphere\n\n");
+        for i in 0..nlocal {
+            let r = a.radius[i];
+            let density = if r != 0.0 {
+                a.rmass[i] / (MY_4PI3 * r * r * r)
+            } else {
+                a.rmass[i]
+            };
+            s.push_str(&format!("{} {} ", a.tag[i], a.type_[i]));
+            write_shortest(&mut s, r * 2.0);
+            s.push(' ');
+            write_shortest(&mut s, density);
+            for k in 0..3 {
+                s.push(' ');
+                write_shortest(&mut s, a.x[i][k]);
+            }
+            let im = a.image[i];
+            s.push_str(&format!(" {} {} {}\n", im[0], im[1], im[2]));
+        }
+        s.push_str("\nVelocities\n\n");
+        for i in 0..nlocal {
+            s.push_str(&a.tag[i].to_string());
+            for k in 0..3 {
+                s.push(' ');
+                write_shortest(&mut s, a.v[i][k]);
+            }
+            for k in 0..3 {
+                s.push(' ');
+                write_shortest(&mut s, a.omega[i][k]);
+            }
+            s.push('\n');
+        }
+    }
+    Ok(s)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn mass_matches_lammps_golden() {
+        let r = 0.5 * 0.004;
+        let m = 2500.0 * (MY_4PI3 * r * r * r);
+        assert_eq!(format!("{:.19e}", m), "8.3775804095727817540e-5");
+        let r = 0.5 * 0.003;
+        let m = 2500.0 * (MY_4PI3 * r * r * r);
+        assert_eq!(format!("{:.19e}", m), "3.5342917352885170907e-5");
+    }
+
+    #[test]
+    fn style_hints() {
+        assert!(style_match("", "sphere"));
+        assert!(style_match("sphere", "sphere"));
+        // LAMMPS quirks: a hint of the same length, or a prefix, counts as a match
+        assert!(style_match("atomic", "sphere"));
+        assert!(style_match("spher", "sphere"));
+        assert!(!style_match("spherex", "sphere"));
+        assert!(!style_match("bond", "sphere"));
+        assert!(style_match("zero", "zero"));
+        assert!(style_match("granular/omp", "granular"));
+    }
+
+    #[test]
+    fn header_helpers() {
+        assert!(is_float_chars("-1.5e-3"));
+        assert!(!is_float_chars("x"));
+        assert_eq!(is_type("12"), 0);
+        assert_eq!(is_type("C"), 1);
+        assert_eq!(is_type("1C"), -1);
+        assert_eq!(nwords_before_comment(&["1", "2", "#c", "3"]), 2);
+    }
+}
