@@ -574,6 +574,12 @@ fn emit(lmp: &mut Lammps, k: usize, frame: Frame) -> Result<()> {
     Ok(())
 }
 
+/// Write dump `k`'s snapshot of the current step now, whatever its schedule
+/// (`write_dump`).
+pub fn write_snapshot(lmp: &mut Lammps, k: usize) -> Result<()> {
+    write_one(lmp, k)
+}
+
 /// At run setup: write dumps due on this step, compute their next step.
 pub fn setup(lmp: &mut Lammps) -> Result<()> {
     let ts = lmp.update.ntimestep;
