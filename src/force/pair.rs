@@ -268,10 +268,10 @@ pub fn init(lmp: &mut Lammps) -> Result<()> {
                 // defect documented in spec granular.md §7.3).
                 transfer = m.history_transfer_factors();
             }
-            // LAMMPS init_one. pair granular: the explicit cutoff, else the sum of the two
-            // types' largest *dynamic* radii when either type has radius data (the classic
-            // styles take the largest dynamic-dynamic or dynamic-frozen sum), else the
-            // largest diameter of any type.
+            // LAMMPS init_one (spec neighbor.md §5.2): the explicit cutoff, else the largest
+            // dynamic-dynamic or dynamic-frozen sum of the two types' maximum radii (never
+            // frozen-frozen), else, when neither combination has radius data, the largest
+            // diameter of any type.
             let known = (maxrad_dyn[i] > 0.0 && maxrad_dyn[j] > 0.0)
                 || (maxrad_dyn[i] > 0.0 && maxrad_frz[j] > 0.0)
                 || (maxrad_frz[i] > 0.0 && maxrad_dyn[j] > 0.0);
@@ -279,12 +279,10 @@ pub fn init(lmp: &mut Lammps) -> Result<()> {
                 c
             } else if let Some(c) = p.global_cutoff {
                 c
-            } else if matches!(p.style, Style::Classic(_)) {
+            } else if known {
                 (maxrad_dyn[i] + maxrad_dyn[j])
                     .max(maxrad_frz[i] + maxrad_dyn[j])
                     .max(maxrad_dyn[i] + maxrad_frz[j])
-            } else if known {
-                maxrad_dyn[i] + maxrad_dyn[j]
             } else {
                 let mut c: f64 = 0.0;
                 for t in 1..=nt {
