@@ -853,6 +853,10 @@ pub fn rerun(lmp: &mut Lammps, w: &[String]) -> Result<()> {
     let Some(mut frame) = rd.seek(first, false)? else {
         bail!("Rerun dump file does not contain requested snapshot");
     };
+    // LAMMPS keeps contact history in per-atom arrays filled at the end of the last run
+    // (fix neigh/history post_run) and does not refill them during setup, so every
+    // snapshot starts from the history of the end of the previous run.
+    let history = lmp.neighbor.list.clone();
     let mut ndump = 0i64;
     let mut firstflag = true;
     lmp.update.run_active = true;
@@ -867,6 +871,7 @@ pub fn rerun(lmp: &mut Lammps, w: &[String]) -> Result<()> {
             for f in &fixes {
                 f.borrow_mut().init(lmp)?;
             }
+            lmp.neighbor.list = history.clone();
             setup_minimal(lmp)?;
             for f in &fixes {
                 let every = f.borrow().nevery();
