@@ -37,6 +37,9 @@ pub struct Atom {
     /// The atom count LAMMPS keeps (`atom->natoms`); thermo compares it with the live count
     /// to detect lost atoms.
     pub natoms_total: u64,
+    /// Bumped whenever atoms are added, removed or reordered or group masks change, so that
+    /// cached per-group index lists know to rebuild.
+    pub generation: u64,
     map: HashMap<i64, usize>,
 }
 
@@ -61,6 +64,7 @@ impl Default for Atom {
             sortbin: 0.0,
             nextsort: 0,
             natoms_total: 0,
+            generation: 0,
             map: HashMap::new(),
         }
     }
@@ -90,6 +94,26 @@ impl Atom {
         self.rmass
             .push(4.0 * std::f64::consts::PI / 3.0 * 0.5 * 0.5 * 0.5);
         self.map.insert(tag, self.tag.len() - 1);
+        self.generation += 1;
+    }
+
+    /// Group masks changed (the `group` command).
+    pub fn masks_changed(&mut self) {
+        self.generation += 1;
+    }
+
+    /// Local indices of the atoms in a group, cached in `cache` until atoms change.
+    pub fn group_members<'c>(&self, groupbit: u32, cache: &'c mut GroupCache) -> &'c [u32] {
+        if cache.generation != self.generation || cache.groupbit != groupbit || !cache.valid {
+            cache.members.clear();
+            cache.members.extend(
+                (0..self.tag.len() as u32).filter(|&i| self.mask[i as usize] & groupbit != 0),
+            );
+            cache.generation = self.generation;
+            cache.groupbit = groupbit;
+            cache.valid = true;
+        }
+        &cache.members
     }
 
     pub fn max_tag(&self) -> i64 {
@@ -102,6 +126,7 @@ impl Atom {
     }
 
     pub fn rebuild_map(&mut self) {
+        self.generation += 1;
         self.map.clear();
         for (i, &t) in self.tag.iter().enumerate() {
             self.map.insert(t, i);
@@ -198,4 +223,13 @@ impl Atom {
             *t = [0.0; 3];
         }
     }
+}
+
+/// A fix's cached list of its group's local indices (see [`Atom::group_members`]).
+#[derive(Debug, Clone, Default)]
+pub struct GroupCache {
+    members: Vec<u32>,
+    generation: u64,
+    groupbit: u32,
+    valid: bool,
 }

@@ -527,6 +527,7 @@ pub fn group(lmp: &mut Lammps, w: &[String]) -> Result<()> {
         for m in lmp.atom.mask.iter_mut() {
             *m &= !bit;
         }
+        lmp.atom.masks_changed();
         lmp.groups.names[g] = None;
         return Ok(());
     }
@@ -657,6 +658,7 @@ pub fn group(lmp: &mut Lammps, w: &[String]) -> Result<()> {
             a.mask[k] |= bit;
         }
     }
+    a.masks_changed();
     let count = a.mask.iter().filter(|&&m| m & bit != 0).count();
     lmp.console
         .println(&format!("{} atoms in group {}", count, name));

@@ -8,6 +8,7 @@ use crate::modify::{Fix, FixBase, POST_FORCE};
 pub struct Freeze {
     base: FixBase,
     foriginal: [f64; 3],
+    members: crate::atom::GroupCache,
 }
 
 impl Freeze {
@@ -27,6 +28,7 @@ impl Freeze {
         Ok(Freeze {
             base,
             foriginal: [0.0; 3],
+            members: Default::default(),
         })
     }
 }
@@ -46,17 +48,17 @@ impl Fix for Freeze {
     }
     fn post_force(&mut self, lmp: &mut Lammps) -> Result<()> {
         let a = &mut lmp.atom;
-        let g = self.base.groupbit;
-        self.foriginal = [0.0; 3];
-        for i in 0..a.tag.len() {
-            if a.mask[i] & g != 0 {
-                for d in 0..3 {
-                    self.foriginal[d] += a.f[i][d];
-                }
-                a.f[i] = [0.0; 3];
-                a.torque[i] = [0.0; 3];
+        let mut fo = [0.0; 3];
+        let members = a.group_members(self.base.groupbit, &mut self.members);
+        for &i in members {
+            let i = i as usize;
+            for d in 0..3 {
+                fo[d] += a.f[i][d];
             }
+            a.f[i] = [0.0; 3];
+            a.torque[i] = [0.0; 3];
         }
+        self.foriginal = fo;
         Ok(())
     }
     fn vector(&self, _lmp: &Lammps, i: usize) -> Option<Result<f64>> {

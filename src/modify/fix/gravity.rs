@@ -24,6 +24,7 @@ pub struct Gravity {
     style: Style,
     p: Vec<Num>,
     egrav: f64,
+    members: crate::atom::GroupCache,
 }
 
 fn num(s: &str) -> Result<Num> {
@@ -64,6 +65,7 @@ impl Gravity {
             style,
             p,
             egrav: 0.0,
+            members: Default::default(),
         })
     }
 
@@ -129,16 +131,15 @@ impl Fix for Gravity {
     fn post_force(&mut self, lmp: &mut Lammps) -> Result<()> {
         let acc = self.acceleration(lmp)?;
         let a = &mut lmp.atom;
-        let g = self.base.groupbit;
         let mut egrav = 0.0;
-        for i in 0..a.tag.len() {
-            if a.mask[i] & g != 0 {
-                let m = a.rmass[i];
-                a.f[i][0] += m * acc[0];
-                a.f[i][1] += m * acc[1];
-                a.f[i][2] += m * acc[2];
-                egrav -= m * (acc[0] * a.x[i][0] + acc[1] * a.x[i][1] + acc[2] * a.x[i][2]);
-            }
+        let members = a.group_members(self.base.groupbit, &mut self.members);
+        for &i in members {
+            let i = i as usize;
+            let m = a.rmass[i];
+            a.f[i][0] += m * acc[0];
+            a.f[i][1] += m * acc[1];
+            a.f[i][2] += m * acc[2];
+            egrav -= m * (acc[0] * a.x[i][0] + acc[1] * a.x[i][1] + acc[2] * a.x[i][2]);
         }
         self.egrav = egrav;
         Ok(())

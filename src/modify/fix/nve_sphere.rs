@@ -7,6 +7,60 @@ use crate::modify::{Fix, FixBase, FINAL_INTEGRATE, INITIAL_INTEGRATE};
 pub struct NveSphere {
     base: FixBase,
     inertia: f64,
+    members: crate::atom::GroupCache,
+    /// Per member: the (mass, radius) the factors were computed from and the factors
+    /// dtf/m and dtfrot/(r*r*m) — computed with exactly LAMMPS's expressions, so caching them
+    /// changes no bit; recomputed when dt, the mass or the radius changes (fix adapt).
+    factors: Vec<Factor>,
+    factors_dtf: f64,
+}
+
+#[derive(Clone, Copy)]
+struct Factor {
+    m: f64,
+    r: f64,
+    dtfm: f64,
+    dtirotate: f64,
+}
+
+impl NveSphere {
+    /// The cached factors of member k (atom i), refreshed if m, r or dt changed.
+    #[inline]
+    fn factor(
+        factors: &mut [Factor],
+        k: usize,
+        m: f64,
+        r: f64,
+        dtf: f64,
+        dtfrot: f64,
+    ) -> (f64, f64) {
+        let c = &mut factors[k];
+        if c.m.to_bits() != m.to_bits() || c.r.to_bits() != r.to_bits() {
+            *c = Factor {
+                m,
+                r,
+                dtfm: dtf / m,
+                dtirotate: dtfrot / (r * r * m),
+            };
+        }
+        (c.dtfm, c.dtirotate)
+    }
+
+    fn prepare(&mut self, n: usize, dtf: f64) {
+        if self.factors.len() != n || self.factors_dtf.to_bits() != dtf.to_bits() {
+            self.factors.clear();
+            self.factors.resize(
+                n,
+                Factor {
+                    m: f64::NAN,
+                    r: f64::NAN,
+                    dtfm: 0.0,
+                    dtirotate: 0.0,
+                },
+            );
+            self.factors_dtf = dtf;
+        }
+    }
 }
 
 impl NveSphere {
@@ -28,7 +82,13 @@ impl NveSphere {
                 w => bail!("Illegal fix nve/sphere command: {}", w),
             }
         }
-        Ok(NveSphere { base, inertia })
+        Ok(NveSphere {
+            base,
+            inertia,
+            members: Default::default(),
+            factors: vec![],
+            factors_dtf: f64::NAN,
+        })
     }
 }
 
@@ -57,12 +117,13 @@ impl Fix for NveSphere {
         let dtf = 0.5 * dt * lmp.units.ftm2v;
         let dtfrot = dtf / self.inertia;
         let a = &mut lmp.atom;
-        let g = self.base.groupbit;
-        for i in 0..a.tag.len() {
-            if a.mask[i] & g == 0 {
-                continue;
-            }
-            let dtfm = dtf / a.rmass[i];
+        let n = a.group_members(self.base.groupbit, &mut self.members).len();
+        self.prepare(n, dtf);
+        let members = a.group_members(self.base.groupbit, &mut self.members);
+        for (k, &i) in members.iter().enumerate() {
+            let i = i as usize;
+            let (dtfm, dtirotate) =
+                Self::factor(&mut self.factors, k, a.rmass[i], a.radius[i], dtf, dtfrot);
             let v = &mut a.v[i];
             let f = a.f[i];
             v[0] += dtfm * f[0];
@@ -72,8 +133,6 @@ impl Fix for NveSphere {
             x[0] += dtv * v[0];
             x[1] += dtv * v[1];
             x[2] += dtv * v[2];
-            let r = a.radius[i];
-            let dtirotate = dtfrot / (r * r * a.rmass[i]);
             let t = a.torque[i];
             let w = &mut a.omega[i];
             w[0] += dtirotate * t[0];
@@ -87,19 +146,18 @@ impl Fix for NveSphere {
         let dtf = 0.5 * dt * lmp.units.ftm2v;
         let dtfrot = dtf / self.inertia;
         let a = &mut lmp.atom;
-        let g = self.base.groupbit;
-        for i in 0..a.tag.len() {
-            if a.mask[i] & g == 0 {
-                continue;
-            }
-            let dtfm = dtf / a.rmass[i];
+        let n = a.group_members(self.base.groupbit, &mut self.members).len();
+        self.prepare(n, dtf);
+        let members = a.group_members(self.base.groupbit, &mut self.members);
+        for (k, &i) in members.iter().enumerate() {
+            let i = i as usize;
+            let (dtfm, dtirotate) =
+                Self::factor(&mut self.factors, k, a.rmass[i], a.radius[i], dtf, dtfrot);
             let f = a.f[i];
             let v = &mut a.v[i];
             v[0] += dtfm * f[0];
             v[1] += dtfm * f[1];
             v[2] += dtfm * f[2];
-            let r = a.radius[i];
-            let dtirotate = dtfrot / (r * r * a.rmass[i]);
             let t = a.torque[i];
             let w = &mut a.omega[i];
             w[0] += dtirotate * t[0];

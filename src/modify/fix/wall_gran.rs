@@ -48,6 +48,9 @@ pub struct WallGran {
     hsize: usize,
     /// History records indexed by atom tag (`tag * hsize ..`).
     history: Vec<f64>,
+    /// Per tag: the history record may be non-zero (a contact since it was last cleared).
+    hist_live: Vec<bool>,
+    members: crate::atom::GroupCache,
     /// `contacts`: per local atom [touch, fx, fy, fz, px, py, pz, radius].
     contacts: Option<Vec<[f64; 8]>>,
 }
@@ -176,6 +179,8 @@ impl WallGran {
             time_origin: lmp.update.ntimestep,
             hsize: model.history_size(),
             history: vec![],
+            hist_live: vec![],
+            members: Default::default(),
             contacts,
         };
         f.check_periodic(lmp)?;
@@ -244,19 +249,14 @@ impl WallGran {
         let atom = &mut lmp.atom;
         let nlocal = atom.nlocal();
         let hs = self.hsize;
-        let maxtag = atom.tag.iter().copied().max().unwrap_or(0).max(0) as usize;
-        if self.history.len() < (maxtag + 1) * hs {
-            self.history.resize((maxtag + 1) * hs, 0.0);
-        }
         if let Some(c) = self.contacts.as_mut() {
             c.clear();
             c.resize(nlocal, [0.0; 8]);
         }
-        let g = self.base.groupbit;
-        for i in 0..nlocal {
-            if atom.mask[i] & g == 0 {
-                continue;
-            }
+        let mut cache = std::mem::take(&mut self.members);
+        let members = atom.group_members(self.base.groupbit, &mut cache);
+        for &i in members {
+            let i = i as usize;
             let x = atom.x[i];
             let mut dx = [0.0f64; 3];
             let mut rwall = 0.0;
@@ -290,8 +290,30 @@ impl WallGran {
                     }
                 }
             }
-            let tag = atom.tag[i] as usize;
+            let tag = atom.tag[i].max(0) as usize;
+            if self.hist_live.len() < tag + 1 {
+                self.history.resize((tag + 1) * hs, 0.0);
+                self.hist_live.resize(tag + 1, false);
+            }
             let hist = &mut self.history[tag * hs..(tag + 1) * hs];
+            // quick rejection with the kernel's own touch test (rj = 0 for a flat wall:
+            // radsum = ri); a separated contact only needs its history cleared
+            if rwall == 0.0 {
+                // for a plane only one component is non-zero, so this equals dot(dx, dx)
+                let rsq = match self.wallstyle {
+                    WallStyle::Plane(d) => dx[d] * dx[d],
+                    WallStyle::ZCylinder(_) => dx[0] * dx[0] + dx[1] * dx[1] + dx[2] * dx[2],
+                };
+                let ri = atom.radius[i];
+                if !(rsq < ri * ri) {
+                    if self.hist_live[tag] {
+                        hist.iter_mut().for_each(|h| *h = 0.0);
+                        self.hist_live[tag] = false;
+                    }
+                    continue;
+                }
+            }
+            self.hist_live[tag] = true;
             let inp = ContactInput {
                 dx,
                 vi: atom.v[i],
@@ -324,6 +346,7 @@ impl WallGran {
                 ];
             }
         }
+        self.members = cache;
     }
 }
 
