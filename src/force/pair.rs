@@ -37,6 +37,8 @@ pub struct Pair {
     /// Classic styles: LAMMPS's own kernel parameters (`models` then only give the
     /// history layout).
     pub classic: Option<ClassicPair>,
+    /// Per-pair scratch of the force loop.
+    pub scratch: Scratch,
 }
 
 impl Pair {
@@ -82,6 +84,7 @@ pub fn pair_style(lmp: &mut Lammps, words: &[String]) -> Result<()> {
         virial: [0.0; 6],
         cut: vec![0.0; n2],
         classic: None,
+        scratch: Scratch::default(),
     };
     match name {
         "granular" => {
@@ -352,73 +355,98 @@ pub fn compute(lmp: &mut Lammps, history_update: bool) -> Result<()> {
     let hs = list.hsize;
     let fb = p.freeze_bit;
     let nt1 = p.ntypes + 1;
+    // Phase 1: every pair's contact, in parallel over contiguous blocks of atoms (each pair
+    // owns its history record and its output slot). Phase 2: the sums into forces and torques
+    // in LAMMPS's order, serially — so results are bitwise the same for any thread count.
+    let npairs = list.pairs.len();
+    let scratch = &mut p.scratch;
+    scratch.out.resize(npairs, PairOut::default());
+    scratch.state.resize(npairs, 0);
+    {
+        let ctx = Phase1 {
+            atom: &*atom,
+            gx: &gh.x,
+            gowner: &gh.owner,
+            nlocal,
+            firstneigh: &list.firstneigh,
+            pairs: &list.pairs,
+            hs,
+            fb,
+            nt1,
+            models: &p.models,
+            classic: p.classic.as_ref(),
+            dt,
+            history_update,
+        };
+        let nthreads = rayon::current_num_threads().max(1);
+        if nthreads == 1 || npairs < PARALLEL_MIN_PAIRS {
+            ctx.run(
+                0,
+                nlocal,
+                &mut list.history,
+                &mut list.touch,
+                &mut scratch.out,
+                &mut scratch.state,
+            );
+        } else {
+            // split at atom boundaries into blocks of about equal pair counts
+            let mut bounds = vec![0usize];
+            for t in 1..nthreads {
+                let target = npairs * t / nthreads;
+                let last = *bounds.last().expect("starts with 0");
+                let mut a = last;
+                while a < nlocal && (list.firstneigh[a] as usize) < target {
+                    a += 1;
+                }
+                bounds.push(a);
+            }
+            bounds.push(nlocal);
+            let mut hist: &mut [f64] = &mut list.history;
+            let mut touch: &mut [bool] = &mut list.touch;
+            let mut out: &mut [PairOut] = &mut scratch.out;
+            let mut state: &mut [u8] = &mut scratch.state;
+            let ctx = &ctx;
+            rayon::scope(|sc| {
+                for w in bounds.windows(2) {
+                    let (a0, a1) = (w[0], w[1]);
+                    let n = (list.firstneigh[a1] - list.firstneigh[a0]) as usize;
+                    let (h, hr) = std::mem::take(&mut hist).split_at_mut(n * hs);
+                    let (tc, tr) = std::mem::take(&mut touch).split_at_mut(n);
+                    let (o, or) = std::mem::take(&mut out).split_at_mut(n);
+                    let (st, sr) = std::mem::take(&mut state).split_at_mut(n);
+                    hist = hr;
+                    touch = tr;
+                    out = or;
+                    state = sr;
+                    sc.spawn(move |_| ctx.run(a0, a1, h, tc, o, st));
+                }
+            });
+        }
+    }
     let mut vir = [0.0; 6];
     for i in 0..nlocal {
-        let xi = atom.x[i];
-        let ri = atom.radius[i];
-        let ti = atom.type_[i];
         for k in list.range(i) {
-            let j = list.pairs[k] as usize;
-            let (xj, jo) = if j < nlocal {
-                (atom.x[j], j)
-            } else {
-                (gh.x[j - nlocal], gh.owner[j - nlocal] as usize)
-            };
-            let dx = [xi[0] - xj[0], xi[1] - xj[1], xi[2] - xj[2]];
-            let rj = atom.radius[jo];
-            let rsq = dx[0] * dx[0] + dx[1] * dx[1] + dx[2] * dx[2];
-            let radsum = ri + rj;
-            let hist = &mut list.history[k * hs..(k + 1) * hs];
-            if rsq >= radsum * radsum {
-                if list.touch[k] {
-                    hist.iter_mut().for_each(|h| *h = 0.0);
-                    list.touch[k] = false;
-                }
+            if scratch.state[k] == 0 {
                 continue;
             }
-            let m = p.models[ti * nt1 + atom.type_[jo]]
-                .as_ref()
-                .expect("models derived at init");
-            let mi = atom.rmass[i];
-            let mj = atom.rmass[jo];
-            let mut meff = mi * mj / (mi + mj);
-            if atom.mask[i] & fb != 0 {
-                meff = mj;
-            }
-            if atom.mask[jo] & fb != 0 {
-                meff = mi;
-            }
-            let inp = ContactInput {
-                dx,
-                vi: atom.v[i],
-                vj: atom.v[jo],
-                omegai: atom.omega[i],
-                omegaj: atom.omega[jo],
-                ri,
-                rj,
-                meff,
-                dt,
-                history_update,
-            };
-            let msize = m.history_size();
-            let out = granular::pair_contact(m, p.classic.as_ref(), &inp, &mut hist[..msize]);
-            list.touch[k] = true;
-            let Some(o) = out else { continue };
+            let j = list.pairs[k] as usize;
+            let o = &scratch.out[k];
             let f = o.f;
+            let dx = o.dx;
             for d in 0..3 {
                 atom.f[i][d] += f[d];
-                atom.torque[i][d] += o.torque_i[d];
+                atom.torque[i][d] += o.ti[d];
             }
             if j < nlocal {
                 for d in 0..3 {
                     atom.f[j][d] -= f[d];
-                    atom.torque[j][d] += o.torque_j[d];
+                    atom.torque[j][d] += o.tj[d];
                 }
             } else if newton {
                 let g = j - nlocal;
                 for d in 0..3 {
                     gh.f[g][d] -= f[d];
-                    gh.torque[g][d] += o.torque_j[d];
+                    gh.torque[g][d] += o.tj[d];
                 }
             }
             // LAMMPS ev_tally_xyz: half a ghost pair's virial per side with newton off
@@ -456,4 +484,122 @@ pub fn compute(lmp: &mut Lammps, history_update: bool) -> Result<()> {
     }
     p.virial = vir;
     Ok(())
+}
+
+/// Below this many pairs the contact phase runs on the calling thread.
+const PARALLEL_MIN_PAIRS: usize = 4096;
+
+/// One touching pair's contribution, from phase 1 of [`compute`].
+#[derive(Debug, Clone, Copy, Default)]
+pub struct PairOut {
+    f: [f64; 3],
+    ti: [f64; 3],
+    tj: [f64; 3],
+    dx: [f64; 3],
+}
+
+/// Per-pair scratch reused between steps.
+#[derive(Debug, Clone, Default)]
+pub struct Scratch {
+    out: Vec<PairOut>,
+    /// 1: the pair touched and `out` holds its contribution; 0: no contribution.
+    state: Vec<u8>,
+}
+
+/// Read-only inputs of phase 1.
+struct Phase1<'a> {
+    atom: &'a crate::atom::Atom,
+    gx: &'a [[f64; 3]],
+    gowner: &'a [u32],
+    nlocal: usize,
+    firstneigh: &'a [u32],
+    pairs: &'a [u32],
+    hs: usize,
+    fb: u32,
+    nt1: usize,
+    models: &'a [Option<GranularModel>],
+    classic: Option<&'a ClassicPair>,
+    dt: f64,
+    history_update: bool,
+}
+
+impl Phase1<'_> {
+    /// Contacts of the pairs of atoms a0..a1; the slices start at pair firstneigh[a0].
+    fn run(
+        &self,
+        a0: usize,
+        a1: usize,
+        hist: &mut [f64],
+        touch: &mut [bool],
+        out: &mut [PairOut],
+        state: &mut [u8],
+    ) {
+        let atom = self.atom;
+        let nlocal = self.nlocal;
+        let hs = self.hs;
+        let base = self.firstneigh[a0] as usize;
+        for i in a0..a1 {
+            let xi = atom.x[i];
+            let ri = atom.radius[i];
+            let ti = atom.type_[i];
+            for k in self.firstneigh[i] as usize..self.firstneigh[i + 1] as usize {
+                let kl = k - base;
+                let j = self.pairs[k] as usize;
+                let (xj, jo) = if j < nlocal {
+                    (atom.x[j], j)
+                } else {
+                    (self.gx[j - nlocal], self.gowner[j - nlocal] as usize)
+                };
+                let dx = [xi[0] - xj[0], xi[1] - xj[1], xi[2] - xj[2]];
+                let rj = atom.radius[jo];
+                let rsq = dx[0] * dx[0] + dx[1] * dx[1] + dx[2] * dx[2];
+                let radsum = ri + rj;
+                state[kl] = 0;
+                let h = &mut hist[kl * hs..(kl + 1) * hs];
+                if rsq >= radsum * radsum {
+                    if touch[kl] {
+                        h.iter_mut().for_each(|v| *v = 0.0);
+                        touch[kl] = false;
+                    }
+                    continue;
+                }
+                let m = self.models[ti * self.nt1 + atom.type_[jo]]
+                    .as_ref()
+                    .expect("models derived at init");
+                let mi = atom.rmass[i];
+                let mj = atom.rmass[jo];
+                let mut meff = mi * mj / (mi + mj);
+                if atom.mask[i] & self.fb != 0 {
+                    meff = mj;
+                }
+                if atom.mask[jo] & self.fb != 0 {
+                    meff = mi;
+                }
+                let inp = ContactInput {
+                    dx,
+                    vi: atom.v[i],
+                    vj: atom.v[jo],
+                    omegai: atom.omega[i],
+                    omegaj: atom.omega[jo],
+                    ri,
+                    rj,
+                    meff,
+                    dt: self.dt,
+                    history_update: self.history_update,
+                };
+                let msize = m.history_size();
+                let o = granular::pair_contact(m, self.classic, &inp, &mut h[..msize]);
+                touch[kl] = true;
+                if let Some(o) = o {
+                    out[kl] = PairOut {
+                        f: o.f,
+                        ti: o.torque_i,
+                        tj: o.torque_j,
+                        dx,
+                    };
+                    state[kl] = 1;
+                }
+            }
+        }
+    }
 }
