@@ -68,7 +68,10 @@ impl Console {
     }
 
     pub fn warning(&mut self, msg: &str, file: &str, line: u32) {
-        self.print(&format!("WARNING: {} ({}:{})\n", msg, file, line));
+        self.print(&format!(
+            "WARNING: {}\n",
+            crate::error::with_location(msg, file, line)
+        ));
     }
 
     pub fn flush(&mut self) {

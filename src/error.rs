@@ -1,12 +1,32 @@
-//! User-facing errors, printed LAMMPS-style as `ERROR: message (file:line)`.
+//! User-facing errors, printed LAMMPS-style as `ERROR: message (file:line)`, followed (as
+//! LAMMPS does for errors raised by an input command) by `Last input line: ...` and, where the
+//! error names one argument, a `^^^^` marker line under it (spec formats.md §7,
+//! input-language.md §6).
 use std::fmt;
 
 /// Which LAMMPS error path this mirrors: `error->all` (plain `ERROR:`) or `error->one`
-/// (`ERROR on proc 0:`).
+/// (`ERROR on proc 0:`, followed by an MPI abort and never by `Last input line`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum ErrorKind {
     All,
     One,
+}
+
+/// What follows the message: LAMMPS prints the last input line for errors of input commands,
+/// but not for errors of formula evaluation or lost atoms (its `NOLASTLINE`).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum LastLine {
+    Show,
+    Hide,
+    /// Point at argument `i` (0-based, after the command name) of the command being run.
+    Arg(usize),
+    /// Resolved by the input dispatcher: the command rebuilt from its words (each followed by
+    /// one blank), and the character range of the offending word in it.
+    Marked {
+        line: String,
+        start: usize,
+        len: usize,
+    },
 }
 
 #[derive(Debug, Clone)]
@@ -16,9 +36,47 @@ pub struct LmpError {
     /// Source location inside lmp-rs (`src/x.rs:NN`), shown in parentheses like LAMMPS's FLERR.
     pub location: &'static str,
     pub line: u32,
+    pub last: LastLine,
 }
 
 pub type Result<T> = std::result::Result<T, LmpError>;
+
+/// The abort text MPICH writes to stderr after an `error->one` (spec formats.md §7).
+pub const MPI_ABORT_LINE: &str =
+    "Abort(1) on node 0 (rank 0 in comm 0): application called MPI_Abort(MPI_COMM_WORLD, 1) - process 0";
+
+/// LAMMPS's `https://docs.lammps.org/errNNNN` explanation pages, for the messages that carry
+/// one in LAMMPS 22 Jul 2025 (checked against its output).
+pub fn doc_code(msg: &str) -> Option<u32> {
+    if msg.starts_with("Unknown identifier in data file") {
+        Some(1)
+    } else if msg.starts_with("Incorrect format in ") && msg.contains(" section of data file") {
+        Some(2)
+    } else if msg.starts_with("Lost atoms") {
+        Some(8)
+    } else if msg.starts_with("Substitution for illegal variable") {
+        Some(13)
+    } else if msg.starts_with("Incorrect args for pair coefficients") {
+        Some(21)
+    } else if msg.starts_with("No fixes with time integration") {
+        Some(28)
+    } else if msg.ends_with("after simulation box is defined") {
+        Some(34)
+    } else {
+        None
+    }
+}
+
+/// `message` plus LAMMPS's optional explanation link, then ` (file:line)`.
+pub fn with_location(msg: &str, location: &str, line: u32) -> String {
+    match doc_code(msg) {
+        Some(c) => format!(
+            "{}\nFor more information see https://docs.lammps.org/err{:04} ({}:{})",
+            msg, c, location, line
+        ),
+        None => format!("{} ({}:{})", msg, location, line),
+    }
+}
 
 impl LmpError {
     pub fn all(msg: impl Into<String>, location: &'static str, line: u32) -> Self {
@@ -27,6 +85,7 @@ impl LmpError {
             msg: msg.into(),
             location,
             line,
+            last: LastLine::Show,
         }
     }
     pub fn one(msg: impl Into<String>, location: &'static str, line: u32) -> Self {
@@ -35,21 +94,108 @@ impl LmpError {
             msg: msg.into(),
             location,
             line,
+            last: LastLine::Hide,
         }
+    }
+
+    /// No `Last input line` (LAMMPS's `NOLASTLINE`).
+    pub fn no_last_line(mut self) -> Self {
+        self.last = LastLine::Hide;
+        self
+    }
+
+    /// Mark argument `i` (0-based, after the command name) in the `Last input line`.
+    pub fn at_arg(mut self, i: usize) -> Self {
+        if self.last == LastLine::Show {
+            self.last = LastLine::Arg(i);
+        }
+        self
+    }
+
+    /// Resolve an [`LastLine::Arg`] against the words of the command that failed.
+    pub fn resolve_marker(&mut self, cmd: &str, args: &[String]) {
+        if let LastLine::Arg(i) = self.last {
+            let mut line = format!("{} ", cmd);
+            let mut start = 0;
+            let mut len = 0;
+            for (k, a) in args.iter().enumerate() {
+                if k == i {
+                    start = line.len();
+                    len = a.len();
+                }
+                line.push_str(a);
+                line.push(' ');
+            }
+            self.last = if i < args.len() {
+                LastLine::Marked { line, start, len }
+            } else {
+                LastLine::Show
+            };
+        }
+    }
+
+    /// The first line of the report: `ERROR: message` without the explanation link line.
+    pub fn msg_line(&self) -> String {
+        match self.kind {
+            ErrorKind::All => format!("ERROR: {}", self.msg),
+            ErrorKind::One => format!("ERROR on proc 0: {}", self.msg),
+        }
+    }
+
+    /// Whether LAMMPS would follow this error with `Last input line:`. Formula evaluation
+    /// errors (raised in the formula evaluator, or carrying its `Variable NAME: ` prefix) never
+    /// are, nor are `error->one` errors.
+    pub fn shows_last_line(&self) -> bool {
+        if self.kind == ErrorKind::One || self.last == LastLine::Hide {
+            return false;
+        }
+        if self.location.ends_with("input/formula.rs") {
+            return false;
+        }
+        if let Some(rest) = self.msg.strip_prefix("Variable ") {
+            if let Some(p) = rest.find(": ") {
+                if !rest[..p].contains(' ') {
+                    return false;
+                }
+            }
+        }
+        true
+    }
+
+    /// The complete report as printed to screen and log: the `ERROR` line(s), then
+    /// `Last input line:` (and a marker line) where LAMMPS prints them. `last_input` is the
+    /// raw text of the command being executed (empty when none).
+    pub fn report(&self, last_input: &str) -> String {
+        let mut s = self.to_string();
+        s.push('\n');
+        if self.shows_last_line() && !last_input.is_empty() {
+            match &self.last {
+                LastLine::Marked { line, start, len } => {
+                    let pre = "Last input line: ";
+                    s.push_str(pre);
+                    s.push_str(line);
+                    s.push('\n');
+                    s.push_str(&" ".repeat(pre.len() + start));
+                    s.push_str(&"^".repeat((*len).max(1)));
+                    s.push('\n');
+                }
+                _ => {
+                    s.push_str("Last input line: ");
+                    s.push_str(last_input);
+                    s.push('\n');
+                }
+            }
+        }
+        s
     }
 }
 
 impl fmt::Display for LmpError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let body = with_location(&self.msg, self.location, self.line);
         match self.kind {
-            ErrorKind::All => write!(f, "ERROR: {} ({}:{})", self.msg, self.location, self.line),
-            ErrorKind::One => {
-                write!(
-                    f,
-                    "ERROR on proc 0: {} ({}:{})",
-                    self.msg, self.location, self.line
-                )
-            }
+            ErrorKind::All => write!(f, "ERROR: {}", body),
+            ErrorKind::One => write!(f, "ERROR on proc 0: {}", body),
         }
     }
 }
@@ -78,4 +224,45 @@ macro_rules! bail {
     ($($arg:tt)*) => {
         return Err($crate::err!($($arg)*))
     };
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn marker_under_argument() {
+        let mut e =
+            LmpError::all("Could not find thermo custom variable name: nosuch", "x", 1).at_arg(2);
+        let w: Vec<String> = ["custom", "step", "v_nosuch"]
+            .iter()
+            .map(|s| s.to_string())
+            .collect();
+        e.resolve_marker("thermo_style", &w);
+        let r = e.report("thermo_style custom step v_nosuch");
+        let lines: Vec<&str> = r.lines().collect();
+        assert_eq!(
+            lines[1],
+            "Last input line: thermo_style custom step v_nosuch "
+        );
+        assert_eq!(lines[2], format!("{}^^^^^^^^", " ".repeat(42)));
+    }
+
+    #[test]
+    fn doc_links() {
+        let e = LmpError::all(
+            "Boundary command after simulation box is defined",
+            "a.rs",
+            3,
+        );
+        assert_eq!(
+            e.to_string(),
+            "ERROR: Boundary command after simulation box is defined\n\
+             For more information see https://docs.lammps.org/err0034 (a.rs:3)"
+        );
+        let e = LmpError::all("Variable x: Invalid syntax in variable formula", "a.rs", 3);
+        assert!(!e.shows_last_line());
+        assert!(LmpError::all("Unknown command: x", "a.rs", 1).shows_last_line());
+        assert!(!LmpError::one("x", "a.rs", 1).shows_last_line());
+    }
 }

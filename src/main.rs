@@ -1,37 +1,131 @@
 //! `lmp-rs`: run a LAMMPS input script (`lmp-rs -in in.script -var NAME VALUE ...`), or
 //! `lmp-rs dump ...` for the dump-file tool.
+use lmp_rs::error::{ErrorKind, LmpError, MPI_ABORT_LINE};
 use lmp_rs::input::cmdline::{self, Dest};
 use lmp_rs::input::Stop;
 use lmp_rs::lammps::Lammps;
+use std::io::Write;
 use std::time::Instant;
 
 const BANNER: &str = "LAMMPS (22 Jul 2025 - Update 4) [lmp-rs 0.1.0]";
 
-fn print_help() {
-    println!("{}", BANNER);
-    println!();
-    println!("Usage: lmp-rs -in FILE [-var NAME VALUE ...] [-log FILE|none] [-screen FILE|none]");
-    println!("              [-echo none|screen|log|both] [-nocite] [-skiprun] [-nonbuf] [-help]");
-    println!("       lmp-rs dump summary|select|convert|compare ...   (dump-file tool)");
-    println!();
-    println!("* Commands:");
-    let mut names: Vec<&str> = lmp_rs::commands::COMMANDS.iter().map(|c| c.name).collect();
-    names.extend(lmp_rs::input::INPUT_COMMANDS.iter());
-    names.sort();
-    println!("{}", names.join(" "));
-    println!();
-    println!("* Fix styles:");
-    let f: Vec<&str> = lmp_rs::modify::fix::FIX_STYLES
+/// Styles dispatched by name outside the command and fix registries, as `-help` lists them.
+/// `tests/bad_inputs.rs` checks that each one is accepted by its command.
+pub const ATOM_STYLES: &[&str] = &["sphere"];
+pub const INTEGRATE_STYLES: &[&str] = &["verlet"];
+pub const PAIR_STYLES: &[&str] = &[
+    "granular",
+    "gran/hertz/history",
+    "gran/hooke",
+    "gran/hooke/history",
+    "zero",
+];
+pub const COMPUTE_STYLES: &[&str] = &[
+    "com",
+    "contact/atom",
+    "erotate/sphere",
+    "ke",
+    "property/atom",
+    "reduce",
+    "temp",
+];
+pub const REGION_STYLES: &[&str] = &["block", "cylinder", "prism", "sphere"];
+pub const DUMP_STYLES: &[&str] = &[
+    "atom",
+    "atom/gz",
+    "custom",
+    "custom/gz",
+    "local",
+    "local/gz",
+    "xyz",
+    "xyz/gz",
+];
+
+/// One `* X styles:` block of `-help`, laid out as LAMMPS does: names in 16-character
+/// cells (32 or 48 for long names), lines of at most 80 characters.
+fn style_block(title: &str, names: &[&str]) -> String {
+    let mut names: Vec<&str> = names.to_vec();
+    names.sort_unstable();
+    names.dedup();
+    let mut s = format!("* {}:\n\n", title);
+    let mut pos = 0;
+    for n in names {
+        let cell = n.len().div_ceil(16).max(1) * 16;
+        let cell = if cell == n.len() { cell + 16 } else { cell };
+        if pos + cell > 80 && pos > 0 {
+            s.push('\n');
+            pos = 0;
+        }
+        s.push_str(&format!("{:<w$}", n, w = cell));
+        pos += cell;
+    }
+    s.push_str("\n\n");
+    s
+}
+
+fn help_text() -> String {
+    let mut s = String::new();
+    s.push_str("\nlmp-rs: the granular (DEM) part of LAMMPS in Rust, following ");
+    s.push_str("LAMMPS 22 Jul 2025 - Update 4\n\n");
+    s.push_str("Usage example: lmp-rs -var t 300 -echo screen -in in.alloy\n\n");
+    s.push_str("List of command-line options supported by this executable:\n\n");
+    for (flag, what) in [
+        ("-echo none/screen/log/both", "echoing of input script (-e)"),
+        ("-help", "print this help message (-h)"),
+        (
+            "-in none/filename",
+            "read input from file or stdin (default) (-i)",
+        ),
+        ("-log none/filename", "where to send log output (-l)"),
+        ("-cite", "select citation reminder style (-c)"),
+        ("-nocite", "disable citation reminder (-nc)"),
+        ("-nonbuf", "disable screen/logfile buffering (-nb)"),
+        ("-package style ...", "invoke package command (-pk)"),
+        ("-partition size1 size2 ...", "assign partition sizes (-p)"),
+        ("-plog basename", "basename for partition logs (-pl)"),
+        ("-pscreen basename", "basename for partition screens (-ps)"),
+        ("-screen none/filename", "where to send screen output (-sc)"),
+        ("-skiprun", "skip loops in run and minimize (-sr)"),
+        (
+            "-suffix gpu/intel/kk/opt/omp",
+            "style suffix to apply (-sf)",
+        ),
+        ("-var varname value", "set index style variable (-v)"),
+    ] {
+        s.push_str(&format!("{:<28}: {}\n", flag, what));
+    }
+    s.push_str("\nlmp-rs dump summary|select|convert|compare ...   : the dump-file tool\n\n");
+    s.push_str("List of individual style options included in this executable\n\n");
+    s.push_str(&style_block("Atom styles", ATOM_STYLES));
+    s.push_str(&style_block("Integrate styles", INTEGRATE_STYLES));
+    s.push_str(&style_block("Pair styles", PAIR_STYLES));
+    let fixes: Vec<&str> = lmp_rs::modify::fix::FIX_STYLES
         .iter()
         .map(|f| f.name)
         .collect();
-    println!("{}", f.join(" "));
-    println!();
-    println!("* Pair styles:\ngranular gran/hooke gran/hooke/history gran/hertz/history zero");
+    s.push_str(&style_block("Fix styles", &fixes));
+    s.push_str(&style_block("Compute styles", COMPUTE_STYLES));
+    s.push_str(&style_block("Region styles", REGION_STYLES));
+    s.push_str(&style_block("Dump styles", DUMP_STYLES));
+    let mut cmds: Vec<&str> = lmp_rs::commands::COMMANDS.iter().map(|c| c.name).collect();
+    cmds.extend(lmp_rs::input::INPUT_COMMANDS.iter());
+    s.push_str(&style_block("Command styles", &cmds));
+    s
 }
 
 fn wall_time(secs: u64) -> String {
     format!("{}:{:02}:{:02}", secs / 3600, (secs / 60) % 60, secs % 60)
+}
+
+/// An error before the console exists: stdout only, exit 1 (with MPICH's abort line for the
+/// `error->one` kind).
+fn early_exit(e: &LmpError) -> ! {
+    println!("{}", e);
+    let _ = std::io::stdout().flush();
+    if e.kind == ErrorKind::One {
+        eprintln!("{}", MPI_ABORT_LINE);
+    }
+    std::process::exit(1);
 }
 
 fn main() {
@@ -42,24 +136,34 @@ fn main() {
     let start = Instant::now();
     let cl = match cmdline::parse(&argv) {
         Ok(c) => c,
-        Err(e) => {
-            println!("{}", e);
-            std::process::exit(1);
-        }
+        Err(e) => early_exit(&e),
     };
     if cl.help {
-        print_help();
+        print!("{}", help_text());
         std::process::exit(0);
     }
     let mut lmp = Lammps::new();
+    // the input script is opened first: LAMMPS reports a missing one before the banner
+    let opened = match cl.input.as_deref() {
+        Some("none") => Ok(()),
+        Some(f) => lmp.reader.push_file(f),
+        None => {
+            lmp.reader.push_stdin();
+            Ok(())
+        }
+    };
+    if let Err(e) = opened {
+        early_exit(&e);
+    }
     match &cl.screen {
         Dest::None => lmp.console.screen = None,
         Dest::File(f) => match std::fs::File::create(f) {
             Ok(h) => lmp.console.screen = Some(Box::new(std::io::BufWriter::new(h))),
-            Err(e) => {
-                println!("ERROR: Cannot open screen file {}: {}", f, e);
-                std::process::exit(1);
-            }
+            Err(e) => early_exit(&lmp_rs::err_one!(
+                "Cannot open screen file {}: {}",
+                f,
+                lmp_rs::input::reader::io_reason(&e)
+            )),
         },
         Dest::Default => {}
     }
@@ -70,8 +174,11 @@ fn main() {
     };
     if let Some(l) = log {
         if let Err(e) = lmp.console.open_log(&l, false) {
-            println!("ERROR: Cannot open logfile {}: {}", l, e);
-            std::process::exit(1);
+            early_exit(&lmp_rs::err_one!(
+                "Cannot open logfile {}: {}",
+                l,
+                lmp_rs::input::reader::io_reason(&e)
+            ));
         }
     }
     let (es, el) = match cl.echo.as_str() {
@@ -85,25 +192,16 @@ fn main() {
     lmp.console.nonbuf = cl.nonbuf;
     lmp.update.skiprun = cl.skiprun;
     lmp.console.println(BANNER);
+    let mut result = Ok(());
     for (name, values) in &cl.vars {
         if let Err(e) = lmp.vars.define_index(name, values) {
-            lmp.console.println(&e.to_string());
-            lmp.console.flush();
-            std::process::exit(1);
+            result = Err(Stop::Error(e));
+            break;
         }
     }
-    let opened = match cl.input.as_deref() {
-        Some("none") => Ok(()),
-        Some(f) => lmp.reader.push_file(f),
-        None => {
-            lmp.reader.push_stdin();
-            Ok(())
-        }
-    };
-    let result = match opened {
-        Ok(()) => lmp.file(),
-        Err(e) => Err(Stop::Error(e)),
-    };
+    if result.is_ok() {
+        result = lmp.file();
+    }
     lmp_rs::output::dump::close_all(&mut lmp);
     let code = match result {
         Ok(()) => {
@@ -115,10 +213,12 @@ fn main() {
         }
         Err(Stop::Quit(n)) => n,
         Err(Stop::Error(e)) => {
-            lmp.console.println(&e.to_string());
-            if !lmp.last_line.is_empty() && e.kind == lmp_rs::error::ErrorKind::All {
-                let l = format!("Last input line: {}", lmp.last_line);
-                lmp.console.println(&l);
+            let report = e.report(&lmp.last_line);
+            lmp.console.print(&report);
+            lmp.console.flush();
+            let _ = std::io::stdout().flush();
+            if e.kind == ErrorKind::One {
+                eprintln!("{}", MPI_ABORT_LINE);
             }
             1
         }

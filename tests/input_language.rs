@@ -223,7 +223,7 @@ fn run_script(script: &str, setup: impl FnOnce(&mut Driver)) -> Vec<String> {
     d.reader.push_text("in", script);
     if let Err(e) = d.run() {
         d.out
-            .push(e.to_string().split(" (").next().unwrap().to_string());
+            .push(e.msg_line().split(" (").next().unwrap().to_string());
     }
     d.out
 }

@@ -755,6 +755,10 @@ pub fn delete_atoms(lmp: &mut Lammps, w: &[String]) -> Result<()> {
             let cut = args::numeric(&w[1])?;
             let b1 = lmp.groups.bit(&w[2])?;
             let b2 = lmp.groups.bit(&w[3])?;
+            // LAMMPS initializes the system to build its occasional full list
+            lmp.console.print("System init for delete_atoms ...\n");
+            crate::force::pair::init(lmp)?;
+            crate::output::runinfo::neighbor_info(lmp, Some("delete_atoms"));
             // LAMMPS deletes atom i (group1) if a j (group2) within cut has not itself been
             // deleted; for i,j both in both groups the lower-tag... keep the lmp-rs rule simple:
             // delete i if an undeleted j within cut exists and (j not in group1 or tag j < tag i).

@@ -188,10 +188,8 @@ pub fn timestep(lmp: &mut Lammps, w: &[String]) -> Result<()> {
     if w.len() != 1 {
         bail!("Illegal timestep command");
     }
+    // LAMMPS takes any number here, zero and negative included
     let dt = args::numeric(&w[0])?;
-    if dt <= 0.0 {
-        bail!("Timestep must be > 0");
-    }
     // time accumulated so far stays with the old dt
     let u = &mut lmp.update;
     u.atime += (u.ntimestep - u.atimestep) as f64 * u.dt;
@@ -467,26 +465,7 @@ pub fn thermo(lmp: &mut Lammps, w: &[String]) -> Result<()> {
 }
 
 pub fn thermo_style(lmp: &mut Lammps, w: &[String]) -> Result<()> {
-    for kw in w.iter().skip(1) {
-        if let Some(name) = kw.strip_prefix("v_") {
-            let name = name.split('[').next().unwrap_or(name);
-            if !lmp.vars.exists(name) {
-                bail!("Could not find thermo custom variable name: {}", name);
-            }
-        }
-        if let Some(id) = kw.strip_prefix("c_") {
-            let id = id.split('[').next().unwrap_or(id);
-            if lmp.modify.find_compute(id).is_none() {
-                bail!("Could not find thermo custom compute ID: {}", id);
-            }
-        }
-        if let Some(id) = kw.strip_prefix("f_") {
-            let id = id.split('[').next().unwrap_or(id);
-            if lmp.modify.find_fix(id).is_none() {
-                bail!("Could not find thermo custom fix ID: {}", id);
-            }
-        }
-    }
+    crate::output::thermo::check_refs(lmp, w)?;
     let modified = lmp.output.thermo.modified;
     lmp.output.thermo.set_style(w)?;
     if modified {

@@ -72,6 +72,8 @@ impl Lammps {
 
     /// Process one command line (already joined), with echo of substitutions.
     pub fn one(&mut self, text: &str) -> std::result::Result<(), Stop> {
+        // LAMMPS reports the raw line (before comment removal and substitution)
+        self.last_line = text.to_string();
         let stripped = words::strip_comment(text).to_string();
         let mut progress: Vec<String> = Vec::new();
         let substituted = {
@@ -85,12 +87,22 @@ impl Lammps {
         if w.is_empty() {
             return Ok(());
         }
-        self.last_line = substituted.trim_end().to_string();
         self.execute(&w[0], &w[1..])
     }
 
-    /// Execute one command given as words.
+    /// Execute one command given as words. An error that names one argument gets its
+    /// `^^^^` marker resolved against these words.
     pub fn execute(&mut self, cmd: &str, args: &[String]) -> std::result::Result<(), Stop> {
+        match self.execute_words(cmd, args) {
+            Err(Stop::Error(mut e)) => {
+                e.resolve_marker(cmd, args);
+                Err(Stop::Error(e))
+            }
+            r => r,
+        }
+    }
+
+    fn execute_words(&mut self, cmd: &str, args: &[String]) -> std::result::Result<(), Stop> {
         match cmd {
             "quit" => {
                 let n = match args.first() {
@@ -299,12 +311,11 @@ impl Lammps {
             writeln!(f, "{}", text)
                 .map_err(|e| crate::err_one!("Cannot write print file {}: {}", path, e))?;
         }
+        // `screen no` keeps the text out of the log as well (LAMMPS writes both or neither)
         if screen {
-            self.console.screen(&text);
-            self.console.screen("\n");
+            self.console.print(&text);
+            self.console.print("\n");
         }
-        self.console.log(&text);
-        self.console.log("\n");
         Ok(())
     }
 }

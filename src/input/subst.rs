@@ -142,7 +142,7 @@ mod tests {
         );
         let e = substitute("$$a", &v, &NoSim, None).unwrap_err();
         assert_eq!(
-            e.to_string().split(" (").next().unwrap(),
+            e.msg_line().split(" (").next().unwrap(),
             "ERROR on proc 0: Substitution for illegal variable $"
         );
         assert_eq!(

@@ -1,6 +1,7 @@
 //! Output scheduling (LAMMPS `Output`): when thermo rows and dump snapshots are written,
 //! and the end-of-run summary (`Finish`).
 pub mod dump;
+pub mod runinfo;
 pub mod thermo;
 
 use crate::error::Result;
@@ -18,9 +19,15 @@ pub struct Output {
     /// Wall-clock start of the current run (for the cpu keyword).
     pub run_start: Option<std::time::Instant>,
     pub neighbor_info_printed: bool,
+    /// The neighbor setup last described by a `Neighbor list info` block.
+    pub neigh_signature: Option<runinfo::NeighSignature>,
+    /// A full `init` preceded this setup: print the memory line (LAMMPS `Output::setup(1)`).
+    pub memflag: bool,
 }
 
 pub fn init(lmp: &mut Lammps) -> Result<()> {
+    runinfo::neighbor_info(lmp, None);
+    lmp.output.memflag = true;
     // validate thermo references now, as LAMMPS does at init
     for it in lmp.output.thermo.items.clone() {
         match it {
@@ -59,13 +66,8 @@ pub fn keyword_value(lmp: &Lammps, kw: &str) -> Option<Result<Val>> {
         "elaplong" => Val::I(u.ntimestep - u.beginstep),
         "dt" => Val::F(u.dt),
         "time" => Val::F(u.time()),
-        "cpu" => Val::F(
-            lmp.output
-                .run_start
-                .map(|t| t.elapsed().as_secs_f64())
-                .unwrap_or(0.0),
-        ),
-        "tpcpu" | "spcpu" | "cpuremain" | "timeremain" => Val::F(0.0),
+        "cpu" | "tpcpu" | "spcpu" | "cpuremain" => Val::F(thermo::cpu_keyword(lmp, kw)),
+        "timeremain" => Val::F(0.0),
         "part" => Val::I(0),
         "atoms" => Val::I(natoms as i64),
         "temp" => Val::F(crate::modify::compute::temperature(lmp, 1).0),
@@ -211,13 +213,10 @@ pub fn thermo_compute(lmp: &mut Lammps) -> Result<()> {
     for it in &items {
         vals.push(item_value(lmp, it)?);
     }
-    let cpu = lmp
-        .output
-        .run_start
-        .map(|t| t.elapsed().as_secs_f64())
-        .unwrap_or(0.0);
+    let cpu = thermo::elapsed(lmp);
     thermo::row(lmp, &vals, cpu);
     lmp.output.last_thermo = lmp.update.ntimestep;
+    lmp.output.thermo.firstflag.set(false);
     Ok(())
 }
 
@@ -233,7 +232,8 @@ fn lost_check(lmp: &mut Lammps) -> Result<()> {
                 format!("Lost atoms: original {} current {}", orig, cur),
                 file!(),
                 line!(),
-            ));
+            )
+            .no_last_line());
         }
         Lost::Warn => {
             crate::warning!(lmp.console, "Lost atoms: original {} current {}", orig, cur);
@@ -253,7 +253,15 @@ pub fn setup(lmp: &mut Lammps) -> Result<()> {
     lmp.output.run_start = Some(std::time::Instant::now());
     let ts = lmp.update.ntimestep;
     let last = lmp.update.laststep;
+    if std::mem::take(&mut lmp.output.memflag) {
+        runinfo::memory_line(lmp);
+    }
     dump::setup(lmp)?;
+    lmp.output.thermo.firstflag.set(true);
+    lmp.output
+        .thermo
+        .cpu_at_start
+        .set(thermo::process_cpu_seconds());
     thermo::header(lmp);
     thermo_compute(lmp)?;
     let every = lmp.output.thermo.every;
@@ -292,90 +300,14 @@ pub fn write(lmp: &mut Lammps) -> Result<()> {
     Ok(())
 }
 
-/// End-of-run summary (LAMMPS `Finish::end`).
+/// End-of-run summary (LAMMPS `Finish::end`), see [`runinfo::finish`].
 pub fn finish(lmp: &mut Lammps, nsteps: i64, t: &crate::run::Timing, full: bool) -> Result<()> {
     if lmp.output.thermo.line == thermo::LineStyle::Yaml {
         lmp.console.print("...\n");
     }
-    let natoms = lmp.atom.natoms();
-    let mut s = format!(
-        "Loop time of {} on 1 procs for {} steps with {} atoms\n\n",
-        crate::fmt::fmt_g(t.total, 6),
-        nsteps,
-        natoms
-    );
-    if !full {
-        lmp.console.print(&s);
-        return Ok(());
-    }
-    let pct = 100.0;
-    s.push_str(&format!(
-        "{:.1}% CPU use with 1 MPI tasks x 1 OpenMP threads\n\n",
-        pct
-    ));
-    if t.total > 0.0 || nsteps >= 0 {
-        s.push_str("MPI task timing breakdown:\n");
-        s.push_str("Section |  min time  |  avg time  |  max time  |%varavg| %total\n");
-        s.push_str("---------------------------------------------------------------\n");
-        let other = (t.total - t.pair - t.neigh - t.comm - t.output - t.modify).max(0.0);
-        let tot = if t.total > 0.0 { t.total } else { 1.0 };
-        for (name, v) in [
-            ("Pair", t.pair),
-            ("Neigh", t.neigh),
-            ("Comm", t.comm),
-            ("Output", t.output),
-            ("Modify", t.modify),
-        ] {
-            let g =
-                crate::fmt::sprintf("%-10.5g", &[crate::fmt::CArg::Float(v)]).unwrap_or_default();
-            s.push_str(&format!(
-                "{:<8}| {} | {} | {} |{:6.1} |{:6.2}\n",
-                name,
-                g,
-                g,
-                g,
-                0.0,
-                v / tot * 100.0
-            ));
-        }
-        let g =
-            crate::fmt::sprintf("%-10.5g", &[crate::fmt::CArg::Float(other)]).unwrap_or_default();
-        s.push_str(&format!(
-            "Other   |            | {} |            |       |{:6.2}\n\n",
-            g,
-            other / tot * 100.0
-        ));
-    }
-    let nlocal = lmp.atom.nlocal();
-    let npairs = lmp.neighbor.list.pairs.len();
-    let hist = |name: &str, v: f64| -> String {
-        let vs = crate::fmt::fmt_g(v, 6);
-        format!(
-            "{}{:>w$} ave {:>12} max {:>12} min\nHistogram: 1 0 0 0 0 0 0 0 0 0\n",
-            name,
-            vs,
-            vs,
-            vs,
-            w = 22 - name.len()
-        )
-    };
-    s.push_str(&hist("Nlocal:", nlocal as f64));
-    s.push_str(&hist("Nghost:", 0.0));
-    s.push_str(&hist("Neighs:", npairs as f64));
-    s.push('\n');
-    s.push_str(&format!("Total # of neighbors = {}\n", npairs));
-    let ave = if nlocal > 0 {
-        npairs as f64 / nlocal as f64
-    } else {
-        0.0
-    };
-    s.push_str(&format!(
-        "Ave neighs/atom = {}\n",
-        crate::fmt::fmt_g(ave, 8)
-    ));
-    s.push_str(&format!("Neighbor list builds = {}\n", lmp.neighbor.ncalls));
-    s.push_str(&format!("Dangerous builds = {}\n", lmp.neighbor.ndanger));
-    lmp.console.print(&s);
-    let _ = Thermo::default;
+    let wall = t.total;
+    let cpu = thermo::process_cpu_seconds() - lmp.output.thermo.cpu_at_start.get();
+    let pct = if wall > 0.0 { cpu / wall * 100.0 } else { 0.0 };
+    runinfo::finish(lmp, nsteps, t, full, pct);
     Ok(())
 }

@@ -4,6 +4,7 @@ use crate::error::Result;
 use crate::fmt::{self, CFormat};
 use crate::lammps::Lammps;
 use crate::{args, bail, err};
+use std::cell::Cell;
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum LineStyle {
@@ -38,6 +39,15 @@ pub struct Thermo {
     pub format_col: Vec<(usize, CFormat)>,
     /// The user modified settings since the last thermo_style (for the LAMMPS warning).
     pub modified: bool,
+    /// The row being computed is the first of a run (LAMMPS `firstflag`): cpu keywords are 0.
+    pub firstflag: Cell<bool>,
+    /// State of the `tpcpu`/`spcpu` keywords: simulation time, step and cpu at their last use.
+    pub last_time: Cell<f64>,
+    pub last_tpcpu: Cell<f64>,
+    pub last_step: Cell<i64>,
+    pub last_spcpu: Cell<f64>,
+    /// Process CPU seconds at the start of the current run (for the `% CPU use` line).
+    pub cpu_at_start: Cell<f64>,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -151,6 +161,12 @@ impl Default for Thermo {
             format_float: None,
             format_col: vec![],
             modified: false,
+            firstflag: Cell::new(false),
+            last_time: Cell::new(0.0),
+            last_tpcpu: Cell::new(0.0),
+            last_step: Cell::new(0),
+            last_spcpu: Cell::new(0.0),
+            cpu_at_start: Cell::new(0.0),
         };
         t.set_style(&["one".to_string()]).expect("one style exists");
         t
@@ -417,14 +433,12 @@ pub fn row(lmp: &mut Lammps, vals: &[Val], cpu: f64) {
             s.push('\n');
         }
         LineStyle::Multi => {
-            if t.style == "multi" {
-                s.push_str(&format!(
-                    "------------ Step {:>14} ----- CPU = {} (sec) -------------",
-                    lmp.update.ntimestep,
-                    fmt::sprintf("%12.7g", &[fmt::CArg::Float(cpu)]).unwrap_or_default()
-                ));
-                s.push('\n');
-            }
+            s.push_str(&format!(
+                "------------ Step {:>14} ----- CPU = {} (sec) -------------",
+                lmp.update.ntimestep,
+                fmt::sprintf("%12.7g", &[fmt::CArg::Float(cpu)]).unwrap_or_default()
+            ));
+            s.push('\n');
             let n = vals.len();
             for (k, v) in vals.iter().enumerate() {
                 s.push_str(&format!("{:<8} = ", t.names[k]));
@@ -457,4 +471,135 @@ pub fn row(lmp: &mut Lammps, vals: &[Val], cpu: f64) {
     if lmp.output.thermo.flush {
         lmp.console.flush();
     }
+}
+
+/// Seconds of the current run so far as the thermo `cpu` keyword reports them (LAMMPS's
+/// `Timer::TOTAL`): 0 on the first row of a run.
+pub fn elapsed(lmp: &Lammps) -> f64 {
+    if lmp.output.thermo.firstflag.get() {
+        return 0.0;
+    }
+    lmp.output
+        .run_start
+        .map(|t| t.elapsed().as_secs_f64())
+        .unwrap_or(0.0)
+}
+
+/// The `cpu`, `tpcpu`, `spcpu` and `cpuremain` keywords, with LAMMPS's bookkeeping: rates are
+/// taken since the previous evaluation and are 0 on the first row of a run.
+pub fn cpu_keyword(lmp: &Lammps, kw: &str) -> f64 {
+    let t = &lmp.output.thermo;
+    let u = &lmp.update;
+    let first = t.firstflag.get();
+    let cpu = elapsed(lmp);
+    match kw {
+        "cpu" => cpu,
+        "tpcpu" => {
+            let new_time = u.time();
+            let v = if first {
+                0.0
+            } else {
+                let dc = cpu - t.last_tpcpu.get();
+                let dt = new_time - t.last_time.get();
+                if dt > 0.0 && dc > 0.0 {
+                    dt / dc
+                } else {
+                    0.0
+                }
+            };
+            t.last_time.set(new_time);
+            t.last_tpcpu.set(cpu);
+            v
+        }
+        "spcpu" => {
+            let new_step = u.ntimestep;
+            let v = if first {
+                0.0
+            } else {
+                let dc = cpu - t.last_spcpu.get();
+                let ds = (new_step - t.last_step.get()) as f64;
+                if ds > 0.0 && dc > 0.0 {
+                    ds / dc
+                } else {
+                    0.0
+                }
+            };
+            t.last_step.set(new_step);
+            t.last_spcpu.set(cpu);
+            v
+        }
+        "cpuremain" => {
+            let done = u.ntimestep - u.firststep;
+            if first || done <= 0 {
+                0.0
+            } else {
+                cpu * (u.laststep - u.ntimestep) as f64 / done as f64
+            }
+        }
+        _ => 0.0,
+    }
+}
+
+/// CPU seconds this process has used (Linux `/proc/self/schedstat`, nanoseconds; else the
+/// coarser `/proc/self/stat` ticks). NaN where neither is readable.
+pub fn process_cpu_seconds() -> f64 {
+    if let Ok(s) = std::fs::read_to_string("/proc/self/schedstat") {
+        if let Some(ns) = s
+            .split_whitespace()
+            .next()
+            .and_then(|w| w.parse::<f64>().ok())
+        {
+            return ns * 1e-9;
+        }
+    }
+    if let Ok(s) = std::fs::read_to_string("/proc/self/stat") {
+        // fields after the parenthesised command name; utime and stime are 14th and 15th
+        if let Some(p) = s.rfind(')') {
+            let f: Vec<&str> = s[p + 1..].split_whitespace().collect();
+            if f.len() > 13 {
+                let ut: f64 = f[11].parse().unwrap_or(0.0);
+                let st: f64 = f[12].parse().unwrap_or(0.0);
+                return (ut + st) / 100.0;
+            }
+        }
+    }
+    f64::NAN
+}
+
+/// `thermo_style custom`: the computes, fixes and variables named by `c_`, `f_`, `v_` columns
+/// must exist when the command is given (LAMMPS checks them in the Thermo constructor).
+/// `words` are the thermo_style arguments; errors point at the offending one.
+pub fn check_refs(lmp: &Lammps, words: &[String]) -> Result<()> {
+    if words.first().map(|s| s.as_str()) != Some("custom") {
+        return Ok(());
+    }
+    for (k, w) in words.iter().enumerate().skip(1) {
+        match parse_ref(w) {
+            Some(('c', id, _)) => {
+                if lmp.modify.find_compute(&id).is_none() {
+                    return Err(err!("Could not find thermo custom compute ID: {}", id).at_arg(k));
+                }
+            }
+            Some(('f', id, _)) => {
+                if lmp.modify.find_fix(&id).is_none() {
+                    return Err(err!("Could not find thermo custom fix ID: {}", id).at_arg(k));
+                }
+            }
+            Some((_, name, _)) => {
+                if !lmp.vars.exists(&name) {
+                    return Err(
+                        err!("Could not find thermo custom variable name: {}", name).at_arg(k)
+                    );
+                }
+            }
+            None => {
+                if header_name(w).is_empty() {
+                    return Err(
+                        err!("Unknown keyword '{}' in thermo_style custom command", w).at_arg(k),
+                    );
+                }
+            }
+        }
+    }
+    Ok(())
 }

@@ -1,0 +1,386 @@
+//! The text around a run that is not thermo output: the `Neighbor list info ...` block (printed
+//! when the neighbor setup changed, as LAMMPS's `Neighbor::init` does), the `Per MPI rank
+//! memory allocation` line, and the end-of-run summary of LAMMPS `Finish::end` (spec
+//! formats.md §5.3 and §5.7).
+//!
+//! Numbers that describe LAMMPS internals we do not have are our own: the bin grid is the one
+//! our search would use (edge = master cutoff), and the memory figure is an estimate of the
+//! arrays lmp-rs itself holds.
+use crate::fmt::{self, CArg};
+use crate::lammps::Lammps;
+use crate::neighbor::NeighStyle;
+
+/// What decides whether the neighbor block is printed again: the neighbor style, page
+/// settings and the list requests (LAMMPS compares the same things; cutoffs do not count).
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct NeighSignature {
+    pub style: String,
+    pub one: i64,
+    pub page: i64,
+    pub triclinic: bool,
+    pub requests: Vec<Request>,
+}
+
+/// One neighbor-list request, described as LAMMPS prints it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Request {
+    /// `pair granular`, `compute pair/local`, `command delete_atoms`
+    pub owner: String,
+    pub perpetual: bool,
+    pub full: bool,
+    pub size: bool,
+    pub history: bool,
+}
+
+/// The neighbor-list requests of the current setup: an optional command request (e.g.
+/// `delete_atoms overlap`), then the pair style, then computes that need a list.
+pub fn requests(lmp: &Lammps, command: Option<&str>) -> Vec<Request> {
+    let mut out = vec![];
+    if let Some(c) = command {
+        out.push(Request {
+            owner: format!("command {}", c),
+            perpetual: false,
+            full: true,
+            size: false,
+            history: false,
+        });
+    }
+    let granular = match &lmp.pair {
+        Some(p) => {
+            let size = p.style != crate::force::pair::Style::Zero;
+            out.push(Request {
+                owner: format!("pair {}", p.style_name),
+                perpetual: true,
+                full: false,
+                size,
+                history: p.history_size() > 0,
+            });
+            size
+        }
+        None => false,
+    };
+    for c in &lmp.modify.computes {
+        let st = c.style();
+        if matches!(st, "pair/local" | "contact/atom" | "coord/atom") {
+            out.push(Request {
+                owner: format!("compute {}", st),
+                perpetual: false,
+                full: st == "coord/atom",
+                size: granular || st == "contact/atom",
+                history: false,
+            });
+        }
+    }
+    out
+}
+
+pub fn signature(lmp: &Lammps, command: Option<&str>) -> NeighSignature {
+    let n = &lmp.neighbor;
+    NeighSignature {
+        style: format!("{:?}", n.style),
+        one: n.one,
+        page: n.page,
+        triclinic: lmp.domain.triclinic,
+        requests: requests(lmp, command),
+    }
+}
+
+/// Ghost-atom cutoff: the master neighbor cutoff or the user's `comm_modify cutoff`.
+pub fn cutghost(lmp: &Lammps) -> f64 {
+    lmp.neighbor.cutneighmax.max(lmp.comm.cutghostuser)
+}
+
+/// The bin grid of our search (`neighbor/mod.rs`): bins of edge = master cutoff over the box
+/// plus the ghost shell of periodic dimensions.
+fn bins(lmp: &Lammps) -> (f64, [i64; 3]) {
+    let cut = lmp.neighbor.cutneighmax;
+    let mut nb = [1i64; 3];
+    if cut > 0.0 {
+        for (d, b) in nb.iter_mut().enumerate() {
+            let mut len = lmp.domain.prd[d];
+            if lmp.domain.periodic[d] {
+                len += 2.0 * cut;
+            }
+            *b = ((len / cut) as i64).max(1);
+        }
+    }
+    if lmp.domain.dimension == 2 {
+        nb[2] = 1;
+    }
+    (cut, nb)
+}
+
+/// Print the `Neighbor list info ...` block if the neighbor setup changed since the last one.
+/// `command` names a command that builds its own occasional list (`delete_atoms`).
+pub fn neighbor_info(lmp: &mut Lammps, command: Option<&str>) {
+    let sig = signature(lmp, command);
+    if lmp.output.neigh_signature.as_ref() == Some(&sig) {
+        return;
+    }
+    // a command's occasional list is dropped afterwards: the next run compares without it
+    let remembered = if command.is_some() {
+        signature(lmp, None)
+    } else {
+        sig.clone()
+    };
+    lmp.output.neigh_signature = Some(remembered);
+    if sig.requests.is_empty() {
+        return;
+    }
+    let n = &lmp.neighbor;
+    let yn = |b: bool| if b { "yes" } else { "no" };
+    let mut s = String::from("Neighbor list info ...\n");
+    s.push_str(&format!(
+        "  update: every = {} steps, delay = {} steps, check = {}\n",
+        n.every,
+        n.delay,
+        yn(n.check)
+    ));
+    s.push_str(&format!(
+        "  max neighbors/atom: {}, page size: {}\n",
+        n.one, n.page
+    ));
+    s.push_str(&format!(
+        "  master list distance cutoff = {}\n",
+        fmt::fmt_g(n.cutneighmax, 6)
+    ));
+    s.push_str(&format!(
+        "  ghost atom cutoff = {}\n",
+        fmt::fmt_g(cutghost(lmp), 6)
+    ));
+    if n.style != NeighStyle::Nsq {
+        let (bs, nb) = bins(lmp);
+        s.push_str(&format!(
+            "  binsize = {}, bins = {} {} {}\n",
+            fmt::fmt_g(bs, 6),
+            nb[0],
+            nb[1],
+            nb[2]
+        ));
+    }
+    let nperp = sig.requests.iter().filter(|r| r.perpetual).count();
+    s.push_str(&format!(
+        "  {} neighbor lists, perpetual/occasional/extra = {} {} 0\n",
+        sig.requests.len(),
+        nperp,
+        sig.requests.len() - nperp
+    ));
+    let newton = lmp.newton_pair;
+    let dim = if lmp.domain.dimension == 2 {
+        "2d"
+    } else {
+        "3d"
+    };
+    let tri = if lmp.domain.triclinic { "/tri" } else { "" };
+    for (k, r) in sig.requests.iter().enumerate() {
+        let mut attr = String::from(if r.full { "full" } else { "half" });
+        attr.push_str(if newton {
+            ", newton on"
+        } else {
+            ", newton off"
+        });
+        if r.size {
+            attr.push_str(", size");
+        }
+        if r.history {
+            attr.push_str(", history");
+        }
+        let half = if r.full { "full" } else { "half" };
+        let size = if r.size { "/size" } else { "" };
+        let (method, bin) = match n.style {
+            NeighStyle::Bin => ("bin", "standard"),
+            NeighStyle::Multi => ("multi", "multi"),
+            NeighStyle::Nsq => ("nsq", "none"),
+        };
+        let atomonly = if n.style == NeighStyle::Nsq {
+            ""
+        } else {
+            "/atomonly"
+        };
+        let nt = if r.full {
+            ""
+        } else if newton {
+            "/newton"
+        } else {
+            "/newtoff"
+        };
+        let stencil = if n.style == NeighStyle::Nsq {
+            "none".to_string()
+        } else {
+            format!("{}/{}/{}{}", half, method, dim, tri)
+        };
+        s.push_str(&format!(
+            "  ({}) {}, {}\n      attributes: {}\n      pair build: {}{}/{}{}{}{}\n      stencil: {}\n      bin: {}\n",
+            k + 1,
+            r.owner,
+            if r.perpetual { "perpetual" } else { "occasional" },
+            attr,
+            half,
+            size,
+            method,
+            atomonly,
+            nt,
+            tri,
+            stencil,
+            bin
+        ));
+    }
+    lmp.console.print(&s);
+}
+
+/// Bytes lmp-rs holds for atoms, the neighbor list with its history, and dumps' buffers.
+pub fn memory_bytes(lmp: &Lammps) -> f64 {
+    let a = &lmp.atom;
+    // x v f omega torque (3 doubles each), radius rmass (1 double), tag (i64), type (usize),
+    // mask (u32), image (3 i32)
+    let per_atom = 5.0 * 24.0 + 16.0 + 8.0 + 8.0 + 4.0 + 12.0;
+    let nmax = a.x.capacity().max(a.nlocal()) as f64;
+    let l = &lmp.neighbor.list;
+    let pairs = l.pairs.capacity() as f64
+        * std::mem::size_of::<crate::neighbor::NeighPair>() as f64
+        + l.history.capacity() as f64 * 8.0
+        + l.touch.capacity() as f64
+        + l.tags.capacity() as f64 * 16.0;
+    let xhold = lmp.neighbor.xhold.capacity() as f64 * 24.0;
+    nmax * per_atom + pairs + xhold
+}
+
+/// `Per MPI rank memory allocation (min/avg/max) = X | X | X Mbytes`.
+pub fn memory_line(lmp: &mut Lammps) {
+    let mb = memory_bytes(lmp) / 1024.0 / 1024.0;
+    let g = fmt::fmt_g(mb, 4);
+    lmp.console.print(&format!(
+        "Per MPI rank memory allocation (min/avg/max) = {} | {} | {} Mbytes\n",
+        g, g, g
+    ));
+}
+
+/// Number of ghost atoms LAMMPS's serial `Comm::borders` would create at the last neighbor
+/// build: per periodic dimension, every atom (and earlier ghost) within the ghost cutoff of
+/// the low face is copied above the high face and vice versa.
+pub fn nghost(lmp: &Lammps) -> usize {
+    let d = &lmp.domain;
+    let cut = cutghost(lmp);
+    let mut pts: Vec<[f64; 3]> = lmp.neighbor.xhold.clone();
+    let nlocal = pts.len();
+    if nlocal == 0 || lmp.pair.is_none() {
+        return 0;
+    }
+    for dim in 0..3 {
+        if !d.periodic[dim] || (dim == 2 && d.dimension == 2) {
+            continue;
+        }
+        let lo = d.boxlo[dim];
+        let hi = d.boxhi[dim];
+        let prd = d.prd[dim];
+        // several slabs when the cutoff exceeds the box length
+        let need = ((cut / prd).ceil() as i64).max(1);
+        let nlast = pts.len();
+        let mut add = vec![];
+        for p in &pts[..nlast] {
+            for k in 0..need {
+                let kf = k as f64;
+                if p[dim] <= lo + cut - kf * prd {
+                    let mut q = *p;
+                    q[dim] += (kf + 1.0) * prd;
+                    add.push(q);
+                }
+                if p[dim] >= hi - cut + kf * prd {
+                    let mut q = *p;
+                    q[dim] -= (kf + 1.0) * prd;
+                    add.push(q);
+                }
+            }
+        }
+        pts.extend(add);
+    }
+    pts.len() - nlocal
+}
+
+fn g10(x: f64) -> String {
+    fmt::sprintf("%-10.5g", &[CArg::Float(x)]).unwrap_or_default()
+}
+
+/// Timers of one run, in seconds.
+pub use crate::run::Timing;
+
+/// End-of-run summary (LAMMPS `Finish::end`). `full = false` (`run N post no`): only the
+/// `Loop time` line.
+pub fn finish(lmp: &mut Lammps, nsteps: i64, t: &Timing, full: bool, cpu_pct: f64) {
+    let natoms = lmp.atom.natoms();
+    let mut s = format!(
+        "Loop time of {} on 1 procs for {} steps with {} atoms\n\n",
+        fmt::fmt_g(t.total, 6),
+        nsteps,
+        natoms
+    );
+    if !full {
+        lmp.console.print(&s);
+        return;
+    }
+    s.push_str(&format!(
+        "{}% CPU use with 1 MPI tasks x 1 OpenMP threads\n\n",
+        fmt::fmt_f(cpu_pct, 1)
+    ));
+    s.push_str("MPI task timing breakdown:\n");
+    s.push_str("Section |  min time  |  avg time  |  max time  |%varavg| %total\n");
+    s.push_str("---------------------------------------------------------------\n");
+    let other = (t.total - t.pair - t.neigh - t.comm - t.output - t.modify).max(0.0);
+    let pct = |v: f64| {
+        if t.total > 0.0 {
+            v / t.total * 100.0
+        } else {
+            0.0
+        }
+    };
+    for (name, v) in [
+        ("Pair", t.pair),
+        ("Neigh", t.neigh),
+        ("Comm", t.comm),
+        ("Output", t.output),
+        ("Modify", t.modify),
+    ] {
+        let g = g10(v);
+        s.push_str(&format!(
+            "{:<8}| {} | {} | {} |{:>6} |{:>6}\n",
+            name,
+            g,
+            g,
+            g,
+            fmt::fmt_f(0.0, 1),
+            fmt::fmt_f(pct(v), 2)
+        ));
+    }
+    s.push_str(&format!(
+        "Other   |            | {} |            |       |{:>6}\n\n",
+        g10(other),
+        fmt::fmt_f(pct(other), 2)
+    ));
+    let nlocal = lmp.atom.nlocal();
+    let npairs = lmp.neighbor.list.pairs.len();
+    let stat = |name: &str, v: f64| -> String {
+        let vs = fmt::fmt_g(v, 8);
+        format!(
+            "{}{:>w$} ave {:>11} max {:>11} min\nHistogram: 1 0 0 0 0 0 0 0 0 0\n",
+            name,
+            vs,
+            vs,
+            vs,
+            w = 22 - name.len()
+        )
+    };
+    s.push_str(&stat("Nlocal:", nlocal as f64));
+    s.push_str(&stat("Nghost:", nghost(lmp) as f64));
+    s.push_str(&stat("Neighs:", npairs as f64));
+    s.push('\n');
+    s.push_str(&format!("Total # of neighbors = {}\n", npairs));
+    let ave = if nlocal > 0 {
+        npairs as f64 / nlocal as f64
+    } else {
+        0.0
+    };
+    s.push_str(&format!("Ave neighs/atom = {}\n", fmt::fmt_g(ave, 8)));
+    s.push_str(&format!("Neighbor list builds = {}\n", lmp.neighbor.ncalls));
+    s.push_str(&format!("Dangerous builds = {}\n", lmp.neighbor.ndanger));
+    lmp.console.print(&s);
+}
