@@ -192,6 +192,12 @@ fn main() {
     lmp.console.nonbuf = cl.nonbuf;
     lmp.update.skiprun = cl.skiprun;
     lmp.console.println(BANNER);
+    if cl.skiprun {
+        // LAMMPS implements -skiprun as this timer command, echoed and acknowledged
+        lmp.console.echo("timer timeout 0 every 1");
+        lmp.console
+            .println("New timer settings: style=normal  mode=nosync  timeout=00:00:00");
+    }
     let mut result = Ok(());
     for (name, values) in &cl.vars {
         if let Err(e) = lmp.vars.define_index(name, values) {

@@ -154,6 +154,7 @@ pub fn init(lmp: &mut Lammps) -> Result<()> {
     if !lmp.domain.box_exist {
         bail!("Run command before simulation box is defined");
     }
+    crate::output::runinfo::init_warnings(lmp);
     crate::force::pair::init(lmp)?;
     let fixes = lmp.modify.fixes.clone();
     for f in fixes {
@@ -297,7 +298,7 @@ pub fn run_command(
 ) -> Result<()> {
     let ra = parse_run(lmp, words)?;
     if lmp.update.skiprun {
-        lmp.console.println("Skipping run due to -skiprun flag");
+        // LAMMPS's -skiprun is `timer timeout 0`: the run ends before it starts, silently
         return Ok(());
     }
     let (nevery, cmds) = match &ra.every {

@@ -636,7 +636,10 @@ pub fn group(lmp: &mut Lammps, w: &[String]) -> Result<()> {
         }
     }
     let count = a.mask.iter().filter(|&&m| m & bit != 0).count();
-    lmp.console
-        .println(&format!("{} atoms in group {}", count, name));
+    // LAMMPS reports the count for every style except clear
+    if style != "clear" {
+        lmp.console
+            .println(&format!("{} atoms in group {}", count, name));
+    }
     Ok(())
 }

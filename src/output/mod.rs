@@ -78,8 +78,9 @@ pub fn keyword_value(lmp: &Lammps, kw: &str) -> Option<Result<Val>> {
         "pe" | "evdwl" | "ecoul" | "epair" | "ebond" | "eangle" | "edihed" | "eimp" | "emol"
         | "elong" | "etail" | "ecouple" => Val::F(0.0),
         "etotal" | "econserve" => {
+            // pe + ke, as LAMMPS sums them (granular pair styles tally no energy)
             let (t, dof) = crate::modify::compute::temperature(lmp, 1);
-            Val::F(ext(t * (0.5 * dof * lmp.units.boltz)))
+            Val::F(ext(0.0 + t * (0.5 * dof * lmp.units.boltz)))
         }
         "enthalpy" => {
             return Some(Err(err!(
@@ -254,6 +255,7 @@ pub fn setup(lmp: &mut Lammps) -> Result<()> {
     let ts = lmp.update.ntimestep;
     let last = lmp.update.laststep;
     if std::mem::take(&mut lmp.output.memflag) {
+        runinfo::setup_warnings(lmp);
         runinfo::memory_line(lmp);
     }
     dump::setup(lmp)?;

@@ -228,6 +228,38 @@ pub fn neighbor_info(lmp: &mut Lammps, command: Option<&str>) {
     lmp.console.print(&s);
 }
 
+/// Warnings of LAMMPS's `Verlet::init`, printed at the very start of a run's init.
+pub fn init_warnings(lmp: &mut Lammps) {
+    let integrating = lmp.modify.fixes.iter().any(|f| {
+        f.borrow().mask() & (crate::modify::INITIAL_INTEGRATE | crate::modify::FINAL_INTEGRATE) != 0
+    });
+    if !integrating {
+        crate::warning!(
+            lmp.console,
+            "No fixes with time integration, atoms won't move"
+        );
+    }
+}
+
+/// Warnings of the setup pass (`Atom::setup_sort_bins`, `Comm::setup`), which LAMMPS prints
+/// between `Setting up Verlet run ...` and the memory line.
+pub fn setup_warnings(lmp: &mut Lammps) {
+    if lmp.atom.sortfreq > 0 && lmp.atom.sortbin == 0.0 && lmp.neighbor.cutneighmax == 0.0 {
+        crate::warning!(
+            lmp.console,
+            "No pairwise cutoff or binsize set. Atom sorting therefore disabled."
+        );
+        // as in LAMMPS, sorting stays off from now on
+        lmp.atom.sortfreq = 0;
+    }
+    if cutghost(lmp) == 0.0 {
+        crate::warning!(
+            lmp.console,
+            "Communication cutoff is 0.0. No ghost atoms will be generated. Energies and forces may be wrong and atoms may get lost."
+        );
+    }
+}
+
 /// Bytes lmp-rs holds for atoms, the neighbor list with its history, and dumps' buffers.
 pub fn memory_bytes(lmp: &Lammps) -> f64 {
     let a = &lmp.atom;
@@ -297,6 +329,31 @@ pub fn nghost(lmp: &Lammps) -> usize {
     pts.len() - nlocal
 }
 
+/// `Performance:` line of LAMMPS `Finish::end` for `units lj` (LAMMPS prints none for si and
+/// cgs, the other unit styles lmp-rs has).
+fn performance(lmp: &Lammps, nsteps: i64, loop_time: f64) -> String {
+    let t_step = loop_time / nsteps as f64;
+    let step_t = 1.0 / t_step;
+    let tau_day = 24.0 * 3600.0 / t_step * lmp.update.dt;
+    let aps = step_t * lmp.atom.natoms() as f64;
+    let (v, unit) = if aps < 10000.0 {
+        (aps, "atom-step/s")
+    } else if aps < 10000000.0 {
+        (aps / 1000.0, "katom-step/s")
+    } else if aps < 10000000000.0 {
+        (aps / 1000000.0, "Matom-step/s")
+    } else {
+        (aps / 1000000000.0, "Gatom-step/s")
+    };
+    format!(
+        "Performance: {} tau/day, {} timesteps/s, {} {}\n",
+        fmt::fmt_f(tau_day, 3),
+        fmt::fmt_f(step_t, 3),
+        fmt::fmt_f(v, 3),
+        unit
+    )
+}
+
 fn g10(x: f64) -> String {
     fmt::sprintf("%-10.5g", &[CArg::Float(x)]).unwrap_or_default()
 }
@@ -317,6 +374,9 @@ pub fn finish(lmp: &mut Lammps, nsteps: i64, t: &Timing, full: bool, cpu_pct: f6
     if !full {
         lmp.console.print(&s);
         return;
+    }
+    if nsteps > 0 && t.total > 0.0 && lmp.units.style == "lj" {
+        s.push_str(&performance(lmp, nsteps, t.total));
     }
     s.push_str(&format!(
         "{}% CPU use with 1 MPI tasks x 1 OpenMP threads\n\n",
@@ -374,12 +434,10 @@ pub fn finish(lmp: &mut Lammps, nsteps: i64, t: &Timing, full: bool, cpu_pct: f6
     s.push_str(&stat("Neighs:", npairs as f64));
     s.push('\n');
     s.push_str(&format!("Total # of neighbors = {}\n", npairs));
-    let ave = if nlocal > 0 {
-        npairs as f64 / nlocal as f64
-    } else {
-        0.0
-    };
-    s.push_str(&format!("Ave neighs/atom = {}\n", fmt::fmt_g(ave, 8)));
+    if natoms > 0 {
+        let ave = npairs as f64 / natoms as f64;
+        s.push_str(&format!("Ave neighs/atom = {}\n", fmt::fmt_g(ave, 8)));
+    }
     s.push_str(&format!("Neighbor list builds = {}\n", lmp.neighbor.ncalls));
     s.push_str(&format!("Dangerous builds = {}\n", lmp.neighbor.ndanger));
     lmp.console.print(&s);

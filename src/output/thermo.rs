@@ -460,7 +460,7 @@ pub fn row(lmp: &mut Lammps, vals: &[Val], cpu: f64) {
             for v in vals {
                 match v {
                     Val::I(i) => s.push_str(&i.to_string()),
-                    Val::F(x) => s.push_str(&fmt::shortest(*x)),
+                    Val::F(x) => fmt::write_g(&mut s, *x, 15),
                 }
                 s.push_str(", ");
             }

@@ -1,0 +1,290 @@
+//! The golden LAMMPS scripts of `shared/golden/formats`, run by lmp-rs; the log (and the
+//! screen, where the golden set has it) compared line by line with LAMMPS's, with only the
+//! timing-dependent fields masked (see `common::mask`).
+//!
+//! A script that needs something lmp-rs lacks stops with an error saying so; for those the
+//! comparison covers every line printed before that error, and the test notes the gap. Any
+//! other difference fails.
+mod common;
+use common::*;
+
+struct Case {
+    dir: &'static str,
+    name: &'static str,
+    args: &'static [&'static str],
+    /// Golden file with the screen output (`screen.NAME` at top level, `out.NAME` below).
+    screen: Option<&'static str>,
+}
+
+const CASES: &[Case] = &[
+    Case {
+        dir: ".",
+        name: "thermo",
+        args: &[],
+        screen: Some("screen.thermo"),
+    },
+    Case {
+        dir: ".",
+        name: "dump_basic",
+        args: &[],
+        screen: Some("screen.dump_basic"),
+    },
+    Case {
+        dir: ".",
+        name: "dump_modify",
+        args: &[],
+        screen: Some("screen.dump_modify"),
+    },
+    Case {
+        dir: ".",
+        name: "read_data",
+        args: &[],
+        screen: Some("screen.read_data"),
+    },
+    Case {
+        dir: ".",
+        name: "read_dump",
+        args: &[],
+        screen: Some("screen.read_dump"),
+    },
+    Case {
+        dir: ".",
+        name: "triclinic",
+        args: &[],
+        screen: Some("screen.triclinic"),
+    },
+    Case {
+        dir: "parse",
+        name: "quoting",
+        args: &[],
+        screen: Some("out.quoting"),
+    },
+    Case {
+        dir: "parse",
+        name: "quoting2",
+        args: &[],
+        screen: Some("out.quoting2"),
+    },
+    Case {
+        dir: "parse",
+        name: "substitution",
+        args: &[],
+        screen: Some("out.substitution"),
+    },
+    Case {
+        dir: "parse",
+        name: "control",
+        args: &["-var", "T", "500"],
+        screen: Some("out.control"),
+    },
+    Case {
+        dir: "formulas",
+        name: "formulas",
+        args: &[],
+        screen: Some("out.formulas"),
+    },
+    Case {
+        dir: "create",
+        name: "create",
+        args: &[],
+        screen: Some("out.create"),
+    },
+    Case {
+        dir: "create",
+        name: "lattice",
+        args: &[],
+        screen: Some("out.lattice"),
+    },
+    Case {
+        dir: "runopts",
+        name: "runopts",
+        args: &[],
+        screen: Some("out.runopts"),
+    },
+    Case {
+        dir: "syntax",
+        name: "syntax",
+        args: &[],
+        screen: Some("out.syntax"),
+    },
+    Case {
+        dir: "workflow",
+        name: "workflow",
+        args: &[],
+        screen: Some("out.workflow"),
+    },
+    Case {
+        dir: "growth",
+        name: "grow_big_skin",
+        args: &[],
+        screen: Some("out.grow_big_skin"),
+    },
+    Case {
+        dir: "growth",
+        name: "grow_one_run",
+        args: &[],
+        screen: Some("out.grow_one_run"),
+    },
+    Case {
+        dir: "growth",
+        name: "grow_split_runs",
+        args: &[],
+        screen: Some("out.grow_split_runs"),
+    },
+    Case {
+        dir: "adapt",
+        name: "adapt",
+        args: &[],
+        screen: Some("out.adapt"),
+    },
+    Case {
+        dir: "adapt",
+        name: "adapt2",
+        args: &[],
+        screen: Some("out.adapt2"),
+    },
+];
+
+/// Differences we know of, owned elsewhere, each pinned to the exact golden line and the exact
+/// line lmp-rs prints today (so any change, the fix included, is noticed).
+const KNOWN: &[(&str, &str, &str, &str)] = &[(
+    "formulas",
+    "P6 group: count=3 count(big)=2 mass=2.2252947962927701958e-05 xcm=0.0032941176470588236745 vcm=0.47058823529411764053 bound=0.0020000000000000000416,0.0040000000000000000833 gyr=0.0010000000000000000208 ke=7.8539816339744820473e-06 omega=-17.543859649122900635",
+    "P6 group: count=3 count(big)=2 mass=2.2252947962927701958e-05 xcm=0.0032941176470588236745 vcm=0.47058823529411764053 bound=0.0020000000000000000416,0.0040000000000000000833 gyr=0.0010000000000000000208 ke=7.8539816339744820473e-06 omega=0",
+    "omega(group) lacks LAMMPS's Jacobi branch for a (nearly) singular inertia tensor (src/env.rs)",
+)];
+
+/// Drop the pinned known-difference line pairs of `case` from both sides.
+fn drop_known(case: &str, a: &mut Vec<String>, b: &mut Vec<String>) -> Vec<String> {
+    let mut notes = vec![];
+    for (c, want, got, why) in KNOWN {
+        if *c != case {
+            continue;
+        }
+        if let Some(k) = b.iter().position(|l| l == want) {
+            assert!(
+                a.get(k).map(String::as_str) != Some(*want),
+                "{}: known difference is fixed; remove it from KNOWN",
+                case
+            );
+            if a.get(k).map(String::as_str) == Some(*got) {
+                a.remove(k);
+                b.remove(k);
+                notes.push(why.to_string());
+            }
+        }
+    }
+    notes
+}
+
+enum Verdict {
+    Same,
+    /// Equal up to an error of ours that names a missing feature.
+    Gap(String),
+    Differ(String),
+}
+
+/// Compare our masked text with the golden one.
+fn judge(case: &str, ours: &str, want: &str) -> Verdict {
+    let mut a = mask(ours, false);
+    let mut b = mask(want, true);
+    for n in drop_known(case, &mut a, &mut b) {
+        eprintln!("note: {}: known difference: {}", case, n);
+    }
+    match first_difference(&a, &b) {
+        None => Verdict::Same,
+        Some(d) => {
+            // our run stopped on a missing feature: everything before must agree
+            if let Some(k) = a.iter().position(|l| l.starts_with("ERROR")) {
+                if is_unimplemented(&a[k]) && !b.get(k).is_some_and(|l| *l == a[k]) {
+                    return match first_difference(&a[..k], &b[..k.min(b.len())]) {
+                        None => Verdict::Gap(a[k].clone()),
+                        Some(d) => Verdict::Differ(d),
+                    };
+                }
+            }
+            Verdict::Differ(d)
+        }
+    }
+}
+
+#[test]
+fn golden_logs_and_screens() {
+    let mut failures = vec![];
+    let mut full = vec![];
+    for c in CASES {
+        let src = golden(c.dir);
+        let dir = scratch(&format!("log-{}-{}", c.dir.replace('.', "top"), c.name));
+        copy_files(&src, &dir);
+        let log = format!("log.{}", c.name);
+        let _ = std::fs::remove_file(dir.join(&log));
+        let input = format!("in.{}", c.name);
+        let mut args = vec!["-in", input.as_str(), "-log", log.as_str()];
+        args.extend_from_slice(c.args);
+        let r = run_lmp(&dir, &args);
+        assert!(
+            !r.stderr.contains("panicked at") && r.code != 101,
+            "{}: lmp-rs panicked:\n{}",
+            c.name,
+            r.stderr
+        );
+        let ours_log = std::fs::read_to_string(dir.join(&log)).unwrap_or_default();
+        let want_log = std::fs::read_to_string(src.join(&log)).unwrap();
+        let mut texts = vec![("log", ours_log, want_log)];
+        if let Some(s) = c.screen {
+            let want = std::fs::read_to_string(src.join(s)).unwrap();
+            texts.push(("screen", format!("{}{}", r.stdout, r.stderr), want));
+        }
+        let mut all_same = true;
+        for (what, ours, want) in texts {
+            match judge(c.name, &ours, &want) {
+                Verdict::Same => {}
+                Verdict::Gap(e) => {
+                    all_same = false;
+                    eprintln!(
+                        "note: {}/{} {}: agrees up to a missing feature: {}",
+                        c.dir, c.name, what, e
+                    );
+                }
+                Verdict::Differ(d) => {
+                    all_same = false;
+                    failures.push(format!("{}/{} {}: {}", c.dir, c.name, what, d));
+                }
+            }
+        }
+        if all_same {
+            full.push(format!("{}/{}", c.dir, c.name));
+        }
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+    eprintln!("golden scripts that agree completely: {}", full.join(" "));
+    assert!(failures.is_empty(), "{}", failures.join("\n\n"));
+    // the ones that run completely today must keep doing so
+    for must in [
+        "./thermo",
+        "parse/substitution",
+        "parse/control",
+        "create/lattice",
+    ] {
+        assert!(full.iter().any(|f| f == must), "{} no longer agrees", must);
+    }
+}
+
+#[test]
+fn masking_is_narrow() {
+    // a changed value outside the masked fields is still a difference
+    let want = "Loop time of 0.1 on 1 procs for 10 steps with 3 atoms\n";
+    let ours = "Loop time of 0.2 on 1 procs for 10 steps with 4 atoms\n";
+    assert!(first_difference(&mask(ours, false), &mask(want, true)).is_some());
+    let want =
+        "   Step          CPU           Temp     \n         0   0              1.5          \n";
+    let ours =
+        "   Step          CPU           Temp     \n         0   0.0001         1.5          \n";
+    assert!(first_difference(&mask(ours, false), &mask(want, true)).is_none());
+    let ours =
+        "   Step          CPU           Temp     \n         0   0.0001         1.6          \n";
+    assert!(first_difference(&mask(ours, false), &mask(want, true)).is_some());
+    let want = "WARNING: x y (src/src/a.cpp:12)\n";
+    let ours = "WARNING: x z (src/b.rs:3)\n";
+    assert!(first_difference(&mask(ours, false), &mask(want, true)).is_some());
+}
