@@ -56,10 +56,14 @@ pub fn doc_code(msg: &str) -> Option<u32> {
         Some(8)
     } else if msg.starts_with("Substitution for illegal variable") {
         Some(13)
+    } else if msg.starts_with("Numeric index ") && msg.contains(" is out of bounds") {
+        Some(19)
     } else if msg.starts_with("Incorrect args for pair coefficients") {
         Some(21)
     } else if msg.starts_with("No fixes with time integration") {
         Some(28)
+    } else if msg.ends_with("before simulation box is defined") {
+        Some(33)
     } else if msg.ends_with("after simulation box is defined") {
         Some(34)
     } else {
@@ -67,12 +71,21 @@ pub fn doc_code(msg: &str) -> Option<u32> {
     }
 }
 
+/// The explanation link LAMMPS adds to `msg`, if any.
+pub fn doc_url(msg: &str) -> Option<String> {
+    // LAMMPS links this one to the page rather than to a numbered entry
+    if msg == "Set command before simulation box is defined" {
+        return Some("https://docs.lammps.org/Errors_details.html".into());
+    }
+    doc_code(msg).map(|c| format!("https://docs.lammps.org/err{:04}", c))
+}
+
 /// `message` plus LAMMPS's optional explanation link, then ` (file:line)`.
 pub fn with_location(msg: &str, location: &str, line: u32) -> String {
-    match doc_code(msg) {
-        Some(c) => format!(
-            "{}\nFor more information see https://docs.lammps.org/err{:04} ({}:{})",
-            msg, c, location, line
+    match doc_url(msg) {
+        Some(u) => format!(
+            "{}\nFor more information see {} ({}:{})",
+            msg, u, location, line
         ),
         None => format!("{} ({}:{})", msg, location, line),
     }
@@ -149,7 +162,17 @@ impl LmpError {
         if self.kind == ErrorKind::One || self.last == LastLine::Hide {
             return false;
         }
-        if self.location.ends_with("input/formula.rs") {
+        // formula evaluation and the formatting of immediate `$(...:fmt)` values
+        if self.location.ends_with("input/formula.rs") || self.location.ends_with("input/cfmt.rs") {
+            return false;
+        }
+        // messages LAMMPS raises without its input line (checked against its output)
+        if [
+            "Incorrect conversion in format string",
+            "Unmatched triple quote in command",
+        ]
+        .contains(&self.msg.as_str())
+        {
             return false;
         }
         if let Some(rest) = self.msg.strip_prefix("Variable ") {

@@ -3,19 +3,21 @@
 use crate::error::Result;
 use crate::lammps::Lammps;
 use crate::random::RanPark;
-use crate::{args, bail, err};
+use crate::{args, bail, err, err_one};
 
 /// `create_atoms type style args [keywords]`.
 pub fn create_atoms(lmp: &mut Lammps, w: &[String]) -> Result<()> {
     if !lmp.domain.box_exist {
-        bail!("Create_atoms command before simulation box is defined");
+        // LAMMPS reports this one without the input line
+        return Err(err!("Create_atoms command before simulation box is defined").no_last_line());
     }
     if w.len() < 2 {
         bail!("Illegal create_atoms command: missing argument(s)");
     }
     let itype = args::inumeric(&w[0])?;
     if itype <= 0 || itype as usize > lmp.atom.ntypes {
-        bail!("Invalid atom type in create_atoms command");
+        // LAMMPS reports this one without the input line
+        return Err(err!("Invalid atom type in create_atoms command").no_last_line());
     }
     let itype = itype as usize;
     let style = w[1].as_str();
@@ -25,7 +27,7 @@ pub fn create_atoms(lmp: &mut Lammps, w: &[String]) -> Result<()> {
         "random" => (&w[2..5.min(w.len())], 5),
         "box" => (&w[2..2], 2),
         "region" => (&w[2..3.min(w.len())], 3),
-        s => bail!("Unknown create_atoms style {}", s),
+        s => return Err(err!("Unknown create_atoms command option {}", s).at_arg(1)),
     };
     if w.len() < kw_start {
         bail!(
@@ -49,7 +51,7 @@ pub fn create_atoms(lmp: &mut Lammps, w: &[String]) -> Result<()> {
                 units_lattice = match need(1)?.as_str() {
                     "box" => false,
                     "lattice" => true,
-                    u => bail!("Illegal create_atoms units {}", u),
+                    u => return Err(err!("Unknown create_atoms units option {}", u).at_arg(i + 1)),
                 };
                 i += 2;
             }
@@ -92,17 +94,20 @@ pub fn create_atoms(lmp: &mut Lammps, w: &[String]) -> Result<()> {
             if remap {
                 lmp.domain.remap(&mut x, &mut im);
             }
-            if !lmp.domain.inside(&x) {
-                bail!("Could not create a single atom");
+            // a point outside the box creates no atom (LAMMPS reports `Created 0 atoms`)
+            if lmp.domain.inside(&x) {
+                tag += 1;
+                lmp.atom.add(tag, itype, x, im);
             }
-            tag += 1;
-            lmp.atom.add(tag, itype, x, im);
         }
         "random" => {
             let n = args::inumeric(&rest[0])?;
             let seed = args::inumeric(&rest[1])?;
-            if n < 0 || seed <= 0 || seed > i32::MAX as i64 {
-                bail!("Illegal create_atoms random command");
+            if n < 0 {
+                return Err(err!("Illegal create_atoms number of random atoms {}", n).at_arg(2));
+            }
+            if seed <= 0 || seed > i32::MAX as i64 {
+                return Err(err!("Illegal create_atoms random seed {}", seed).at_arg(3));
             }
             let region = if rest[2] == "NULL" {
                 None
@@ -186,7 +191,9 @@ pub fn create_atoms(lmp: &mut Lammps, w: &[String]) -> Result<()> {
             let region = if style == "region" {
                 Some(
                     lmp.find_region(&rest[0])
-                        .ok_or_else(|| err!("Create_atoms region {} does not exist", rest[0]))?
+                        .ok_or_else(|| {
+                            err!("Create_atoms region {} does not exist", rest[0]).at_arg(2)
+                        })?
                         .clone(),
                 )
             } else {
@@ -280,17 +287,17 @@ fn select(lmp: &Lammps, style: &str, id: &str) -> Result<Vec<bool>> {
             let bit = lmp
                 .groups
                 .bit(id)
-                .map_err(|_| err!("Set command group ID {} does not exist", id))?;
+                .map_err(|_| err!("Could not find set group ID {}", id))?;
             a.mask.iter().map(|&m| m & bit != 0).collect()
         }
         "region" => {
             let r = lmp
                 .find_region(id)
-                .ok_or_else(|| err!("Set region ID {} does not exist", id))?;
+                .ok_or_else(|| err!("Set region {} does not exist", id))?;
             a.x.iter().map(|x| r.contains(x)).collect()
         }
         "mol" => bail!("set mol is not supported by lmp-rs (no molecules)"),
-        s => bail!("Illegal set command style {}", s),
+        s => bail!("Unknown set or fix set command style: {}", s),
     })
 }
 
@@ -313,7 +320,12 @@ pub fn set(lmp: &mut Lammps, w: &[String]) -> Result<()> {
         bail!("Illegal set command: missing argument(s)");
     }
     let sel = select(lmp, &w[0], &w[1])?;
-    lmp.console.println("Setting atom values ...");
+    if lmp.atom.natoms() == 0 {
+        bail!("Set command on system without atoms");
+    }
+    // LAMMPS checks every keyword before it reports anything: the report is printed whole
+    // at the end, so an error leaves none of it behind
+    let mut report = String::from("Setting atom values ...\n");
     let mut i = 2;
     while i < w.len() {
         let kw = w[i].clone();
@@ -328,7 +340,7 @@ pub fn set(lmp: &mut Lammps, w: &[String]) -> Result<()> {
             "type" => {
                 let t = args::inumeric(&need(1)?)?;
                 if t <= 0 || t as usize > lmp.atom.ntypes {
-                    bail!("Invalid value in set command");
+                    return Err(err_one!("Invalid atom type in set command"));
                 }
                 for k in 0..n {
                     if sel[k] {
@@ -342,12 +354,14 @@ pub fn set(lmp: &mut Lammps, w: &[String]) -> Result<()> {
                 let t = args::inumeric(&need(1)?)?;
                 let frac = args::numeric(&need(2)?)?;
                 let seed = args::inumeric(&need(3)?)?;
-                if t <= 0
-                    || t as usize > lmp.atom.ntypes
-                    || !(0.0..=1.0).contains(&frac)
-                    || seed <= 0
-                {
-                    bail!("Invalid value in set command");
+                if t <= 0 || t as usize > lmp.atom.ntypes {
+                    return Err(err_one!("Invalid atom type in set command"));
+                }
+                if !(0.0..=1.0).contains(&frac) {
+                    bail!("Invalid fraction in set command");
+                }
+                if seed <= 0 {
+                    bail!("Invalid random number seed in set command");
                 }
                 let mut rng = RanPark::new(1).map_err(|e| err!("{}", e))?;
                 for k in 0..n {
@@ -367,7 +381,9 @@ pub fn set(lmp: &mut Lammps, w: &[String]) -> Result<()> {
                 for k in 0..n {
                     if sel[k] {
                         if v[k] < 0.0 {
-                            bail!("Invalid diameter in set command");
+                            // LAMMPS's wording, keyword where the value would be
+                            return Err(err!("Invalid diameter value diameter in set command")
+                                .at_arg(i + 1));
                         }
                         lmp.atom.radius[k] = 0.5 * v[k];
                         count += 1;
@@ -458,11 +474,11 @@ pub fn set(lmp: &mut Lammps, w: &[String]) -> Result<()> {
                 i += 4;
             }
             "type/ratio" | "type/subset" => bail!("set {} is not yet implemented in lmp-rs", kw),
-            k => bail!("Unknown set command keyword: {}", k),
+            k => bail!("Unrecognized set or fix set command keyword {}", k),
         }
-        lmp.console
-            .println(&format!("  {} settings made for {}", count, kw));
+        report.push_str(&format!("  {} settings made for {}\n", count, kw));
     }
+    lmp.console.print(&report);
     Ok(())
 }
 
@@ -485,10 +501,10 @@ pub fn velocity(lmp: &mut Lammps, w: &[String]) -> Result<()> {
         "scale" => 1,
         "zero" => 1,
         "ramp" => bail!("velocity ramp is not yet implemented in lmp-rs"),
-        s => bail!("Illegal velocity command: unknown style {}", s),
+        s => bail!("Unknown velocity keyword: {}", s),
     };
     if w.len() < 2 + nargs {
-        bail!("Illegal velocity {} command: missing argument(s)", style);
+        bail!("Illegal velocity command: missing argument(s)");
     }
     let mut dist_gauss = false;
     let mut sum = false;
@@ -506,7 +522,7 @@ pub fn velocity(lmp: &mut Lammps, w: &[String]) -> Result<()> {
                 dist_gauss = match v.as_str() {
                     "uniform" => false,
                     "gaussian" => true,
-                    _ => bail!("Illegal velocity dist {}", v),
+                    _ => bail!("Unknown velocity dist argument: {}", v),
                 }
             }
             "sum" => sum = args::logical(v)?,
@@ -514,7 +530,7 @@ pub fn velocity(lmp: &mut Lammps, w: &[String]) -> Result<()> {
             "rot" => rot = args::logical(v)?,
             "loop" => {
                 if !["all", "local", "geom"].contains(&v.as_str()) {
-                    bail!("Illegal velocity loop {}", v);
+                    bail!("Unknown velocity loop argument: {}", v);
                 }
                 loop_mode = v.clone();
             }
@@ -522,11 +538,11 @@ pub fn velocity(lmp: &mut Lammps, w: &[String]) -> Result<()> {
                 units_lattice = match v.as_str() {
                     "box" => false,
                     "lattice" => true,
-                    _ => bail!("Illegal velocity units {}", v),
+                    _ => bail!("Unknown velocity units argument: {}", v),
                 }
             }
             "temp" | "bias" => bail!("velocity keyword {} is not yet implemented in lmp-rs", w[i]),
-            k => bail!("Illegal velocity command: unknown keyword {}", k),
+            k => bail!("Unknown velocity keyword: {}", k),
         }
         i += 2;
     }
@@ -560,7 +576,7 @@ pub fn velocity(lmp: &mut Lammps, w: &[String]) -> Result<()> {
         "zero" => match w[2].as_str() {
             "linear" => zero_momentum(lmp, bit),
             "angular" => zero_rotation(lmp, bit),
-            s => bail!("Illegal velocity zero {}", s),
+            _ => bail!("Illegal velocity command"),
         },
         "scale" => {
             let t_new = args::numeric(&w[2])?;
@@ -571,7 +587,7 @@ pub fn velocity(lmp: &mut Lammps, w: &[String]) -> Result<()> {
             let t_desired = args::numeric(&w[2])?;
             let seed = args::inumeric(&w[3])?;
             if seed <= 0 {
-                bail!("Illegal velocity create command");
+                bail!("Illegal velocity create seed argument: {}", seed);
             }
             let vold: Vec<[f64; 3]> = lmp.atom.v.clone();
             let triple = |p: &mut RanPark| -> [f64; 3] {
@@ -736,7 +752,7 @@ pub fn delete_atoms(lmp: &mut Lammps, w: &[String]) -> Result<()> {
             let bit = lmp
                 .groups
                 .bit(&w[1])
-                .map_err(|_| err!("Could not find delete_atoms group ID {}", w[1]))?;
+                .map_err(|_| err!("Group ID {} requested by delete_atoms does not exist", w[1]))?;
             (lmp.atom.mask.iter().map(|&m| m & bit != 0).collect(), 2)
         }
         "region" => {
@@ -792,7 +808,7 @@ pub fn delete_atoms(lmp: &mut Lammps, w: &[String]) -> Result<()> {
             (del, 4)
         }
         "random" => bail!("delete_atoms random is not yet implemented in lmp-rs"),
-        s => bail!("Illegal delete_atoms command: unknown style {}", s),
+        s => bail!("Unknown delete_atoms sub-command: {}", s),
     };
     let mut compress = true;
     let mut i = next;
@@ -805,7 +821,7 @@ pub fn delete_atoms(lmp: &mut Lammps, w: &[String]) -> Result<()> {
                 )?;
                 i += 2;
             }
-            k => bail!("Illegal delete_atoms command: unknown keyword {}", k),
+            k => bail!("Unknown delete_atoms option: {}", k),
         }
     }
     let ndel = del.iter().filter(|&&d| d).count();
@@ -832,13 +848,27 @@ pub fn displace_atoms(lmp: &mut Lammps, w: &[String]) -> Result<()> {
     if w.len() < 2 {
         bail!("Illegal displace_atoms command: missing argument(s)");
     }
-    let bit = lmp.groups.bit(&w[0])?;
+    // (LAMMPS's own wording, `display_atoms` included)
+    let bit = lmp
+        .groups
+        .bit(&w[0])
+        .map_err(|_| err!("Could not find display_atoms group {}", w[0]).at_arg(0))?;
+    match w[1].as_str() {
+        "move" => {}
+        "ramp" | "random" | "rotate" => {
+            bail!("displace_atoms {} is not yet implemented in lmp-rs", w[1])
+        }
+        s => return Err(err!("Unknown displace_atoms keyword {}", s).at_arg(1)),
+    }
     let mut units_lattice = true;
     if let Some(p) = w.iter().position(|s| s == "units") {
         units_lattice = match w.get(p + 1).map(|s| s.as_str()) {
             Some("box") => false,
             Some("lattice") => true,
-            _ => bail!("Illegal displace_atoms units"),
+            Some(u) => {
+                return Err(err!("Unknown displace_atoms units argument: {}", u).at_arg(p + 1))
+            }
+            None => bail!("Illegal displace_atoms command: missing argument(s)"),
         };
     }
     let sc = if units_lattice {
@@ -850,7 +880,7 @@ pub fn displace_atoms(lmp: &mut Lammps, w: &[String]) -> Result<()> {
     match w[1].as_str() {
         "move" => {
             if w.len() < 5 {
-                bail!("Illegal displace_atoms move command");
+                bail!("Illegal displace_atoms command: missing argument(s)");
             }
             let mut dv = vec![];
             for d in 0..3 {

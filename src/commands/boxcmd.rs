@@ -30,8 +30,9 @@ pub fn create_box(lmp: &mut Lammps, w: &[String]) -> Result<()> {
         bail!("lmp-rs needs 'atom_style sphere' before create_box (the only atom style it implements)");
     }
     let n = args::inumeric(&w[0])?;
-    if n <= 0 {
-        bail!("Illegal create_box number of atom types: {}", n);
+    // zero types is accepted, as by LAMMPS
+    if n < 0 {
+        return Err(err!("Illegal create_box number of atom types: {}", n).at_arg(0));
     }
     let r = lmp
         .find_region(&w[1])
@@ -88,22 +89,34 @@ pub fn change_box(lmp: &mut Lammps, w: &[String]) -> Result<()> {
     if w.len() < 2 {
         bail!("Illegal change_box command: missing argument(s)");
     }
-    let groupbit = lmp.groups.bit(&w[0])?;
+    let groupbit = lmp
+        .groups
+        .bit(&w[0])
+        .map_err(|_| err!("Group ID {} requested by change_box does not exist", w[0]))?;
     // units keyword applies to all operations
     let mut scale = lmp.lattice.spacing;
     if let Some(p) = w.iter().position(|s| s == "units") {
         match w.get(p + 1).map(|s| s.as_str()) {
             Some("box") => scale = [1.0; 3],
             Some("lattice") => {}
-            _ => bail!("Illegal change_box units command"),
+            Some(u) => return Err(err!("Invalid change_box units argument: {}", u).at_arg(p + 1)),
+            None => bail!("Illegal change_box command: missing argument(s)"),
         }
     }
     lmp.console.println("Changing box ...");
     let mut i = 1;
     while i < w.len() {
         let need = |k: usize| -> Result<&String> {
-            w.get(i + k)
-                .ok_or_else(|| err!("Illegal change_box {} command: missing argument", w[i]))
+            w.get(i + k).ok_or_else(|| match w.get(i + 1) {
+                Some(op) if k > 1 => {
+                    err!(
+                        "Illegal change_box {} {} command: missing argument(s)",
+                        w[i],
+                        op
+                    )
+                }
+                _ => err!("Illegal change_box {} command: missing argument(s)", w[i]),
+            })
         };
         match w[i].as_str() {
             "x" | "y" | "z" => {
@@ -180,7 +193,7 @@ pub fn change_box(lmp: &mut Lammps, w: &[String]) -> Result<()> {
             "ortho" | "triclinic" | "xy" | "xz" | "yz" | "set" => {
                 bail!("change_box {} is not yet implemented in lmp-rs", w[i])
             }
-            o => bail!("Illegal change_box command: unknown operation {}", o),
+            o => bail!("Unknown change_box keyword: {}", o),
         }
     }
     let _ = groupbit;

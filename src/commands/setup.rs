@@ -35,7 +35,7 @@ pub fn dimension(lmp: &mut Lammps, w: &[String]) -> Result<()> {
     }
     let d = args::inumeric(&w[0])?;
     if d != 2 && d != 3 {
-        bail!("Illegal dimension command");
+        bail!("Invalid dimension argument: {}", w[0]);
     }
     lmp.domain.dimension = d as usize;
     Ok(())
@@ -125,7 +125,7 @@ pub fn atom_modify(lmp: &mut Lammps, w: &[String]) -> Result<()> {
                 i += 2;
             }
             "first" => bail!("atom_modify first is not yet implemented in lmp-rs"),
-            k => bail!("Illegal atom_modify command: unknown keyword {}", k),
+            k => return Err(err!("Illegal atom_modify command argument: {}", k).at_arg(i)),
         }
     }
     Ok(())
@@ -201,7 +201,7 @@ pub fn timestep(lmp: &mut Lammps, w: &[String]) -> Result<()> {
 
 pub fn reset_timestep(lmp: &mut Lammps, w: &[String]) -> Result<()> {
     if w.is_empty() {
-        bail!("Illegal reset_timestep command");
+        bail!("Illegal reset_timestep command: missing argument(s)");
     }
     let n = args::inumeric(&w[0])?;
     if n < 0 {
@@ -217,10 +217,14 @@ pub fn reset_timestep(lmp: &mut Lammps, w: &[String]) -> Result<()> {
         }
     }
     let mut time = None;
-    if w.len() >= 3 && w[1] == "time" {
-        time = Some(args::numeric(&w[2])?);
-    } else if w.len() > 1 {
-        bail!("Illegal reset_timestep command");
+    if w.len() > 1 {
+        if w[1] != "time" {
+            bail!("Unknown reset_timestep option {}", w[1]);
+        }
+        let t = w
+            .get(2)
+            .ok_or_else(|| err!("Illegal reset_timestep time command: missing argument(s)"))?;
+        time = Some(args::numeric(t)?);
     }
     let u = &mut lmp.update;
     u.ntimestep = n;
@@ -235,14 +239,15 @@ pub fn reset_timestep(lmp: &mut Lammps, w: &[String]) -> Result<()> {
 
 pub fn neighbor(lmp: &mut Lammps, w: &[String]) -> Result<()> {
     if w.len() != 2 {
-        bail!(
+        return Err(err!(
             "Illegal neighbor command: expected 2 arguments but found {}",
             w.len()
-        );
+        )
+        .at_arg(0));
     }
     let skin = args::numeric(&w[0])?;
     if skin < 0.0 {
-        bail!("Invalid neighbor argument: {}", w[0]);
+        return Err(err!("Invalid neighbor argument: {}", w[0]).at_arg(0));
     }
     lmp.neighbor.skin = skin;
     lmp.neighbor.style = match w[1].as_str() {
@@ -250,7 +255,7 @@ pub fn neighbor(lmp: &mut Lammps, w: &[String]) -> Result<()> {
         "nsq" => NeighStyle::Nsq,
         "multi" => NeighStyle::Multi,
         "multi/old" => bail!("neighbor multi/old is not supported by lmp-rs; use multi"),
-        s => bail!("Unknown neighbor {} argument: {}", w[0], s),
+        s => return Err(err!("Unknown neighbor {} argument: {}", w[0], s).at_arg(1)),
     };
     Ok(())
 }
@@ -271,14 +276,18 @@ pub fn neigh_modify(lmp: &mut Lammps, w: &[String]) -> Result<()> {
             "every" => {
                 n.every = args::inumeric(need(1)?)?;
                 if n.every <= 0 {
-                    bail!("Illegal neigh_modify every value");
+                    return Err(
+                        err!("Invalid neigh_modify every argument: {}", n.every).at_arg(i + 1)
+                    );
                 }
                 i += 2;
             }
             "delay" => {
                 n.delay = args::inumeric(need(1)?)?;
                 if n.delay < 0 {
-                    bail!("Illegal neigh_modify delay value");
+                    return Err(
+                        err!("Invalid neigh_modify delay argument: {}", n.delay).at_arg(i + 1)
+                    );
                 }
                 i += 2;
             }
@@ -379,7 +388,7 @@ pub fn neigh_modify(lmp: &mut Lammps, w: &[String]) -> Result<()> {
                 n.collection_types = None;
                 i += 2 + nc;
             }
-            k => bail!("Illegal neigh_modify command: unknown keyword {}", k),
+            k => return Err(err!("Unknown neigh_modify keyword: {}", k).at_arg(i)),
         }
     }
     Ok(())
@@ -398,7 +407,13 @@ pub fn comm_modify(lmp: &mut Lammps, w: &[String]) -> Result<()> {
                 i += 2;
             }
             "cutoff" => {
-                lmp.comm.cutghostuser = args::numeric(need(1)?)?;
+                let c = args::numeric(need(1)?)?;
+                if c < 0.0 {
+                    return Err(
+                        err!("Invalid cutoff {} in comm_modify command", need(1)?).at_arg(i + 1)
+                    );
+                }
+                lmp.comm.cutghostuser = c;
                 i += 2;
             }
             "mode" => {
@@ -425,7 +440,7 @@ pub fn comm_modify(lmp: &mut Lammps, w: &[String]) -> Result<()> {
                 }
                 i += 2;
             }
-            k => bail!("Illegal comm_modify command: unknown keyword {}", k),
+            k => return Err(err!("Unknown comm_modify keyword: {}", k).at_arg(i)),
         }
     }
     Ok(())
@@ -444,7 +459,7 @@ pub fn uncompute(lmp: &mut Lammps, w: &[String]) -> Result<()> {
     let k = lmp
         .modify
         .find_compute(&w[0])
-        .ok_or_else(|| err!("Could not find compute ID {} to delete", w[0]))?;
+        .ok_or_else(|| err!("Could not find compute ID {} to delete", w[0]).no_last_line())?;
     lmp.modify.computes.remove(k);
     Ok(())
 }
@@ -458,7 +473,7 @@ pub fn thermo(lmp: &mut Lammps, w: &[String]) -> Result<()> {
     }
     let n = args::inumeric(&w[0])?;
     if n < 0 {
-        bail!("Illegal thermo output frequency {}", n);
+        return Err(err!("Illegal thermo output frequency {}", n).at_arg(0));
     }
     lmp.output.thermo.every = n;
     Ok(())
@@ -508,7 +523,13 @@ pub fn group(lmp: &mut Lammps, w: &[String]) -> Result<()> {
         lmp.groups.names[g] = None;
         return Ok(());
     }
-    let g = lmp.groups.find_or_create(&name)?;
+    let g = lmp.groups.find_or_create(&name).map_err(|e| {
+        if e.msg == "Too many groups" {
+            err!("Too many groups (max 32)")
+        } else {
+            e
+        }
+    })?;
     let bit = 1u32 << g;
     let a = &lmp.atom;
     let n = a.nlocal();
@@ -526,7 +547,7 @@ pub fn group(lmp: &mut Lammps, w: &[String]) -> Result<()> {
             }
             let r = lmp
                 .find_region(&w[2])
-                .ok_or_else(|| err!("Group region {} does not exist", w[2]))?;
+                .ok_or_else(|| err!("Region {} for group region does not exist", w[2]))?;
             a.x.iter().map(|x| r.contains(x)).collect()
         }
         "type" | "id" => {
@@ -560,16 +581,24 @@ pub fn group(lmp: &mut Lammps, w: &[String]) -> Result<()> {
             } else {
                 for spec in &w[2..] {
                     // N, N:M, N:M:S, or a type range N*M
+                    let int = |t: &str| -> Result<i64> {
+                        t.parse::<i64>().map_err(|_| {
+                            err!(
+                                "Incorrect range string '{}': Not a valid integer number: '{}'",
+                                spec,
+                                t
+                            )
+                        })
+                    };
                     let (lo, hi, stride) = if spec.contains(':') {
                         let p: Vec<&str> = spec.split(':').collect();
-                        let lo = args::inumeric(p[0])?;
-                        let hi = args::inumeric(p.get(1).copied().unwrap_or("0"))?;
-                        let st = if p.len() > 2 {
-                            args::inumeric(p[2])?
-                        } else {
-                            1
-                        };
-                        (lo, hi, st.max(1))
+                        let lo = int(p[0])?;
+                        let hi = int(p.get(1).copied().unwrap_or("0"))?;
+                        let st = if p.len() > 2 { int(p[2])? } else { 1 };
+                        if st <= 0 {
+                            bail!("Illegal range increment value");
+                        }
+                        (lo, hi, st)
                     } else if spec.contains('*') {
                         let maxv = if style == "type" {
                             lmp.atom.ntypes as i64
@@ -579,7 +608,7 @@ pub fn group(lmp: &mut Lammps, w: &[String]) -> Result<()> {
                         let (lo, hi) = args::bounds(spec, 1, maxv.max(1))?;
                         (lo, hi, 1)
                     } else {
-                        let v = args::inumeric(spec)?;
+                        let v = int(spec)?;
                         (v, v, 1)
                     };
                     for (k, &v) in vals.iter().enumerate() {
@@ -622,7 +651,7 @@ pub fn group(lmp: &mut Lammps, w: &[String]) -> Result<()> {
             vals.iter().map(|&v| v != 0.0).collect()
         }
         "dynamic" | "static" => bail!("group {} is not yet implemented in lmp-rs", style),
-        s => bail!("Illegal group command: unknown style {}", s),
+        s => bail!("Unknown group command keyword: {}", s),
     };
     let a = &mut lmp.atom;
     if style == "clear" || style == "empty" {

@@ -105,6 +105,13 @@ impl Lammps {
     fn execute_words(&mut self, cmd: &str, args: &[String]) -> std::result::Result<(), Stop> {
         match cmd {
             "quit" => {
+                if args.len() > 1 {
+                    return Err(err!(
+                        "Illegal quit command: expected 0 or 1 argument but found {}",
+                        args.len()
+                    )
+                    .into());
+                }
                 let n = match args.first() {
                     Some(a) => crate::args::inumeric(a)? as i32,
                     None => 0,
@@ -142,11 +149,7 @@ impl Lammps {
             }
             "include" => {
                 if args.len() != 1 {
-                    return Err(err!(
-                        "Illegal include command: expected 1 argument but found {}",
-                        args.len()
-                    )
-                    .into());
+                    return Err(err!("Illegal include command").into());
                 }
                 self.reader.push_file(&args[0])?;
             }
@@ -169,11 +172,27 @@ impl Lammps {
                 r?;
             }
             "if" => {
+                // LAMMPS's `if` puts each substituted condition in its input line, so errors
+                // report the condition being evaluated
+                let mut cond = args
+                    .first()
+                    .and_then(|a| subst::substitute(a, &self.vars, &*self, None).ok());
                 let cmds = {
                     let (vars, env) = (&self.vars, &*self);
                     ifexpr::select_branch(args, |b| {
-                        ifexpr::evaluate_boolean(&subst::substitute(b, vars, env, None)?)
-                    })?
+                        let s = subst::substitute(b, vars, env, None)?;
+                        cond = Some(s.clone());
+                        ifexpr::evaluate_boolean(&s)
+                    })
+                };
+                let cmds = match cmds {
+                    Ok(c) => c,
+                    Err(e) => {
+                        if let Some(c) = cond {
+                            self.last_line = c;
+                        }
+                        return Err(e.into());
+                    }
                 };
                 for c in cmds {
                     self.console.echo(&c);
@@ -235,7 +254,7 @@ impl Lammps {
                     return Err(err!("Illegal partition command: missing argument(s)").into());
                 }
                 let yes = crate::args::logical(&args[0])?;
-                let (lo, hi) = crate::args::bounds(&args[1], 1, 1).unwrap_or((2, 2));
+                let (lo, hi) = crate::args::bounds(&args[1], 1, 1)?;
                 let inside = lo <= 1 && 1 <= hi;
                 if yes == inside {
                     let text = args[2..].join(" ");
@@ -273,6 +292,8 @@ impl Lammps {
             bail!("Illegal print command: missing argument(s)");
         }
         let text = subst::substitute(&args[0], &self.vars, &*self, None)?;
+        // LAMMPS's print puts the substituted text in its input line (seen in error reports)
+        self.last_line = text.clone();
         let mut screen = true;
         let mut file: Option<(String, bool)> = None;
         let mut k = 1;
@@ -281,18 +302,19 @@ impl Lammps {
             match args[k].as_str() {
                 "file" | "append" => {
                     let v = v.ok_or_else(|| {
-                        err!("Illegal print {} command: missing argument", args[k])
+                        err!("Illegal print {} command: missing argument(s)", args[k])
                     })?;
                     file = Some((v.clone(), args[k] == "append"));
                 }
                 "screen" => {
                     let v =
-                        v.ok_or_else(|| err!("Illegal print screen command: missing argument"))?;
+                        v.ok_or_else(|| err!("Illegal print screen command: missing argument(s)"))?;
                     screen = crate::args::logical(v)?;
                 }
                 "universe" => {
-                    let v =
-                        v.ok_or_else(|| err!("Illegal print universe command: missing argument"))?;
+                    let v = v.ok_or_else(|| {
+                        err!("Illegal print universe command: missing argument(s)")
+                    })?;
                     crate::args::logical(v)?;
                 }
                 w => bail!("Unknown print keyword: {}", w),

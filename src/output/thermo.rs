@@ -224,7 +224,7 @@ impl Thermo {
                 }
                 words[1..].to_vec()
             }
-            _ => bail!("Illegal thermo_style command: unknown style {}", style),
+            _ => return Err(err!("Illegal thermo style {}", style).at_arg(0)),
         };
         let mut items = vec![];
         let mut names = vec![];
@@ -288,7 +288,11 @@ impl Thermo {
                         "error" => Lost::Error,
                         "warn" => Lost::Warn,
                         "ignore" => Lost::Ignore,
-                        w => bail!("Illegal thermo_modify lost command: {}", w),
+                        w => {
+                            return Err(
+                                err!("Unknown thermo_modify lost argument: {}", w).at_arg(i + 1)
+                            )
+                        }
                     };
                     i += 2;
                 }
@@ -301,7 +305,11 @@ impl Thermo {
                         "one" => LineStyle::One,
                         "multi" => LineStyle::Multi,
                         "yaml" => LineStyle::Yaml,
-                        w => bail!("Illegal thermo_modify line command: {}", w),
+                        w => {
+                            return Err(
+                                err!("Unknown thermo_modify line argument: {}", w).at_arg(i + 1)
+                            )
+                        }
                     };
                     i += 2;
                 }
@@ -322,7 +330,14 @@ impl Thermo {
                                 Some(CFormat::split_line(&f).map_err(|e| err!("{}", e))?)
                         }
                         "int" => {
-                            self.format_int = Some(CFormat::parse(&f).map_err(|e| err!("{}", e))?)
+                            let cf = CFormat::parse(&f).map_err(|e| err!("{}", e))?;
+                            if !cf.is_int() {
+                                return Err(err!(
+                                    "Thermo_modify int format does not contain a d conversion character"
+                                )
+                                .at_arg(i + 2));
+                            }
+                            self.format_int = Some(cf)
                         }
                         "float" => {
                             self.format_float = Some(CFormat::parse(&f).map_err(|e| err!("{}", e))?)
@@ -330,7 +345,8 @@ impl Thermo {
                         n => {
                             let col = args::inumeric(n)?;
                             if col < 1 || col as usize > self.items.len() {
-                                bail!("Illegal thermo_modify format column: {}", n);
+                                return Err(err!("Invalid thermo_modify format argument: {}", n)
+                                    .at_arg(i + 1));
                             }
                             let cf = CFormat::parse(&f).map_err(|e| err!("{}", e))?;
                             self.format_col.retain(|(c, _)| *c != col as usize);
@@ -340,7 +356,7 @@ impl Thermo {
                     i += 3;
                 }
                 "colname" => bail!("thermo_modify colname is not yet implemented in lmp-rs"),
-                w => bail!("Illegal thermo_modify command: unknown keyword {}", w),
+                w => return Err(err!("Unknown thermo_modify keyword: {}", w).at_arg(i)),
             }
         }
         self.modified = true;
