@@ -10,7 +10,7 @@ use std::time::Instant;
 const BANNER: &str = "LAMMPS (22 Jul 2025 - Update 4) [lmp-rs 0.1.0]";
 
 /// Styles dispatched by name outside the command and fix registries, as `-help` lists them.
-/// `tests/bad_inputs.rs` checks that each one is accepted by its command.
+/// `tests/golden_logs.rs` (`help_lists_the_styles`) checks that each one is accepted.
 pub const ATOM_STYLES: &[&str] = &["sphere"];
 pub const INTEGRATE_STYLES: &[&str] = &["verlet"];
 pub const PAIR_STYLES: &[&str] = &[

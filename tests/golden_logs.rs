@@ -288,3 +288,198 @@ fn masking_is_narrow() {
     let ours = "WARNING: x z (src/b.rs:3)\n";
     assert!(first_difference(&mask(ours, false), &mask(want, true)).is_some());
 }
+
+/// Our own scripts `inputs/logs/*.in` (first line `# args: FLAGS`), whose LAMMPS outputs are
+/// kept in `reference/logs/CASE/` (every log file the run writes and `screen.CASE`). Regenerate
+/// with `OMP_NUM_THREADS=1 lmp -in CASE.in -log log.CASE FLAGS > screen.CASE 2>&1` in a scratch
+/// folder holding only CASE.in, using LAMMPS 22 Jul 2025 (see reference/logs/README.md).
+#[test]
+fn own_scripts_against_lammps() {
+    let root = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    let mut cases: Vec<String> = std::fs::read_dir(root.join("inputs/logs"))
+        .unwrap()
+        .filter_map(|e| {
+            let n = e.unwrap().file_name().to_string_lossy().into_owned();
+            n.strip_suffix(".in").map(str::to_string)
+        })
+        .collect();
+    cases.sort();
+    assert!(cases.len() >= 4);
+    let mut failures = vec![];
+    for case in &cases {
+        let script_name = format!("{}.in", case);
+        let script = std::fs::read_to_string(root.join("inputs/logs").join(&script_name)).unwrap();
+        let flags: Vec<String> = script
+            .lines()
+            .next()
+            .and_then(|l| l.strip_prefix("# args:"))
+            .unwrap_or("")
+            .split_whitespace()
+            .map(str::to_string)
+            .collect();
+        let dir = scratch(&format!("own-{}", case));
+        std::fs::write(dir.join(&script_name), &script).unwrap();
+        let log = format!("log.{}", case);
+        let mut args = vec!["-in", script_name.as_str(), "-log", log.as_str()];
+        args.extend(flags.iter().map(String::as_str));
+        let r = run_lmp(&dir, &args);
+        let refdir = root.join("reference/logs").join(case);
+        for e in std::fs::read_dir(&refdir).unwrap() {
+            let p = e.unwrap().path();
+            let name = p.file_name().unwrap().to_string_lossy().into_owned();
+            let want = std::fs::read_to_string(&p).unwrap();
+            let ours = if name.starts_with("screen.") {
+                format!("{}{}", r.stdout, r.stderr)
+            } else {
+                std::fs::read_to_string(dir.join(&name)).unwrap_or_default()
+            };
+            if let Some(d) = first_difference(&mask(&ours, false), &mask(&want, true)) {
+                failures.push(format!("{}/{}: {}", case, name, d));
+            }
+        }
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n\n"));
+}
+
+fn write(dir: &std::path::Path, name: &str, text: &str) {
+    std::fs::write(dir.join(name), text).unwrap();
+}
+
+const BOX: &str = "units si\natom_style sphere\nregion box block 0 1 0 1 0 1 units box\n\
+                   create_box 1 box\ncreate_atoms 1 single 0.5 0.5 0.5 units box\n";
+
+/// `-help` lists every style of every kind, each listed style is known to its command, and
+/// every command of the registries is listed.
+#[test]
+fn help_lists_the_styles() {
+    let dir = scratch("help");
+    let r = run_lmp(&dir, &["-help"]);
+    assert_eq!(r.code, 0);
+    let section = |title: &str| -> Vec<String> {
+        let start = r.stdout.find(&format!("* {}:", title)).unwrap_or_else(|| {
+            panic!("no section {}", title);
+        });
+        r.stdout[start..]
+            .lines()
+            .skip(2)
+            .take_while(|l| !l.is_empty())
+            .flat_map(|l| l.split_whitespace().map(str::to_string).collect::<Vec<_>>())
+            .collect()
+    };
+    for f in lmp_rs::modify::fix::FIX_STYLES {
+        assert!(
+            section("Fix styles").contains(&f.name.to_string()),
+            "{}",
+            f.name
+        );
+    }
+    for c in lmp_rs::commands::COMMANDS {
+        assert!(
+            section("Command styles").contains(&c.name.to_string()),
+            "{}",
+            c.name
+        );
+    }
+    // each style of the lists that are not registries is accepted by its command: the command
+    // may complain about its arguments, never about the style
+    let kinds = [
+        ("Pair styles", "pair_style {}\n"),
+        ("Compute styles", "compute c all {}\n"),
+        ("Region styles", "region r {} 0 1 0 1 0 1 units box\n"),
+        ("Dump styles", "dump d all {} 1 dump.x\n"),
+        ("Fix styles", "fix f all {}\n"),
+    ];
+    for (title, cmd) in kinds {
+        for style in section(title) {
+            write(
+                &dir,
+                "in.s",
+                &format!("{}{}", BOX, cmd.replace("{}", &style)),
+            );
+            let r = run_lmp(&dir, &["-in", "in.s", "-log", "none"]);
+            let err = r
+                .stdout
+                .lines()
+                .find(|l| l.starts_with("ERROR"))
+                .unwrap_or("");
+            assert!(
+                !err.contains("Unrecognized") && !err.contains("Unknown"),
+                "{} {}: {}",
+                title,
+                style,
+                err
+            );
+        }
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// `-screen none`, `-log none`, the default `log.lammps`, `-nonbuf`, input from stdin, a missing
+/// input file and an unknown flag, as LAMMPS handles them.
+#[test]
+fn command_line_flags() {
+    let dir = scratch("flags");
+    write(&dir, "in.a", "print hello\n");
+    // default log file, banner first, wall time last
+    let r = run_lmp(&dir, &["-in", "in.a"]);
+    assert_eq!(r.code, 0);
+    let log = std::fs::read_to_string(dir.join("log.lammps")).unwrap();
+    assert!(log.starts_with("LAMMPS (22 Jul 2025 - Update 4)"));
+    assert!(log.contains("\nprint hello\nhello\n"));
+    assert!(log
+        .trim_end()
+        .lines()
+        .last()
+        .unwrap()
+        .starts_with("Total wall time: "));
+    assert!(
+        !r.stdout.contains("print hello"),
+        "echo goes to the log only"
+    );
+    // -screen none: nothing on stdout, the log complete
+    std::fs::remove_file(dir.join("log.lammps")).unwrap();
+    let r = run_lmp(&dir, &["-in", "in.a", "-screen", "none", "-nonbuf"]);
+    assert_eq!((r.code, r.stdout.as_str()), (0, ""));
+    assert!(std::fs::read_to_string(dir.join("log.lammps"))
+        .unwrap()
+        .contains("hello"));
+    // -log none: no log file
+    std::fs::remove_file(dir.join("log.lammps")).unwrap();
+    let r = run_lmp(&dir, &["-in", "in.a", "-log", "none", "-echo", "screen"]);
+    assert!(r.stdout.contains("print hello\nhello\n"));
+    assert!(!dir.join("log.lammps").exists());
+    // script on standard input
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_lmp-rs"))
+        .args(["-log", "none"])
+        .current_dir(&dir)
+        .stdin(std::fs::File::open(dir.join("in.a")).unwrap())
+        .output()
+        .unwrap();
+    assert!(String::from_utf8_lossy(&out.stdout).contains("\nhello\n"));
+    // a missing input file: reported before the banner, error->one style, MPI abort line
+    let r = run_lmp(&dir, &["-in", "nofile.in", "-log", "none"]);
+    assert_eq!(r.code, 1);
+    assert_eq!(
+        r.stdout.lines().next().unwrap().split(" (").next().unwrap(),
+        "ERROR on proc 0: Cannot open input script nofile.in: No such file or directory"
+    );
+    assert!(r
+        .stderr
+        .starts_with("Abort(1) on node 0 (rank 0 in comm 0)"));
+    // an unknown flag
+    let r = run_lmp(&dir, &["-bogus"]);
+    assert_eq!(r.code, 1);
+    assert!(r
+        .stdout
+        .starts_with("ERROR: Invalid command-line argument: -bogus ("));
+    // an error: the log holds the report too, and no wall time
+    write(&dir, "in.b", &format!("{}foo 1\n", BOX));
+    let r = run_lmp(&dir, &["-in", "in.b", "-log", "log.b"]);
+    assert_eq!(r.code, 1);
+    let log = std::fs::read_to_string(dir.join("log.b")).unwrap();
+    assert!(log.contains("ERROR: Unknown command: foo 1 ("));
+    assert!(log.ends_with("Last input line: foo 1\n"));
+    assert!(!log.contains("Total wall time"));
+    let _ = std::fs::remove_dir_all(&dir);
+}

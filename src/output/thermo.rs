@@ -406,10 +406,8 @@ pub fn row(lmp: &mut Lammps, vals: &[Val], cpu: f64) {
     let mut s = String::new();
     match t.line {
         LineStyle::One => {
-            let user = t.format_line.is_some()
-                || t.format_int.is_some()
-                || t.format_float.is_some()
-                || !t.format_col.is_empty();
+            // per column: `format N` > `format int|float` > `format line` > the default
+            // (`{:10d} ` for ints, `% -14.8g` for floats); fields joined by one blank
             for (k, v) in vals.iter().enumerate() {
                 let col = t
                     .format_col
@@ -422,28 +420,14 @@ pub fn row(lmp: &mut Lammps, vals: &[Val], cpu: f64) {
                     Val::F(_) => t.format_float.as_ref(),
                 };
                 let f = col.or(typed).or(line);
-                if k > 0 && (user || f.is_some()) {
-                    s.push(' ');
-                } else if k > 0 {
+                if k > 0 {
                     s.push(' ');
                 }
                 match (f, v) {
                     (Some(f), Val::I(n)) => f.write_i64(&mut s, *n),
                     (Some(f), Val::F(x)) => f.write_f64(&mut s, *x),
-                    (None, Val::I(n)) => {
-                        if user {
-                            fmt::write_d(&mut s, *n)
-                        } else {
-                            fmt::write_thermo_int(&mut s, *n)
-                        }
-                    }
-                    (None, Val::F(x)) => {
-                        if user {
-                            fmt::write_g(&mut s, *x, 6)
-                        } else {
-                            fmt::write_thermo_float(&mut s, *x)
-                        }
-                    }
+                    (None, Val::I(n)) => fmt::write_thermo_int(&mut s, *n),
+                    (None, Val::F(x)) => fmt::write_thermo_float(&mut s, *x),
                 }
             }
             s.push('\n');
