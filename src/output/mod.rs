@@ -29,19 +29,22 @@ pub fn init(lmp: &mut Lammps) -> Result<()> {
     runinfo::neighbor_info(lmp, None);
     lmp.output.memflag = true;
     // validate thermo references now, as LAMMPS does at init
+    // (LAMMPS reports these without the input line)
     for it in lmp.output.thermo.items.clone() {
-        match it {
-            Item::Compute(id, _) => {
-                if lmp.modify.find_compute(&id).is_none() {
-                    bail!("Could not find thermo compute with ID {}", id);
-                }
+        let missing = match &it {
+            Item::Compute(id, _) if lmp.modify.find_compute(id).is_none() => {
+                Some(format!("Could not find thermo compute with ID {}", id))
             }
-            Item::Fix(id, _) => {
-                if lmp.modify.find_fix(&id).is_none() {
-                    bail!("Could not find thermo fix ID {}", id);
-                }
+            Item::Fix(id, _) if lmp.modify.find_fix(id).is_none() => {
+                Some(format!("Could not find thermo fix ID {}", id))
             }
-            _ => {}
+            Item::Var(name, _) if !lmp.vars.exists(name) => {
+                Some(format!("Could not find thermo variable {}", name))
+            }
+            _ => None,
+        };
+        if let Some(m) = missing {
+            return Err(err!("{}", m).no_last_line());
         }
     }
     Ok(())

@@ -575,14 +575,37 @@ pub fn check_refs(lmp: &Lammps, words: &[String]) -> Result<()> {
     }
     for (k, w) in words.iter().enumerate().skip(1) {
         match parse_ref(w) {
-            Some(('c', id, _)) => {
-                if lmp.modify.find_compute(&id).is_none() {
+            Some(('c', id, idx)) => {
+                let Some(c) = lmp.modify.find_compute(&id) else {
                     return Err(err!("Could not find thermo custom compute ID: {}", id).at_arg(k));
+                };
+                let c = &lmp.modify.computes[c];
+                if idx.is_none() && c.scalar(lmp).is_none() {
+                    return Err(
+                        err!("Thermo custom compute {} does not compute a scalar", id).at_arg(k),
+                    );
+                }
+                if idx.is_some() && c.vector(lmp).is_none() {
+                    return Err(
+                        err!("Thermo custom compute {} does not compute a vector", id).at_arg(k),
+                    );
                 }
             }
-            Some(('f', id, _)) => {
-                if lmp.modify.find_fix(&id).is_none() {
+            Some(('f', id, idx)) => {
+                let Some(f) = lmp.modify.find_fix(&id) else {
                     return Err(err!("Could not find thermo custom fix ID: {}", id).at_arg(k));
+                };
+                let f = lmp.modify.fixes[f].clone();
+                let b = f.try_borrow().map_err(|_| err!("Fix {} is busy", id))?;
+                if idx.is_none() && b.scalar(lmp).is_none() {
+                    return Err(
+                        err!("Thermo custom fix {} does not compute a scalar", id).at_arg(k)
+                    );
+                }
+                if idx.is_some() && b.vector_len() == 0 {
+                    return Err(
+                        err!("Thermo custom fix {} does not compute a vector", id).at_arg(k)
+                    );
                 }
             }
             Some((_, name, _)) => {
