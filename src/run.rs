@@ -154,7 +154,6 @@ pub fn init(lmp: &mut Lammps) -> Result<()> {
     if !lmp.domain.box_exist {
         bail!("Run command before simulation box is defined");
     }
-    crate::output::runinfo::init_warnings(lmp);
     crate::force::pair::init(lmp)?;
     let fixes = lmp.modify.fixes.clone();
     for f in fixes {
@@ -343,6 +342,8 @@ pub fn run_command(
         u.beginstep = ra.start.unwrap_or(u.firststep);
         u.endstep = ra.stop.unwrap_or(u.laststep);
         if ra.pre || !lmp.update.first_run_done || (nevery > 0 && iter == 0) {
+            // Verlet::init's warning: only for runs, not write_data's or rerun's init
+            crate::output::runinfo::init_warnings(lmp);
             init(lmp)?;
             setup(lmp)?;
         } else {

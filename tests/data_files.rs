@@ -199,7 +199,11 @@ fn golden_mixed_columns_error() {
     let want = std::fs::read_to_string(g.join("out.mixed_columns")).unwrap();
     let want_err = want.lines().find(|l| l.starts_with("ERROR")).unwrap();
     let got_err = out.lines().find(|l| l.starts_with("ERROR")).unwrap();
-    assert_eq!(got_err, want_err.split(" (src/").next().unwrap().trim_end());
+    // LAMMPS's message, then the data file and line lmp-rs adds
+    assert_eq!(
+        got_err.split(" (data file ").next().unwrap(),
+        want_err.split(" (src/").next().unwrap().trim_end()
+    );
     assert!(out.contains("For more information see https://docs.lammps.org/err0002"));
     assert!(
         out.contains("(data file data.mixed_columns, line 13)"),

@@ -12,7 +12,6 @@ const GAPS: &[(&str, &str)] = &[
     // default atom style `atomic` (and `mass`) are not implemented
     ("badpair", "lmp-rs needs 'atom_style sphere'"),
     // read_data lives in another branch
-    ("mixed_columns", "Unknown command: read_data"),
 ];
 
 /// The lines that make up the error report: ERROR/WARNING lines (location masked), their
@@ -107,7 +106,16 @@ fn golden_error_cases() {
                 name, r.code, want_rc
             ));
         }
-        let (a, b) = (report_lines(&ours), report_lines(&want));
+        let (mut a, b) = (report_lines(&ours), report_lines(&want));
+        // lmp-rs deliberately names the data file and line of a malformed data file after
+        // LAMMPS's text (issue 6); that one documented suffix is the only allowed difference
+        for l in a.iter_mut() {
+            if let Some(p) = l.find(" (data file ") {
+                if l.ends_with(')') {
+                    l.truncate(p);
+                }
+            }
+        }
         if a != b {
             failures.push(format!(
                 "{}: error report differs\n  want: {:#?}\n  got:  {:#?}",

@@ -31,10 +31,11 @@ const SMALL: f64 = 1.0e-4;
 /// Version string written in the data file header.
 const VERSION: &str = "22 Jul 2025";
 
-const URL_SECTION: &str = "\nFor more information see https://docs.lammps.org/err0001";
-const URL_FORMAT: &str = "\nFor more information see https://docs.lammps.org/err0002";
-const URL_ASSIGN: &str = "\nFor more information see https://docs.lammps.org/err0016";
-const URL_BOX: &str = "\nFor more information see https://docs.lammps.org/err0034";
+// LAMMPS's explanation links are added by `crate::error` from the message text.
+const URL_SECTION: &str = "";
+const URL_FORMAT: &str = "";
+const URL_ASSIGN: &str = "";
+const URL_BOX: &str = "";
 
 #[derive(Clone, Copy, PartialEq, Eq, Debug)]
 enum Add {
@@ -1261,10 +1262,12 @@ pub fn data_text(lmp: &Lammps, pairflag: PairFlag, coeff: bool) -> Result<String
             } else {
                 a.rmass[i]
             };
+            // LAMMPS AtomVec::write_data: per-atom scalars (diameter, density) with {:.16},
+            // per-atom vectors (x) with {} (shortest round trip)
             s.push_str(&format!("{} {} ", a.tag[i], a.type_[i]));
-            write_shortest(&mut s, r * 2.0);
+            crate::fmt::write_g(&mut s, r * 2.0, 16);
             s.push(' ');
-            write_shortest(&mut s, density);
+            crate::fmt::write_g(&mut s, density, 16);
             for k in 0..3 {
                 s.push(' ');
                 write_shortest(&mut s, a.x[i][k]);

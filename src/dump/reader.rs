@@ -196,7 +196,7 @@ impl DumpReader {
         match self.next_line()? {
             Some(l) => Ok(l),
             None => Err(self.err(format!(
-                "truncated frame: end of file while expecting {what}"
+                "Unexpected end of file while reading file (truncated frame: end of file while expecting {what})"
             ))),
         }
     }
@@ -301,7 +301,10 @@ impl DumpReader {
         fr.natoms = s
             .trim()
             .parse::<u64>()
-            .map_err(|_| self.err(format!("Invalid number of atoms '{}'", clip(&s))))?;
+            .map_err(|_| self.err(format!(
+                "Expected integer parameter instead of '{}' in input script or data file (invalid number of atoms)",
+                clip(&s)
+            )))?;
         let l = self.expect_line("ITEM: BOX BOUNDS")?;
         let lt = l.trim_end();
         let rest = if lt == "ITEM: BOX BOUNDS" {
@@ -406,7 +409,7 @@ impl DumpReader {
                 Some(l) => l,
                 None => {
                     return Err(self.err(format!(
-                        "truncated frame: expected {n} atoms, found {i} before end of file"
+                        "Unexpected end of file while reading file (truncated frame: expected {n} atoms, found {i})"
                     )))
                 }
             };

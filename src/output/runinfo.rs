@@ -268,11 +268,14 @@ pub fn memory_bytes(lmp: &Lammps) -> f64 {
     let per_atom = 5.0 * 24.0 + 16.0 + 8.0 + 8.0 + 4.0 + 12.0;
     let nmax = a.x.capacity().max(a.nlocal()) as f64;
     let l = &lmp.neighbor.list;
-    let pairs = l.pairs.capacity() as f64
-        * std::mem::size_of::<crate::neighbor::NeighPair>() as f64
+    let g = &lmp.neighbor.ghosts;
+    let pairs = l.pairs.capacity() as f64 * 4.0
+        + l.firstneigh.capacity() as f64 * 4.0
         + l.history.capacity() as f64 * 8.0
         + l.touch.capacity() as f64
-        + l.tags.capacity() as f64 * 16.0;
+        + (l.itag.capacity() + l.jtag.capacity()) as f64 * 8.0
+        + g.x.capacity() as f64 * 72.0
+        + g.src.capacity() as f64 * 8.0;
     let xhold = lmp.neighbor.xhold.capacity() as f64 * 24.0;
     nmax * per_atom + pairs + xhold
 }
