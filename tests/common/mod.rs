@@ -93,7 +93,8 @@ fn replace_after(l: &str, prefix: &str, what: &str) -> Option<String> {
 /// numbers, memory numbers, the `binsize = ..., bins = ...` numbers (our grid is our own),
 /// `Performance:` numbers, `X CPU = N seconds` values of setup commands, the multi-style
 /// `CPU = ... (sec)` value, the thermo CPU, T/CPU, S/CPU and CPULeft columns (as tokens; the
-/// row length is kept), and the `Total wall time` value.
+/// row length is kept), the `Total wall time` value, and the ` (data file F, line N)` that
+/// lmp-rs adds to an ERROR about a malformed data file.
 pub fn mask(text: &str, golden: bool) -> Vec<String> {
     let mut out = vec![];
     let mut time_cols: Vec<usize> = vec![];
@@ -102,6 +103,11 @@ pub fn mask(text: &str, golden: bool) -> Vec<String> {
             continue;
         }
         let mut l = strip_location(raw);
+        if l.starts_with("ERROR") && l.ends_with(')') {
+            if let Some(p) = l.find(" (data file ") {
+                l.truncate(p);
+            }
+        }
         if l.starts_with("LAMMPS (22 Jul 2025 - Update 4)") {
             l = "LAMMPS (22 Jul 2025 - Update 4)".into();
         }
