@@ -154,6 +154,12 @@ pub fn init(lmp: &mut Lammps) -> Result<()> {
     if !lmp.domain.box_exist {
         bail!("Run command before simulation box is defined");
     }
+    if lmp.neighbor.style == crate::neighbor::NeighStyle::Multi && lmp.pair.is_some() {
+        crate::output::cite::cite(lmp, "neighbor multi");
+    }
+    for c in &lmp.modify.computes {
+        c.clear_cache();
+    }
     crate::force::pair::init(lmp)?;
     let fixes = lmp.modify.fixes.clone();
     for f in fixes {

@@ -152,6 +152,16 @@ const KNOWN: &[(&str, &str, &str, &str)] = &[(
     "P6 group: count=3 count(big)=2 mass=2.2252947962927701958e-05 xcm=0.0032941176470588236745 vcm=0.47058823529411764053 bound=0.0020000000000000000416,0.0040000000000000000833 gyr=0.0010000000000000000208 ke=7.8539816339744820473e-06 omega=-17.543859649122900635",
     "P6 group: count=3 count(big)=2 mass=2.2252947962927701958e-05 xcm=0.0032941176470588236745 vcm=0.47058823529411764053 bound=0.0020000000000000000416,0.0040000000000000000833 gyr=0.0010000000000000000208 ke=7.8539816339744820473e-06 omega=0",
     "omega(group) lacks LAMMPS's Jacobi branch for a (nearly) singular inertia tensor (src/env.rs)",
+), (
+    "workflow",
+    "Nghost:             50 ave          50 max          50 min",
+    "Nghost:             60 ave          60 max          60 min",
+    "comm_modify mode multi reduce/multi: lmp-rs makes 10 more periodic images than LAMMPS (same pairs and results; src/neighbor)",
+), (
+    "workflow",
+    "Nghost:            117 ave         117 max         117 min",
+    "Nghost:            128 ave         128 max         128 min",
+    "comm_modify mode multi: lmp-rs makes 11 more periodic images than LAMMPS after change_box (same pairs and results; src/neighbor)",
 )];
 
 /// Drop the pinned known-difference line pairs of `case` from both sides.

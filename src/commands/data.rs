@@ -1171,7 +1171,10 @@ pub fn write_data(lmp: &mut Lammps, w: &[String]) -> Result<()> {
         }
         wrap_and_exchange(lmp);
     }
-    let text = data_text(lmp, pairflag, coeff)?;
+    let (text, warnings) = data_text(lmp, pairflag, coeff)?;
+    for w in warnings {
+        crate::warning!(lmp.console, "{}", w);
+    }
     let mut f = std::fs::File::create(&file)
         .map_err(|e| err_one!("Cannot open data file {}: {}", file, sys_error(&e)))?;
     f.write_all(text.as_bytes())
@@ -1197,7 +1200,13 @@ pub fn wrap_and_exchange(lmp: &mut Lammps) {
 }
 
 /// The whole data file as text.
-pub fn data_text(lmp: &Lammps, pairflag: PairFlag, coeff: bool) -> Result<String> {
+/// The whole data file as text, and the warnings LAMMPS prints while writing it.
+pub fn data_text(
+    lmp: &Lammps,
+    pairflag: PairFlag,
+    coeff: bool,
+) -> Result<(String, Vec<&'static str>)> {
+    let mut warnings: Vec<&'static str> = vec![];
     let a = &lmp.atom;
     let nlocal = a.nlocal();
     if nlocal as u64 != a.natoms_total
@@ -1236,6 +1245,13 @@ pub fn data_text(lmp: &Lammps, pairflag: PairFlag, coeff: bool) -> Result<String
                 let cut = p.global_cutoff.unwrap_or(0.0);
                 match pairflag {
                     PairFlag::II => {
+                        // LAMMPS Pair::mixed_flag: an explicitly set I != J pair means the
+                        // Pair Coeffs (I I only) section cannot reproduce every pair
+                        let explicit_ij =
+                            (1..=nt).any(|t| (t + 1..=nt).any(|u| p.set[t * (nt + 1) + u]));
+                        if explicit_ij {
+                            warnings.push("Not all mixed pair coeffs generated from mixing. Use write_data with 'pair ij' option to store all pair coeffs.");
+                        }
                         s.push_str("\nPair Coeffs # zero\n\n");
                         for t in 1..=nt {
                             s.push_str(&format!("{}\n", t));
@@ -1289,7 +1305,7 @@ pub fn data_text(lmp: &Lammps, pairflag: PairFlag, coeff: bool) -> Result<String
             s.push('\n');
         }
     }
-    Ok(s)
+    Ok((s, warnings))
 }
 
 #[cfg(test)]

@@ -449,7 +449,7 @@ pub fn comm_modify(lmp: &mut Lammps, w: &[String]) -> Result<()> {
 
 pub fn compute(lmp: &mut Lammps, w: &[String]) -> Result<()> {
     let c = crate::modify::compute::create(lmp, w)?;
-    lmp.modify.computes.push(c);
+    lmp.modify.computes.push(crate::modify::Cached::wrap(c));
     Ok(())
 }
 

@@ -124,6 +124,8 @@ pub trait Compute {
     fn extscalar(&self) -> bool {
         false
     }
+    /// Forget cached values (LAMMPS `Modify::init` resets the `invoked_*` steps).
+    fn clear_cache(&self) {}
 }
 
 pub type FixRef = Rc<RefCell<dyn Fix>>;
@@ -166,4 +168,94 @@ pub fn call_hook(
         f(&mut *b, lmp)?;
     }
     Ok(())
+}
+
+/// LAMMPS's per-timestep invocation cache of a compute (`invoked_scalar`, `invoked_vector`,
+/// `invoked_peratom`, `invoked_local`): a compute is evaluated at most once per timestep and
+/// later requests on the same step see that value — even if a command changed the atoms in
+/// between (LAMMPS shows such stale values too, e.g. after `fix adapt ... reset yes`).
+pub struct Cached {
+    inner: Rc<dyn Compute>,
+    scalar: RefCell<Option<(i64, f64)>>,
+    vector: RefCell<Option<(i64, Vec<f64>)>>,
+    peratom: RefCell<Vec<(Option<usize>, i64, Vec<f64>)>>,
+}
+
+impl Cached {
+    pub fn wrap(inner: Rc<dyn Compute>) -> Rc<dyn Compute> {
+        Rc::new(Cached {
+            inner,
+            scalar: RefCell::new(None),
+            vector: RefCell::new(None),
+            peratom: RefCell::new(vec![]),
+        })
+    }
+}
+
+impl Compute for Cached {
+    fn id(&self) -> &str {
+        self.inner.id()
+    }
+    fn style(&self) -> &str {
+        self.inner.style()
+    }
+    fn scalar(&self, lmp: &Lammps) -> Option<Result<f64>> {
+        let ts = lmp.update.ntimestep;
+        if let Some((s, v)) = *self.scalar.borrow() {
+            if s == ts {
+                return Some(Ok(v));
+            }
+        }
+        let r = self.inner.scalar(lmp)?;
+        if let Ok(v) = r {
+            *self.scalar.borrow_mut() = Some((ts, v));
+        }
+        Some(r)
+    }
+    fn vector(&self, lmp: &Lammps) -> Option<Result<Vec<f64>>> {
+        let ts = lmp.update.ntimestep;
+        if let Some((s, v)) = self.vector.borrow().as_ref() {
+            if *s == ts {
+                return Some(Ok(v.clone()));
+            }
+        }
+        let r = self.inner.vector(lmp)?;
+        if let Ok(v) = &r {
+            *self.vector.borrow_mut() = Some((ts, v.clone()));
+        }
+        Some(r)
+    }
+    fn peratom(&self, lmp: &Lammps, col: Option<usize>) -> Option<Result<Vec<f64>>> {
+        let ts = lmp.update.ntimestep;
+        let n = lmp.atom.nlocal();
+        if let Some((_, _, v)) = self
+            .peratom
+            .borrow()
+            .iter()
+            .find(|(c, s, v)| *c == col && *s == ts && v.len() == n)
+        {
+            return Some(Ok(v.clone()));
+        }
+        let r = self.inner.peratom(lmp, col)?;
+        if let Ok(v) = &r {
+            let mut p = self.peratom.borrow_mut();
+            p.retain(|(c, s, _)| *s == ts && *c != col);
+            p.push((col, ts, v.clone()));
+        }
+        Some(r)
+    }
+    fn peratom_cols(&self) -> usize {
+        self.inner.peratom_cols()
+    }
+    fn local(&self, lmp: &Lammps) -> Option<Result<Vec<Vec<f64>>>> {
+        self.inner.local(lmp)
+    }
+    fn extscalar(&self) -> bool {
+        self.inner.extscalar()
+    }
+    fn clear_cache(&self) {
+        *self.scalar.borrow_mut() = None;
+        *self.vector.borrow_mut() = None;
+        self.peratom.borrow_mut().clear();
+    }
 }

@@ -1,5 +1,6 @@
 //! Output scheduling (LAMMPS `Output`): when thermo rows and dump snapshots are written,
 //! and the end-of-run summary (`Finish`).
+pub mod cite;
 pub mod dump;
 pub mod runinfo;
 pub mod thermo;
@@ -19,6 +20,9 @@ pub struct Output {
     /// Wall-clock start of the current run (for the cpu keyword).
     pub run_start: Option<std::time::Instant>,
     pub neighbor_info_printed: bool,
+    /// `-nocite`, and the citation reminders already printed.
+    pub nocite: bool,
+    pub cited: Vec<&'static str>,
     /// The neighbor setup last described by a `Neighbor list info` block.
     pub neigh_signature: Option<runinfo::NeighSignature>,
     /// A full `init` preceded this setup: print the memory line (LAMMPS `Output::setup(1)`).
