@@ -307,3 +307,123 @@ def parse_obs(spec):
         else:
             raise ValueError(f"bad observable option {k!r} in {spec!r}")
     return o
+
+
+# ----------------------------------------------------------------------------------- numpy views
+# (numpy is imported lazily: the readers above work without it)
+
+class DumpArrays:
+    """A dump whose frames all hold the same atoms, as arrays (see read_dump_arrays).
+
+    steps: (nframes,) int; box: (nframes, 3, 2) float (lo, hi per dimension); boundary: list of
+    the `ITEM: BOX BOUNDS` codes per frame (e.g. "pp pp ff"); cols: column names; ids: (natoms,)
+    int; data: (nframes, natoms, ncols) float, rows sorted by id in every frame."""
+
+    def __init__(self, steps, box, boundary, cols, ids, data):
+        self.steps, self.box, self.boundary, self.cols, self.ids, self.data = steps, box, boundary, cols, ids, data
+
+    def col(self, name):
+        """(nframes, natoms) array of one column."""
+        return self.data[:, :, self.cols.index(name)]
+
+    def __len__(self):
+        return len(self.steps)
+
+
+def read_dump_arrays(path):
+    """Fast reader for a (plain or .gz) custom dump with a constant atom set, e.g. the fines of a
+    percolation run. Frames are ordered as written; within a frame rows are sorted by id (if an id
+    column exists). Raises ValueError if the atom set or the columns change between frames.
+    A truncated last frame (a run still writing) is dropped."""
+    import numpy as np
+    with open_text(path) as fh:
+        lines = fh.read().split("\n")
+    n = len(lines)
+    steps, boxes, bounds, blocks = [], [], [], []
+    cols = None
+    i = 0
+    while i < n:
+        line = lines[i]
+        if line.startswith("ITEM: TIMESTEP"):
+            if i + 9 > n:
+                break
+            step = int(lines[i + 1].split()[0])
+            j = i + 2
+            while j < n and not lines[j].startswith("ITEM: NUMBER OF"):
+                j += 1   # ITEM: TIME / UNITS may sit in between
+            if j + 5 >= n:
+                break
+            nat = int(lines[j + 1])
+            hdr = lines[j + 2]
+            bnd = hdr[len("ITEM: BOX BOUNDS"):].strip()
+            box = [[float(x) for x in lines[j + 3 + k].split()[:2]] for k in range(3)]
+            head = lines[j + 6].split()[2:]
+            if cols is None:
+                cols = head
+            elif head != cols:
+                raise ValueError(f"{path}: columns change at step {step}")
+            start = j + 7
+            if start + nat > n or (start + nat == n and nat > 0 and not lines[start + nat - 1].strip()):
+                break
+            rows = lines[start:start + nat]
+            try:
+                arr = np.array(" ".join(rows).split(), dtype=float).reshape(nat, len(cols))
+            except ValueError:
+                break    # truncated frame
+            steps.append(step)
+            boxes.append(box)
+            bounds.append(bnd)
+            blocks.append(arr)
+            i = start + nat
+        else:
+            i += 1
+    if not blocks:
+        return DumpArrays(np.zeros(0, int), np.zeros((0, 3, 2)), [], cols or [], np.zeros(0, int),
+                          np.zeros((0, 0, len(cols or [])), float))
+    nat0 = blocks[0].shape[0]
+    ids = None
+    if "id" in cols:
+        jid = cols.index("id")
+        for k, b in enumerate(blocks):
+            if b.shape[0] != nat0:
+                raise ValueError(f"{path}: atom count changes at step {steps[k]}")
+            order = np.argsort(b[:, jid], kind="stable")
+            blocks[k] = b[order]
+        ids = blocks[0][:, jid].astype(int)
+        for k, b in enumerate(blocks):
+            if not np.array_equal(b[:, jid].astype(int), ids):
+                raise ValueError(f"{path}: atom ids change at step {steps[k]}")
+    return DumpArrays(np.array(steps, dtype=np.int64), np.array(boxes, float), bounds, cols,
+                      ids if ids is not None else np.arange(nat0), np.stack(blocks))
+
+
+def read_data_atoms(path):
+    """Atoms of a LAMMPS data file written by write_data for atom_style sphere
+    (`id type diameter density x y z [ix iy iz]`). Returns dict with box (3x2 list), ids, types,
+    diameter, density, x (N x 3), image (N x 3) as numpy arrays."""
+    import numpy as np
+    lines = Path(path).read_text().splitlines()
+    box = [[0.0, 0.0] for _ in range(3)]
+    natoms = None
+    i = 0
+    rows = []
+    while i < len(lines):
+        s = lines[i].split("#")[0].split()
+        if len(s) == 2 and s[1] == "atoms":
+            natoms = int(s[0])
+        for k, name in enumerate(("xlo", "ylo", "zlo")):
+            if len(s) == 4 and s[2] == name:
+                box[k] = [float(s[0]), float(s[1])]
+        if lines[i].startswith("Atoms"):
+            i += 1
+            while i < len(lines) and not lines[i].strip():
+                i += 1
+            while i < len(lines) and lines[i].strip() and len(rows) < (natoms or 10**12):
+                rows.append([float(x) for x in lines[i].split("#")[0].split()])
+                i += 1
+            break
+        i += 1
+    a = np.array(rows, float)
+    img = a[:, 7:10].astype(int) if a.shape[1] >= 10 else np.zeros((len(a), 3), int)
+    return {"box": box, "ids": a[:, 0].astype(int), "types": a[:, 1].astype(int),
+            "diameter": a[:, 2], "density": a[:, 3], "x": a[:, 4:7], "image": img}

@@ -1,0 +1,382 @@
+"""Sweep runner of the percolation study.
+
+    python tools/sweep.py PRESET [--engine lammps|lmp-rs|both] [--jobs N] [--out DIR]
+                                 [--list] [--analyze-only] [--timeout S] [--no-figures]
+
+Runs every job of a preset (inputs/in.percolate or inputs/in.excited with -var overrides) in
+its own folder OUT/ENGINE/TAG (default OUT = scratch/sweeps/PRESET), `--jobs` at a time, with a
+progress line per finished job (done/total, wall time, elapsed, ETA). A job that finished writes
+OUT/ENGINE/TAG/done.json (return code 0, wall time, the variables); a later call skips jobs whose
+done.json matches (same input and variables), so an interrupted sweep resumes where it stopped;
+failed jobs write failed.json and are retried. Afterwards each run is analysed
+(tools/percolation.py; cached in analysis.json), and the sweep writes OUT/results_ENGINE.csv,
+with `--engine both` OUT/side_by_side.csv and .md (LAMMPS vs lmp-rs values with errors and the
+wall time of each program), and the figures in OUT/figures/.
+
+Beds: a preset names the shipped bed (inputs/data/bed_small.data) or in.bed variables; a
+generated bed is made once in OUT/bed/ by LAMMPS (lmp-rs when LAMMPS is missing), and both engines
+read the same file.
+
+Presets: `python tools/sweep.py --list`.
+"""
+import argparse
+import concurrent.futures as cf
+import csv
+import json
+import math
+import os
+import sys
+import threading
+import time
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+import lmp_harness as H  # noqa: E402
+import percolation as PA  # noqa: E402
+
+REPO = H.REPO
+INPUTS = REPO / "inputs"
+SHIPPED_BED = INPUTS / "data" / "bed_small.data"
+
+
+def grid(input_name, common, axes, tss, R_key="R"):
+    """Cartesian product of axes (list of (name, values)) -> list of job dicts."""
+    jobs = [dict()]
+    for name, values in axes:
+        jobs = [dict(j, **{name: v}) for j in jobs for v in values]
+    out = []
+    for j in jobs:
+        v = dict(common)
+        v.update(j)
+        tag = "_".join(f"{k}{j[k]}" for k, _ in axes)
+        out.append({"tag": tag, "input": input_name, "vars": v, "tss": tss})
+    return out
+
+
+PRESETS = {
+    "smoke": {
+        "doc": "2 tiny static runs (50 fines, 0.15 s) for tests: well under a minute",
+        "bed": "shipped",
+        "jobs": grid("in.percolate", {"nfine": 50, "tend": 0.15, "tdump": 0.002, "tthermo": 0.002},
+                     [("R", [10]), ("en", [0.5]), ("mu", [0, 0.3])], tss=0.1),
+    },
+    "reduced": {
+        "doc": "R = 10, e_n in {0.3,0.5,0.7,0.9}, mu in {0,0.3}; 400 fines, 0.6 s, shipped 5D bed",
+        "bed": "shipped",
+        "jobs": grid("in.percolate", {"nfine": 400, "tend": 0.6, "tdump": 0.004, "tthermo": 0.005},
+                     [("R", [10]), ("en", [0.3, 0.5, 0.7, 0.9]), ("mu", [0, 0.3])], tss=0.2),
+    },
+    "rscan": {
+        "doc": "R in {7,8,10,15,20}, e_n in {0.3,0.5,0.7,0.9}, mu = 0.3; 300 fines, 0.5 s (R collapse, trapping)",
+        "bed": "shipped",
+        "jobs": grid("in.percolate", {"nfine": 300, "tend": 0.5, "tdump": 0.004, "tthermo": 0.005},
+                     [("R", [7, 8, 10, 15, 20]), ("en", [0.3, 0.5, 0.7, 0.9]), ("mu", [0.3])], tss=0.2),
+    },
+    "excited": {
+        "doc": "Langevin-excited bed: R = 10, e_n in {0.5,0.9}, mu = 0, vexc in {0.5,1,2,4,9} m/s; 200 fines, 0.4 s",
+        "bed": "shipped",
+        "jobs": grid("in.excited", {"nfine": 200, "tend": 0.4, "tdump": 0.004, "tthermo": 0.005},
+                     [("R", [10]), ("en", [0.5, 0.9]), ("mu", [0]), ("vexc", [0.5, 1, 2, 4, 9])], tss=0.15),
+    },
+    "paper": {
+        "doc": "paper scale (NOT feasible on 2 cores): 20D bed (9167 spheres), 10^4 fines, 5 s, dt 2e-7, "
+               "R in {7,8,9,10,15,20,30,40,50}, e_n 0.1..0.99, mu in {0,0.1,0.3}",
+        "bed": {"LD": 20, "dt": 2e-7, "tanneal": 2.0, "tgrow": 0.5},
+        "jobs": grid("in.percolate", {"nfine": 10000, "tend": 5.0, "tdump": 0.01, "tthermo": 0.01, "dt": 2e-7},
+                     [("R", [7, 8, 9, 10, 15, 20, 30, 40, 50]),
+                      ("en", [0.1, 0.3, 0.5, 0.7, 0.8, 0.9, 0.95, 0.99]), ("mu", [0, 0.1, 0.3])], tss=1.0),
+    },
+}
+
+
+# ----------------------------------------------------------------------------------- running
+
+def engines_for(arg):
+    return ["lammps", "lmp-rs"] if arg == "both" else [arg]
+
+
+def engine_available(engine):
+    if engine == "lmp-rs":
+        return H.find_lmp_rs() is not None
+    return True
+
+
+def make_bed(preset, out, log=print):
+    """Path of the bed data file for a preset (made once in OUT/bed when generated)."""
+    spec = PRESETS[preset]["bed"]
+    if spec == "shipped":
+        return SHIPPED_BED
+    bdir = Path(out) / "bed"
+    data = bdir / "bed.data"
+    done = bdir / "done.json"
+    want = {"vars": {k: str(v) for k, v in spec.items()}}
+    if data.exists() and done.exists() and json.loads(done.read_text()).get("vars") == want["vars"]:
+        return data
+    bdir.mkdir(parents=True, exist_ok=True)
+    engine = "lammps"
+    variables = dict(spec, out="bed.data")
+    log(f"making the bed with {engine}: in.bed {variables}")
+    r = H.run_program(engine, INPUTS / "in.bed", bdir, variables, timeout=24 * 3600)
+    if not r.ok or not data.exists():
+        raise RuntimeError(f"in.bed failed ({r.rc}):\n{r.error_tail()}")
+    done.write_text(json.dumps(dict(want, wall=r.wall, engine=engine)))
+    return data
+
+
+def job_vars(job, bed):
+    v = {k: str(x) for k, x in job["vars"].items()}
+    v["bed"] = str(Path(bed).resolve())
+    return v
+
+
+def is_done(rundir, job, variables):
+    f = Path(rundir) / "done.json"
+    if not f.exists():
+        return False
+    try:
+        d = json.loads(f.read_text())
+    except ValueError:
+        return False
+    return d.get("rc") == 0 and d.get("vars") == variables and d.get("input") == job["input"]
+
+
+def run_job(engine, job, rundir, variables, timeout):
+    rundir = Path(rundir)
+    rundir.mkdir(parents=True, exist_ok=True)
+    for f in ("done.json", "failed.json", "analysis.json"):
+        (rundir / f).unlink(missing_ok=True)
+    r = H.run_program(engine, INPUTS / job["input"], rundir, variables, timeout=timeout)
+    rec = {"engine": engine, "input": job["input"], "vars": variables, "rc": r.rc, "wall": r.wall,
+           "argv": r.argv, "finished": time.strftime("%Y-%m-%d %H:%M:%S")}
+    if r.ok:
+        (rundir / "done.json").write_text(json.dumps(rec, indent=1))
+    else:
+        rec["error"] = r.error_tail()
+        (rundir / "failed.json").write_text(json.dumps(rec, indent=1))
+    return rec
+
+
+def fmt_t(s):
+    s = int(round(s))
+    return f"{s // 3600}:{s % 3600 // 60:02d}:{s % 60:02d}" if s >= 3600 else f"{s // 60}:{s % 60:02d}"
+
+
+def run_sweep(preset, engine_arg, out, jobs=1, timeout=6 * 3600, log=print):
+    """Run (or resume) every job; returns {(engine, tag): record or None}."""
+    P = PRESETS[preset]
+    bed = make_bed(preset, out, log)
+    todo, status = [], {}
+    for engine in engines_for(engine_arg):
+        if not engine_available(engine):
+            log(f"{engine}: not available (build target/release/lmp-rs or set LMP_RS): its column stays a placeholder")
+            continue
+        for job in P["jobs"]:
+            rundir = Path(out) / engine / job["tag"]
+            variables = job_vars(job, bed)
+            if is_done(rundir, job, variables):
+                status[(engine, job["tag"])] = json.loads((rundir / "done.json").read_text())
+            else:
+                todo.append((engine, job, rundir, variables))
+    total = len(todo) + len(status)
+    ndone = len(status)
+    if status:
+        log(f"resuming: {ndone} of {total} jobs already done")
+    if not todo:
+        return status
+    t0 = time.time()
+    lock = threading.Lock()
+    walls = []
+    with cf.ThreadPoolExecutor(max_workers=max(1, jobs)) as ex:
+        futs = {ex.submit(run_job, e, j, d, v, timeout): (e, j) for e, j, d, v in todo}
+        log(f"running {len(todo)} jobs, {jobs} at a time ...")
+        for fu in cf.as_completed(futs):
+            e, j = futs[fu]
+            rec = fu.result()
+            with lock:
+                ndone += 1
+                walls.append(rec["wall"])
+                status[(e, j["tag"])] = rec if rec["rc"] == 0 else None
+                el = time.time() - t0
+                left = total - ndone
+                eta = el / (ndone - (total - len(todo))) * left if ndone > total - len(todo) else 0
+                verdict = "done" if rec["rc"] == 0 else f"FAILED rc={rec['rc']}"
+                log(f"[{ndone:3d}/{total} {100 * ndone // total:3d}%] {e:7s} {j['tag']:28s} {verdict} "
+                    f"in {rec['wall']:7.1f} s   elapsed {fmt_t(el)}  ETA {fmt_t(eta)}")
+                if rec["rc"] != 0:
+                    log("      " + rec.get("error", "").replace("\n", "\n      "))
+    return status
+
+
+# ----------------------------------------------------------------------------------- analysis
+
+FIELDS = ["preset", "engine", "tag", "input", "R", "en", "mu", "vexc", "nfine", "tend", "dt", "wall_s",
+          "t_entry", "tss", "nwin", "vp", "vp_err", "vp_s1", "vp_err_s1", "vp_s2", "vp_err_s2",
+          "vrms", "vrms_err", "vrms_s1", "vrms_err_s1", "vrms_s2", "vrms_err_s2", "vrms_z", "vp_disp",
+          "vrms_bed", "n_trapped", "frac_trapped", "alpha", "alpha_err", "alpha_D", "alpha_fit",
+          "staircase_vp_s2", "drude_vrms_s2", "rundir"]
+
+
+def analyze_job(rundir, job, refresh=False):
+    rundir = Path(rundir)
+    cache = rundir / "analysis.json"
+    dump = rundir / job["vars"].get("dump", "dump.fines")
+    if cache.exists() and not refresh and dump.exists() and cache.stat().st_mtime >= dump.stat().st_mtime:
+        return json.loads(cache.read_text())
+    v = job["vars"]
+    res = PA.analyze_run(rundir, R=float(v.get("R", 10)), D=float(v.get("D", PA.D_BED)), tss=job["tss"])
+    cache.write_text(json.dumps(res, default=float))
+    return res
+
+
+def result_rows(preset, out, engines, status, log=print):
+    rows = []
+    for engine in engines:
+        for job in PRESETS[preset]["jobs"]:
+            rec = status.get((engine, job["tag"]))
+            rundir = Path(out) / engine / job["tag"]
+            if not rec:
+                continue
+            try:
+                a = analyze_job(rundir, job)
+            except Exception as ex:  # a broken run must not stop the table
+                log(f"analysis of {rundir} failed: {ex}")
+                continue
+            v = job["vars"]
+            en = float(v.get("en", 0.5))
+            row = {"preset": preset, "engine": engine, "tag": job["tag"], "input": job["input"],
+                   "R": float(v.get("R", 10)), "en": en, "mu": float(v.get("mu", 0.3 if job["input"] == "in.percolate" else 0)),
+                   "vexc": float(v["vexc"]) if "vexc" in v else 0.0, "nfine": int(v.get("nfine", 0)),
+                   "tend": float(v.get("tend", 0)), "dt": a.get("dt"), "wall_s": rec["wall"],
+                   "staircase_vp_s2": float(PA.staircase_vp(en)), "drude_vrms_s2": float(PA.drude_vrms(en))}
+            for k in FIELDS:
+                if k not in row:
+                    row[k] = a.get(k, math.nan)
+            row["rundir"] = str(rundir)
+            rows.append(row)
+    return rows
+
+
+def write_csv(rows, path, fields=FIELDS):
+    with open(path, "w", newline="") as fh:
+        w = csv.DictWriter(fh, fieldnames=fields, extrasaction="ignore")
+        w.writeheader()
+        for r in rows:
+            w.writerow({k: (f"{r[k]:.6g}" if isinstance(r.get(k), float) else r.get(k)) for k in fields})
+
+
+def pm(v, e, nd=4):
+    if v is None or not isinstance(v, (int, float)) or not math.isfinite(v):
+        return "—"
+    return f"{v:.{nd}f} ± {e:.{nd}f}" if e is not None and math.isfinite(e) else f"{v:.{nd}f}"
+
+
+def side_by_side(preset, rows, out):
+    """CSV + markdown table: LAMMPS vs lmp-rs per tag (placeholders where a side is missing)."""
+    by = {}
+    for r in rows:
+        by.setdefault(r["tag"], {})[r["engine"]] = r
+    fields = ["tag", "R", "en", "mu", "vexc",
+              "vp_s1_lammps", "vp_err_s1_lammps", "vp_s1_lmprs", "vp_err_s1_lmprs", "vp_nsigma",
+              "vrms_s1_lammps", "vrms_err_s1_lammps", "vrms_s1_lmprs", "vrms_err_s1_lmprs", "vrms_nsigma",
+              "wall_lammps", "wall_lmprs", "speedup"]
+    tab = []
+    md = ["| run | v_p/√(gD) LAMMPS | v_p/√(gD) lmp-rs | Δ/σ | v_rms/√(gD) LAMMPS | v_rms/√(gD) lmp-rs | Δ/σ | wall LAMMPS s | wall lmp-rs s | speed-up |",
+          "|---|---|---|---|---|---|---|---|---|---|"]
+    for job in PRESETS[preset]["jobs"]:
+        t = job["tag"]
+        L = by.get(t, {}).get("lammps")
+        Rr = by.get(t, {}).get("lmp-rs")
+        base = L or Rr
+        if base is None:
+            continue
+        row = {"tag": t, "R": base["R"], "en": base["en"], "mu": base["mu"], "vexc": base["vexc"]}
+        cells = []
+        for q in ("vp", "vrms"):
+            for side, r in (("lammps", L), ("lmprs", Rr)):
+                row[f"{q}_s1_{side}"] = r[f"{q}_s1"] if r else math.nan
+                row[f"{q}_err_s1_{side}"] = r[f"{q}_err_s1"] if r else math.nan
+            if L and Rr:
+                s = math.hypot(L[f"{q}_err_s1"], Rr[f"{q}_err_s1"])
+                row[f"{q}_nsigma"] = (Rr[f"{q}_s1"] - L[f"{q}_s1"]) / s if s > 0 else math.nan
+            else:
+                row[f"{q}_nsigma"] = math.nan
+            cells += [pm(row[f"{q}_s1_lammps"], row[f"{q}_err_s1_lammps"]),
+                      pm(row[f"{q}_s1_lmprs"], row[f"{q}_err_s1_lmprs"]) if Rr else "*(pending)*",
+                      f"{row[f'{q}_nsigma']:+.1f}" if math.isfinite(row[f"{q}_nsigma"]) else "—"]
+        row["wall_lammps"] = L["wall_s"] if L else math.nan
+        row["wall_lmprs"] = Rr["wall_s"] if Rr else math.nan
+        row["speedup"] = row["wall_lammps"] / row["wall_lmprs"] if L and Rr else math.nan
+        tab.append(row)
+        md.append(f"| {t} | {cells[0]} | {cells[1]} | {cells[2]} | {cells[3]} | {cells[4]} | {cells[5]} | "
+                  f"{row['wall_lammps']:.1f} | " + (f"{row['wall_lmprs']:.1f} | {row['speedup']:.2f} |" if Rr else "*(pending)* | — |"))
+    write_csv(tab, Path(out) / "side_by_side.csv", fields)
+    (Path(out) / "side_by_side.md").write_text("\n".join(md) + "\n")
+    return "\n".join(md)
+
+
+def summary_table(rows):
+    md = ["| engine | run | v_p (m/s) | v_p/√(gD) | v_p/√(gD(1−Rp/R)) | staircase | v_rms (m/s) | v_rms/√(gD) | v_rms/√(gD(1−Rp/R)) | Drude | trapped | α/D | wall s |",
+          "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        ad = r["alpha_D"]
+        md.append(f"| {r['engine']} | {r['tag']} | {pm(r['vp'], r['vp_err'])} | {pm(r['vp_s1'], r['vp_err_s1'], 3)} | "
+                  f"{pm(r['vp_s2'], r['vp_err_s2'], 3)} | {r['staircase_vp_s2']:.3f} | {pm(r['vrms'], r['vrms_err'])} | "
+                  f"{pm(r['vrms_s1'], r['vrms_err_s1'], 3)} | {pm(r['vrms_s2'], r['vrms_err_s2'], 3)} | {r['drude_vrms_s2']:.3f} | "
+                  f"{r['n_trapped']}/{r['nfine']} | {ad:.0f} | {r['wall_s']:.1f} |".replace("| inf |", "| ∞ |"))
+    return "\n".join(md)
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description="percolation study sweep runner",
+                                 formatter_class=argparse.RawDescriptionHelpFormatter, epilog=__doc__)
+    ap.add_argument("preset", nargs="?")
+    ap.add_argument("--engine", default="lammps", choices=["lammps", "lmp-rs", "both"])
+    ap.add_argument("--jobs", type=int, default=1)
+    ap.add_argument("--out", default=None, help="output folder (default scratch/sweeps/PRESET)")
+    ap.add_argument("--list", action="store_true", help="list the presets")
+    ap.add_argument("--analyze-only", action="store_true", help="do not run, analyse what is done")
+    ap.add_argument("--timeout", type=float, default=6 * 3600, help="per-run limit [s]")
+    ap.add_argument("--no-figures", action="store_true")
+    a = ap.parse_args(argv)
+    if a.list or not a.preset:
+        for k, p in PRESETS.items():
+            print(f"{k:9s} {len(p['jobs']):4d} jobs  {p['doc']}")
+        return 0
+    if a.preset not in PRESETS:
+        print(f"unknown preset {a.preset}; try --list", file=sys.stderr)
+        return 2
+    out = Path(a.out) if a.out else REPO / "scratch" / "sweeps" / a.preset
+    out.mkdir(parents=True, exist_ok=True)
+    engines = engines_for(a.engine)
+
+    def log(msg):
+        print(msg, flush=True)
+
+    if a.analyze_only:
+        status = {}
+        for e in engines:
+            for job in PRESETS[a.preset]["jobs"]:
+                f = out / e / job["tag"] / "done.json"
+                if f.exists():
+                    status[(e, job["tag"])] = json.loads(f.read_text())
+    else:
+        status = run_sweep(a.preset, a.engine, out, a.jobs, a.timeout, log)
+    rows = result_rows(a.preset, out, engines, status, log)
+    for e in engines:
+        er = [r for r in rows if r["engine"] == e]
+        if er:
+            write_csv(er, out / f"results_{e}.csv")
+            log(f"wrote {out / f'results_{e}.csv'} ({len(er)} runs)")
+    log(summary_table(rows))
+    if a.engine == "both":
+        log(side_by_side(a.preset, rows, out))
+    if not a.no_figures and rows:
+        import study_figures
+        figs = study_figures.sweep_figures(rows, out / "figures", bed=make_bed(a.preset, out, log))
+        log("figures: " + ", ".join(str(f) for f in figs))
+    failed = [k for k, v in status.items() if v is None]
+    return 1 if failed else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
