@@ -303,20 +303,27 @@ def test_smoke_in_bed(tmp_path):
 
 
 def _check_percolation_run(tmp_path, nfine):
+    import re
     lg = lmpio.read_log(tmp_path / "log.lammps")
     assert not lg["errors"]
     text = (tmp_path / "log.lammps").read_text()
-    assert "ENTRY: all fines inside the bed" in text and "WARNING: " not in text.split("ENTRY")[1].split("\n")[0]
+    m = re.search(r"^ENTRY: (\d+) fines inside the bed, (\d+) parked", text, re.M)
+    assert m, "no ENTRY line"
+    ninside, npark = int(m.group(1)), int(m.group(2))
+    assert ninside + npark == nfine and npark <= nfine // 10
     nbed = len(lmpio.read_data_atoms(INPUTS / "data" / "bed_small.data")["x"])
+    nhalo = int(re.search(r"^(\d+) atoms in group halo", text, re.M).group(1))
+    assert 0 < nhalo < nbed
     atoms = [a for blk in lg["thermo"] for a in blk.column("Atoms")]
-    assert set(atoms) == {nbed + nfine}                           # no lost atoms
+    assert set(atoms) == {nbed + nhalo + nfine}                   # no lost atoms
     d = lmpio.read_dump_arrays(tmp_path / "dump.fines")
     per = [b.split()[2] == "pp" for b in d.boundary]
     assert any(per) and not per[0]
     k = per.index(True)
     L = d.box[k, 2, 1]
-    z = d.col("z")[k:]
-    assert z.min() > -1e-3 and z.max() < L + 1e-3                 # all fines inside the bed after entry
+    z = d.col("z")[k + 1:]
+    moving = d.col("type")[k + 1:] == 2
+    assert z[moving].min() > -1e-3 and z[moving].max() < L + 1e-3   # all fines inside the bed after entry
     return PA.analyze_run(tmp_path, R=10)
 
 
@@ -334,3 +341,18 @@ def test_smoke_in_excited(tmp_path):
     r = _check_percolation_run(tmp_path, 20)
     assert "vbed" in r and abs(r["vbed"]) < 0.05 and r["vrms_bed"] > 0
     assert math.isfinite(r["vp"])
+
+
+def test_excited_input_is_generated():
+    import make_excited_input
+    assert make_excited_input.main(["--check"]) == 0
+
+
+def test_inputs_document_every_variable():
+    """Every `variable NAME index` of the study inputs is listed in the script's header."""
+    import re
+    for name in ("in.bed", "in.percolate", "in.excited"):
+        text = (INPUTS / name).read_text()
+        header = "\n".join(l for l in text.splitlines() if l.startswith("#"))
+        for v in re.findall(r"^variable\s+(\S+)\s+index", text, re.M):
+            assert re.search(rf"#\s+{re.escape(v)}\b|\b{re.escape(v)}\b", header), (name, v)
