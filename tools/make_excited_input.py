@@ -53,6 +53,7 @@ HEADER = """# in.excited -- fines percolating under gravity through a Langevin-e
 #   tentry   give up waiting for entry after [s]      1.0     / 1.0 (a WARNING is printed)
 #   gap      release height above the bed top [m]     0.001   / 0.001
 #   hrel     thickness of the release slab [m]        0.001   / 0.001
+#   hbotL    depth of the halo below z = 0 [periods]  1.0     / 1.0
 #   skinR    neighbor skin in fine diameters          0.5     / 0.5
 #   seed     create_atoms seed of the fines           4242
 #   dump     dump file of the fines                   dump.fines (id type x y z xu yu zu vx vy vz)

@@ -9,9 +9,9 @@ Definitions (also in tools/README.md, section "Percolation study"):
 * trapped: a fine is trapped from frame k* on if all its positions from k* to the end of the
   run fit in a box of diagonal <= delta (default 0.5 fine diameters) and the run continues for at
   least t_min (default 0.05 s) after k*; before k* it is untrapped. Its trapping depth is dz(k*).
-* steady window: frames with tss <= t <= t_end - t_min (default tss = 1 s) and after entry (the
-  last t_min is left out: there a fine that has just stopped cannot yet be told from a trapped
-  one). For runs shorter than 2*tss, tss is replaced by t_entry + frac*(t_end - t_entry)
+* steady window: frames with max(tss, t_entry + t_relax) <= t <= t_end - t_min (default tss =
+  1 s, t_relax = 0.05 s; the last t_min is left out: there a fine that has just stopped cannot
+  yet be told from a trapped one). For runs shorter than 2*tss, tss is replaced by t_entry + frac*(t_end - t_entry)
   (frac 0.3 by default), and a note says so.
 * v_p: mean downward z-velocity of the untrapped fines, -<vz>, averaged over the untrapped fines
   of each frame (ensemble) and then over the frames of the steady window (time). Error: block
@@ -203,7 +203,7 @@ def thermo_series(log, col):
 
 
 def analyze_arrays(d, dt, R=10.0, D=D_BED, g=G, Rp=RP, tss=1.0, frac=0.3, delta_d=0.5, t_min=0.05,
-                   nblocks=10, vbed=0.0, min_frames=10):
+                   nblocks=10, vbed=0.0, min_frames=10, t_relax=0.05):
     """Analyse a DumpArrays of the fines. vbed: bed centre-of-mass z-velocity to subtract."""
     res = {"R": R, "D": D, "g": g, "Rp": Rp, "notes": []}
     times = d.steps * dt
@@ -227,7 +227,7 @@ def analyze_arrays(d, dt, R=10.0, D=D_BED, g=G, Rp=RP, tss=1.0, frac=0.3, delta_
         t_ss = res["t_entry"] + frac * (res["t_end"] - res["t_entry"])
         res["notes"].append(f"short run (t_end {res['t_end']:.3g} s < 2 tss): steady window from "
                             f"t = {t_ss:.3g} s (entry + {frac} of the rest)")
-    t_ss = max(t_ss, res["t_entry"])
+    t_ss = max(t_ss, res["t_entry"] + t_relax)
     res["tss"] = float(t_ss)
     pos = np.stack([d.col("xu"), d.col("yu"), d.col("zu")], axis=2)
     vel = np.stack([d.col("vx"), d.col("vy"), d.col("vz")], axis=2)

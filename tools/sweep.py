@@ -39,7 +39,7 @@ INPUTS = REPO / "inputs"
 SHIPPED_BED = INPUTS / "data" / "bed_small.data"
 
 
-def grid(input_name, common, axes, tss, R_key="R"):
+def grid(input_name, common, axes, tss, relax=0.05):
     """Cartesian product of axes (list of (name, values)) -> list of job dicts."""
     jobs = [dict()]
     for name, values in axes:
@@ -49,34 +49,35 @@ def grid(input_name, common, axes, tss, R_key="R"):
         v = dict(common)
         v.update(j)
         tag = "_".join(f"{k}{j[k]}" for k, _ in axes)
-        out.append({"tag": tag, "input": input_name, "vars": v, "tss": tss})
+        out.append({"tag": tag, "input": input_name, "vars": v, "tss": tss, "relax": relax})
     return out
 
 
 PRESETS = {
     "smoke": {
-        "doc": "2 tiny static runs (50 fines, 0.15 s) for tests: well under a minute",
+        "doc": "2 tiny static runs (50 fines, 0.3 s) for tests: about a minute",
         "bed": "shipped",
-        "jobs": grid("in.percolate", {"nfine": 50, "tend": 0.15, "tdump": 0.002, "tthermo": 0.002},
-                     [("R", [10]), ("en", [0.5]), ("mu", [0, 0.3])], tss=0.1),
+        "jobs": grid("in.percolate", {"nfine": 50, "tend": 0.3, "tdump": 0.004, "tthermo": 0.004},
+                     [("R", [10]), ("en", [0.5]), ("mu", [0, 0.3])], tss=0.15),
     },
     "reduced": {
-        "doc": "R = 10, e_n in {0.3,0.5,0.7,0.9}, mu in {0,0.3}; 400 fines, 0.6 s, shipped 5D bed",
+        "doc": "R = 10, e_n in {0.3,0.5,0.7,0.9}, mu in {0,0.3}; 400 fines, 0.8 s, shipped 5D bed",
         "bed": "shipped",
-        "jobs": grid("in.percolate", {"nfine": 400, "tend": 0.6, "tdump": 0.004, "tthermo": 0.005},
-                     [("R", [10]), ("en", [0.3, 0.5, 0.7, 0.9]), ("mu", [0, 0.3])], tss=0.2),
+        "jobs": grid("in.percolate", {"nfine": 400, "tend": 0.8, "tdump": 0.004, "tthermo": 0.005},
+                     [("R", [10]), ("en", [0.3, 0.5, 0.7, 0.9]), ("mu", [0, 0.3])], tss=0.25),
     },
     "rscan": {
-        "doc": "R in {7,8,10,15,20}, e_n in {0.3,0.5,0.7,0.9}, mu = 0.3; 300 fines, 0.5 s (R collapse, trapping)",
+        "doc": "R in {7,8,10,15,20}, e_n in {0.3,0.5,0.7,0.9}, mu = 0.3; 300 fines, 0.6 s (R collapse, trapping)",
         "bed": "shipped",
-        "jobs": grid("in.percolate", {"nfine": 300, "tend": 0.5, "tdump": 0.004, "tthermo": 0.005},
-                     [("R", [7, 8, 10, 15, 20]), ("en", [0.3, 0.5, 0.7, 0.9]), ("mu", [0.3])], tss=0.2),
+        "jobs": grid("in.percolate", {"nfine": 300, "tend": 0.6, "tdump": 0.004, "tthermo": 0.005},
+                     [("R", [7, 8, 10, 15, 20]), ("en", [0.3, 0.5, 0.7, 0.9]), ("mu", [0.3])], tss=0.25),
     },
     "excited": {
-        "doc": "Langevin-excited bed: R = 10, e_n in {0.5,0.9}, mu = 0, vexc in {0.5,1,2,4,9} m/s; 200 fines, 0.4 s",
+        "doc": "Langevin-excited bed: R = 10, e_n in {0.5,0.9}, mu = 0, vexc in {0.5,1,2,4,9} m/s; 200 fines, 0.6 s",
         "bed": "shipped",
-        "jobs": grid("in.excited", {"nfine": 200, "tend": 0.4, "tdump": 0.004, "tthermo": 0.005},
-                     [("R", [10]), ("en", [0.5, 0.9]), ("mu", [0]), ("vexc", [0.5, 1, 2, 4, 9])], tss=0.15),
+        "jobs": grid("in.excited", {"nfine": 200, "tend": 0.6, "tdump": 0.004, "tthermo": 0.005},
+                     [("R", [10]), ("en", [0.5, 0.9]), ("mu", [0]), ("vexc", [0.5, 1, 2, 4, 9])], tss=0.25,
+                     relax=0.1),
     },
     "paper": {
         "doc": "paper scale (NOT feasible on 2 cores): 20D bed (9167 spheres), 10^4 fines, 5 s, dt 2e-7, "
@@ -223,7 +224,8 @@ def analyze_job(rundir, job, refresh=False):
     if cache.exists() and not refresh and dump.exists() and cache.stat().st_mtime >= dump.stat().st_mtime:
         return json.loads(cache.read_text())
     v = job["vars"]
-    res = PA.analyze_run(rundir, R=float(v.get("R", 10)), D=float(v.get("D", PA.D_BED)), tss=job["tss"])
+    res = PA.analyze_run(rundir, R=float(v.get("R", 10)), D=float(v.get("D", PA.D_BED)), tss=job["tss"],
+                         t_relax=job.get("relax", 0.05))
     cache.write_text(json.dumps(res, default=float))
     return res
 

@@ -313,7 +313,7 @@ def _check_percolation_run(tmp_path, nfine):
     assert ninside + npark == nfine and npark <= nfine // 10
     nbed = len(lmpio.read_data_atoms(INPUTS / "data" / "bed_small.data")["x"])
     nhalo = int(re.search(r"^(\d+) atoms in group halo", text, re.M).group(1))
-    assert 0 < nhalo < nbed
+    assert nbed <= nhalo < 2 * nbed                              # full lower halo + a few on top
     atoms = [a for blk in lg["thermo"] for a in blk.column("Atoms")]
     assert set(atoms) == {nbed + nhalo + nfine}                   # no lost atoms
     d = lmpio.read_dump_arrays(tmp_path / "dump.fines")
@@ -329,7 +329,7 @@ def _check_percolation_run(tmp_path, nfine):
 
 def test_smoke_in_percolate(tmp_path):
     _lammps(INPUTS / "in.percolate", tmp_path,
-            {"bed": INPUTS / "data" / "bed_small.data", "nfine": 20, "tend": 0.12, "tdump": 0.002})
+            {"bed": INPUTS / "data" / "bed_small.data", "nfine": 20, "tend": 0.25, "tdump": 0.004})
     r = _check_percolation_run(tmp_path, 20)
     assert r["vp"] > 0 and r["vp_disp"] > 0
     assert 0.05 < r["vp_s1"] < 2.0 and r["vrms"] > 0
@@ -337,7 +337,7 @@ def test_smoke_in_percolate(tmp_path):
 
 def test_smoke_in_excited(tmp_path):
     _lammps(INPUTS / "in.excited", tmp_path,
-            {"bed": INPUTS / "data" / "bed_small.data", "nfine": 20, "tend": 0.1, "tdump": 0.002})
+            {"bed": INPUTS / "data" / "bed_small.data", "nfine": 20, "tend": 0.25, "tdump": 0.004})
     r = _check_percolation_run(tmp_path, 20)
     assert "vbed" in r and abs(r["vbed"]) < 0.05 and r["vrms_bed"] > 0
     assert math.isfinite(r["vp"])
