@@ -23,7 +23,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 import study_figures  # noqa: E402
 
 REPO = Path(__file__).resolve().parent.parent
-PRESETS = ("reduced", "rscan", "excited")
+PRESETS = ("reduced", "rscan", "excited", "dtcheck")
 
 
 def read(path):

@@ -79,6 +79,12 @@ PRESETS = {
                      [("R", [10]), ("en", [0.5, 0.9]), ("mu", [0]), ("vexc", [0.5, 1, 2, 4, 9])], tss=0.25,
                      relax=0.1),
     },
+    "dtcheck": {
+        "doc": "time-step check: the reduced preset's R = 10, e_n = 0.5, mu = 0.3 run at dt = 2e-7 and 5e-7 (auto: 1e-6)",
+        "bed": "shipped",
+        "jobs": grid("in.percolate", {"nfine": 400, "tend": 0.8, "tdump": 0.004, "tthermo": 0.005},
+                     [("R", [10]), ("en", [0.5]), ("mu", [0.3]), ("dt", [2e-7, 5e-7])], tss=0.25),
+    },
     "paper": {
         "doc": "paper scale (NOT feasible on 2 cores): 20D bed (9167 spheres), 10^4 fines, 5 s, dt 2e-7, "
                "R in {7,8,9,10,15,20,30,40,50}, e_n 0.1..0.99, mu in {0,0.1,0.3}",
