@@ -72,6 +72,8 @@ def _label(k, group):
             parts.append(str(v))
         elif g == "vexc":
             parts.append(f"v_exc={v:g}")
+        elif g == "preset":
+            parts.append(str(v))
     return ", ".join(parts)
 
 
@@ -84,7 +86,7 @@ def fig_vs_en(rows, png):
     if not rows:
         return None
     fig, ax = plt.subplots(1, 2, figsize=(10, 4.2))
-    grp = ("engine", "R", "mu")
+    grp = ("engine", "preset", "R", "mu")
     for k, rs in sorted(_series(rows, None, grp).items()):
         en = [r["en"] for r in rs]
         for a, q in zip(ax, ("vp", "vrms")):
@@ -109,7 +111,7 @@ def fig_collapse(rows, png, Rp=PA.RP):
         return None
     e = np.linspace(0.05, 0.99, 200)
     fig, ax = plt.subplots(1, 2, figsize=(10, 4.2))
-    grp = ("engine", "R", "mu")
+    grp = ("engine", "preset", "R", "mu")
     for k, rs in sorted(_series(rows, None, grp).items()):
         en = np.array([r["en"] for r in rs])
         R = np.array([r["R"] for r in rs])
@@ -143,25 +145,30 @@ def fig_alpha(rows, png):
     if not rows:
         return None
     fig, ax = plt.subplots(figsize=(5.5, 4.2))
-    grp = ("engine", "mu", "R")
+    grp = ("engine", "preset", "mu", "R")
     anyfinite = False
+    none = []
     for k, rs in sorted(_series(rows, None, grp).items()):
         pts = [(r["en"], r["alpha_D"], r["alpha_err"] * r["alpha_D"] / r["alpha"])
                for r in rs if math.isfinite(r["alpha_D"])]
-        if not pts:
-            continue
-        anyfinite = True
-        x, y, ye = map(np.array, zip(*pts))
-        ax.errorbar(x, y, yerr=ye, marker=MARK.get(k[0], "o"), capsize=2, label=_label(k, grp))
-        none = [r["en"] for r in rs if not math.isfinite(r["alpha_D"])]
-        if none:
-            ax.plot(none, [ax.get_ylim()[1]] * len(none), "v", color=ax.lines[-1].get_color(), alpha=0.5)
+        if pts:
+            anyfinite = True
+            x, y, ye = map(np.array, zip(*pts))
+            ax.errorbar(x, y, yerr=np.minimum(ye, 0.9 * y), marker=MARK.get(k[0], "o"), capsize=2,
+                        label=_label(k, grp))
+        inf = [r["en"] for r in rs if not math.isfinite(r["alpha_D"])]
+        if inf:
+            none.append((k, inf, ax.lines[-1].get_color() if pts else None))
     if not anyfinite:
         ax.text(0.5, 0.5, "no fine trapped in these runs\n(alpha = inf)", ha="center", transform=ax.transAxes)
     ax.set_yscale("log")
+    top = ax.get_ylim()[1]
+    for k, inf, col in none:
+        ax.plot(inf, [top] * len(inf), "v", color=col, alpha=0.6, clip_on=False,
+                label=None if col else _label(k, grp) + " (none trapped)")
     ax.set_xlabel(r"$e_n$")
     ax.set_ylabel(r"trapping depth $\alpha/D$")
-    ax.set_title(r"$P_p(\Delta z) = e^{-\Delta z/\alpha}$ (▼: no trapping seen)", fontsize=9)
+    ax.set_title(r"$P_p(\Delta z) = e^{-\Delta z/\alpha}$ (▼ at the top: no fine trapped, $\alpha=\infty$)", fontsize=9)
     ax.grid(alpha=0.3, which="both")
     ax.legend(fontsize=6)
     fig.tight_layout()
@@ -265,12 +272,13 @@ def fig_Pp(rows, png):
 
 def fig_throat_pdf(results, png, Rp_paper=PA.RP):
     fig, ax = plt.subplots(figsize=(5.5, 4.2))
-    for r in results:
+    for i, r in enumerate(results):
         ax.plot(r["pdf_x"], r["pdf"], drawstyle="steps-mid",
                 label=f"{Path(r['file']).name}: N={r['natoms']}, φ={r['phi']:.3f}, {r['nfaces']} faces")
         ax.axvline(r["peak_dt_over_D"], ls="--", lw=1, color=ax.lines[-1].get_color())
-        ax.text(r["peak_dt_over_D"], max(r["pdf"]) * 0.95, f" peak {r['peak_dt_over_D']:.3f}\n Rp = {r['Rp']:.2f}",
-                fontsize=7, va="top")
+        ax.text(r["peak_dt_over_D"], max(r["pdf"]) * (0.95 - 0.13 * i),
+                f" peak {r['peak_dt_over_D']:.3f}, Rp = {r['Rp']:.2f}", fontsize=7, va="top",
+                color=ax.lines[-1].get_color())
     ax.axvline(1 / Rp_paper, color="k", ls=":", lw=1)
     ax.text(1 / Rp_paper, 0, f" paper Rp={Rp_paper:g}", fontsize=7, va="bottom")
     ax.axvline(2 / math.sqrt(3) - 1, color="gray", ls=":", lw=1)
