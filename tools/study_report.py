@@ -98,7 +98,8 @@ def main(argv=None):
         for eng in ("lammps", "lmp-rs"):
             f = sw / p / f"results_{eng}.csv"
             if f.exists():
-                csvs.append(f)
+                if p != "dtcheck":                 # the time-step check stays out of the figures
+                    csvs.append(f)
                 if not a.no_copy:
                     dest.mkdir(parents=True, exist_ok=True)
                     shutil.copy2(f, dest / f"{p}_{eng}.csv")
