@@ -92,6 +92,8 @@ pub struct Lammps {
     pub vars: crate::input::variable::Variables,
     /// The script reader (file stack, label search); survives `clear`.
     pub reader: crate::input::reader::ScriptReader,
+    /// `-twist-flip`: reproduce LAMMPS's Marshall twist-history sign flip (a defect).
+    pub compat_twist_flip: bool,
     /// The command being executed, for `Last input line:` in error messages.
     pub last_line: String,
 }
@@ -122,6 +124,7 @@ impl Lammps {
             output: Output::default(),
             vars: crate::input::variable::Variables::new(),
             reader: crate::input::reader::ScriptReader::new(),
+            compat_twist_flip: false,
             last_line: String::new(),
         };
         lmp.vars.set_rng_factory(|seed| {
@@ -143,7 +146,9 @@ impl Lammps {
         let vars = std::mem::take(&mut self.vars);
         let reader = std::mem::take(&mut self.reader);
         let skiprun = self.update.skiprun;
+        let flip = self.compat_twist_flip;
         *self = Lammps::new();
+        self.compat_twist_flip = flip;
         self.console = console;
         self.vars = vars;
         self.reader = reader;

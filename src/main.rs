@@ -191,6 +191,7 @@ fn main() {
     lmp.console.echo_log = el;
     lmp.console.nonbuf = cl.nonbuf;
     lmp.update.skiprun = cl.skiprun;
+    lmp.compat_twist_flip = cl.twist_flip;
     lmp.output.nocite = cl.nocite || cl.cite.as_deref() == Some("none");
     lmp.console.println(BANNER);
     if cl.skiprun {

@@ -16,6 +16,8 @@ struct Case {
     mode: String,
     atol: f64,
     rtol: f64,
+    vars: Vec<(String, String)>,
+    lmprs_args: Vec<String>,
 }
 
 fn parse_header(path: &Path) -> Case {
@@ -38,6 +40,13 @@ fn parse_header(path: &Path) -> Case {
             };
             match k {
                 "mode" => c.mode = v.to_string(),
+                "vars" => {
+                    for item in v.split(',').filter(|x| !x.is_empty()) {
+                        let (n, val) = item.split_once(':').expect("vars=NAME:VALUE");
+                        c.vars.push((n.to_string(), val.to_string()));
+                    }
+                }
+                "lmprs_args" => c.lmprs_args = v.split(',').filter(|x| !x.is_empty()).map(String::from).collect(),
                 "atol" => {
                     c.atol = v.parse().expect("atol");
                     tol_given.0 = true

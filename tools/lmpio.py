@@ -231,11 +231,12 @@ def parse_case(input_file):
       prints=GLOB[,GLOB]           text files compared byte for byte (exact) or numerically
                                    (tol); default print*.txt
       vars=NAME:VALUE[,NAME:VALUE] -var overrides always applied
+      lmprs_args=ARG[,ARG]         extra command-line arguments for lmp-rs only (e.g. -twist-flip)
       ksigma=F nblocks=N           stat mode: agreement within ksigma*combined sigma (3), blocks (10)
       obs.NAME=SOURCE:COLUMN:REDUCE[:type=T][:steps=A-B]   stat observables, see README
       skip=COL[,COL]               columns never compared
     Returns a dict with parsed values."""
-    case = {"mode": "exact", "dumps": None, "thermo": None, "prints": ["print*.txt"], "vars": [],
+    case = {"mode": "exact", "dumps": None, "thermo": None, "prints": ["print*.txt"], "vars": [], "lmprs_args": [],
             "col_atol": {}, "col_rtol": {}, "obs": {}, "ksigma": 3.0, "nblocks": 10, "skip": [],
             "thermo_atol": 0.0, "thermo_rtol": 2e-7}
     tokens = []
@@ -280,6 +281,8 @@ def parse_case(input_file):
                 if item:
                     name, val = item.split(":", 1)
                     case["vars"].append((name, val))
+        elif k == "lmprs_args":
+            case["lmprs_args"] = [x for x in v.split(",") if x]
         elif k.startswith("obs."):
             case["obs"][k[4:]] = parse_obs(v)
         else:

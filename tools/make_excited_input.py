@@ -57,6 +57,7 @@ HEADER = """# in.excited -- fines percolating under gravity through a Langevin-e
 #   skinR    neighbor skin in fine diameters          0.5     / 0.5
 #   seed     create_atoms seed of the fines           4242
 #   dump     dump file of the fines                   dump.fines (id type x y z xu yu zu vx vy vz)
+#   dumpfmt  float format of the dump                 %g (LAMMPS's default; %.17g for exact comparisons)
 #
 # Thermo columns as in.percolate plus v_vbz = vcm(bed,z), v_vrmsb = sqrt(2 ke(bed)/mass(bed))
 # (3D RMS velocity of the bed spheres) and c_keb = KE(bed).

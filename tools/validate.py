@@ -103,7 +103,8 @@ def validate(input_file, variables=(), steps=None, mode=None, keep=None, referen
                                                    if p.is_file() and p.name != "meta.json"])
                 continue
             staged, before = H.stage(input_file, d)
-            r = H.run_program(which, staged, d, vs, timeout=timeout)
+            extra = case.get("lmprs_args", []) if which == "lmp-rs" else []
+            r = H.run_program(which, staged, d, vs, timeout=timeout, extra_args=extra)
             info[which + "_wall_s"] = round(r.wall, 3)
             if not r.ok:
                 out(f"[validate] {which} FAILED (rc={r.rc}) on {input_file.name}: {' '.join(r.argv)}")

@@ -204,6 +204,7 @@ pub fn init(lmp: &mut Lammps) -> Result<()> {
         bit
     };
     let skin = lmp.neighbor.skin;
+    let lmp_twist_flip = lmp.compat_twist_flip;
     let Some(p) = lmp.pair.as_mut() else {
         lmp.neighbor.cutneighmax = 0.0;
         return Ok(());
@@ -267,9 +268,13 @@ pub fn init(lmp: &mut Lammps) -> Result<()> {
             let m = spec.derive(ContactKind::Pair).map_err(|e| err!("{}", e))?;
             if m.history_size() > hsize {
                 hsize = m.history_size();
-                // +1 on the twist slot: it is symmetric under i<->j (LAMMPS negates it, a
-                // defect documented in spec granular.md §7.3).
-                transfer = m.history_transfer_factors();
+                // +1 on the twist slot: it is symmetric under i<->j. LAMMPS negates it, a
+                // defect (spec granular.md §7.3) reproduced only with `-twist-flip`.
+                transfer = if lmp_twist_flip {
+                    m.history_transfer_factors_lammps()
+                } else {
+                    m.history_transfer_factors()
+                };
             }
             // LAMMPS init_one (spec neighbor.md §5.2): the explicit cutoff, else the largest
             // dynamic-dynamic or dynamic-frozen sum of the two types' maximum radii (never

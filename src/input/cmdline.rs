@@ -26,6 +26,10 @@ pub struct CmdLine {
     /// `-echo`: none|screen|log|both (default log).
     pub echo: String,
     pub nocite: bool,
+    /// `-twist-flip` (lmp-rs only): reproduce LAMMPS's negation of the Marshall twist history
+    /// when a pair's i/j order flips at a neighbor rebuild — a LAMMPS defect (spec
+    /// granular.md §7.3), for bitwise comparisons with LAMMPS.
+    pub twist_flip: bool,
     /// `-cite none|screen|log|both|FILE`.
     pub cite: Option<String>,
     pub help: bool,
@@ -51,6 +55,7 @@ impl Default for CmdLine {
             pscreen: Dest::Default,
             echo: "log".into(),
             nocite: false,
+            twist_flip: false,
             cite: None,
             help: false,
             skiprun: false,
@@ -140,6 +145,10 @@ pub fn parse(args: &[String]) -> Result<CmdLine> {
             }
             "-nocite" | "-nc" => {
                 c.nocite = true;
+                i += 1;
+            }
+            "-twist-flip" => {
+                c.twist_flip = true;
                 i += 1;
             }
             "-cite" | "-c" => {

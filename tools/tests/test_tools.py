@@ -115,7 +115,13 @@ def test_every_case_header_parses(inp):
     c = lmpio.parse_case(inp)
     if c["mode"] == "stat":
         assert c["obs"]
-    assert "atom_modify" in inp.read_text()
+    # the script (with the files it includes from the case folder) sets atom_modify
+    text = inp.read_text()
+    for line in text.splitlines():
+        w = line.split()
+        if len(w) == 2 and w[0] == "include":
+            text += (inp.parent / w[1]).read_text()
+    assert "atom_modify" in text
 
 
 def test_at_least_25_cases():
