@@ -91,6 +91,10 @@ fn help_text() -> String {
             "style suffix to apply (-sf)",
         ),
         ("-var varname value", "set index style variable (-v)"),
+        (
+            "-twist-flip",
+            "lmp-rs: reproduce LAMMPS's marshall twist-history flip (a defect)",
+        ),
     ] {
         s.push_str(&format!("{:<28}: {}\n", flag, what));
     }

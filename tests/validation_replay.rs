@@ -28,6 +28,8 @@ fn parse_header(path: &Path) -> Case {
         mode: "exact".into(),
         atol: 0.0,
         rtol: 0.0,
+        vars: vec![],
+        lmprs_args: vec![],
     };
     let mut tol_given = (false, false);
     for line in text.lines() {
@@ -46,7 +48,13 @@ fn parse_header(path: &Path) -> Case {
                         c.vars.push((n.to_string(), val.to_string()));
                     }
                 }
-                "lmprs_args" => c.lmprs_args = v.split(',').filter(|x| !x.is_empty()).map(String::from).collect(),
+                "lmprs_args" => {
+                    c.lmprs_args = v
+                        .split(',')
+                        .filter(|x| !x.is_empty())
+                        .map(String::from)
+                        .collect()
+                }
                 "atol" => {
                     c.atol = v.parse().expect("atol");
                     tol_given.0 = true
@@ -150,16 +158,22 @@ fn run_case(root: &Path, case: &Case) -> Result<(), String> {
             std::fs::copy(&p, dir.join(p.file_name().unwrap())).unwrap();
         }
     }
+    let input = format!("{}.in", case.name);
+    let mut args: Vec<&str> = vec![
+        "-in",
+        &input,
+        "-log",
+        "log.lammps",
+        "-screen",
+        "none",
+        "-nocite",
+    ];
+    for (n, v) in &case.vars {
+        args.extend(["-var", n.as_str(), v.as_str()]);
+    }
+    args.extend(case.lmprs_args.iter().map(|s| s.as_str()));
     let out = Command::new(env!("CARGO_BIN_EXE_lmp-rs"))
-        .args([
-            "-in",
-            &format!("{}.in", case.name),
-            "-log",
-            "log.lammps",
-            "-screen",
-            "none",
-            "-nocite",
-        ])
+        .args(&args)
         .current_dir(&dir)
         .output()
         .map_err(|e| e.to_string())?;

@@ -10,6 +10,10 @@
 set -uo pipefail
 cd "$(dirname "$0")/.."
 ROOT=$(pwd)
+# a new machine: venv with the real LAMMPS, release build (SKIP_SETUP=1 to skip)
+if [ "${SKIP_SETUP:-0}" != 1 ]; then
+  bash tools/setup_env.sh || { echo "setup failed"; echo "0 passed, 1 failed"; exit 1; }
+fi
 if [ -n "${PYTHON:-}" ]; then PY=$PYTHON
 elif [ -x .venv/bin/python ]; then PY=.venv/bin/python
 else PY=python3; fi

@@ -1,0 +1,20 @@
+#!/usr/bin/env bash
+# Set a machine up for the test suite: a Python venv (.venv) with the real LAMMPS 22 Jul 2025
+# (PyPI lammps[mpi], whose mpich wheel provides libmpi.so.12), numpy, pytest and the study
+# tools' scipy + matplotlib; then the release build of lmp-rs. Idempotent: an existing
+# .venv with LAMMPS is kept (a fresh machine installs in about a minute).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+t0=$(date +%s)
+if ! .venv/bin/python -c "import lammps, numpy, scipy, matplotlib, pytest" >/dev/null 2>&1; then
+  [ -x .venv/bin/python ] || python3 -m venv .venv
+  .venv/bin/python -m pip install -q --upgrade pip
+  .venv/bin/python -m pip install -q "lammps[mpi]==2025.7.22.4.0" numpy pytest scipy matplotlib
+fi
+# Optional readers (MDAnalysis, ase) for tools/ecosystem_check.sh: CI_OPTIONAL_READERS=1.
+if [ "${CI_OPTIONAL_READERS:-0}" = 1 ]; then
+  .venv/bin/python -m pip install -q MDAnalysis ase
+fi
+echo "venv ready after $(( $(date +%s) - t0 )) s"
+cargo build --release
+echo "build done after $(( $(date +%s) - t0 )) s"
