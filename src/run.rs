@@ -245,6 +245,13 @@ pub fn setup(lmp: &mut Lammps) -> Result<()> {
         crate::fmt::fmt_g(lmp.update.dt, 6)
     ));
     lmp.update.run_active = true;
+    // atoms outside every integrator's group keep their positions during the run
+    lmp.neighbor.mobile_bits = lmp
+        .modify
+        .fixes
+        .iter()
+        .filter(|f| f.borrow().mask() & modify::INITIAL_INTEGRATE != 0)
+        .fold(0, |m, f| m | f.borrow().base().groupbit);
     reneighbor(lmp, true)?;
     lmp.neighbor.ncalls = 0;
     lmp.neighbor.ndanger = 0;
@@ -389,5 +396,7 @@ pub fn run_command(
     u.laststep = 0;
     u.beginstep = 0;
     u.endstep = 0;
+    // outside a run (rerun, delete_atoms overlap ...) every atom may have moved
+    lmp.neighbor.mobile_bits = u32::MAX;
     Ok(())
 }

@@ -40,6 +40,9 @@ pub struct Ghosts {
     pub f: Vec<[f64; 3]>,
     pub torque: Vec<[f64; 3]>,
     swaps: Vec<Swap>,
+    /// Ghosts whose owner may move, ascending (a ghost's source always precedes it), with
+    /// the shift of the swap that made each one.
+    mobile: Vec<(u32, [f64; 3])>,
 }
 
 /// What `borders` needs to know about the box.
@@ -130,23 +133,53 @@ impl Ghosts {
         }
     }
 
-    /// LAMMPS forward communication of positions: ghosts follow their atoms.
+    /// LAMMPS forward communication of positions: ghosts follow their atoms. Only images of
+    /// atoms that may move are recomputed: the others would get the same value they were
+    /// given by `borders` (same source position, same shift).
     pub fn forward(&mut self, x: &[[f64; 3]]) {
         debug_assert_eq!(
             x.len(),
             self.nlocal,
             "invariant: ghosts built for these atoms"
         );
+        let nlocal = self.nlocal;
+        for k in 0..self.mobile.len() {
+            let (g, sh) = self.mobile[k];
+            let g = g as usize;
+            let s = self.src[g] as usize;
+            let p = if s < nlocal { x[s] } else { self.x[s - nlocal] };
+            self.x[g] = [p[0] + sh[0], p[1] + sh[1], p[2] + sh[2]];
+        }
+    }
+
+    /// All ghosts, whatever their owner (for `positions`).
+    fn forward_all(&mut self, x: &[[f64; 3]]) {
         for k in 0..self.swaps.len() {
             let sw = self.swaps[k];
             self.forward_swap(x, sw);
         }
     }
 
+    /// Record which ghosts are images of the atoms in `mobile` (ascending owned indices).
+    pub fn set_mobile(&mut self, mobile: &[u32]) {
+        let mut is_mobile = vec![false; self.nlocal];
+        for &i in mobile {
+            is_mobile[i as usize] = true;
+        }
+        self.mobile.clear();
+        for sw in &self.swaps {
+            for g in sw.first..sw.first + sw.n {
+                if is_mobile[self.owner[g] as usize] {
+                    self.mobile.push((g as u32, sw.shift));
+                }
+            }
+        }
+    }
+
     /// Ghost positions for `x` without storing them (for computes that read a `&Lammps`).
     pub fn positions(&self, x: &[[f64; 3]]) -> Vec<[f64; 3]> {
         let mut g = self.clone();
-        g.forward(x);
+        g.forward_all(x);
         g.x
     }
 

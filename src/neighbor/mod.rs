@@ -117,6 +117,12 @@ pub struct Neighbor {
     pub ndanger: i64,
     pub lastcall: i64,
     pub xhold: Vec<[f64; 3]>,
+    /// Group bits of the fixes that move atoms (time integrators), set at run setup; atoms
+    /// outside them keep their positions for the whole run.
+    pub mobile_bits: u32,
+    /// Owned atoms that may move (in `mobile_bits`), from the last build: only they can
+    /// trigger a rebuild, and only their images need new positions each step.
+    pub mobile: Vec<u32>,
     pub list: NeighList,
     pub ghosts: Ghosts,
     /// Boundary crossing check needs positions at the last build.
@@ -151,6 +157,8 @@ impl Default for Neighbor {
             ndanger: 0,
             lastcall: -1,
             xhold: vec![],
+            mobile_bits: u32::MAX,
+            mobile: vec![],
             list: NeighList::default(),
             ghosts: Ghosts::default(),
             last_setup_cut: 0.0,
@@ -214,7 +222,9 @@ impl Neighbor {
         if x.len() != self.xhold.len() {
             return true;
         }
-        for (a, b) in x.iter().zip(self.xhold.iter()) {
+        // atoms outside the integrators' groups have not moved since the build
+        for &i in &self.mobile {
+            let (a, b) = (x[i as usize], self.xhold[i as usize]);
             let dx = a[0] - b[0];
             let dy = a[1] - b[1];
             let dz = a[2] - b[2];
@@ -435,6 +445,9 @@ impl Neighbor {
         }
         self.list = list;
         self.xhold = inp.x.to_vec();
+        let mb = self.mobile_bits;
+        self.mobile = (0..inp.x.len() as u32).filter(|&i| inp.mask[i as usize] & mb != 0).collect();
+        self.ghosts.set_mobile(&self.mobile);
         self.ago = 0;
         self.ncalls += 1;
         Ok(())
