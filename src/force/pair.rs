@@ -352,10 +352,16 @@ pub fn compute(lmp: &mut Lammps, history_update: bool) -> Result<()> {
         gh.forward(&atom.x);
     }
     let ng = gh.nghost();
-    gh.f.clear();
-    gh.f.resize(ng, [0.0; 3]);
-    gh.torque.clear();
-    gh.torque.resize(ng, [0.0; 3]);
+    // ghost force buffers: all zero between steps (only written entries are cleared)
+    if gh.f.len() != ng {
+        gh.f.clear();
+        gh.f.resize(ng, [0.0; 3]);
+        gh.torque.clear();
+        gh.torque.resize(ng, [0.0; 3]);
+        gh.dirty.clear();
+        gh.dirty.resize(ng, false);
+        gh.dirty_list.clear();
+    }
     let newton = list.newton;
     let hs = list.hsize;
     let fb = p.freeze_bit;
@@ -453,6 +459,10 @@ pub fn compute(lmp: &mut Lammps, history_update: bool) -> Result<()> {
                     gh.f[g][d] -= f[d];
                     gh.torque[g][d] += o.tj[d];
                 }
+                if !gh.dirty[g] {
+                    gh.dirty[g] = true;
+                    gh.dirty_list.push(g as u32);
+                }
             }
             // LAMMPS ev_tally_xyz: half a ghost pair's virial per side with newton off
             let v = [
@@ -480,12 +490,7 @@ pub fn compute(lmp: &mut Lammps, history_update: bool) -> Result<()> {
         }
     }
     if newton && ng > 0 {
-        let mut gf = std::mem::take(&mut gh.f);
-        let mut gt = std::mem::take(&mut gh.torque);
-        gh.reverse(&mut atom.f, &mut gf);
-        gh.reverse(&mut atom.torque, &mut gt);
-        gh.f = gf;
-        gh.torque = gt;
+        gh.reverse_dirty(&mut atom.f, &mut atom.torque);
     }
     p.virial = vir;
     Ok(())

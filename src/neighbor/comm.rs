@@ -43,6 +43,9 @@ pub struct Ghosts {
     /// Ghosts whose owner may move, ascending (a ghost's source always precedes it), with
     /// the shift of the swap that made each one.
     mobile: Vec<(u32, [f64; 3])>,
+    /// Ghosts whose `f`/`torque` received something this step (pair loop scratch).
+    pub dirty: Vec<bool>,
+    pub dirty_list: Vec<u32>,
 }
 
 /// What `borders` needs to know about the box.
@@ -199,6 +202,38 @@ impl Ghosts {
                 t[0] += a[0];
                 t[1] += a[1];
                 t[2] += a[2];
+            }
+        }
+    }
+
+    /// Reverse communication of force and torque restricted to the ghosts marked dirty, then
+    /// their buffers are zeroed. Exactly `reverse` on both arrays: a clean ghost holds +0.0,
+    /// and adding +0.0 changes no sum (sums that start at +0.0 are never -0.0). Ghosts are
+    /// visited in descending index order — the reverse swap order for every target — and a
+    /// ghost source that receives becomes dirty itself (it always has a smaller index).
+    pub fn reverse_dirty(&mut self, f: &mut [[f64; 3]], t: &mut [[f64; 3]]) {
+        let nlocal = self.nlocal;
+        let mut heap: std::collections::BinaryHeap<u32> = self.dirty_list.drain(..).collect();
+        while let Some(g) = heap.pop() {
+            let g = g as usize;
+            let (a, b) = (self.f[g], self.torque[g]);
+            self.f[g] = [0.0; 3];
+            self.torque[g] = [0.0; 3];
+            self.dirty[g] = false;
+            let s = self.src[g] as usize;
+            let (tf, tt) = if s < nlocal {
+                (&mut f[s], &mut t[s])
+            } else {
+                let sg = s - nlocal;
+                if !self.dirty[sg] {
+                    self.dirty[sg] = true;
+                    heap.push(sg as u32);
+                }
+                (&mut self.f[sg], &mut self.torque[sg])
+            };
+            for d in 0..3 {
+                tf[d] += a[d];
+                tt[d] += b[d];
             }
         }
     }
