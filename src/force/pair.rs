@@ -390,7 +390,7 @@ pub fn compute(lmp: &mut Lammps, history_update: bool) -> Result<()> {
             history_update,
         };
         let nthreads = rayon::current_num_threads().max(1);
-        if nthreads == 1 || npairs < PARALLEL_MIN_PAIRS {
+        if nthreads == 1 || npairs < parallel_min_pairs() {
             ctx.run(
                 0,
                 nlocal,
@@ -496,8 +496,18 @@ pub fn compute(lmp: &mut Lammps, history_update: bool) -> Result<()> {
     Ok(())
 }
 
-/// Below this many pairs the contact phase runs on the calling thread.
-const PARALLEL_MIN_PAIRS: usize = 4096;
+/// Below this many pairs the contact phase runs on the calling thread (65536; the environment
+/// variable `LMP_RS_PARALLEL_MIN_PAIRS` overrides it, so tests can exercise the parallel path
+/// on small systems).
+fn parallel_min_pairs() -> usize {
+    static MIN: std::sync::OnceLock<usize> = std::sync::OnceLock::new();
+    *MIN.get_or_init(|| {
+        std::env::var("LMP_RS_PARALLEL_MIN_PAIRS")
+            .ok()
+            .and_then(|v| v.parse().ok())
+            .unwrap_or(65536)
+    })
+}
 
 /// One touching pair's contribution, from phase 1 of [`compute`].
 #[derive(Debug, Clone, Copy, Default)]
