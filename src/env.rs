@@ -110,6 +110,30 @@ impl<'a> Sel<'a> {
     }
 }
 
+/// A compute referenced by a formula, once a run has initialised it (LAMMPS's rule).
+fn formula_compute<'a>(
+    lmp: &'a Lammps,
+    id: &str,
+) -> Result<&'a std::rc::Rc<dyn crate::modify::Compute>> {
+    let k = lmp
+        .modify
+        .find_compute(id)
+        .ok_or_else(|| err!("Invalid compute ID '{}' in variable formula", id))?;
+    if !lmp.update.first_run_done {
+        bail!("Variable formula compute cannot be invoked before initialization by a run");
+    }
+    Ok(&lmp.modify.computes[k])
+}
+
+/// A fix referenced by a formula.
+fn formula_fix<'a>(lmp: &'a Lammps, id: &str) -> Result<&'a crate::modify::FixRef> {
+    let k = lmp
+        .modify
+        .find_fix(id)
+        .ok_or_else(|| err!("Invalid fix ID '{}' in variable formula", id))?;
+    Ok(&lmp.modify.fixes[k])
+}
+
 fn dim_index(arg: Option<&str>) -> Result<usize> {
     match arg {
         Some("x") => Ok(0),
@@ -362,23 +386,12 @@ impl Env for Lammps {
     fn scalar(&self, kind: Provider, id: &str) -> Result<f64> {
         match kind {
             Provider::Compute => {
-                let c = &self.modify.computes[self
-                    .modify
-                    .find_compute(id)
-                    .ok_or_else(|| err!("Invalid compute ID '{}' in variable formula", id))?];
-                if !self.update.first_run_done {
-                    bail!(
-                        "Variable formula compute cannot be invoked before initialization by a run"
-                    );
-                }
+                let c = formula_compute(self, id)?;
                 c.scalar(self)
                     .ok_or_else(|| err!("Mismatched compute in variable formula"))?
             }
             Provider::Fix => {
-                let f = &self.modify.fixes[self
-                    .modify
-                    .find_fix(id)
-                    .ok_or_else(|| err!("Invalid fix ID '{}' in variable formula", id))?];
+                let f = formula_fix(self, id)?;
                 let b = f
                     .try_borrow()
                     .map_err(|_| err!("Fix {} in variable is busy", id))?;
@@ -397,10 +410,7 @@ impl Env for Lammps {
                     .ok_or_else(|| err!("Variable formula compute vector is accessed out-of-range"))
             }
             Provider::Fix => {
-                let f = &self.modify.fixes[self
-                    .modify
-                    .find_fix(id)
-                    .ok_or_else(|| err!("Invalid fix ID '{}' in variable formula", id))?];
+                let f = formula_fix(self, id)?;
                 let b = f
                     .try_borrow()
                     .map_err(|_| err!("Fix {} in variable is busy", id))?;
@@ -420,23 +430,12 @@ impl Env for Lammps {
         }
         match kind {
             Provider::Compute => {
-                let c = &self.modify.computes[self
-                    .modify
-                    .find_compute(id)
-                    .ok_or_else(|| err!("Invalid compute ID '{}' in variable formula", id))?];
-                if !self.update.first_run_done {
-                    bail!(
-                        "Variable formula compute cannot be invoked before initialization by a run"
-                    );
-                }
+                let c = formula_compute(self, id)?;
                 c.vector(self)
                     .ok_or_else(|| err!("Mismatched compute in variable formula"))?
             }
             Provider::Fix => {
-                let f = &self.modify.fixes[self
-                    .modify
-                    .find_fix(id)
-                    .ok_or_else(|| err!("Invalid fix ID '{}' in variable formula", id))?];
+                let f = formula_fix(self, id)?;
                 let b = f
                     .try_borrow()
                     .map_err(|_| err!("Fix {} in variable is busy", id))?;

@@ -446,7 +446,9 @@ impl Neighbor {
         self.list = list;
         self.xhold = inp.x.to_vec();
         let mb = self.mobile_bits;
-        self.mobile = (0..inp.x.len() as u32).filter(|&i| inp.mask[i as usize] & mb != 0).collect();
+        self.mobile = (0..inp.x.len() as u32)
+            .filter(|&i| inp.mask[i as usize] & mb != 0)
+            .collect();
         self.ghosts.set_mobile(&self.mobile);
         self.ago = 0;
         self.ncalls += 1;
