@@ -231,12 +231,32 @@ pub fn half_size_multi(
     out.clear();
     let next = &bins.next;
     let n = st.n;
+    // Collection pairs all of whose type pairs are excluded by type never add a pair: their
+    // stencils are not walked (the pairs LAMMPS would test there are all rejected by the
+    // exclusion test before the distance test, so the list is the same).
+    let nt1 = ex.ntypes1;
+    let mut present = vec![false; n * nt1];
+    for j in 0..a.x.len() {
+        present[coll[j] * nt1 + a.type_[j]] = true;
+    }
+    let mut skip = vec![false; n * n];
+    for ic in 0..n {
+        for jc in 0..n {
+            skip[ic * n + jc] = (1..nt1).all(|ti| {
+                !present[ic * nt1 + ti]
+                    || (1..nt1).all(|tj| !present[jc * nt1 + tj] || ex.types[ti * nt1 + tj])
+            });
+        }
+    }
     for i in 0..a.nlocal {
         let ic = coll[i];
         let xi = a.x[i];
         let (ti, mi) = (a.type_[i], a.mask[i]);
         let ibin = bins.atom2bin[i] as isize;
         for jc in 0..n {
+            if skip[ic * n + jc] {
+                continue;
+            }
             let jbin = if ic == jc {
                 ibin
             } else {
