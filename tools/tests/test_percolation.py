@@ -287,14 +287,20 @@ def test_sweep_resume(tmp_path, monkeypatch):
 
 # ----------------------------------------------------------------------------------- end to end
 
-def _lammps(inp, cwd, variables, timeout=300):
-    r = H.run_program("lammps", inp, cwd, variables, timeout=timeout)
+ENGINES = ["lammps", "lmp-rs"]
+
+
+def _run(engine, inp, cwd, variables, timeout=300):
+    if engine == "lmp-rs" and H.find_lmp_rs() is None:
+        pytest.skip("lmp-rs is not built (cargo build --release)")
+    r = H.run_program(engine, inp, cwd, variables, timeout=timeout)
     assert r.ok, r.error_tail()
     return r
 
 
-def test_smoke_in_bed(tmp_path):
-    _lammps(INPUTS / "in.bed", tmp_path, {"LD": 3, "tgrow": 0.01, "nchunk": 10, "tanneal": 0.005, "out": "bed.data"})
+@pytest.mark.parametrize("engine", ENGINES)
+def test_smoke_in_bed(tmp_path, engine):
+    _run(engine, INPUTS / "in.bed", tmp_path, {"LD": 3, "tgrow": 0.01, "nchunk": 10, "tanneal": 0.005, "out": "bed.data"})
     b = lmpio.read_data_atoms(tmp_path / "bed.data")
     assert len(b["x"]) == round(0.6 * 27 * 6 / math.pi)
     assert np.allclose(b["diameter"], 0.004)
@@ -327,16 +333,18 @@ def _check_percolation_run(tmp_path, nfine):
     return PA.analyze_run(tmp_path, R=10)
 
 
-def test_smoke_in_percolate(tmp_path):
-    _lammps(INPUTS / "in.percolate", tmp_path,
+@pytest.mark.parametrize("engine", ENGINES)
+def test_smoke_in_percolate(tmp_path, engine):
+    _run(engine, INPUTS / "in.percolate", tmp_path,
             {"bed": INPUTS / "data" / "bed_small.data", "nfine": 20, "tend": 0.25, "tdump": 0.004})
     r = _check_percolation_run(tmp_path, 20)
     assert r["vp"] > 0 and r["vp_disp"] > 0
     assert 0.05 < r["vp_s1"] < 2.0 and r["vrms"] > 0
 
 
-def test_smoke_in_excited(tmp_path):
-    _lammps(INPUTS / "in.excited", tmp_path,
+@pytest.mark.parametrize("engine", ENGINES)
+def test_smoke_in_excited(tmp_path, engine):
+    _run(engine, INPUTS / "in.excited", tmp_path,
             {"bed": INPUTS / "data" / "bed_small.data", "nfine": 20, "tend": 0.25, "tdump": 0.004})
     r = _check_percolation_run(tmp_path, 20)
     assert "vbed" in r and abs(r["vbed"]) < 0.05 and r["vrms_bed"] > 0
