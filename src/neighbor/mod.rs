@@ -9,8 +9,8 @@
 //! with the same list order as LAMMPS the sums are the same sequence of additions.
 //!
 //! Styles: `bin` and `multi` ([`multi`]) reproduce LAMMPS's order (newton on and off, comm
-//! mode single or multi). `nsq` is accepted and uses the `bin` search: the same pairs, but
-//! not LAMMPS's order, so its sums agree with LAMMPS to round-off only.
+//! mode single or multi). `nsq` is LAMMPS's all-pairs build (`NPairNsq`, no bins), in its
+//! order too.
 pub mod bin;
 pub mod comm;
 pub mod multi;
@@ -379,6 +379,18 @@ impl Neighbor {
                 self.skin,
                 one,
             )?;
+        } else if self.style == NeighStyle::Nsq {
+            // NPairNsq: no bins
+            npair::half_size_nsq(
+                &mut self.built,
+                &all,
+                &|j| inp.tag[own(j)],
+                inp.newton,
+                &ex,
+                self.skin,
+                one,
+            )?;
+            self.grids = vec![];
         } else {
             // NBinStandard, NStencilBin, NPairBin
             let binsize = if self.binsize_user > 0.0 {

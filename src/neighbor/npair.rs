@@ -147,3 +147,54 @@ pub fn half_size_bin(
     }
     Ok(())
 }
+
+/// LAMMPS `NPairNsq` half/size (newton on or off, orthogonal): each owned i against every
+/// later atom, owned or ghost, in index order. With newton on a ghost pair is kept by the
+/// tag-parity rule (and for an image of i itself, by the "above" rule); with newton off every
+/// ghost pair is kept.
+#[allow(clippy::too_many_arguments)]
+pub fn half_size_nsq(
+    out: &mut Built,
+    a: &AllAtoms,
+    tag: &dyn Fn(usize) -> i64,
+    newton: bool,
+    ex: &Exclusion,
+    skin: f64,
+    one: usize,
+) -> Result<()> {
+    out.clear();
+    let nall = a.x.len();
+    for i in 0..a.nlocal {
+        let xi = a.x[i];
+        let itag = tag(i);
+        let (ti, mi) = (a.type_[i], a.mask[i]);
+        for j in i + 1..nall {
+            if newton && j >= a.nlocal {
+                let jtag = tag(j);
+                if itag > jtag {
+                    if (itag + jtag) % 2 == 0 {
+                        continue;
+                    }
+                } else if itag < jtag {
+                    if (itag + jtag) % 2 == 1 {
+                        continue;
+                    }
+                } else {
+                    let xj = a.x[j];
+                    if xj[2] < xi[2] {
+                        continue;
+                    }
+                    if xj[2] == xi[2] && (xj[1] < xi[1] || (xj[1] == xi[1] && xj[0] < xi[0])) {
+                        continue;
+                    }
+                }
+            }
+            if ex.any && ex.excluded(ti, a.type_[j], mi, a.mask[j]) {
+                continue;
+            }
+            out.test(a, i, j, skin);
+        }
+        out.close_atom(one)?;
+    }
+    Ok(())
+}
