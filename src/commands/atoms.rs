@@ -2,7 +2,7 @@
 //! `delete_atoms`, `displace_atoms`, and LAMMPS's spatial sort.
 use crate::error::Result;
 use crate::lammps::Lammps;
-use crate::random::RanPark;
+use crate::random::{RanMars, RanPark};
 use crate::{args, bail, err, err_one};
 
 /// `create_atoms type style args [keywords]`.
@@ -363,11 +363,14 @@ pub fn set(lmp: &mut Lammps, w: &[String]) -> Result<()> {
                 if seed <= 0 {
                     bail!("Invalid random number seed in set command");
                 }
+                // LAMMPS also seeds a Marsaglia generator here (unused), which rejects
+                // seeds above its range
+                RanMars::new(seed).map_err(|e| err_one!("{}", e))?;
                 let mut rng = RanPark::new(1).map_err(|e| err!("{}", e))?;
                 for k in 0..n {
                     if sel[k] {
                         rng.reset(seed as i32, lmp.atom.x[k]);
-                        if rng.uniform() >= frac {
+                        if rng.uniform() > frac {
                             continue;
                         }
                         lmp.atom.type_[k] = t as usize;
@@ -473,7 +476,53 @@ pub fn set(lmp: &mut Lammps, w: &[String]) -> Result<()> {
                 }
                 i += 4;
             }
-            "type/ratio" | "type/subset" => bail!("set {} is not yet implemented in lmp-rs", kw),
+            "type/ratio" | "type/subset" => {
+                let t = args::inumeric(&need(1)?)?;
+                if t <= 0 || t as usize > lmp.atom.ntypes {
+                    bail!("Invalid atom type in set command");
+                }
+                let ratio = kw == "type/ratio";
+                let (frac, nwant) = if ratio {
+                    let f = args::numeric(&need(2)?)?;
+                    if !(0.0..=1.0).contains(&f) {
+                        bail!("Invalid fraction in set command");
+                    }
+                    (f, 0)
+                } else {
+                    let b = args::inumeric(&need(2)?)?;
+                    if b < 0 {
+                        bail!("Invalid subset size in set command");
+                    }
+                    (0.0, b)
+                };
+                let seed = args::inumeric(&need(3)?)?;
+                if seed <= 0 {
+                    bail!("Invalid random number seed in set command");
+                }
+                let mut mars = RanMars::new(seed).map_err(|e| err_one!("{}", e))?;
+                let eligible = sel.iter().filter(|&&s| s).count();
+                let nsubset = if ratio {
+                    (frac * eligible as f64) as i64
+                } else {
+                    if nwant > eligible as i64 {
+                        bail!("Set type/subset value exceeds eligible atoms");
+                    }
+                    nwant
+                };
+                let flag = select_subset(&mut mars, nsubset, eligible);
+                let mut e = 0;
+                for k in 0..n {
+                    if !sel[k] {
+                        continue;
+                    }
+                    if flag[e] {
+                        lmp.atom.type_[k] = t as usize;
+                        count += 1;
+                    }
+                    e += 1;
+                }
+                i += 4;
+            }
             k => bail!("Unrecognized set or fix set command keyword {}", k),
         }
         report.push_str(&format!("  {} settings made for {}\n", count, kw));
@@ -967,4 +1016,74 @@ pub fn sort(lmp: &mut Lammps) {
     }
     a.permute(&perm);
     // pair history is keyed by tags at the rebuild that follows every sort
+}
+
+/// LAMMPS's `RanMars::select_subset` on one process: marks exactly `ntarget` of `n` items.
+/// Passes over an active set (unmarked items when adding, marked ones when removing) flip
+/// each item with probability `thresh` = wanted flips / active size (bounded to
+/// [0.01, 0.99]); after each pass only the items visited in it form the two active sets.
+pub fn select_subset(rng: &mut RanMars, ntarget: i64, n: usize) -> Vec<bool> {
+    let mut mark = vec![false; n];
+    // linked lists of the two active sets through `next` (-1 ends a list)
+    let mut next: Vec<i64> = (1..=n as i64).collect();
+    if n > 0 {
+        next[n - 1] = -1;
+    }
+    let mut first: [i64; 2] = [0, -1];
+    let mut active: [i64; 2] = [n as i64, 0];
+    let mut nmark: i64 = 0;
+    if n == 0 {
+        first[0] = -1;
+    }
+    while nmark != ntarget {
+        let add = ntarget - nmark > 0;
+        let mode = if add { 0 } else { 1 };
+        let want = if add {
+            ntarget - nmark
+        } else {
+            nmark - ntarget
+        };
+        let mut thresh = 1.0 * want as f64 / active[mode] as f64;
+        thresh = thresh.max(0.01);
+        thresh = thresh.min(0.99);
+        let mut newactive = [0i64; 2];
+        let mut newfirst = [-1i64; 2];
+        let mut newlast = [-1i64; 2];
+        let mut index = first[mode];
+        let mut nflip = 0;
+        let visited = n > 0 && index >= 0;
+        while n > 0 && index >= 0 {
+            let k = index as usize;
+            if rng.uniform() < thresh {
+                mark[k] = add;
+                nflip += 1;
+            }
+            index = next[k];
+            let which = mark[k] as usize;
+            newactive[which] += 1;
+            if newfirst[which] < 0 {
+                newfirst[which] = k as i64;
+            }
+            if newlast[which] >= 0 {
+                next[newlast[which] as usize] = k as i64;
+            }
+            newlast[which] = k as i64;
+            next[k] = -1;
+        }
+        if visited {
+            active = newactive;
+            first = newfirst;
+        }
+        if add {
+            nmark += nflip;
+        } else {
+            nmark -= nflip;
+        }
+        if !visited {
+            // an empty active set: LAMMPS would loop for ever; callers never ask for more
+            // than n items
+            break;
+        }
+    }
+    mark
 }
