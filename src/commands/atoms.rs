@@ -856,7 +856,7 @@ pub fn delete_atoms(lmp: &mut Lammps, w: &[String]) -> Result<()> {
             }
             (del, 4)
         }
-        "random" => bail!("delete_atoms random is not yet implemented in lmp-rs"),
+        "random" => (delete_random(lmp, w)?, 7),
         s => bail!("Unknown delete_atoms sub-command: {}", s),
     };
     let mut compress = true;
@@ -899,6 +899,89 @@ pub fn delete_atoms(lmp: &mut Lammps, w: &[String]) -> Result<()> {
         lmp.atom.nlocal()
     ));
     Ok(())
+}
+
+/// `delete_atoms random fraction F exact|count N error group region|NULL seed`: which atoms
+/// go, as LAMMPS chooses them (an approximate fraction draws one Marsaglia number per
+/// eligible atom; an exact fraction or a count uses `select_subset`).
+fn delete_random(lmp: &mut Lammps, w: &[String]) -> Result<Vec<bool>> {
+    if w.len() < 7 {
+        bail!("Illegal delete_atoms random command: missing argument(s)");
+    }
+    let (count_style, fraction, mut ncount, flag) = match w[1].as_str() {
+        "fraction" => {
+            let f = args::numeric(&w[2])?;
+            let exact = args::logical(&w[3])?;
+            if !(0.0..=1.0).contains(&f) {
+                bail!(
+                    "Delete_atoms random fraction has invalid value: {}",
+                    crate::fmt::shortest(f)
+                );
+            }
+            (false, f, 0, exact)
+        }
+        "count" => {
+            let c = args::inumeric(&w[2])?;
+            let errorflag = args::logical(&w[3])?;
+            if c < 0 {
+                bail!("Delete_atoms random count has invalid value: {}", c);
+            }
+            (true, 0.0, c, errorflag)
+        }
+        s => bail!("Unknown delete_atoms random style: {}", s),
+    };
+    let bit = lmp
+        .groups
+        .bit(&w[4])
+        .map_err(|_| err!("Group ID {} requested by delete_atoms does not exist", w[4]))?;
+    let region = if w[5] == "NULL" {
+        None
+    } else {
+        Some(
+            lmp.find_region(&w[5])
+                .ok_or_else(|| err!("Could not find delete_atoms random region ID {}", w[5]))?
+                .clone(),
+        )
+    };
+    let seed = args::inumeric(&w[6])?;
+    let mut mars = RanMars::new(seed).map_err(|e| err_one!("{}", e))?;
+    let a = &lmp.atom;
+    let n = a.nlocal();
+    let eligible: Vec<bool> = (0..n)
+        .map(|i| a.mask[i] & bit != 0 && region.as_ref().is_none_or(|r| r.contains(&a.x[i])))
+        .collect();
+    let mut del = vec![false; n];
+    if !count_style && !flag {
+        for i in 0..n {
+            if eligible[i] && mars.uniform() <= fraction {
+                del[i] = true;
+            }
+        }
+        return Ok(del);
+    }
+    let count = eligible.iter().filter(|&&e| e).count();
+    if !count_style {
+        ncount = (fraction * count as f64) as i64;
+    } else if ncount > count as i64 {
+        let mesg = format!(
+            "Delete_atoms count of {} exceeds number of eligible atoms {}",
+            ncount, count
+        );
+        ncount = count as i64;
+        if flag {
+            bail!("{}", mesg);
+        }
+        crate::warning!(lmp.console, "{}", mesg);
+    }
+    let chosen = select_subset(&mut mars, ncount, count);
+    let mut j = 0;
+    for i in 0..n {
+        if eligible[i] {
+            del[i] = chosen[j];
+            j += 1;
+        }
+    }
+    Ok(del)
 }
 
 /// `displace_atoms group move dx dy dz [units box|lattice]`.
