@@ -81,7 +81,21 @@ pub fn create_box(lmp: &mut Lammps, w: &[String]) -> Result<()> {
     Ok(())
 }
 
-/// `change_box group-ID op args ... [units box|lattice]`, operations applied in order.
+/// One parsed `change_box` operation.
+enum BoxOp {
+    /// x/y/z final|delta (lo, hi) or scale (factor in lo)
+    Final(usize, f64, f64),
+    Delta(usize, f64, f64),
+    Scale(usize, f64),
+    /// index of the first of the three boundary words
+    Boundary(usize),
+    Set,
+    Remap,
+}
+
+/// `change_box group-ID op args ... [units box|lattice]`, operations applied in order
+/// (LAMMPS's ChangeBox: first wrap atoms into the box, remember the box for `remap`, apply each
+/// operation, then put every atom back into the new box).
 pub fn change_box(lmp: &mut Lammps, w: &[String]) -> Result<()> {
     if !lmp.domain.box_exist {
         bail!("Change_box command before simulation box is defined");
@@ -89,86 +103,147 @@ pub fn change_box(lmp: &mut Lammps, w: &[String]) -> Result<()> {
     if w.len() < 2 {
         bail!("Illegal change_box command: missing argument(s)");
     }
+    lmp.console.println("Changing box ...");
     let groupbit = lmp
         .groups
         .bit(&w[0])
         .map_err(|_| err!("Group ID {} requested by change_box does not exist", w[0]))?;
-    // units keyword applies to all operations
-    let mut scale = lmp.lattice.spacing;
-    if let Some(p) = w.iter().position(|s| s == "units") {
-        match w.get(p + 1).map(|s| s.as_str()) {
-            Some("box") => scale = [1.0; 3],
-            Some("lattice") => {}
-            Some(u) => return Err(err!("Invalid change_box units argument: {}", u).at_arg(p + 1)),
-            None => bail!("Illegal change_box command: missing argument(s)"),
-        }
-    }
-    lmp.console.println("Changing box ...");
+    let dimension = lmp.domain.dimension;
+    let mut ops: Vec<BoxOp> = vec![];
     let mut i = 1;
     while i < w.len() {
-        let need = |k: usize| -> Result<&String> {
-            w.get(i + k).ok_or_else(|| match w.get(i + 1) {
-                Some(op) if k > 1 => {
-                    err!(
-                        "Illegal change_box {} {} command: missing argument(s)",
-                        w[i],
-                        op
-                    )
-                }
-                _ => err!("Illegal change_box {} command: missing argument(s)", w[i]),
-            })
-        };
         match w[i].as_str() {
             "x" | "y" | "z" => {
                 let d = (w[i].as_bytes()[0] - b'x') as usize;
-                match need(1)?.as_str() {
-                    "final" => {
-                        lmp.domain.boxlo[d] = args::numeric(need(2)?)? * scale[d];
-                        lmp.domain.boxhi[d] = args::numeric(need(3)?)? * scale[d];
-                        i += 4;
+                if i + 2 > w.len() {
+                    bail!("Illegal change_box {} command: missing argument(s)", w[i]);
+                }
+                if dimension == 2 && d == 2 {
+                    bail!("Cannot change_box in z dimension for 2d simulation");
+                }
+                let flavor = w[i + 1].as_str();
+                let need = |n: usize| -> Result<()> {
+                    if i + n > w.len() {
+                        bail!(
+                            "Illegal change_box {} {} command: missing argument(s)",
+                            w[i],
+                            flavor
+                        );
                     }
-                    "delta" => {
-                        lmp.domain.boxlo[d] += args::numeric(need(2)?)? * scale[d];
-                        lmp.domain.boxhi[d] += args::numeric(need(3)?)? * scale[d];
+                    Ok(())
+                };
+                match flavor {
+                    "final" | "delta" => {
+                        need(4)?;
+                        let lo = args::numeric(&w[i + 2])?;
+                        let hi = args::numeric(&w[i + 3])?;
+                        ops.push(if flavor == "final" {
+                            BoxOp::Final(d, lo, hi)
+                        } else {
+                            BoxOp::Delta(d, lo, hi)
+                        });
                         i += 4;
                     }
                     "scale" => {
-                        let f = args::numeric(need(2)?)?;
-                        let mid = 0.5 * (lmp.domain.boxlo[d] + lmp.domain.boxhi[d]);
-                        let half = 0.5 * (lmp.domain.boxhi[d] - lmp.domain.boxlo[d]) * f;
-                        lmp.domain.boxlo[d] = mid - half;
-                        lmp.domain.boxhi[d] = mid + half;
+                        need(3)?;
+                        ops.push(BoxOp::Scale(d, args::numeric(&w[i + 2])?));
                         i += 3;
                     }
-                    "volume" => bail!("change_box volume is not yet implemented in lmp-rs"),
-                    o => bail!("Illegal change_box {} operation {}", w[i], o),
+                    "volume" => {
+                        if ops.is_empty() {
+                            bail!("Change_box volume used incorrectly");
+                        }
+                        bail!("change_box volume is not yet implemented in lmp-rs");
+                    }
+                    o => bail!("Unknown change_box {} argument: {}", w[i], o),
                 }
-                if lmp.domain.boxlo[d] >= lmp.domain.boxhi[d] {
-                    bail!("Change_box produced an invalid box (lo >= hi) in {}", w[i]);
+            }
+            "xy" | "xz" | "yz" => {
+                if dimension == 3 || w[i] == "xy" {
+                    bail!("Cannot change box tilt factors for orthogonal box");
                 }
-                lmp.domain.set_global_box();
-                lmp.console
-                    .println(&format!("  orthogonal box = {}", box_text(lmp)));
+                bail!("Cannot change_box in xz or yz for 2d simulation");
             }
             "boundary" => {
-                let b = [
-                    parse_boundary_arg(need(1)?)?,
-                    parse_boundary_arg(need(2)?)?,
-                    parse_boundary_arg(need(3)?)?,
-                ];
-                for d in 0..3 {
-                    if b[d][0] == crate::domain::Face::P && !lmp.domain.periodic[d] {
-                        // becoming periodic: image flags restart at 0 in that dimension
-                        for im in lmp.atom.image.iter_mut() {
-                            im[d] = 0;
-                        }
-                    }
-                    if b[d][0] != crate::domain::Face::P && lmp.domain.periodic[d] {
-                        for im in lmp.atom.image.iter_mut() {
-                            im[d] = 0;
-                        }
-                    }
+                if i + 4 > w.len() {
+                    bail!("Illegal change_box boundary command: missing argument(s)");
                 }
+                ops.push(BoxOp::Boundary(i + 1));
+                i += 4;
+            }
+            "ortho" | "triclinic" => {
+                bail!("change_box {} is not yet implemented in lmp-rs", w[i])
+            }
+            "set" => {
+                ops.push(BoxOp::Set);
+                i += 1;
+            }
+            "remap" => {
+                ops.push(BoxOp::Remap);
+                i += 1;
+            }
+            _ => break,
+        }
+    }
+    if ops.is_empty() && i < w.len() {
+        bail!("Unknown change_box keyword: {}", w[i]);
+    }
+    let move_atoms = !ops.is_empty();
+    // options after the operations
+    let mut lattice_units = true;
+    while i < w.len() {
+        match w[i].as_str() {
+            "units" => {
+                match w.get(i + 1).map(|s| s.as_str()) {
+                    Some("box") => lattice_units = false,
+                    Some("lattice") => lattice_units = true,
+                    Some(u) => bail!("Invalid change_box units argument: {}", u),
+                    None => bail!("Illegal change_box units command: missing argument(s)"),
+                }
+                i += 2;
+            }
+            k => bail!("Unknown change_box keyword: {}", k),
+        }
+    }
+    let scale = if lattice_units {
+        lmp.lattice.spacing
+    } else {
+        [1.0; 3]
+    };
+    // atoms into the current box, shrink-wrapped faces to the atoms, then remember the box
+    {
+        let a = &mut lmp.atom;
+        lmp.domain.pbc(&mut a.x, &mut a.image);
+        lmp.domain.shrink_wrap(&a.x);
+    }
+    let mut saved = (lmp.domain.boxlo, inv_prd(lmp));
+    for op in &ops {
+        match *op {
+            BoxOp::Final(d, lo, hi) => {
+                lmp.domain.boxlo[d] = scale[d] * lo;
+                lmp.domain.boxhi[d] = scale[d] * hi;
+                box_changed(lmp)?;
+            }
+            BoxOp::Delta(d, lo, hi) => {
+                lmp.domain.boxlo[d] += scale[d] * lo;
+                lmp.domain.boxhi[d] += scale[d] * hi;
+                box_changed(lmp)?;
+            }
+            BoxOp::Scale(d, f) => {
+                let dom = &mut lmp.domain;
+                let mid = 0.5 * (dom.boxlo[d] + dom.boxhi[d]);
+                let delta = dom.boxlo[d] - mid;
+                dom.boxlo[d] = mid + f * delta;
+                let delta = dom.boxhi[d] - mid;
+                dom.boxhi[d] = mid + f * delta;
+                box_changed(lmp)?;
+            }
+            BoxOp::Boundary(k) => {
+                let b = [
+                    parse_boundary_arg(&w[k])?,
+                    parse_boundary_arg(&w[k + 1])?,
+                    parse_boundary_arg(&w[k + 2])?,
+                ];
                 for f in &lmp.modify.fixes {
                     let fb = f.borrow();
                     if fb.base().style.starts_with("wall/gran") {
@@ -179,23 +254,79 @@ pub fn change_box(lmp: &mut Lammps, w: &[String]) -> Result<()> {
                         }
                     }
                 }
+                // image flags of dimensions that are not periodic afterwards restart at 0
+                for (d, bd) in b.iter().enumerate() {
+                    if bd[0] != crate::domain::Face::P {
+                        for im in lmp.atom.image.iter_mut() {
+                            im[d] = 0;
+                        }
+                    }
+                }
                 lmp.domain.set_boundary(b);
+                if dimension == 2 && !lmp.domain.periodic[2] {
+                    bail!("Cannot change box z boundary to non-periodic for a 2d simulation");
+                }
                 lmp.domain.minlo = lmp.domain.boxlo;
                 lmp.domain.minhi = lmp.domain.boxhi;
-                i += 4;
+                lmp.domain.set_global_box();
             }
-            "remap" => {
-                // scale group atoms with the box change since the last remap: done by keeping
-                // fractional coordinates relative to the box before the operations
-                bail!("change_box remap is not yet implemented in lmp-rs");
+            BoxOp::Set => saved = (lmp.domain.boxlo, inv_prd(lmp)),
+            BoxOp::Remap => {
+                // fractional coordinates in the remembered box, then positions in this one
+                let (lo, h_inv) = saved;
+                let d = &lmp.domain;
+                let (blo, h) = (d.boxlo, d.prd);
+                let a = &mut lmp.atom;
+                for k in 0..a.nlocal() {
+                    if a.mask[k] & groupbit != 0 {
+                        let x = &mut a.x[k];
+                        let lamda = [
+                            h_inv[0] * (x[0] - lo[0]),
+                            h_inv[1] * (x[1] - lo[1]),
+                            h_inv[2] * (x[2] - lo[2]),
+                        ];
+                        x[0] = h[0] * lamda[0] + blo[0];
+                        x[1] = h[1] * lamda[1] + blo[1];
+                        x[2] = h[2] * lamda[2] + blo[2];
+                    }
+                }
+                saved = (lmp.domain.boxlo, inv_prd(lmp));
             }
-            "units" => i += 2,
-            "ortho" | "triclinic" | "xy" | "xz" | "yz" | "set" => {
-                bail!("change_box {} is not yet implemented in lmp-rs", w[i])
-            }
-            o => bail!("Unknown change_box keyword: {}", o),
         }
     }
-    let _ = groupbit;
+    {
+        let a = &lmp.atom;
+        lmp.domain.shrink_wrap(&a.x);
+    }
+    if !move_atoms {
+        return Ok(());
+    }
+    // every atom back into the (new) periodic box
+    let a = &mut lmp.atom;
+    for k in 0..a.nlocal() {
+        let (mut x, mut im) = (a.x[k], a.image[k]);
+        lmp.domain.remap(&mut x, &mut im);
+        a.x[k] = x;
+        a.image[k] = im;
+    }
+    lmp.domain.shrink_wrap(&lmp.atom.x);
+    Ok(())
+}
+
+/// LAMMPS's `h_inv` diagonal of an orthogonal box: 1/prd.
+fn inv_prd(lmp: &Lammps) -> [f64; 3] {
+    let p = lmp.domain.prd;
+    [1.0 / p[0], 1.0 / p[1], 1.0 / p[2]]
+}
+
+/// After a change of box bounds: LAMMPS's validity check, new lengths, the box line.
+fn box_changed(lmp: &mut Lammps) -> Result<()> {
+    let d = &lmp.domain;
+    if (0..3).any(|k| d.boxlo[k] >= d.boxhi[k]) {
+        return Err(crate::err_one!("Box bounds are invalid or missing"));
+    }
+    lmp.domain.set_global_box();
+    lmp.console
+        .println(&format!("  orthogonal box = {}", box_text(lmp)));
     Ok(())
 }
