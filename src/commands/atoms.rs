@@ -1028,10 +1028,7 @@ fn delete_random(lmp: &mut Lammps, w: &[String]) -> Result<Vec<bool>> {
 fn int_arg(s: &str) -> Result<i64> {
     let v = args::inumeric(s)?;
     if v < i32::MIN as i64 || v > i32::MAX as i64 {
-        bail!(
-            "Integer {} in input script or data file is out of range",
-            s
-        );
+        bail!("Integer {} in input script or data file is out of range", s);
     }
     Ok(v)
 }

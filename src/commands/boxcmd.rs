@@ -268,6 +268,7 @@ pub fn change_box(lmp: &mut Lammps, w: &[String]) -> Result<()> {
                 }
                 lmp.domain.minlo = lmp.domain.boxlo;
                 lmp.domain.minhi = lmp.domain.boxhi;
+                initial_box(lmp);
                 lmp.domain.set_global_box();
             }
             BoxOp::Set => saved = (lmp.domain.boxlo, inv_prd(lmp)),
@@ -313,6 +314,27 @@ pub fn change_box(lmp: &mut Lammps, w: &[String]) -> Result<()> {
     Ok(())
 }
 
+/// LAMMPS's `Domain::set_initial_box` for an orthogonal box: shrink-wrapped faces move out
+/// by SMALL times the box length, minimum faces remember their bound.
+fn initial_box(lmp: &mut Lammps) {
+    use crate::domain::Face;
+    const SMALL: f64 = 1.0e-4;
+    let d = &mut lmp.domain;
+    for k in 0..3 {
+        let small = SMALL * (d.boxhi[k] - d.boxlo[k]);
+        match d.boundary[k][0] {
+            Face::S => d.boxlo[k] -= small,
+            Face::M => d.minlo[k] = d.boxlo[k],
+            _ => {}
+        }
+        match d.boundary[k][1] {
+            Face::S => d.boxhi[k] += small,
+            Face::M => d.minhi[k] = d.boxhi[k],
+            _ => {}
+        }
+    }
+}
+
 /// LAMMPS's `h_inv` diagonal of an orthogonal box: 1/prd.
 fn inv_prd(lmp: &Lammps) -> [f64; 3] {
     let p = lmp.domain.prd;
@@ -325,6 +347,7 @@ fn box_changed(lmp: &mut Lammps) -> Result<()> {
     if (0..3).any(|k| d.boxlo[k] >= d.boxhi[k]) {
         return Err(crate::err_one!("Box bounds are invalid or missing"));
     }
+    initial_box(lmp);
     lmp.domain.set_global_box();
     lmp.console
         .println(&format!("  orthogonal box = {}", box_text(lmp)));

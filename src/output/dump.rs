@@ -505,6 +505,27 @@ fn write_one(lmp: &mut Lammps, k: usize) -> Result<()> {
             values.push(c[i]);
         }
     }
+    // `element` columns: the element name of each atom's type (LAMMPS's default is C)
+    let mut strings = vec![];
+    if d.style == Style::Custom {
+        for (c, name) in d.columns.iter().enumerate() {
+            if name == "element" {
+                let names: Vec<String> = sel
+                    .iter()
+                    .map(|&i| {
+                        d.elements
+                            .get(a.type_[i] - 1)
+                            .cloned()
+                            .unwrap_or_else(|| "C".to_string())
+                    })
+                    .collect();
+                strings.push(crate::dump::StrColumn {
+                    col: c,
+                    values: names,
+                });
+            }
+        }
+    }
     let dom = &lmp.domain;
     let frame = Frame {
         kind: if d.style == Style::Xyz {
@@ -523,7 +544,7 @@ fn write_one(lmp: &mut Lammps, k: usize) -> Result<()> {
         ],
         columns: d.header_columns(),
         values,
-        strings: vec![],
+        strings,
         units: if d.units && !d.wrote_units {
             Some(lmp.units.style.to_string())
         } else {

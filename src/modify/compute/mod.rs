@@ -303,11 +303,25 @@ pub fn atom_attr(lmp: &Lammps, name: &str) -> Result<Vec<f64>> {
                 .collect()
         }
         "xs" | "ys" | "zs" => {
+            // LAMMPS multiplies by the inverse box length
             let k = (name.as_bytes()[0] - b'x') as usize;
+            let inv = 1.0 / d.prd[k];
+            (0..n).map(|i| (a.x[i][k] - d.boxlo[k]) * inv).collect()
+        }
+        "xsu" | "ysu" | "zsu" => {
+            // scaled position plus the image count, added as LAMMPS does: the image flag
+            // still carries its IMGMAX offset (512) when it meets the double
+            const IMGMAX: i32 = 512;
+            let k = (name.as_bytes()[0] - b'x') as usize;
+            let inv = 1.0 / d.prd[k];
             (0..n)
-                .map(|i| (a.x[i][k] - d.boxlo[k]) / d.prd[k])
+                .map(|i| {
+                    (a.x[i][k] - d.boxlo[k]) * inv + (a.image[i][k] + IMGMAX) as f64 - IMGMAX as f64
+                })
                 .collect()
         }
+        // the type; a dump writes it as its element name (dump_modify element)
+        "element" => a.type_.iter().map(|&t| t as f64).collect(),
         "ix" | "iy" | "iz" => {
             let k = (name.as_bytes()[1] - b'x') as usize;
             a.image.iter().map(|im| im[k] as f64).collect()
@@ -720,6 +734,10 @@ pub fn create(lmp: &Lammps, words: &[String]) -> Result<std::rc::Rc<dyn Compute>
                 bail!("Illegal compute property/atom command: missing argument(s)");
             }
             for w in rest {
+                if w == "element" {
+                    // a dump-only column
+                    bail!("Compute property/atom {} is not available", w);
+                }
                 atom_attr(lmp, w)
                     .map_err(|_| err!("Compute property/atom {} is not available", w))?;
             }
