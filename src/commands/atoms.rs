@@ -332,7 +332,7 @@ pub fn set(lmp: &mut Lammps, w: &[String]) -> Result<()> {
         let need = |k: usize| -> Result<String> {
             w.get(i + k)
                 .cloned()
-                .ok_or_else(|| err!("Illegal set {} command: missing argument", kw))
+                .ok_or_else(|| err!("Illegal set {} command: missing argument(s)", kw))
         };
         let mut count = 0;
         let n = lmp.atom.nlocal();
@@ -904,10 +904,9 @@ pub fn delete_atoms(lmp: &mut Lammps, w: &[String]) -> Result<()> {
     while i < w.len() {
         match w[i].as_str() {
             "compress" => {
-                compress = args::logical(
-                    w.get(i + 1)
-                        .ok_or_else(|| err!("Illegal delete_atoms compress command"))?,
-                )?;
+                compress = args::logical(w.get(i + 1).ok_or_else(|| {
+                    err!("Illegal delete_atoms compress command: missing argument(s)")
+                })?)?;
                 i += 2;
             }
             k => bail!("Unknown delete_atoms option: {}", k),

@@ -352,7 +352,10 @@ pub fn dump_modify(lmp: &mut Lammps, words: &[String]) -> Result<()> {
             }
             "element" => {
                 if w.len() < i + 1 + ntypes {
-                    bail!("Dump modify element names do not match atom types");
+                    return Err(err!(
+                        "Number of dump_modify element names does not match number of atom types"
+                    )
+                    .at_arg(i + 2));
                 }
                 d.elements = w[i + 1..i + 1 + ntypes].to_vec();
                 i += 1 + ntypes;
