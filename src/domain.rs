@@ -40,6 +40,9 @@ pub struct Domain {
     /// Initial extent of `m` faces (shrink-wrap never goes inside it).
     pub minlo: [f64; 3],
     pub minhi: [f64; 3],
+    /// LAMMPS `small`: the shrink-wrap margin, 1e-4 of the box length when the box was last
+    /// set up (`set_initial_box`), not of the current length.
+    pub small: [f64; 3],
 }
 
 impl Default for Domain {
@@ -58,6 +61,7 @@ impl Default for Domain {
             yz: 0.0,
             minlo: [0.0; 3],
             minhi: [0.0; 3],
+            small: [0.0; 3],
         }
     }
 }
@@ -208,30 +212,54 @@ impl Domain {
         (0..3).all(|d| x[d] >= self.boxlo[d] && x[d] < self.boxhi[d])
     }
 
-    /// Shrink-wrap `s`/`m` faces to the atom extent (LAMMPS `Domain::reset_box`).
-    /// The small margin is LAMMPS's SMALL = 1e-4 times the box length.
+    /// LAMMPS `Domain::set_initial_box`: fixes the shrink-wrap margin `small` at 1e-4 of the
+    /// box length; with `expand`, `s` faces move out by it and `m` faces remember their bound.
+    pub fn set_initial_box(&mut self, expand: bool) {
+        const SMALL: f64 = 1.0e-4;
+        for k in 0..3 {
+            self.small[k] = SMALL * (self.boxhi[k] - self.boxlo[k]);
+        }
+        if expand {
+            for k in 0..3 {
+                match self.boundary[k][0] {
+                    Face::S => self.boxlo[k] -= self.small[k],
+                    Face::M => self.minlo[k] = self.boxlo[k],
+                    _ => {}
+                }
+                match self.boundary[k][1] {
+                    Face::S => self.boxhi[k] += self.small[k],
+                    Face::M => self.minhi[k] = self.boxhi[k],
+                    _ => {}
+                }
+            }
+        }
+        self.set_global_box();
+    }
+
+    /// Shrink-wrap `s`/`m` faces to the atom extent (LAMMPS `Domain::reset_box`): `s` faces
+    /// wrap the atoms with the `small` margin, `m` faces never move inside their bound.
     pub fn shrink_wrap(&mut self, x: &[[f64; 3]]) {
         if !self.shrinkwrap_any() || x.is_empty() {
             return;
         }
-        const SMALL: f64 = 1.0e-4;
         for d in 0..3 {
+            if self.periodic[d] {
+                continue;
+            }
             let mut mn = f64::INFINITY;
             let mut mx = f64::NEG_INFINITY;
             for p in x {
                 mn = mn.min(p[d]);
                 mx = mx.max(p[d]);
             }
-            let all = [-mn, mx];
-            let _ = all;
             match self.boundary[d][0] {
-                Face::S => self.boxlo[d] = -(-mn) - SMALL * self.prd[d],
-                Face::M => self.boxlo[d] = (mn - SMALL * self.prd[d]).min(self.minlo[d]),
+                Face::S => self.boxlo[d] = mn - self.small[d],
+                Face::M => self.boxlo[d] = (mn - self.small[d]).min(self.minlo[d]),
                 _ => {}
             }
             match self.boundary[d][1] {
-                Face::S => self.boxhi[d] = mx + SMALL * self.prd[d],
-                Face::M => self.boxhi[d] = (mx + SMALL * self.prd[d]).max(self.minhi[d]),
+                Face::S => self.boxhi[d] = mx + self.small[d],
+                Face::M => self.boxhi[d] = (mx + self.small[d]).max(self.minhi[d]),
                 _ => {}
             }
         }

@@ -2,7 +2,7 @@
 //! `delete_atoms`, `displace_atoms`, and LAMMPS's spatial sort.
 use crate::error::Result;
 use crate::lammps::Lammps;
-use crate::random::RanPark;
+use crate::random::{RanMars, RanPark};
 use crate::{args, bail, err, err_one};
 
 /// `create_atoms type style args [keywords]`.
@@ -332,7 +332,7 @@ pub fn set(lmp: &mut Lammps, w: &[String]) -> Result<()> {
         let need = |k: usize| -> Result<String> {
             w.get(i + k)
                 .cloned()
-                .ok_or_else(|| err!("Illegal set {} command: missing argument", kw))
+                .ok_or_else(|| err!("Illegal set {} command: missing argument(s)", kw))
         };
         let mut count = 0;
         let n = lmp.atom.nlocal();
@@ -363,11 +363,14 @@ pub fn set(lmp: &mut Lammps, w: &[String]) -> Result<()> {
                 if seed <= 0 {
                     bail!("Invalid random number seed in set command");
                 }
+                // LAMMPS also seeds a Marsaglia generator here (unused), which rejects
+                // seeds above its range
+                RanMars::new(seed).map_err(|e| err_one!("{}", e))?;
                 let mut rng = RanPark::new(1).map_err(|e| err!("{}", e))?;
                 for k in 0..n {
                     if sel[k] {
                         rng.reset(seed as i32, lmp.atom.x[k]);
-                        if rng.uniform() >= frac {
+                        if rng.uniform() > frac {
                             continue;
                         }
                         lmp.atom.type_[k] = t as usize;
@@ -473,7 +476,53 @@ pub fn set(lmp: &mut Lammps, w: &[String]) -> Result<()> {
                 }
                 i += 4;
             }
-            "type/ratio" | "type/subset" => bail!("set {} is not yet implemented in lmp-rs", kw),
+            "type/ratio" | "type/subset" => {
+                let t = args::inumeric(&need(1)?)?;
+                if t <= 0 || t as usize > lmp.atom.ntypes {
+                    bail!("Invalid atom type in set command");
+                }
+                let ratio = kw == "type/ratio";
+                let (frac, nwant) = if ratio {
+                    let f = args::numeric(&need(2)?)?;
+                    if !(0.0..=1.0).contains(&f) {
+                        bail!("Invalid fraction in set command");
+                    }
+                    (f, 0)
+                } else {
+                    let b = args::inumeric(&need(2)?)?;
+                    if b < 0 {
+                        bail!("Invalid subset size in set command");
+                    }
+                    (0.0, b)
+                };
+                let seed = args::inumeric(&need(3)?)?;
+                if seed <= 0 {
+                    bail!("Invalid random number seed in set command");
+                }
+                let mut mars = RanMars::new(seed).map_err(|e| err_one!("{}", e))?;
+                let eligible = sel.iter().filter(|&&s| s).count();
+                let nsubset = if ratio {
+                    (frac * eligible as f64) as i64
+                } else {
+                    if nwant > eligible as i64 {
+                        bail!("Set type/subset value exceeds eligible atoms");
+                    }
+                    nwant
+                };
+                let flag = select_subset(&mut mars, nsubset, eligible);
+                let mut e = 0;
+                for k in 0..n {
+                    if !sel[k] {
+                        continue;
+                    }
+                    if flag[e] {
+                        lmp.atom.type_[k] = t as usize;
+                        count += 1;
+                    }
+                    e += 1;
+                }
+                i += 4;
+            }
             k => bail!("Unrecognized set or fix set command keyword {}", k),
         }
         report.push_str(&format!("  {} settings made for {}\n", count, kw));
@@ -500,7 +549,7 @@ pub fn velocity(lmp: &mut Lammps, w: &[String]) -> Result<()> {
         "set" => 3,
         "scale" => 1,
         "zero" => 1,
-        "ramp" => bail!("velocity ramp is not yet implemented in lmp-rs"),
+        "ramp" => 6,
         s => bail!("Unknown velocity keyword: {}", s),
     };
     if w.len() < 2 + nargs {
@@ -516,7 +565,7 @@ pub fn velocity(lmp: &mut Lammps, w: &[String]) -> Result<()> {
     while i < w.len() {
         let v = w
             .get(i + 1)
-            .ok_or_else(|| err!("Illegal velocity command: missing value for {}", w[i]))?;
+            .ok_or_else(|| err!("Illegal velocity {} command: missing argument(s)", w[i]))?;
         match w[i].as_str() {
             "dist" => {
                 dist_gauss = match v.as_str() {
@@ -569,6 +618,46 @@ pub fn velocity(lmp: &mut Lammps, w: &[String]) -> Result<()> {
                         } else {
                             lmp.atom.v[k][d] = val;
                         }
+                    }
+                }
+            }
+        }
+        "ramp" => {
+            let sc = if units_lattice {
+                lmp.lattice.spacing
+            } else {
+                [1.0; 3]
+            };
+            let v_dim = match w[2].as_str() {
+                "vx" => 0,
+                "vy" => 1,
+                "vz" => 2,
+                _ => bail!("Illegal velocity command"),
+            };
+            if v_dim == 2 && lmp.domain.dimension == 2 {
+                bail!("Velocity ramp in z for a 2d problem");
+            }
+            let v_lo = sc[v_dim] * args::numeric(&w[3])?;
+            let v_hi = sc[v_dim] * args::numeric(&w[4])?;
+            let c_dim = match w[5].as_str() {
+                "x" => 0,
+                "y" => 1,
+                "z" => 2,
+                _ => bail!("Illegal velocity command"),
+            };
+            let c_lo = sc[c_dim] * args::numeric(&w[6])?;
+            let c_hi = sc[c_dim] * args::numeric(&w[7])?;
+            let a = &mut lmp.atom;
+            for k in 0..n {
+                if in_group[k] {
+                    let mut f = (a.x[k][c_dim] - c_lo) / (c_hi - c_lo);
+                    f = f.max(0.0);
+                    f = f.min(1.0);
+                    let vramp = v_lo + f * (v_hi - v_lo);
+                    if sum {
+                        a.v[k][v_dim] += vramp;
+                    } else {
+                        a.v[k][v_dim] = vramp;
                     }
                 }
             }
@@ -807,7 +896,7 @@ pub fn delete_atoms(lmp: &mut Lammps, w: &[String]) -> Result<()> {
             }
             (del, 4)
         }
-        "random" => bail!("delete_atoms random is not yet implemented in lmp-rs"),
+        "random" => (delete_random(lmp, w)?, 7),
         s => bail!("Unknown delete_atoms sub-command: {}", s),
     };
     let mut compress = true;
@@ -815,10 +904,9 @@ pub fn delete_atoms(lmp: &mut Lammps, w: &[String]) -> Result<()> {
     while i < w.len() {
         match w[i].as_str() {
             "compress" => {
-                compress = args::logical(
-                    w.get(i + 1)
-                        .ok_or_else(|| err!("Illegal delete_atoms compress command"))?,
-                )?;
+                compress = args::logical(w.get(i + 1).ok_or_else(|| {
+                    err!("Illegal delete_atoms compress command: missing argument(s)")
+                })?)?;
                 i += 2;
             }
             k => bail!("Unknown delete_atoms option: {}", k),
@@ -852,64 +940,265 @@ pub fn delete_atoms(lmp: &mut Lammps, w: &[String]) -> Result<()> {
     Ok(())
 }
 
-/// `displace_atoms group move dx dy dz [units box|lattice]`.
+/// `delete_atoms random fraction F exact|count N error group region|NULL seed`: which atoms
+/// go, as LAMMPS chooses them (an approximate fraction draws one Marsaglia number per
+/// eligible atom; an exact fraction or a count uses `select_subset`).
+fn delete_random(lmp: &mut Lammps, w: &[String]) -> Result<Vec<bool>> {
+    if w.len() < 7 {
+        bail!("Illegal delete_atoms random command: missing argument(s)");
+    }
+    let (count_style, fraction, mut ncount, flag) = match w[1].as_str() {
+        "fraction" => {
+            let f = args::numeric(&w[2])?;
+            let exact = args::logical(&w[3])?;
+            if !(0.0..=1.0).contains(&f) {
+                bail!(
+                    "Delete_atoms random fraction has invalid value: {}",
+                    crate::fmt::shortest(f)
+                );
+            }
+            (false, f, 0, exact)
+        }
+        "count" => {
+            let c = args::inumeric(&w[2])?;
+            let errorflag = args::logical(&w[3])?;
+            if c < 0 {
+                bail!("Delete_atoms random count has invalid value: {}", c);
+            }
+            (true, 0.0, c, errorflag)
+        }
+        s => bail!("Unknown delete_atoms random style: {}", s),
+    };
+    let bit = lmp
+        .groups
+        .bit(&w[4])
+        .map_err(|_| err!("Group ID {} requested by delete_atoms does not exist", w[4]))?;
+    let region = if w[5] == "NULL" {
+        None
+    } else {
+        Some(
+            lmp.find_region(&w[5])
+                .ok_or_else(|| err!("Could not find delete_atoms random region ID {}", w[5]))?
+                .clone(),
+        )
+    };
+    let seed = args::inumeric(&w[6])?;
+    let mut mars = RanMars::new(seed).map_err(|e| err_one!("{}", e))?;
+    let a = &lmp.atom;
+    let n = a.nlocal();
+    let eligible: Vec<bool> = (0..n)
+        .map(|i| a.mask[i] & bit != 0 && region.as_ref().is_none_or(|r| r.contains(&a.x[i])))
+        .collect();
+    let mut del = vec![false; n];
+    if !count_style && !flag {
+        for i in 0..n {
+            if eligible[i] && mars.uniform() <= fraction {
+                del[i] = true;
+            }
+        }
+        return Ok(del);
+    }
+    let count = eligible.iter().filter(|&&e| e).count();
+    if !count_style {
+        ncount = (fraction * count as f64) as i64;
+    } else if ncount > count as i64 {
+        let mesg = format!(
+            "Delete_atoms count of {} exceeds number of eligible atoms {}",
+            ncount, count
+        );
+        ncount = count as i64;
+        if flag {
+            bail!("{}", mesg);
+        }
+        crate::warning!(lmp.console, "{}", mesg);
+    }
+    let chosen = select_subset(&mut mars, ncount, count);
+    let mut j = 0;
+    for i in 0..n {
+        if eligible[i] {
+            del[i] = chosen[j];
+            j += 1;
+        }
+    }
+    Ok(del)
+}
+
+/// A random seed argument: an `int` as LAMMPS reads it.
+fn int_arg(s: &str) -> Result<i64> {
+    let v = args::inumeric(s)?;
+    if v < i32::MIN as i64 || v > i32::MAX as i64 {
+        bail!("Integer {} in input script or data file is out of range", s);
+    }
+    Ok(v)
+}
+
+/// `displace_atoms group move|ramp|random|rotate args [units box|lattice]`.
 pub fn displace_atoms(lmp: &mut Lammps, w: &[String]) -> Result<()> {
     if !lmp.domain.box_exist {
         bail!("Displace_atoms command before simulation box is defined");
     }
     if w.len() < 2 {
-        bail!("Illegal displace_atoms command: missing argument(s)");
+        bail!("Illegal displace_atoms command");
     }
+    lmp.console.println("Displacing atoms ...");
     // (LAMMPS's own wording, `display_atoms` included)
     let bit = lmp
         .groups
         .bit(&w[0])
         .map_err(|_| err!("Could not find display_atoms group {}", w[0]).at_arg(0))?;
-    match w[1].as_str() {
-        "move" => {}
-        "ramp" | "random" | "rotate" => {
-            bail!("displace_atoms {} is not yet implemented in lmp-rs", w[1])
-        }
+    let style = w[1].as_str();
+    let nfixed = match style {
+        "move" => 5,
+        "ramp" => 8,
+        "random" => 6,
+        "rotate" => 9,
         s => return Err(err!("Unknown displace_atoms keyword {}", s).at_arg(1)),
+    };
+    if w.len() < nfixed {
+        bail!("Illegal displace_atoms command: missing argument(s)");
     }
     let mut units_lattice = true;
-    if let Some(p) = w.iter().position(|s| s == "units") {
-        units_lattice = match w.get(p + 1).map(|s| s.as_str()) {
-            Some("box") => false,
-            Some("lattice") => true,
-            Some(u) => {
-                return Err(err!("Unknown displace_atoms units argument: {}", u).at_arg(p + 1))
+    let mut i = nfixed;
+    while i < w.len() {
+        match w[i].as_str() {
+            "units" => {
+                units_lattice = match w.get(i + 1).map(|s| s.as_str()) {
+                    Some("box") => false,
+                    Some("lattice") => true,
+                    Some(u) => {
+                        return Err(
+                            err!("Unknown displace_atoms units argument {}", u).at_arg(i + 1)
+                        )
+                    }
+                    None => bail!("Illegal displace_atoms units command: missing argument(s)"),
+                };
+                i += 2;
             }
-            None => bail!("Illegal displace_atoms command: missing argument(s)"),
-        };
+            k => return Err(err!("Unknown displace_atoms keyword {}", k).at_arg(i)),
+        }
     }
     let sc = if units_lattice {
         lmp.lattice.spacing
     } else {
         [1.0; 3]
     };
-    lmp.console.println("Displacing atoms ...");
-    match w[1].as_str() {
+    let dim_of = |k: usize| -> Result<usize> {
+        match w[k].as_str() {
+            "x" => Ok(0),
+            "y" => Ok(1),
+            "z" => Ok(2),
+            d => Err(err!("Unknown displace_atoms ramp dimension {}", d).at_arg(k)),
+        }
+    };
+    match style {
         "move" => {
-            if w.len() < 5 {
-                bail!("Illegal displace_atoms command: missing argument(s)");
-            }
-            let mut dv = vec![];
+            // one direction after the other: a variable for y sees the moved x
             for d in 0..3 {
-                dv.push(set_values(lmp, &w[2 + d])?);
-            }
-            let a = &mut lmp.atom;
-            for k in 0..a.nlocal() {
-                if a.mask[k] & bit != 0 {
-                    for d in 0..3 {
-                        a.x[k][d] += dv[d][k] * sc[d];
+                let dv = set_values(lmp, &w[2 + d])?;
+                let a = &mut lmp.atom;
+                for k in 0..a.nlocal() {
+                    if a.mask[k] & bit != 0 {
+                        a.x[k][d] += sc[d] * dv[k];
                     }
                 }
             }
         }
-        s => bail!("displace_atoms {} is not yet implemented in lmp-rs", s),
+        "ramp" => {
+            let d_dim = dim_of(2)?;
+            let d_lo = sc[d_dim] * args::numeric(&w[3])?;
+            let d_hi = sc[d_dim] * args::numeric(&w[4])?;
+            let c_dim = dim_of(5)?;
+            let c_lo = sc[c_dim] * args::numeric(&w[6])?;
+            let c_hi = sc[c_dim] * args::numeric(&w[7])?;
+            let a = &mut lmp.atom;
+            for k in 0..a.nlocal() {
+                if a.mask[k] & bit != 0 {
+                    let mut f = (a.x[k][c_dim] - c_lo) / (c_hi - c_lo);
+                    f = f.max(0.0);
+                    f = f.min(1.0);
+                    a.x[k][d_dim] += d_lo + f * (d_hi - d_lo);
+                }
+            }
+        }
+        "random" => {
+            let dx = sc[0] * args::numeric(&w[2])?;
+            let dy = sc[1] * args::numeric(&w[3])?;
+            let dz = sc[2] * args::numeric(&w[4])?;
+            let seed = int_arg(&w[5])?;
+            if seed <= 0 {
+                return Err(err!("Illegal displace_atoms random seed {}", seed).at_arg(5));
+            }
+            let mut rng = RanPark::new(1).map_err(|e| err!("{}", e))?;
+            let a = &mut lmp.atom;
+            for k in 0..a.nlocal() {
+                if a.mask[k] & bit != 0 {
+                    rng.reset(seed as i32, a.x[k]);
+                    a.x[k][0] += dx * 2.0 * (rng.uniform() - 0.5);
+                    a.x[k][1] += dy * 2.0 * (rng.uniform() - 0.5);
+                    a.x[k][2] += dz * 2.0 * (rng.uniform() - 0.5);
+                }
+            }
+        }
+        _ => {
+            let point = [
+                sc[0] * args::numeric(&w[2])?,
+                sc[1] * args::numeric(&w[3])?,
+                sc[2] * args::numeric(&w[4])?,
+            ];
+            let axis = [
+                args::numeric(&w[5])?,
+                args::numeric(&w[6])?,
+                args::numeric(&w[7])?,
+            ];
+            let theta = args::numeric(&w[8])?;
+            let dim = lmp.domain.dimension;
+            if dim == 2 && (axis[0] != 0.0 || axis[1] != 0.0) {
+                bail!("Invalid displace_atoms rotate axis for 2d");
+            }
+            let len = (axis[0] * axis[0] + axis[1] * axis[1] + axis[2] * axis[2]).sqrt();
+            if len == 0.0 {
+                return Err(err!("Zero length rotation vector with displace_atoms").no_last_line());
+            }
+            let r = [axis[0] / len, axis[1] / len, axis[2] / len];
+            let angle = (std::f64::consts::PI / 180.0) * theta;
+            let cosine = angle.cos();
+            let sine = angle.sin();
+            let prd = lmp.domain.prd;
+            let a = &mut lmp.atom;
+            for k in 0..a.nlocal() {
+                if a.mask[k] & bit == 0 {
+                    continue;
+                }
+                // rotate the unwrapped position; the image flags start again from zero
+                let mut x = a.x[k];
+                for d in 0..3 {
+                    x[d] += a.image[k][d] as f64 * prd[d];
+                }
+                a.image[k] = [0; 3];
+                let dv = [x[0] - point[0], x[1] - point[1], x[2] - point[2]];
+                let ddotr = dv[0] * r[0] + dv[1] * r[1] + dv[2] * r[2];
+                let c = [ddotr * r[0], ddotr * r[1], ddotr * r[2]];
+                let av = [dv[0] - c[0], dv[1] - c[1], dv[2] - c[2]];
+                let bv = [
+                    r[1] * av[2] - r[2] * av[1],
+                    r[2] * av[0] - r[0] * av[2],
+                    r[0] * av[1] - r[1] * av[0],
+                ];
+                let disp = [
+                    av[0] * cosine + bv[0] * sine,
+                    av[1] * cosine + bv[1] * sine,
+                    av[2] * cosine + bv[2] * sine,
+                ];
+                x[0] = point[0] + c[0] + disp[0];
+                x[1] = point[1] + c[1] + disp[1];
+                if dim == 3 {
+                    x[2] = point[2] + c[2] + disp[2];
+                }
+                a.x[k] = x;
+            }
+        }
     }
-    // remap into the periodic box
+    // back into the periodic box
     let a = &mut lmp.atom;
     for k in 0..a.nlocal() {
         let (mut x, mut im) = (a.x[k], a.image[k]);
@@ -967,4 +1256,74 @@ pub fn sort(lmp: &mut Lammps) {
     }
     a.permute(&perm);
     // pair history is keyed by tags at the rebuild that follows every sort
+}
+
+/// LAMMPS's `RanMars::select_subset` on one process: marks exactly `ntarget` of `n` items.
+/// Passes over an active set (unmarked items when adding, marked ones when removing) flip
+/// each item with probability `thresh` = wanted flips / active size (bounded to
+/// [0.01, 0.99]); after each pass only the items visited in it form the two active sets.
+pub fn select_subset(rng: &mut RanMars, ntarget: i64, n: usize) -> Vec<bool> {
+    let mut mark = vec![false; n];
+    // linked lists of the two active sets through `next` (-1 ends a list)
+    let mut next: Vec<i64> = (1..=n as i64).collect();
+    if n > 0 {
+        next[n - 1] = -1;
+    }
+    let mut first: [i64; 2] = [0, -1];
+    let mut active: [i64; 2] = [n as i64, 0];
+    let mut nmark: i64 = 0;
+    if n == 0 {
+        first[0] = -1;
+    }
+    while nmark != ntarget {
+        let add = ntarget - nmark > 0;
+        let mode = if add { 0 } else { 1 };
+        let want = if add {
+            ntarget - nmark
+        } else {
+            nmark - ntarget
+        };
+        let mut thresh = 1.0 * want as f64 / active[mode] as f64;
+        thresh = thresh.max(0.01);
+        thresh = thresh.min(0.99);
+        let mut newactive = [0i64; 2];
+        let mut newfirst = [-1i64; 2];
+        let mut newlast = [-1i64; 2];
+        let mut index = first[mode];
+        let mut nflip = 0;
+        let visited = n > 0 && index >= 0;
+        while n > 0 && index >= 0 {
+            let k = index as usize;
+            if rng.uniform() < thresh {
+                mark[k] = add;
+                nflip += 1;
+            }
+            index = next[k];
+            let which = mark[k] as usize;
+            newactive[which] += 1;
+            if newfirst[which] < 0 {
+                newfirst[which] = k as i64;
+            }
+            if newlast[which] >= 0 {
+                next[newlast[which] as usize] = k as i64;
+            }
+            newlast[which] = k as i64;
+            next[k] = -1;
+        }
+        if visited {
+            active = newactive;
+            first = newfirst;
+        }
+        if add {
+            nmark += nflip;
+        } else {
+            nmark -= nflip;
+        }
+        if !visited {
+            // an empty active set: LAMMPS would loop for ever; callers never ask for more
+            // than n items
+            break;
+        }
+    }
+    mark
 }

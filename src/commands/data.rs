@@ -9,7 +9,6 @@
 //! input.
 #![allow(clippy::needless_range_loop)]
 
-use crate::domain::Face;
 use crate::error::Result;
 use crate::fmt::write_shortest;
 use crate::lammps::Lammps;
@@ -26,8 +25,6 @@ const NWORDS_ATOM: usize = 7;
 const NWORDS_VEL: usize = 7;
 /// Relative slack of the periodic ownership test (`Atom::data_atoms` EPSILON).
 const EPSILON: f64 = 1.0e-6;
-/// `Domain::set_initial_box` margin for `s` faces.
-const SMALL: f64 = 1.0e-4;
 /// Version string written in the data file header.
 const VERSION: &str = "22 Jul 2025";
 
@@ -807,59 +804,17 @@ fn setup_box(lmp: &mut Lammps, h: &Header, o: &Opts) -> Result<[f64; 3]> {
     Ok(small)
 }
 
-/// LAMMPS `Domain::set_initial_box(1)`: `s` faces get a margin of 1e-4 of the box
-/// length, `m` faces remember their extent as the minimum.
-/// Returns LAMMPS's `small` margins (fixed until the next initial box).
+/// LAMMPS `Domain::set_initial_box(1)` (see [`crate::domain::Domain::set_initial_box`]);
+/// returns the margins for symmetry with [`reset_box`].
 pub(crate) fn set_initial_box(d: &mut crate::domain::Domain) -> [f64; 3] {
-    let mut small = [0.0; 3];
-    for k in 0..3 {
-        small[k] = SMALL * (d.boxhi[k] - d.boxlo[k]);
-    }
-    for k in 0..3 {
-        match d.boundary[k][0] {
-            Face::S => d.boxlo[k] -= small[k],
-            Face::M => d.minlo[k] = d.boxlo[k],
-            _ => {}
-        }
-        match d.boundary[k][1] {
-            Face::S => d.boxhi[k] += small[k],
-            Face::M => d.minhi[k] = d.boxhi[k],
-            _ => {}
-        }
-    }
-    small
+    d.set_initial_box(true);
+    d.small
 }
 
-/// LAMMPS `Domain::reset_box` with the `small` margins of the initial box: `s` faces wrap
-/// the atoms, `m` faces never move inside their initial extent.
+/// LAMMPS `Domain::reset_box` with the margins of the initial box.
 pub(crate) fn reset_box(lmp: &mut Lammps, small: [f64; 3]) {
-    let d = &mut lmp.domain;
-    let x = &lmp.atom.x;
-    if !d.shrinkwrap_any() || x.is_empty() {
-        return;
-    }
-    for k in 0..3 {
-        if d.periodic[k] {
-            continue;
-        }
-        let mut mn = f64::INFINITY;
-        let mut mx = f64::NEG_INFINITY;
-        for p in x {
-            mn = mn.min(p[k]);
-            mx = mx.max(p[k]);
-        }
-        match d.boundary[k][0] {
-            Face::S => d.boxlo[k] = mn - small[k],
-            Face::M => d.boxlo[k] = (mn - small[k]).min(d.minlo[k]),
-            _ => {}
-        }
-        match d.boundary[k][1] {
-            Face::S => d.boxhi[k] = mx + small[k],
-            Face::M => d.boxhi[k] = (mx + small[k]).max(d.minhi[k]),
-            _ => {}
-        }
-    }
-    d.set_global_box();
+    lmp.domain.small = small;
+    lmp.domain.shrink_wrap(&lmp.atom.x);
 }
 
 /// A pair style defined before the box was sized for zero atom types; give it the table

@@ -352,7 +352,10 @@ pub fn dump_modify(lmp: &mut Lammps, words: &[String]) -> Result<()> {
             }
             "element" => {
                 if w.len() < i + 1 + ntypes {
-                    bail!("Dump modify element names do not match atom types");
+                    return Err(err!(
+                        "Number of dump_modify element names does not match number of atom types"
+                    )
+                    .at_arg(i + 2));
                 }
                 d.elements = w[i + 1..i + 1 + ntypes].to_vec();
                 i += 1 + ntypes;
@@ -505,6 +508,27 @@ fn write_one(lmp: &mut Lammps, k: usize) -> Result<()> {
             values.push(c[i]);
         }
     }
+    // `element` columns: the element name of each atom's type (LAMMPS's default is C)
+    let mut strings = vec![];
+    if d.style == Style::Custom {
+        for (c, name) in d.columns.iter().enumerate() {
+            if name == "element" {
+                let names: Vec<String> = sel
+                    .iter()
+                    .map(|&i| {
+                        d.elements
+                            .get(a.type_[i] - 1)
+                            .cloned()
+                            .unwrap_or_else(|| "C".to_string())
+                    })
+                    .collect();
+                strings.push(crate::dump::StrColumn {
+                    col: c,
+                    values: names,
+                });
+            }
+        }
+    }
     let dom = &lmp.domain;
     let frame = Frame {
         kind: if d.style == Style::Xyz {
@@ -523,7 +547,7 @@ fn write_one(lmp: &mut Lammps, k: usize) -> Result<()> {
         ],
         columns: d.header_columns(),
         values,
-        strings: vec![],
+        strings,
         units: if d.units && !d.wrote_units {
             Some(lmp.units.style.to_string())
         } else {
