@@ -2,6 +2,25 @@
 //! LAMMPS does for errors raised by an input command) by `Last input line: ...` and, where the
 //! error names one argument, a `^^^^` marker line under it (spec formats.md §7,
 //! input-language.md §6).
+//!
+//! # What the parenthesis names
+//! LAMMPS puts its own C++ source location there (`(src/input.cpp:314)`), which tells a user
+//! nothing about their script. lmp-rs names the **script file and line of the command being
+//! executed** instead (issue 2): `ERROR: Unknown command: fixx 1 all (in.x:3)`. The message
+//! text before the parenthesis is LAMMPS's, so `grep ^ERROR` and searches for the wording
+//! work as with LAMMPS, and tools that strip a trailing `(file:line)` strip ours as well.
+//!
+//! - The location is the first physical line of the logical line being executed (a command
+//!   continued with `&` or a `"""` block is named by its first line); for a command run from
+//!   inside another one (`if ... then`, `run N every M "cmd"`, `partition`) it is the line of
+//!   the outer command; in an `include`d or `jump`ed-to file it is that file.
+//! - Errors not tied to a script command — command-line mistakes, a missing `-in` file, a bad
+//!   `-var`, or a library caller executing commands directly — keep lmp-rs's own Rust source
+//!   location (`src/x.rs:NN`), which is what LAMMPS does for all errors.
+//! - The Rust location is always kept in [`LmpError::location`]/[`LmpError::line`] (it also
+//!   decides which errors LAMMPS reports without `Last input line`); the script location is
+//!   [`LmpError::script`], set by the input reader (`Lammps::file`).
+//! - Warnings keep their source location, as LAMMPS's.
 use std::fmt;
 
 /// Which LAMMPS error path this mirrors: `error->all` (plain `ERROR:`) or `error->one`
@@ -37,6 +56,12 @@ pub struct LmpError {
     pub location: &'static str,
     pub line: u32,
     pub last: LastLine,
+    /// Script file and 1-based line of the command being executed, when the error comes from
+    /// one; printed in the parenthesis instead of [`Self::location`].
+    pub script: Option<(String, usize)>,
+    /// A hint printed on its own line after the `ERROR` line(s) (LAMMPS prints no such line;
+    /// the first line stays LAMMPS's text): `Did you mean 'fix'?`.
+    pub hint: Option<String>,
 }
 
 pub type Result<T> = std::result::Result<T, LmpError>;
@@ -82,12 +107,14 @@ pub fn doc_url(msg: &str) -> Option<String> {
 
 /// `message` plus LAMMPS's optional explanation link, then ` (file:line)`.
 pub fn with_location(msg: &str, location: &str, line: u32) -> String {
+    with_where(msg, &format!("{}:{}", location, line))
+}
+
+/// `message` plus LAMMPS's optional explanation link, then ` (WHERE)`.
+pub fn with_where(msg: &str, place: &str) -> String {
     match doc_url(msg) {
-        Some(u) => format!(
-            "{}\nFor more information see {} ({}:{})",
-            msg, u, location, line
-        ),
-        None => format!("{} ({}:{})", msg, location, line),
+        Some(u) => format!("{}\nFor more information see {} ({})", msg, u, place),
+        None => format!("{} ({})", msg, place),
     }
 }
 
@@ -99,6 +126,8 @@ impl LmpError {
             location,
             line,
             last: LastLine::Show,
+            script: None,
+            hint: None,
         }
     }
     pub fn one(msg: impl Into<String>, location: &'static str, line: u32) -> Self {
@@ -108,6 +137,34 @@ impl LmpError {
             location,
             line,
             last: LastLine::Hide,
+            script: None,
+            hint: None,
+        }
+    }
+
+    /// Attach the script location of the command that failed (kept if already set: the
+    /// innermost source wins).
+    pub fn in_script(mut self, source: &str, line: usize) -> Self {
+        if self.script.is_none() {
+            self.script = Some((source.to_string(), line));
+        }
+        self
+    }
+
+    /// Add a `Did you mean 'x'?` line when `word` is close to one of `names` (see
+    /// [`closest`]).
+    pub fn suggest<'a>(mut self, word: &str, names: impl IntoIterator<Item = &'a str>) -> Self {
+        if let Some(n) = closest(word, names) {
+            self.hint = Some(format!("Did you mean '{}'?", n));
+        }
+        self
+    }
+
+    /// The text inside the trailing parenthesis: `script:line` or `src/x.rs:line`.
+    pub fn where_text(&self) -> String {
+        match &self.script {
+            Some((f, l)) => format!("{}:{}", f, l),
+            None => format!("{}:{}", self.location, self.line),
         }
     }
 
@@ -209,13 +266,18 @@ impl LmpError {
                 }
             }
         }
+        // after LAMMPS's own lines, so that its ERROR / Last input line block stays intact
+        if let Some(h) = &self.hint {
+            s.push_str(h);
+            s.push('\n');
+        }
         s
     }
 }
 
 impl fmt::Display for LmpError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        let body = with_location(&self.msg, self.location, self.line);
+        let body = with_where(&self.msg, &self.where_text());
         match self.kind {
             ErrorKind::All => write!(f, "ERROR: {}", body),
             ErrorKind::One => write!(f, "ERROR on proc 0: {}", body),
@@ -224,6 +286,45 @@ impl fmt::Display for LmpError {
 }
 
 impl std::error::Error for LmpError {}
+
+/// Levenshtein distance (insertions, deletions, substitutions; by characters).
+pub fn edit_distance(a: &str, b: &str) -> usize {
+    let b: Vec<char> = b.chars().collect();
+    let mut row: Vec<usize> = (0..=b.len()).collect();
+    for (i, ca) in a.chars().enumerate() {
+        let mut diag = row[0];
+        row[0] = i + 1;
+        for j in 0..b.len() {
+            let up = row[j + 1];
+            let sub = diag + usize::from(ca != b[j]);
+            row[j + 1] = sub.min(up + 1).min(row[j] + 1);
+            diag = up;
+        }
+    }
+    row[b.len()]
+}
+
+/// The registered name closest to `word` within edit distance 2 (the first of equally close
+/// ones, in the order given), for "Did you mean" hints. Words of up to three characters only
+/// match at distance 1 (two edits of `foo` reach `fix`, which helps nobody), and an exact
+/// match is no suggestion.
+pub fn closest<'a>(word: &str, names: impl IntoIterator<Item = &'a str>) -> Option<&'a str> {
+    if word.is_empty() || word.len() > 64 {
+        return None;
+    }
+    let limit = if word.chars().count() <= 3 { 1 } else { 2 };
+    let mut best: Option<(usize, &str)> = None;
+    for n in names {
+        if n == word {
+            return None;
+        }
+        let d = edit_distance(word, n);
+        if d <= limit && best.is_none_or(|(bd, _)| d < bd) {
+            best = Some((d, n));
+        }
+    }
+    best.map(|(_, n)| n)
+}
 
 /// `err!("fmt", args..)` builds an `error->all`-style `LmpError` at the call site.
 #[macro_export]
@@ -269,6 +370,37 @@ mod tests {
             "Last input line: thermo_style custom step v_nosuch "
         );
         assert_eq!(lines[2], format!("{}^^^^^^^^", " ".repeat(42)));
+    }
+
+    #[test]
+    fn script_location_and_hint() {
+        let e = LmpError::all(
+            "Unknown command: fixx 1 all nve/sphere",
+            "src/input/mod.rs",
+            9,
+        )
+        .in_script("in.x", 3)
+        .suggest("fixx", ["fix", "fixes", "thermo"]);
+        let r = e.report("fixx 1 all nve/sphere");
+        assert_eq!(
+            r,
+            "ERROR: Unknown command: fixx 1 all nve/sphere (in.x:3)\n\
+             Last input line: fixx 1 all nve/sphere\n\
+             Did you mean 'fix'?\n"
+        );
+        // the innermost location wins; no script: the Rust source
+        assert_eq!(e.clone().in_script("outer", 9).where_text(), "in.x:3");
+        assert_eq!(LmpError::all("m", "src/a.rs", 4).where_text(), "src/a.rs:4");
+        assert_eq!(edit_distance("kitten", "sitting"), 3);
+        assert_eq!(
+            closest("nve/sphre", ["nve", "nve/sphere"]),
+            Some("nve/sphere")
+        );
+        assert_eq!(closest("xyzzy", ["fix"]), None);
+        assert_eq!(closest("fix", ["fix", "fixx"]), None);
+        assert_eq!(closest("ab", ["xy"]), None);
+        assert_eq!(closest("foo", ["fix"]), None);
+        assert_eq!(closest("fx", ["fix"]), Some("fix"));
     }
 
     #[test]

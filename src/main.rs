@@ -13,33 +13,10 @@ const BANNER: &str = "LAMMPS (22 Jul 2025 - Update 4) [lmp-rs 0.1.0]";
 /// `tests/golden_logs.rs` (`help_lists_the_styles`) checks that each one is accepted.
 pub const ATOM_STYLES: &[&str] = &["sphere"];
 pub const INTEGRATE_STYLES: &[&str] = &["verlet"];
-pub const PAIR_STYLES: &[&str] = &[
-    "granular",
-    "gran/hertz/history",
-    "gran/hooke",
-    "gran/hooke/history",
-    "zero",
-];
-pub const COMPUTE_STYLES: &[&str] = &[
-    "com",
-    "contact/atom",
-    "erotate/sphere",
-    "ke",
-    "property/atom",
-    "reduce",
-    "temp",
-];
-pub const REGION_STYLES: &[&str] = &["block", "cylinder", "prism", "sphere"];
-pub const DUMP_STYLES: &[&str] = &[
-    "atom",
-    "atom/gz",
-    "custom",
-    "custom/gz",
-    "local",
-    "local/gz",
-    "xyz",
-    "xyz/gz",
-];
+pub const PAIR_STYLES: &[&str] = lmp_rs::force::pair::STYLES;
+pub const COMPUTE_STYLES: &[&str] = lmp_rs::modify::compute::STYLES;
+pub const REGION_STYLES: &[&str] = lmp_rs::region::STYLES;
+pub const DUMP_STYLES: &[&str] = lmp_rs::output::dump::STYLES;
 
 /// One `* X styles:` block of `-help`, laid out as LAMMPS does: names in 16-character
 /// cells (32 or 48 for long names), lines of at most 80 characters.

@@ -158,6 +158,9 @@ fn bound(word: &str, dim: usize, is_lo: bool, ctx: &RegionCtx, scale: f64) -> Re
     }
 }
 
+/// The region styles [`parse_region`] knows (for `-help` and "Did you mean").
+pub const STYLES: &[&str] = &["block", "cylinder", "prism", "sphere"];
+
 /// Build a region from `region ID style args...` (args after ID).
 pub fn parse_region(id: &str, args: &[String], ctx: &RegionCtx) -> Result<Region> {
     if args.is_empty() {
@@ -170,7 +173,11 @@ pub fn parse_region(id: &str, args: &[String], ctx: &RegionCtx) -> Result<Region
         "cylinder" => 6,
         "prism" => 9,
         "delete" => 0,
-        _ => bail!("Unrecognized region style '{}'", style),
+        _ => {
+            return Err(
+                err!("Unrecognized region style '{}'", style).suggest(style, STYLES.to_vec())
+            )
+        }
     };
     if args.len() < 1 + nreq {
         bail!("Illegal region {} command: missing argument(s)", style);

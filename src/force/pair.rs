@@ -59,6 +59,15 @@ impl Pair {
     }
 }
 
+/// The pair styles [`pair_style`] knows (for `-help` and "Did you mean").
+pub const STYLES: &[&str] = &[
+    "granular",
+    "gran/hertz/history",
+    "gran/hooke",
+    "gran/hooke/history",
+    "zero",
+];
+
 /// `pair_style STYLE args`.
 pub fn pair_style(lmp: &mut Lammps, words: &[String]) -> Result<()> {
     if words.is_empty() {
@@ -120,7 +129,7 @@ pub fn pair_style(lmp: &mut Lammps, words: &[String]) -> Result<()> {
             p.style = Style::Zero;
             p.global_cutoff = Some(args::numeric(&words[1])?);
         }
-        _ => bail!("Unrecognized pair style '{}'", name),
+        _ => return Err(err!("Unrecognized pair style '{}'", name).suggest(name, STYLES.to_vec())),
     }
     lmp.pair = Some(p);
     Ok(())

@@ -11,6 +11,7 @@ pub mod formula;
 pub mod ifexpr;
 pub mod reader;
 pub mod subst;
+pub mod suggest;
 pub mod variable;
 pub mod words;
 
@@ -59,14 +60,26 @@ impl From<crate::error::LmpError> for Stop {
 
 impl Lammps {
     /// Read and execute the script until its end (LAMMPS `Input::file`).
+    /// Errors get the script file and line of the command being executed (see
+    /// `crate::error`): a reader error during a label search, the `jump` that started it.
     pub fn file(&mut self) -> std::result::Result<(), Stop> {
+        let mut at: Option<(String, usize)> = None;
+        let here = |e: crate::error::LmpError, at: &Option<(String, usize)>| match at {
+            Some((f, l)) => Stop::Error(e.in_script(f, *l)),
+            None => Stop::Error(e),
+        };
         loop {
-            let line = match self.reader.next_line()? {
-                Some(l) => l,
-                None => return Ok(()),
+            let line = match self.reader.next_line() {
+                Ok(Some(l)) => l,
+                Ok(None) => return Ok(()),
+                Err(e) => return Err(here(e, &at)),
             };
+            at = Some((line.source.clone(), line.line));
             self.console.echo(&line.text);
-            self.one(&line.text)?;
+            match self.one(&line.text) {
+                Err(Stop::Error(e)) => return Err(here(e, &at)),
+                r => r?,
+            }
         }
     }
 
@@ -96,6 +109,14 @@ impl Lammps {
         match self.execute_words(cmd, args) {
             Err(Stop::Error(mut e)) => {
                 e.resolve_marker(cmd, args);
+                if e.hint.is_none() && suggest::is_unknown_word(&e.msg) {
+                    if let (Some(w), Some(k)) = (
+                        suggest::named_word(&e.msg, args),
+                        suggest::keywords(cmd, args),
+                    ) {
+                        e = e.suggest(w, k.iter().copied());
+                    }
+                }
                 Err(Stop::Error(e))
             }
             r => r,
@@ -280,7 +301,11 @@ impl Lammps {
             _ => match crate::commands::find(cmd) {
                 Some(c) => (c.run)(self, args)?,
                 None => {
-                    return Err(err!("Unknown command: {}", self.last_line).into());
+                    let names = crate::commands::COMMANDS.iter().map(|c| c.name);
+                    let names = names.chain(INPUT_COMMANDS.iter().copied());
+                    return Err(err!("Unknown command: {}", self.last_line)
+                        .suggest(cmd, names)
+                        .into());
                 }
             },
         }

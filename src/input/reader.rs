@@ -238,7 +238,8 @@ impl ScriptReader {
             };
             if let Some(label) = &self.label {
                 // LAMMPS parses skipped lines (no substitution), so quote errors still fire.
-                let w = words::split_words(words::strip_comment(&line.text))?;
+                let w = words::split_words(words::strip_comment(&line.text))
+                    .map_err(|e| e.in_script(&line.source, line.line))?;
                 if w.len() >= 2 && w[0] == "label" && w[1] == *label {
                     self.label = None;
                 }

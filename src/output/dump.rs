@@ -83,6 +83,18 @@ fn err_one_open(name: &str, e: std::io::Error) -> crate::error::LmpError {
     crate::err_one!("Cannot open dump file {}: {}", name, e)
 }
 
+/// The dump styles [`dump_command`] knows (for `-help` and "Did you mean").
+pub const STYLES: &[&str] = &[
+    "atom",
+    "atom/gz",
+    "custom",
+    "custom/gz",
+    "local",
+    "local/gz",
+    "xyz",
+    "xyz/gz",
+];
+
 /// `dump ID group style N file args`.
 pub fn dump_command(lmp: &mut Lammps, words: &[String]) -> Result<()> {
     if words.len() < 5 {
@@ -102,7 +114,7 @@ pub fn dump_command(lmp: &mut Lammps, words: &[String]) -> Result<()> {
         "custom/gz" => (Style::Custom, true),
         "xyz/gz" => (Style::Xyz, true),
         "local/gz" => (Style::Local, true),
-        s => bail!("Unrecognized dump style '{}'", s),
+        s => return Err(err!("Unrecognized dump style '{}'", s).suggest(s, STYLES.to_vec())),
     };
     let every = args::inumeric(&words[3])?;
     if every <= 0 {

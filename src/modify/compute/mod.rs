@@ -617,6 +617,18 @@ impl PairLocal {
     }
 }
 
+/// The compute styles [`create`] knows (for `-help` and "Did you mean").
+pub const STYLES: &[&str] = &[
+    "com",
+    "contact/atom",
+    "erotate/sphere",
+    "ke",
+    "pair/local",
+    "property/atom",
+    "reduce",
+    "temp",
+];
+
 /// `compute ID group style args` → a compute object.
 pub fn create(lmp: &Lammps, words: &[String]) -> Result<std::rc::Rc<dyn Compute>> {
     if words.len() < 3 {
@@ -728,6 +740,6 @@ pub fn create(lmp: &Lammps, words: &[String]) -> Result<std::rc::Rc<dyn Compute>
                 inputs: rest.to_vec(),
             })
         }
-        s => bail!("Unrecognized compute style '{}'", s),
+        s => return Err(err!("Unrecognized compute style '{}'", s).suggest(s, STYLES.to_vec())),
     })
 }

@@ -106,7 +106,8 @@ pub fn fix_command(lmp: &mut Lammps, words: &[String]) -> Result<()> {
     let groupbit = lmp.groups.bit(&group)?;
     let style = words[2].as_str();
     let Some(fs) = FIX_STYLES.iter().find(|f| f.name == style) else {
-        bail!("Unrecognized fix style '{}'", style);
+        let names = FIX_STYLES.iter().map(|f| f.name);
+        return Err(crate::err!("Unrecognized fix style '{}'", style).suggest(style, names));
     };
     let base = FixBase {
         id: id.clone(),
