@@ -131,3 +131,21 @@ fn errors_outside_the_script_keep_a_source_location() {
     assert!(e.contains(".rs:"), "{}", e);
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// A script that includes itself: LAMMPS stops at 16 open scripts with an `error->one`
+/// (checked against LAMMPS 22 Jul 2025: 16 `hi` lines, then this error, then MPI's abort line).
+#[test]
+fn self_include_stops_at_sixteen_levels() {
+    let dir = scratch("selfinc");
+    std::fs::write(dir.join("in.r"), "print hi\ninclude in.r\n").unwrap();
+    let r = run_lmp(&dir, &["-in", "in.r", "-log", "none"]);
+    assert_eq!(r.code, 1);
+    assert_eq!(r.stdout.lines().filter(|l| *l == "hi").count(), 16);
+    assert_eq!(
+        first_error(&r.stdout),
+        "ERROR on proc 0: Too many nested levels of input scripts (in.r:2)"
+    );
+    assert!(!r.stdout.contains("Last input line"));
+    assert!(r.stderr.starts_with("Abort(1) on node 0"));
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -49,6 +49,10 @@ fn physical_lines(text: &str) -> Vec<String> {
     text.split_inclusive('\n').map(|s| s.to_string()).collect()
 }
 
+/// How many input scripts may be open at once, `-in` included (LAMMPS 22 Jul 2025: the 16th
+/// nested `include` of a self-including script fails).
+pub const MAX_NESTED: usize = 16;
+
 /// Stack of input sources.
 #[derive(Default)]
 pub struct ScriptReader {
@@ -75,8 +79,13 @@ impl ScriptReader {
         })
     }
 
-    /// `-in FILE` or `include FILE`: read FILE next, then resume the current source.
+    /// `-in FILE` or `include FILE`: read FILE next, then resume the current source. At most
+    /// [`MAX_NESTED`] sources are open at once (LAMMPS's limit; a script including itself
+    /// ends there instead of growing without bound).
     pub fn push_file(&mut self, path: &str) -> Result<()> {
+        if self.stack.len() >= MAX_NESTED {
+            return Err(err_one!("Too many nested levels of input scripts"));
+        }
         let s = Self::open(path)?;
         self.stack.push(s);
         Ok(())
