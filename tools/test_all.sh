@@ -26,6 +26,12 @@ if [ "${SKIP_CARGO:-0}" != 1 ]; then
   if cargo test --release; then ok "cargo test"; else bad "cargo test"; fi
 fi
 
+if [ "${SKIP_CARGO:-0}" != 1 ]; then
+  # the fuzz target (fuzz/README.md) keeps building; running the fuzzer needs nightly
+  echo "== cargo check --manifest-path fuzz/Cargo.toml"
+  if cargo check --manifest-path fuzz/Cargo.toml; then ok "fuzz target builds"; else bad "fuzz target builds"; fi
+fi
+
 echo "== pytest -q tools/tests"
 if "$PY" -m pytest -q tools/tests; then ok "pytest tools/tests"; else bad "pytest tools/tests"; fi
 
