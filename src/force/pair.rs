@@ -145,6 +145,12 @@ pub fn pair_coeff(lmp: &mut Lammps, words: &[String]) -> Result<()> {
         .pair
         .as_mut()
         .ok_or_else(|| err!("Pair_coeff command without a pair style"))?;
+    if p.ntypes != ntypes {
+        // LAMMPS allows pair_style before the box; lmp-rs sizes its tables at pair_style
+        bail!(
+            "lmp-rs needs pair_style after the simulation box is defined (create_box or read_data)"
+        );
+    }
     if words.len() < 2 {
         bail!("Incorrect args for pair coefficients");
     }
@@ -213,12 +219,18 @@ pub fn init(lmp: &mut Lammps) -> Result<()> {
         bit
     };
     let skin = lmp.neighbor.skin;
+    let ntypes_now = lmp.atom.ntypes;
     let lmp_twist_flip = lmp.compat_twist_flip;
     let Some(p) = lmp.pair.as_mut() else {
         lmp.neighbor.cutneighmax = 0.0;
         return Ok(());
     };
     let nt = p.ntypes;
+    if nt != ntypes_now {
+        bail!(
+            "lmp-rs needs pair_style after the simulation box is defined (create_box or read_data)"
+        );
+    }
     p.freeze_bit = freeze_bit;
     if p.style == Style::Zero {
         for i in 1..=nt {

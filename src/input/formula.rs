@@ -897,8 +897,33 @@ impl Ctx<'_> {
                     ))),
                 }
             }
+            "next" => {
+                narg(1)?;
+                // LAMMPS names the file variable (not the one being evaluated), or none
+                match self.vars.next_value(&args[0]) {
+                    Ok(Some(x)) => Ok(ATree::S(x)),
+                    Ok(None) => Err(err!(
+                        "Variable ID '{}' in variable formula does not exist",
+                        args[0]
+                    )),
+                    Err(m) => Err(err!("{}", m)),
+                }
+            }
+            "is_os" => {
+                // `is_os()` is one empty pattern, which matches
+                if args.len() > 1 {
+                    return Err(self.fail("Invalid is_os() function in variable formula"));
+                }
+                let pat = args.first().map(|s| s.as_str()).unwrap_or("");
+                Ok(b(super::strmatch::strmatch(&super::strmatch::os_info(), pat)))
+            }
+            // lmp-rs has no type labels: LAMMPS's answer without a labelmap
+            "label2type" | "is_typelabel" => Err(self.fail(&format!(
+                "Cannot use {}() function without a labelmap",
+                name
+            ))),
             _ => Err(self.fail(&format!(
-                "Special function {}() is not supported by lmp-rs yet",
+                "Special function {}() needs vector-style variable formulas, which lmp-rs does not support yet",
                 name
             ))),
         }

@@ -10,6 +10,7 @@ pub mod env;
 pub mod formula;
 pub mod ifexpr;
 pub mod reader;
+pub(crate) mod strmatch;
 pub mod subst;
 pub mod suggest;
 pub mod variable;

@@ -9,7 +9,7 @@ use super::formula::{self, Ctx, Expr, ParseError};
 use super::subst;
 use crate::error::Result;
 use crate::{bail, err};
-use std::cell::RefCell;
+use std::cell::{Cell, RefCell};
 use std::collections::HashMap;
 use std::rc::Rc;
 
@@ -50,8 +50,11 @@ struct Var {
     /// index/world/universe/string/getenv/file: the strings; equal/atom/vector: the formula;
     /// format: [vname, fmt].
     data: Vec<String>,
-    /// Current position for list styles.
-    which: usize,
+    /// Current position for list styles (a `Cell`: `next(filevar)` advances a file variable
+    /// while a formula is being evaluated).
+    which: Cell<usize>,
+    /// Removed by `next(filevar)` at its end (during evaluation); dropped at the next change.
+    gone: Cell<bool>,
     /// loop/uloop: first and last values and zero-pad width (0 = no padding).
     first: i64,
     last: i64,
@@ -66,7 +69,8 @@ impl Var {
             name: name.to_string(),
             style,
             data: Vec::new(),
-            which: 0,
+            which: Cell::new(0),
+            gone: Cell::new(false),
             first: 0,
             last: 0,
             pad: 0,
@@ -82,10 +86,10 @@ impl Var {
     fn current_text(&self) -> String {
         match self.style {
             Style::Loop | Style::ULoop => {
-                let v = self.first + self.which as i64;
+                let v = self.first + self.which.get() as i64;
                 format!("{:0width$}", v, width = self.pad)
             }
-            _ => self.data.get(self.which).cloned().unwrap_or_default(),
+            _ => self.data.get(self.which.get()).cloned().unwrap_or_default(),
         }
     }
 }
@@ -167,7 +171,9 @@ impl Variables {
     }
 
     fn find(&self, name: &str) -> Option<usize> {
-        self.vars.iter().position(|v| v.name == name)
+        self.vars
+            .iter()
+            .position(|v| v.name == name && !v.gone.get())
     }
 
     /// Style of a defined variable.
@@ -181,7 +187,10 @@ impl Variables {
 
     /// Names in definition order.
     pub fn names(&self) -> impl Iterator<Item = &str> {
-        self.vars.iter().map(|v| v.name.as_str())
+        self.vars
+            .iter()
+            .filter(|v| !v.gone.get())
+            .map(|v| v.name.as_str())
     }
 
     /// `-var NAME V1 V2 ...`: an index variable created before the script runs.
@@ -221,6 +230,7 @@ impl Variables {
         env: &dyn Env,
         echo: &mut dyn FnMut(&str),
     ) -> Result<()> {
+        self.vars.retain(|v| !v.gone.get());
         if args.len() < 2 {
             bail!("Illegal variable command: missing argument(s)");
         }
@@ -403,6 +413,7 @@ impl Variables {
     /// The `next` command. Returns `true` when a variable ran out (and was deleted), i.e. the
     /// next `jump` must be skipped.
     pub fn next(&mut self, names: &[String]) -> Result<bool> {
+        self.vars.retain(|v| !v.gone.get());
         if names.is_empty() {
             bail!("Illegal next command: missing argument(s)");
         }
@@ -447,8 +458,8 @@ impl Variables {
         let mut exhausted = false;
         for &i in &idx {
             let v = &mut self.vars[i];
-            v.which += 1;
-            if v.which >= v.count() {
+            v.which.set(v.which.get() + 1);
+            if v.which.get() >= v.count() {
                 exhausted = true;
             }
         }
@@ -459,6 +470,33 @@ impl Variables {
             self.vars.retain(|v| !names.contains(&v.name));
         }
         Ok(exhausted)
+    }
+
+    /// The special function `next(name)` of a formula: the current value of a file-style
+    /// variable as a number, then the variable moves on to its next value; at the end of its
+    /// file the variable is deleted (LAMMPS 22 Jul 2025 crashes there; lmp-rs returns the last
+    /// value and deletes the variable, as its `next` command does). `Err(msg)` carries
+    /// LAMMPS's message; `Ok(None)`: no such variable.
+    pub(crate) fn next_value(&self, name: &str) -> std::result::Result<Option<f64>, String> {
+        let Some(i) = self.find(name) else {
+            return Ok(None);
+        };
+        let v = &self.vars[i];
+        match v.style {
+            Style::File => {
+                let value = formula::atof(&v.current_text());
+                v.which.set(v.which.get() + 1);
+                if v.which.get() >= v.count() {
+                    v.gone.set(true);
+                }
+                Ok(Some(value))
+            }
+            Style::AtomFile => Err("Atomfile variable in equal-style variable formula".into()),
+            _ => Err(format!(
+                "Variable {}: Invalid variable style in special function next",
+                name
+            )),
+        }
     }
 
     /// Text of `$name` / `${name}` (§2.3). `Ok(None)`: no such variable, or a style that

@@ -1,0 +1,1 @@
+print "X $(is_os(lin))"
