@@ -75,6 +75,9 @@ pub fn create_box(lmp: &mut Lammps, w: &[String]) -> Result<()> {
     lmp.domain.set_initial_box(true);
     lmp.domain.box_exist = true;
     lmp.atom.ntypes = n as usize;
+    if let Some(p) = lmp.pair.as_mut() {
+        p.fit_to_ntypes(n as usize)?;
+    }
     let t = box_text(lmp);
     lmp.console
         .println(&format!("Created orthogonal box = {}", t));

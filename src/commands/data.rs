@@ -821,33 +821,10 @@ pub(crate) fn reset_box(lmp: &mut Lammps, small: [f64; 3]) {
 /// size of the box now (coefficients cannot have been set before the box).
 fn fit_pair_to_ntypes(lmp: &mut Lammps) -> Result<()> {
     let nt = lmp.atom.ntypes;
-    let Some(p) = lmp.pair.as_mut() else {
-        return Ok(());
-    };
-    if p.ntypes == nt {
-        return Ok(());
+    match lmp.pair.as_mut() {
+        Some(p) => p.fit_to_ntypes(nt),
+        None => Ok(()),
     }
-    if matches!(p.style, crate::force::pair::Style::Classic(_)) {
-        bail!(
-            "pair_style {} defined before read_data cannot be resized by lmp-rs: define it after read_data",
-            p.style_name
-        );
-    }
-    if p.set.iter().any(|&s| s) || p.spec.iter().any(|s| s.is_some()) {
-        bail!(
-            "pair_style {} has coefficients for {} atom types but the data file defines {}",
-            p.style_name,
-            p.ntypes,
-            nt
-        );
-    }
-    let n2 = (nt + 1) * (nt + 1);
-    p.ntypes = nt;
-    p.spec = vec![None; n2];
-    p.set = vec![false; n2];
-    p.models = vec![None; n2];
-    p.cut = vec![0.0; n2];
-    Ok(())
 }
 
 /// The Atoms section (LAMMPS `ReadData::atoms` + `Atom::data_atoms` + `AtomVecSphere`).

@@ -39,6 +39,8 @@ pub struct Pair {
     pub classic: Option<ClassicPair>,
     /// Per-pair scratch of the force loop.
     pub scratch: Scratch,
+    /// The one model of a classic `gran/*` style (every type pair uses it).
+    pub classic_spec: Option<ModelSpec>,
 }
 
 impl Pair {
@@ -54,10 +56,56 @@ impl Pair {
         self.transfer.clone()
     }
 
+    fn fill_classic(&mut self) {
+        let n = self.ntypes;
+        if let Some(spec) = self.classic_spec {
+            for i in 1..=n {
+                for j in i..=n {
+                    self.spec[i * (n + 1) + j] = Some(spec);
+                }
+            }
+        }
+    }
+
+    /// Size the tables for `ntypes` atom types: a pair style may be defined before the box
+    /// (LAMMPS allows it); its coefficients can only be given once the box exists.
+    pub fn fit_to_ntypes(&mut self, ntypes: usize) -> Result<()> {
+        if self.ntypes == ntypes {
+            return Ok(());
+        }
+        let explicit = self.classic_spec.is_none()
+            && (self.set.iter().any(|&s| s) || self.spec.iter().any(|s| s.is_some()));
+        if explicit {
+            bail!(
+                "pair_style {} has coefficients for {} atom types but the box has {}",
+                self.style_name,
+                self.ntypes,
+                ntypes
+            );
+        }
+        let n2 = (ntypes + 1) * (ntypes + 1);
+        self.ntypes = ntypes;
+        self.spec = vec![None; n2];
+        self.set = vec![false; n2];
+        self.models = vec![None; n2];
+        self.cut = vec![0.0; n2];
+        self.fill_classic();
+        Ok(())
+    }
+
     pub fn model(&self, i: usize, j: usize) -> Option<&GranularModel> {
         self.models[self.idx(i, j)].as_ref()
     }
 }
+
+/// The pair styles [`pair_style`] knows (for `-help` and "Did you mean").
+pub const STYLES: &[&str] = &[
+    "granular",
+    "gran/hertz/history",
+    "gran/hooke",
+    "gran/hooke/history",
+    "zero",
+];
 
 /// `pair_style STYLE args`.
 pub fn pair_style(lmp: &mut Lammps, words: &[String]) -> Result<()> {
@@ -85,6 +133,7 @@ pub fn pair_style(lmp: &mut Lammps, words: &[String]) -> Result<()> {
         cut: vec![0.0; n2],
         classic: None,
         scratch: Scratch::default(),
+        classic_spec: None,
     };
     match name {
         "granular" => {
@@ -106,12 +155,8 @@ pub fn pair_style(lmp: &mut Lammps, words: &[String]) -> Result<()> {
             p.classic = Some(ClassicPair::parse(name, &rest).map_err(|e| err!("{}", e))?);
             let spec = granular::classic_model(name, &rest).map_err(|e| err!("{}", e))?;
             p.style = Style::Classic(name.to_string());
-            for i in 1..=ntypes {
-                for j in i..=ntypes {
-                    let k = i * (ntypes + 1) + j;
-                    p.spec[k] = Some(spec);
-                }
-            }
+            p.classic_spec = Some(spec);
+            p.fill_classic();
         }
         "zero" => {
             if words.len() < 2 {
@@ -120,7 +165,7 @@ pub fn pair_style(lmp: &mut Lammps, words: &[String]) -> Result<()> {
             p.style = Style::Zero;
             p.global_cutoff = Some(args::numeric(&words[1])?);
         }
-        _ => bail!("Unrecognized pair style '{}'", name),
+        _ => return Err(err!("Unrecognized pair style '{}'", name).suggest(name, STYLES.to_vec())),
     }
     lmp.pair = Some(p);
     Ok(())
@@ -136,6 +181,12 @@ pub fn pair_coeff(lmp: &mut Lammps, words: &[String]) -> Result<()> {
         .pair
         .as_mut()
         .ok_or_else(|| err!("Pair_coeff command without a pair style"))?;
+    if p.ntypes != ntypes {
+        // LAMMPS allows pair_style before the box; lmp-rs sizes its tables at pair_style
+        bail!(
+            "lmp-rs needs pair_style after the simulation box is defined (create_box or read_data)"
+        );
+    }
     if words.len() < 2 {
         bail!("Incorrect args for pair coefficients");
     }
@@ -204,12 +255,18 @@ pub fn init(lmp: &mut Lammps) -> Result<()> {
         bit
     };
     let skin = lmp.neighbor.skin;
+    let ntypes_now = lmp.atom.ntypes;
     let lmp_twist_flip = lmp.compat_twist_flip;
     let Some(p) = lmp.pair.as_mut() else {
         lmp.neighbor.cutneighmax = 0.0;
         return Ok(());
     };
     let nt = p.ntypes;
+    if nt != ntypes_now {
+        bail!(
+            "lmp-rs needs pair_style after the simulation box is defined (create_box or read_data)"
+        );
+    }
     p.freeze_bit = freeze_bit;
     if p.style == Style::Zero {
         for i in 1..=nt {
