@@ -11,9 +11,13 @@ if ! .venv/bin/python -c "import lammps, numpy, scipy, matplotlib, pytest" >/dev
   .venv/bin/python -m pip install -q --upgrade pip
   .venv/bin/python -m pip install -q "lammps[mpi]==2025.7.22.4.0" numpy pytest scipy matplotlib
 fi
-# Optional readers (MDAnalysis, ase) for tools/ecosystem_check.sh: CI_OPTIONAL_READERS=1.
+# Optional readers for tools/ecosystem_check.sh (not part of the test command): CI_OPTIONAL_READERS=1
+# installs MDAnalysis, ase, lammps-logfile and PyYAML (~100 MB); CI_OVITO=1 also OVITO (~0.5 GB).
 if [ "${CI_OPTIONAL_READERS:-0}" = 1 ]; then
-  .venv/bin/python -m pip install -q MDAnalysis ase
+  .venv/bin/python -m pip install -q MDAnalysis ase lammps-logfile pyyaml
+fi
+if [ "${CI_OVITO:-0}" = 1 ]; then
+  .venv/bin/python -m pip install -q ovito
 fi
 echo "venv ready after $(( $(date +%s) - t0 )) s"
 cargo build --release
