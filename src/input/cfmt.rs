@@ -33,14 +33,14 @@ impl Spec {
     }
 }
 
-/// `%.15g`.
+/// `%.15g` (the crate's C printf, `crate::fmt`).
 pub fn g15(x: f64) -> String {
-    format_one(&Spec::g(15), x)
+    crate::fmt::fmt_g(x, 15)
 }
 
 /// `%.20g`.
 pub fn g20(x: f64) -> String {
-    format_one(&Spec::g(20), x)
+    crate::fmt::fmt_g(x, 20)
 }
 
 fn nonfinite(x: f64, upper: bool) -> String {
