@@ -423,52 +423,71 @@ pub fn compute(lmp: &mut Lammps, history_update: bool) -> Result<()> {
     let hs = list.hsize;
     let fb = p.freeze_bit;
     let nt1 = p.ntypes + 1;
-    // Phase 1: every pair's contact, in parallel over contiguous blocks of atoms (each pair
-    // owns its history record and its output slot). Phase 2: the sums into forces and torques
-    // in LAMMPS's order, serially — so results are bitwise the same for any thread count.
+    // Serial (the usual case): one pass over the list, each touching pair's force and torques
+    // summed in list order — LAMMPS's order. Parallel (large lists): phase 1 evaluates every
+    // pair's contact in blocks of atoms (each pair owns its history record and output slot),
+    // phase 2 sums them in the same list order; results are bitwise the same either way.
     let npairs = list.pairs.len();
-    let scratch = &mut p.scratch;
-    scratch.out.resize(npairs, PairOut::default());
-    scratch.state.resize(npairs, 0);
-    {
-        let ctx = Phase1 {
-            atom: &*atom,
-            gx: &gh.x,
-            gowner: &gh.owner,
+    let mut vir = [0.0; 6];
+    let ctx = Phase1 {
+        x: &atom.x,
+        v: &atom.v,
+        omega: &atom.omega,
+        radius: &atom.radius,
+        rmass: &atom.rmass,
+        mask: &atom.mask,
+        type_: &atom.type_,
+        gx: &gh.x,
+        gowner: &gh.owner,
+        nlocal,
+        firstneigh: &list.firstneigh,
+        pairs: &list.pairs,
+        hs,
+        fb,
+        nt1,
+        models: &p.models,
+        classic: p.classic.as_ref(),
+        dt,
+        history_update,
+    };
+    let mut acc = Accumulate {
+        f: &mut atom.f,
+        torque: &mut atom.torque,
+        gf: &mut gh.f,
+        gtorque: &mut gh.torque,
+        gdirty: &mut gh.dirty,
+        gdirty_list: &mut gh.dirty_list,
+        nlocal,
+        newton,
+        vir: &mut vir,
+    };
+    let nthreads = rayon::current_num_threads().max(1);
+    if nthreads == 1 || npairs < parallel_min_pairs() {
+        ctx.run(
+            0,
             nlocal,
-            firstneigh: &list.firstneigh,
-            pairs: &list.pairs,
-            hs,
-            fb,
-            nt1,
-            models: &p.models,
-            classic: p.classic.as_ref(),
-            dt,
-            history_update,
-        };
-        let nthreads = rayon::current_num_threads().max(1);
-        if nthreads == 1 || npairs < parallel_min_pairs() {
-            ctx.run(
-                0,
-                nlocal,
-                &mut list.history,
-                &mut list.touch,
-                &mut scratch.out,
-                &mut scratch.state,
-            );
-        } else {
-            // split at atom boundaries into blocks of about equal pair counts
-            let mut bounds = vec![0usize];
-            for t in 1..nthreads {
-                let target = npairs * t / nthreads;
-                let last = *bounds.last().expect("starts with 0");
-                let mut a = last;
-                while a < nlocal && (list.firstneigh[a] as usize) < target {
-                    a += 1;
-                }
-                bounds.push(a);
+            &mut list.history,
+            &mut list.touch,
+            &mut |_, i, j, dx, o| acc.add(i, j, dx, o.f, o.torque_i, o.torque_j),
+        );
+    } else {
+        let scratch = &mut p.scratch;
+        scratch.out.resize(npairs, PairOut::default());
+        scratch.state.clear();
+        scratch.state.resize(npairs, 0);
+        // split at atom boundaries into blocks of about equal pair counts
+        let mut bounds = vec![0usize];
+        for t in 1..nthreads {
+            let target = npairs * t / nthreads;
+            let last = *bounds.last().expect("starts with 0");
+            let mut a = last;
+            while a < nlocal && (list.firstneigh[a] as usize) < target {
+                a += 1;
             }
-            bounds.push(nlocal);
+            bounds.push(a);
+        }
+        bounds.push(nlocal);
+        {
             let mut hist: &mut [f64] = &mut list.history;
             let mut touch: &mut [bool] = &mut list.touch;
             let mut out: &mut [PairOut] = &mut scratch.out;
@@ -486,62 +505,25 @@ pub fn compute(lmp: &mut Lammps, history_update: bool) -> Result<()> {
                     touch = tr;
                     out = or;
                     state = sr;
-                    sc.spawn(move |_| ctx.run(a0, a1, h, tc, o, st));
+                    sc.spawn(move |_| {
+                        ctx.run(a0, a1, h, tc, &mut |kl, _, _, dx, c| {
+                            o[kl] = PairOut {
+                                f: c.f,
+                                ti: c.torque_i,
+                                tj: c.torque_j,
+                                dx,
+                            };
+                            st[kl] = 1;
+                        })
+                    });
                 }
             });
         }
-    }
-    let mut vir = [0.0; 6];
-    for i in 0..nlocal {
-        for k in list.range(i) {
-            if scratch.state[k] == 0 {
-                continue;
-            }
-            let j = list.pairs[k] as usize;
-            let o = &scratch.out[k];
-            let f = o.f;
-            let dx = o.dx;
-            for d in 0..3 {
-                atom.f[i][d] += f[d];
-                atom.torque[i][d] += o.ti[d];
-            }
-            if j < nlocal {
-                for d in 0..3 {
-                    atom.f[j][d] -= f[d];
-                    atom.torque[j][d] += o.tj[d];
-                }
-            } else if newton {
-                let g = j - nlocal;
-                for d in 0..3 {
-                    gh.f[g][d] -= f[d];
-                    gh.torque[g][d] += o.tj[d];
-                }
-                if !gh.dirty[g] {
-                    gh.dirty[g] = true;
-                    gh.dirty_list.push(g as u32);
-                }
-            }
-            // LAMMPS ev_tally_xyz: half a ghost pair's virial per side with newton off
-            let v = [
-                dx[0] * f[0],
-                dx[1] * f[1],
-                dx[2] * f[2],
-                dx[0] * f[1],
-                dx[0] * f[2],
-                dx[1] * f[2],
-            ];
-            if newton {
-                for n in 0..6 {
-                    vir[n] += v[n];
-                }
-            } else {
-                for n in 0..6 {
-                    vir[n] += 0.5 * v[n];
-                }
-                if j < nlocal {
-                    for n in 0..6 {
-                        vir[n] += 0.5 * v[n];
-                    }
+        for i in 0..nlocal {
+            for k in list.range(i) {
+                if scratch.state[k] != 0 {
+                    let o = &scratch.out[k];
+                    acc.add(i, list.pairs[k] as usize, o.dx, o.f, o.ti, o.tj);
                 }
             }
         }
@@ -585,7 +567,13 @@ pub struct Scratch {
 
 /// Read-only inputs of phase 1.
 struct Phase1<'a> {
-    atom: &'a crate::atom::Atom,
+    x: &'a [[f64; 3]],
+    v: &'a [[f64; 3]],
+    omega: &'a [[f64; 3]],
+    radius: &'a [f64],
+    rmass: &'a [f64],
+    mask: &'a [u32],
+    type_: &'a [usize],
     gx: &'a [[f64; 3]],
     gowner: &'a [u32],
     nlocal: usize,
@@ -601,37 +589,35 @@ struct Phase1<'a> {
 }
 
 impl Phase1<'_> {
-    /// Contacts of the pairs of atoms a0..a1; the slices start at pair firstneigh[a0].
-    fn run(
+    /// Contacts of the pairs of atoms a0..a1 (the slices start at pair firstneigh[a0]);
+    /// `sink(kl, i, j, dx, out)` receives each touching pair in list order.
+    fn run<S: FnMut(usize, usize, usize, [f64; 3], &granular::ContactOutput)>(
         &self,
         a0: usize,
         a1: usize,
         hist: &mut [f64],
         touch: &mut [bool],
-        out: &mut [PairOut],
-        state: &mut [u8],
+        sink: &mut S,
     ) {
-        let atom = self.atom;
         let nlocal = self.nlocal;
         let hs = self.hs;
         let base = self.firstneigh[a0] as usize;
         for i in a0..a1 {
-            let xi = atom.x[i];
-            let ri = atom.radius[i];
-            let ti = atom.type_[i];
+            let xi = self.x[i];
+            let ri = self.radius[i];
+            let ti = self.type_[i];
             for k in self.firstneigh[i] as usize..self.firstneigh[i + 1] as usize {
                 let kl = k - base;
                 let j = self.pairs[k] as usize;
                 let (xj, jo) = if j < nlocal {
-                    (atom.x[j], j)
+                    (self.x[j], j)
                 } else {
                     (self.gx[j - nlocal], self.gowner[j - nlocal] as usize)
                 };
                 let dx = [xi[0] - xj[0], xi[1] - xj[1], xi[2] - xj[2]];
-                let rj = atom.radius[jo];
+                let rj = self.radius[jo];
                 let rsq = dx[0] * dx[0] + dx[1] * dx[1] + dx[2] * dx[2];
                 let radsum = ri + rj;
-                state[kl] = 0;
                 let h = &mut hist[kl * hs..(kl + 1) * hs];
                 if rsq >= radsum * radsum {
                     if touch[kl] {
@@ -640,24 +626,24 @@ impl Phase1<'_> {
                     }
                     continue;
                 }
-                let m = self.models[ti * self.nt1 + atom.type_[jo]]
+                let m = self.models[ti * self.nt1 + self.type_[jo]]
                     .as_ref()
                     .expect("models derived at init");
-                let mi = atom.rmass[i];
-                let mj = atom.rmass[jo];
+                let mi = self.rmass[i];
+                let mj = self.rmass[jo];
                 let mut meff = mi * mj / (mi + mj);
-                if atom.mask[i] & self.fb != 0 {
+                if self.mask[i] & self.fb != 0 {
                     meff = mj;
                 }
-                if atom.mask[jo] & self.fb != 0 {
+                if self.mask[jo] & self.fb != 0 {
                     meff = mi;
                 }
                 let inp = ContactInput {
                     dx,
-                    vi: atom.v[i],
-                    vj: atom.v[jo],
-                    omegai: atom.omega[i],
-                    omegaj: atom.omega[jo],
+                    vi: self.v[i],
+                    vj: self.v[jo],
+                    omegai: self.omega[i],
+                    omegaj: self.omega[jo],
                     ri,
                     rj,
                     meff,
@@ -668,13 +654,70 @@ impl Phase1<'_> {
                 let o = granular::pair_contact(m, self.classic, &inp, &mut h[..msize]);
                 touch[kl] = true;
                 if let Some(o) = o {
-                    out[kl] = PairOut {
-                        f: o.f,
-                        ti: o.torque_i,
-                        tj: o.torque_j,
-                        dx,
-                    };
-                    state[kl] = 1;
+                    sink(kl, i, j, dx, &o);
+                }
+            }
+        }
+    }
+}
+
+/// Sums one touching pair's force and torques into atoms and ghosts, and its virial, exactly
+/// as LAMMPS's pair loop does (f[i] += F, f[j] -= F, ghosts summed back later).
+struct Accumulate<'a> {
+    f: &'a mut [[f64; 3]],
+    torque: &'a mut [[f64; 3]],
+    gf: &'a mut [[f64; 3]],
+    gtorque: &'a mut [[f64; 3]],
+    gdirty: &'a mut [bool],
+    gdirty_list: &'a mut Vec<u32>,
+    nlocal: usize,
+    newton: bool,
+    vir: &'a mut [f64; 6],
+}
+
+impl Accumulate<'_> {
+    #[inline]
+    fn add(&mut self, i: usize, j: usize, dx: [f64; 3], f: [f64; 3], ti: [f64; 3], tj: [f64; 3]) {
+        for d in 0..3 {
+            self.f[i][d] += f[d];
+            self.torque[i][d] += ti[d];
+        }
+        if j < self.nlocal {
+            for d in 0..3 {
+                self.f[j][d] -= f[d];
+                self.torque[j][d] += tj[d];
+            }
+        } else if self.newton {
+            let g = j - self.nlocal;
+            for d in 0..3 {
+                self.gf[g][d] -= f[d];
+                self.gtorque[g][d] += tj[d];
+            }
+            if !self.gdirty[g] {
+                self.gdirty[g] = true;
+                self.gdirty_list.push(g as u32);
+            }
+        }
+        // LAMMPS ev_tally_xyz: half a ghost pair's virial per side with newton off
+        let v = [
+            dx[0] * f[0],
+            dx[1] * f[1],
+            dx[2] * f[2],
+            dx[0] * f[1],
+            dx[0] * f[2],
+            dx[1] * f[2],
+        ];
+        if self.newton {
+            for n in 0..6 {
+                self.vir[n] += v[n];
+            }
+        } else {
+            for n in 0..6 {
+                self.vir[n] += 0.5 * v[n];
+            }
+            if j < self.nlocal {
+                for n in 0..6 {
+                    self.vir[n] += 0.5 * v[n];
                 }
             }
         }
