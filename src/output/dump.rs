@@ -305,36 +305,21 @@ pub fn dump_modify(lmp: &mut Lammps, words: &[String]) -> Result<()> {
                 d.every = n;
                 i += 2;
             }
-            "first" => {
-                d.first = args::logical(need(1)?)?;
-                i += 2;
-            }
             "pad" => {
                 d.pad = args::inumeric(need(1)?)?.max(0) as usize;
                 i += 2;
             }
-            "units" => {
-                d.units = args::logical(need(1)?)?;
-                i += 2;
-            }
-            "time" => {
-                d.time = args::logical(need(1)?)?;
-                i += 2;
-            }
-            "scale" => {
-                d.scale = args::logical(need(1)?)?;
-                i += 2;
-            }
-            "image" => {
-                d.image = args::logical(need(1)?)?;
-                i += 2;
-            }
-            "header" => {
-                d.header = args::logical(need(1)?)?;
-                i += 2;
-            }
-            "append" => {
-                d.append = args::logical(need(1)?)?;
+            flag @ ("first" | "units" | "time" | "scale" | "image" | "header" | "append") => {
+                let v = args::logical(need(1)?)?;
+                *match flag {
+                    "first" => &mut d.first,
+                    "units" => &mut d.units,
+                    "time" => &mut d.time,
+                    "scale" => &mut d.scale,
+                    "image" => &mut d.image,
+                    "header" => &mut d.header,
+                    _ => &mut d.append,
+                } = v;
                 i += 2;
             }
             "flush" => {
