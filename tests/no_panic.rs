@@ -16,7 +16,8 @@ use std::process::{Command, Stdio};
 use std::sync::OnceLock;
 use std::time::{Duration, Instant};
 
-const TIMEOUT: Duration = Duration::from_secs(5);
+/// A hang guard, not a speed check: generous so a loaded machine cannot trip it.
+const TIMEOUT: Duration = Duration::from_secs(20);
 
 struct Corpus {
     /// (scratch folder holding the script's companion files, script text)
