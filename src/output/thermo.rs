@@ -29,6 +29,10 @@ pub struct Thermo {
     pub style: String,
     pub items: Vec<Item>,
     pub names: Vec<String>,
+    /// The thermo_style words of the columns and their default header names, for
+    /// `thermo_modify colname`.
+    pub words: Vec<String>,
+    pub default_names: Vec<String>,
     pub line: LineStyle,
     pub norm: Option<bool>,
     pub lost: Lost,
@@ -152,6 +156,8 @@ impl Default for Thermo {
             style: "one".into(),
             items: vec![],
             names: vec![],
+            words: vec![],
+            default_names: vec![],
             line: LineStyle::One,
             norm: None,
             lost: Lost::Error,
@@ -247,7 +253,9 @@ impl Thermo {
         }
         self.style = style.to_string();
         self.items = items;
+        self.default_names = names.clone();
         self.names = names;
+        self.words = kws.clone();
         self.line = match style {
             "multi" => LineStyle::Multi,
             "yaml" => LineStyle::Yaml,
@@ -355,7 +363,29 @@ impl Thermo {
                     }
                     i += 3;
                 }
-                "colname" => bail!("thermo_modify colname is not yet implemented in lmp-rs"),
+                "colname" => {
+                    // `colname default`, or `colname KEYWORD|N name` (N counts from 1, negative
+                    // from the end), as LAMMPS's Thermo::modify_params
+                    let what = need(1)?.clone();
+                    if what == "default" {
+                        self.names = self.default_names.clone();
+                        i += 2;
+                        continue;
+                    }
+                    let name = need(2)?.clone();
+                    let n = self.words.len() as i64;
+                    let col = match what.parse::<i64>() {
+                        Ok(k) if k >= 1 && k <= n => Some((k - 1) as usize),
+                        Ok(k) if k < 0 && -k <= n => Some((n + k) as usize),
+                        Ok(_) => None,
+                        Err(_) => self.words.iter().position(|w| *w == what),
+                    };
+                    let Some(col) = col else {
+                        bail!("Invalid thermo_modify colname argument: {}", what);
+                    };
+                    self.names[col] = name;
+                    i += 3;
+                }
                 w => return Err(err!("Unknown thermo_modify keyword: {}", w).at_arg(i)),
             }
         }
