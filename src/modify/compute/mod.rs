@@ -387,6 +387,8 @@ pub struct Reduce {
     base: Base,
     mode: ReduceMode,
     inputs: Vec<AtomInput>,
+    /// `inputs local`: reduce the rows of a local compute (e.g. pair/local) instead of atoms.
+    local: bool,
 }
 
 impl Compute for Reduce {
@@ -422,20 +424,50 @@ impl Compute for Reduce {
 }
 
 impl Reduce {
-    fn reduce_one(&self, lmp: &Lammps, inp: &AtomInput) -> Result<f64> {
+    /// The values of one input: every group atom's, or every row of a local compute.
+    fn values(&self, lmp: &Lammps, inp: &AtomInput) -> Result<Vec<f64>> {
+        if self.local {
+            let AtomInput::Compute(id, col) = inp else {
+                bail!("compute reduce inputs local needs a compute");
+            };
+            let k = lmp
+                .modify
+                .find_compute(id)
+                .ok_or_else(|| err!("Compute ID {} for compute reduce does not exist", id))?;
+            let rows = lmp.modify.computes[k].local(lmp).ok_or_else(|| {
+                err!(
+                    "Compute reduce compute {} does not calculate local values",
+                    id
+                )
+            })??;
+            let c = col.unwrap_or(1) - 1;
+            return rows
+                .iter()
+                .map(|r| {
+                    r.get(c).copied().ok_or_else(|| {
+                        err!("Compute reduce compute array is accessed out-of-range")
+                    })
+                })
+                .collect();
+        }
         let vals = atom_input_values(lmp, inp)?;
         let a = &lmp.atom;
+        Ok((0..a.nlocal())
+            .filter(|&i| a.mask[i] & self.base.groupbit != 0)
+            .map(|i| vals[i])
+            .collect())
+    }
+
+    fn reduce_one(&self, lmp: &Lammps, inp: &AtomInput) -> Result<f64> {
+        let vals = self.values(lmp, inp)?;
+        // LAMMPS starts min/max from BIG = 1e20 (what an empty selection returns)
         let mut acc = match self.mode {
-            ReduceMode::Min => f64::MAX,
-            ReduceMode::Max => -f64::MAX,
+            ReduceMode::Min => 1.0e20,
+            ReduceMode::Max => -1.0e20,
             _ => 0.0,
         };
         let mut count = 0u64;
-        for i in 0..a.nlocal() {
-            if a.mask[i] & self.base.groupbit == 0 {
-                continue;
-            }
-            let v = vals[i];
+        for &v in &vals {
             count += 1;
             match self.mode {
                 ReduceMode::Sum | ReduceMode::Ave => acc += v,
@@ -500,8 +532,9 @@ impl Compute for PropertyAtom {
 /// `compute pair/local dist eng force fx fy fz pN ... [cutoff type|radius]`: one row per
 /// neighbor-list pair of group atoms within the cutoff, values from the pair style's
 /// `single()` (LAMMPS: fforce = Fnormal/r, p1..p12 = fs, |fs|, fr, |fr|, twist, dx).
-/// Unlike LAMMPS (whose `single` can rescale a sliding contact's stored history), the
-/// evaluation works on a copy of the history.
+/// Unlike LAMMPS (whose `single` can rescale a sliding contact's stored history, and looks the
+/// history up in the pair style's own list, which for some ghost pairs finds another slot),
+/// the evaluation works on a copy of this pair's own history.
 pub struct PairLocal {
     base: Base,
     values: Vec<PairValue>,
@@ -603,7 +636,9 @@ impl PairLocal {
                     history_update: false,
                 };
                 if let Some(o) = compute_contact(m, &inp, &mut hist) {
-                    fpair = o.fn_normal / rsq.sqrt();
+                    // 22 Jul 2025: single() returns the total normal force (with damping)
+                    // times rinv = 1/r, as the kernel computes rinv
+                    fpair = o.fn_tot * (1.0 / rsq.sqrt());
                     let fsm = (o.fs[0] * o.fs[0] + o.fs[1] * o.fs[1] + o.fs[2] * o.fs[2]).sqrt();
                     sv = [
                         o.fs[0], o.fs[1], o.fs[2], fsm, o.fr[0], o.fr[1], o.fr[2], o.fr_mag,
@@ -787,16 +822,35 @@ pub fn create(lmp: &Lammps, words: &[String]) -> Result<std::rc::Rc<dyn Compute>
                 m => bail!("Unknown compute reduce mode {}", m),
             };
             let mut inputs = vec![];
-            for w in &rest[1..] {
-                if w == "replace" || w == "inputs" {
-                    bail!(
-                        "compute reduce keyword {} is not yet implemented in lmp-rs",
-                        w
-                    );
+            let mut local = false;
+            let mut k = 1;
+            while k < rest.len() {
+                let w = &rest[k];
+                if w == "inputs" {
+                    local = match rest.get(k + 1).map(|s| s.as_str()) {
+                        Some("peratom") => false,
+                        Some("local") => true,
+                        _ => bail!("Illegal compute reduce inputs keyword"),
+                    };
+                    k += 2;
+                    continue;
                 }
-                inputs.push(parse_atom_input(w));
+                if w == "replace" {
+                    bail!("compute reduce keyword replace is not yet implemented in lmp-rs");
+                }
+                let inp = parse_atom_input(w);
+                if local && !matches!(inp, AtomInput::Compute(..)) {
+                    bail!("compute reduce inputs local takes compute local values (c_ID[N]) in lmp-rs");
+                }
+                inputs.push(inp);
+                k += 1;
             }
-            std::rc::Rc::new(Reduce { base, mode, inputs })
+            std::rc::Rc::new(Reduce {
+                base,
+                mode,
+                inputs,
+                local,
+            })
         }
         "pair/local" => {
             let mut values = vec![];
