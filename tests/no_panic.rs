@@ -14,7 +14,7 @@ use std::io::Read;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 use std::sync::OnceLock;
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
 /// A hang guard, not a speed check: generous so a loaded machine cannot trip it.
 const TIMEOUT: Duration = Duration::from_secs(20);
@@ -102,17 +102,21 @@ fn check(dir: &Path, script: &str) -> Outcome {
         let _ = se.read_to_end(&mut s);
         s
     });
-    let start = Instant::now();
+    // hang guard: poll every 2 ms, give up after TIMEOUT worth of polls
+    const POLL: Duration = Duration::from_millis(2);
+    let max_polls = TIMEOUT.as_millis() / POLL.as_millis();
+    let mut polls = 0u128;
     let status = loop {
         if let Some(s) = child.try_wait().unwrap() {
             break Some(s);
         }
-        if start.elapsed() > TIMEOUT {
+        if polls >= max_polls {
             let _ = child.kill();
             let _ = child.wait();
             break None;
         }
-        std::thread::sleep(Duration::from_millis(2));
+        polls += 1;
+        std::thread::sleep(POLL);
     };
     let out = String::from_utf8_lossy(&t_out.join().unwrap()).into_owned();
     let err = String::from_utf8_lossy(&t_err.join().unwrap()).into_owned();
