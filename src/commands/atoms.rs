@@ -403,11 +403,7 @@ pub fn set(lmp: &mut Lammps, w: &[String]) -> Result<()> {
                         }
                         let r = lmp.atom.radius[k];
                         lmp.atom.rmass[k] = if r > 0.0 {
-                            if lmp.domain.dimension == 2 && false {
-                                0.0
-                            } else {
-                                4.0 * std::f64::consts::PI / 3.0 * r * r * r * v[k]
-                            }
+                            4.0 * std::f64::consts::PI / 3.0 * r * r * r * v[k]
                         } else {
                             v[k]
                         };

@@ -210,24 +210,15 @@ impl ReadDump {
                     nfile = args::inumeric(need(1)?)?;
                     iarg += 2;
                 }
-                "box" => {
-                    rd.boxflag = yesno(need(1)?)?;
-                    iarg += 2;
-                }
-                "timestep" => {
-                    rd.timestepflag = yesno(need(1)?)?;
-                    iarg += 2;
-                }
-                "replace" => {
-                    rd.replace = yesno(need(1)?)?;
-                    iarg += 2;
-                }
-                "purge" => {
-                    rd.purge = yesno(need(1)?)?;
-                    iarg += 2;
-                }
-                "trim" => {
-                    rd.trim = yesno(need(1)?)?;
+                flag @ ("box" | "timestep" | "replace" | "purge" | "trim") => {
+                    let v = yesno(need(1)?)?;
+                    *match flag {
+                        "box" => &mut rd.boxflag,
+                        "timestep" => &mut rd.timestepflag,
+                        "replace" => &mut rd.replace,
+                        "purge" => &mut rd.purge,
+                        _ => &mut rd.trim,
+                    } = v;
                     iarg += 2;
                 }
                 "add" => {

@@ -28,11 +28,14 @@ pub fn temperature(lmp: &Lammps, groupbit: u32) -> (f64, f64) {
     (t * tfactor, dof)
 }
 
-/// Kinetic tensor sum_i m v_a v_b * mvv2e (xx yy zz xy xz yz), as ComputeTemp::compute_vector.
-pub fn ke_tensor(lmp: &Lammps) -> [f64; 6] {
+/// Kinetic tensor of a group, sum_i m v_a v_b * mvv2e (xx yy zz xy xz yz), as ComputeTemp::compute_vector.
+pub fn ke_tensor(lmp: &Lammps, groupbit: u32) -> [f64; 6] {
     let a = &lmp.atom;
     let mut t = [0.0; 6];
     for i in 0..a.nlocal() {
+        if a.mask[i] & groupbit == 0 {
+            continue;
+        }
         let m = a.rmass[i];
         let v = a.v[i];
         t[0] += m * v[0] * v[0];
@@ -61,7 +64,7 @@ pub fn pressure(lmp: &Lammps) -> [f64; 7] {
     } else {
         (dof * boltz * t + vir[0] + vir[1]) / 2.0 * inv_volume * nktv2p
     };
-    let ke = ke_tensor(lmp);
+    let ke = ke_tensor(lmp, 1);
     let mut out = [p, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0];
     for k in 0..6 {
         out[k + 1] = (ke[k] + vir[k]) * inv_volume * nktv2p;
@@ -141,21 +144,7 @@ impl Compute for Temp {
         Some(Ok(temperature(lmp, self.0.groupbit).0))
     }
     fn vector(&self, lmp: &Lammps) -> Option<Result<Vec<f64>>> {
-        let a = &lmp.atom;
-        let mut t = [0.0; 6];
-        for i in 0..a.nlocal() {
-            if a.mask[i] & self.0.groupbit != 0 {
-                let m = a.rmass[i];
-                let v = a.v[i];
-                t[0] += m * v[0] * v[0];
-                t[1] += m * v[1] * v[1];
-                t[2] += m * v[2] * v[2];
-                t[3] += m * v[0] * v[1];
-                t[4] += m * v[0] * v[2];
-                t[5] += m * v[1] * v[2];
-            }
-        }
-        Some(Ok(t.iter().map(|x| x * lmp.units.mvv2e).collect()))
+        Some(Ok(ke_tensor(lmp, self.0.groupbit).to_vec()))
     }
 }
 
