@@ -57,6 +57,20 @@ def subset_count(folder, files, log_text, gtype, gname):
     return None
 
 
+def insert_row(text, row):
+    """Append `row` to the first markdown table of `text` (the benchmark table), not to the
+    end of the file where later sections (notes, other tables) live."""
+    lines = text.splitlines()
+    start = next((i for i, l in enumerate(lines) if l.startswith("|")), None)
+    if start is None:
+        return text.rstrip("\n") + "\n\n" + row + "\n"
+    end = start
+    while end < len(lines) and lines[end].startswith("|"):
+        end += 1
+    lines.insert(end, row)
+    return "\n".join(lines) + "\n"
+
+
 def main(argv=None):
     argv = sys.argv[1:] if argv is None else argv
     variables, rest, i = [], [], 0
@@ -142,8 +156,7 @@ def main(argv=None):
                f"{a.repeat} | {model} ({ncpu} cores) | {runner.split(' /')[0]} | - | {rows['lammps'][0]:.3f} | - | - | ")
         row += f"{rows['lammps'][1]:.4g} | {rs[1]:.4g} | " if rs else f"{rows['lammps'][1]:.4g} | - | "
         row += f"{label or '-'} ({info.get('subset')}) | {rs[2]:.4g} |" if rs and rs[2] is not None else f"{label or '-'} | - |"
-        with open(bf, "a") as fh:
-            fh.write(row + "\n")
+        bf.write_text(insert_row(bf.read_text(), row))
         print(f"recorded in {bf}")
     return 0
 

@@ -348,3 +348,13 @@ def test_validate_detects_perturbed_dump(tmp_path, monkeypatch):
     assert any("FIRST DISAGREEMENT" in f and "column x" in f for f in rep.failures), rep.failures[:3]
     rc, rep, info = validate.validate(CASES / "hertz_material_mindlin.in", mode="tol", quiet=True, out=lambda *a: None)
     assert rc == 0, rep.failures[:3]
+
+
+def test_bench_record_goes_into_the_first_table():
+    import bench
+    text = "# B\n\n| a | b |\n|---|---|\n| 1 | 2 |\n\n## Notes\n\n| x | y |\n|---|---|\n| 9 | 9 |\n"
+    out = bench.insert_row(text, "| 3 | 4 |")
+    lines = out.splitlines()
+    assert lines[lines.index("| 1 | 2 |") + 1] == "| 3 | 4 |"
+    assert out.endswith("| 9 | 9 |\n")
+    assert bench.insert_row("# B\n", "| 1 |") == "# B\n\n| 1 |\n"
