@@ -23,6 +23,7 @@ pub mod neighbor;
 pub mod output;
 pub mod random;
 pub mod region;
+pub mod restart;
 pub mod run;
 #[doc(hidden)]
 #[doc(hidden)]

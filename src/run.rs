@@ -160,7 +160,9 @@ pub fn init(lmp: &mut Lammps) -> Result<()> {
     for c in &lmp.modify.computes {
         c.clear_cache();
     }
+    crate::restart::before_pair_init(lmp);
     crate::force::pair::init(lmp)?;
+    crate::restart::after_pair_init(lmp);
     let fixes = lmp.modify.fixes.clone();
     for f in fixes {
         f.borrow_mut().init(lmp)?;

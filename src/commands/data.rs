@@ -114,7 +114,7 @@ impl Lines {
 }
 
 /// `strerror` text for the common cases, as LAMMPS prints it.
-fn sys_error(e: &std::io::Error) -> String {
+pub(crate) fn sys_error(e: &std::io::Error) -> String {
     match e.kind() {
         std::io::ErrorKind::NotFound => "No such file or directory".to_string(),
         std::io::ErrorKind::PermissionDenied => "Permission denied".to_string(),

@@ -68,6 +68,17 @@ pub static COMMANDS: &[Command] = &[
     cmd!("comm_modify", setup::comm_modify, "communication options"),
     cmd!("pair_style", crate::force::pair::pair_style, "pair style"),
     cmd!(
+        "write_restart",
+        crate::restart::write_restart,
+        "write a binary restart file"
+    ),
+    cmd!(
+        "read_restart",
+        crate::restart::read_restart,
+        "read a binary restart file"
+    ),
+    cmd!("restart", crate::restart::restart, "periodic restart files"),
+    cmd!(
         "pair_coeff",
         crate::force::pair::pair_coeff,
         "pair coefficients"

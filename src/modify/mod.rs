@@ -95,6 +95,17 @@ pub trait Fix {
     fn is_freeze(&self) -> bool {
         false
     }
+    /// Doubles per atom this fix stores in restart files, plus one (LAMMPS
+    /// `restart_peratom` / `size_restart`); 0 when it stores none.
+    fn restart_peratom_size(&self) -> usize {
+        0
+    }
+    /// The restart values of the atom with this tag (`restart_peratom_size() - 1` of them).
+    fn pack_restart(&self, _tag: i64) -> Vec<f64> {
+        vec![]
+    }
+    /// Restart values of the atom with this tag, when the fix is defined after read_restart.
+    fn unpack_restart(&mut self, _tag: i64, _values: &[f64]) {}
     /// The fix is a wall/gran wall (for `limit_damping` and history bookkeeping only).
     fn as_any(&self) -> &dyn std::any::Any;
 }

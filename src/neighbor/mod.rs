@@ -124,6 +124,9 @@ pub struct Neighbor {
     /// trigger a rebuild, and only their images need new positions each step.
     pub mobile: Vec<u32>,
     pub list: NeighList,
+    /// Per-atom contact history from `read_restart` (tag, LAMMPS `FixNeighHistory` record:
+    /// partner count, then partner tag and values per partner), used by the next build.
+    pub restart_history: Vec<(i64, Vec<f64>)>,
     pub ghosts: Ghosts,
     /// Boundary crossing check needs positions at the last build.
     pub last_setup_cut: f64,
@@ -160,6 +163,7 @@ impl Default for Neighbor {
             mobile_bits: u32::MAX,
             mobile: vec![],
             list: NeighList::default(),
+            restart_history: vec![],
             ghosts: Ghosts::default(),
             last_setup_cut: 0.0,
             grids: Vec::new(),
@@ -263,11 +267,21 @@ impl Neighbor {
         if inp.triclinic {
             crate::bail!("Neighbor lists for triclinic boxes are not yet implemented in lmp-rs");
         }
-        let saved = if hsize > 0 && self.list.hsize == hsize {
+        let mut saved = if hsize > 0 && self.list.hsize == hsize {
             self.save_history(transfer)
         } else {
             Saved::default()
         };
+        // after read_restart: the per-atom partner records (LAMMPS FixNeighHistory's
+        // restart data) stand in for the old list, first match per partner tag
+        if hsize > 0 && !self.restart_history.is_empty() {
+            saved = Saved::default();
+            for (t, rec) in std::mem::take(&mut self.restart_history) {
+                for (pt, v) in crate::restart::neigh_partners(&rec, hsize) {
+                    saved.put((t, pt), v);
+                }
+            }
+        }
         let nlocal = inp.x.len();
 
         // collections of style multi (Neighbor::init multi cutoffs)

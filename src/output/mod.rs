@@ -279,12 +279,16 @@ pub fn setup(lmp: &mut Lammps) -> Result<()> {
     } else {
         last
     };
+    crate::restart::output_setup(lmp);
     recompute_next(lmp);
     Ok(())
 }
 
 fn recompute_next(lmp: &mut Lammps) {
     let mut next = lmp.output.next_thermo;
+    if let Some(r) = crate::restart::output_next(lmp) {
+        next = next.min(r);
+    }
     for d in &lmp.output.dumps {
         next = next.min(d.next);
     }
@@ -295,6 +299,7 @@ fn recompute_next(lmp: &mut Lammps) {
 pub fn write(lmp: &mut Lammps) -> Result<()> {
     let ts = lmp.update.ntimestep;
     dump::write_due(lmp)?;
+    crate::restart::output_write(lmp)?;
     if lmp.output.next_thermo == ts {
         thermo_compute(lmp)?;
         let every = lmp.output.thermo.every;

@@ -95,6 +95,18 @@ pub fn cutghost(lmp: &Lammps) -> f64 {
 fn bins(lmp: &Lammps) -> (f64, [i64; 3]) {
     let cut = lmp.neighbor.cutneighmax;
     let mut nb = [1i64; 3];
+    if cut == 0.0 && lmp.neighbor.binsize_user == 0.0 {
+        // no cutoff (pair granular after read_restart): LAMMPS bins by the box's x length
+        // and prints ceil(box length / binsize) per dimension
+        let bs = lmp.domain.prd[0];
+        for (d, b) in nb.iter_mut().enumerate() {
+            *b = ((lmp.domain.prd[d] / bs).ceil() as i64).max(1);
+        }
+        if lmp.domain.dimension == 2 {
+            nb[2] = 1;
+        }
+        return (bs, nb);
+    }
     if cut > 0.0 {
         for (d, b) in nb.iter_mut().enumerate() {
             let mut len = lmp.domain.prd[d];

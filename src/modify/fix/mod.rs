@@ -126,6 +126,7 @@ pub fn fix_command(lmp: &mut Lammps, words: &[String]) -> Result<()> {
         Some(k) => lmp.modify.fixes[k] = f,
         None => lmp.modify.fixes.push(f),
     }
+    crate::restart::fix_created(lmp, &id);
     Ok(())
 }
 

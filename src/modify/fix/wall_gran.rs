@@ -372,6 +372,32 @@ impl Fix for WallGran {
         self.compute(lmp, true);
         Ok(())
     }
+    fn restart_peratom_size(&self) -> usize {
+        if self.hsize > 0 {
+            self.hsize + 1
+        } else {
+            0
+        }
+    }
+    fn pack_restart(&self, tag: i64) -> Vec<f64> {
+        let (t, hs) = (tag.max(0) as usize, self.hsize);
+        match self.history.get(t * hs..(t + 1) * hs) {
+            Some(h) => h.to_vec(),
+            None => vec![0.0; hs],
+        }
+    }
+    fn unpack_restart(&mut self, tag: i64, values: &[f64]) {
+        let (t, hs) = (tag.max(0) as usize, self.hsize);
+        if hs == 0 || values.len() < hs {
+            return;
+        }
+        if self.hist_live.len() < t + 1 {
+            self.history.resize((t + 1) * hs, 0.0);
+            self.hist_live.resize(t + 1, false);
+        }
+        self.history[t * hs..(t + 1) * hs].copy_from_slice(&values[..hs]);
+        self.hist_live[t] = values[..hs].iter().any(|&v| v != 0.0);
+    }
     fn peratom(&self, lmp: &Lammps, col: Option<usize>) -> Option<Result<Vec<f64>>> {
         let c = self.contacts.as_ref()?;
         let n = lmp.atom.nlocal();
