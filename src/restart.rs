@@ -426,12 +426,17 @@ pub fn restart_bytes(lmp: &Lammps) -> Result<Vec<u8>> {
         faces[2 * k + 1] = face_code(d.boundary[k][1]);
     }
     o.flag_int_vec(flag::BOUNDARY, &faces);
-    o.flag_double_vec(
-        flag::BOUNDMIN,
-        &[
-            d.minlo[0], d.minhi[0], d.minlo[1], d.minhi[1], d.minlo[2], d.minhi[2],
-        ],
-    );
+    // LAMMPS keeps a minimum extent only for `m` faces (0 otherwise)
+    let mut minb = [0.0; 6];
+    for k in 0..3 {
+        if d.boundary[k][0] == Face::M {
+            minb[2 * k] = d.minlo[k];
+        }
+        if d.boundary[k][1] == Face::M {
+            minb[2 * k + 1] = d.minhi[k];
+        }
+    }
+    o.flag_double_vec(flag::BOUNDMIN, &minb);
     o.flag_string(flag::ATOM_STYLE, "sphere");
     match a.style {
         Some(AtomStyle::Sphere { dynamic: true }) => {
@@ -470,7 +475,7 @@ pub fn restart_bytes(lmp: &Lammps) -> Result<Vec<u8>> {
     o.flag_int(flag::COMM_MODE, lmp.comm.mode_multi as i32);
     o.flag_double(flag::COMM_CUTOFF, lmp.comm.cutghostuser);
     o.flag_int(flag::COMM_VEL, lmp.comm.ghost_velocity as i32);
-    for f in flag::EXTRA_BOND_PER_ATOM..=flag::EXTRA_SPECIAL_PER_ATOM {
+    for f in flag::EXTRA_BOND_PER_ATOM..=flag::EXTRA_IMPROPER_PER_ATOM {
         o.flag_int(f, 0);
     }
     o.flag_int(flag::ATOM_MAXSPECIAL, 1);
@@ -1177,8 +1182,12 @@ pub fn read_restart(lmp: &mut Lammps, w: &[String]) -> Result<()> {
         }
         if h.boundmin.len() == 6 {
             for k in 0..3 {
-                d.minlo[k] = h.boundmin[2 * k];
-                d.minhi[k] = h.boundmin[2 * k + 1];
+                if b[k][0] == Face::M {
+                    d.minlo[k] = h.boundmin[2 * k];
+                }
+                if b[k][1] == Face::M {
+                    d.minhi[k] = h.boundmin[2 * k + 1];
+                }
             }
         }
     }
