@@ -43,6 +43,13 @@ pub struct Domain {
     /// LAMMPS `small`: the shrink-wrap margin, 1e-4 of the box length when the box was last
     /// set up (`set_initial_box`), not of the current length.
     pub small: [f64; 3],
+    /// LAMMPS `h` / `h_inv`: the box matrix (xprd yprd zprd yz xz xy) and its inverse, set by
+    /// `set_global_box` (tilt entries only for triclinic boxes).
+    pub h: [f64; 6],
+    pub h_inv: [f64; 6],
+    /// Bounding box of a triclinic box (`boxlo_bound`/`boxhi_bound`).
+    pub boxlo_bound: [f64; 3],
+    pub boxhi_bound: [f64; 3],
 }
 
 impl Default for Domain {
@@ -62,6 +69,10 @@ impl Default for Domain {
             minlo: [0.0; 3],
             minhi: [0.0; 3],
             small: [0.0; 3],
+            h: [1.0, 1.0, 1.0, 0.0, 0.0, 0.0],
+            h_inv: [1.0, 1.0, 1.0, 0.0, 0.0, 0.0],
+            boxlo_bound: [-0.5; 3],
+            boxhi_bound: [0.5; 3],
         }
     }
 }
@@ -101,9 +112,108 @@ impl Domain {
         }
     }
 
+    /// LAMMPS `Domain::set_global_box`: lengths, `h`, `h_inv` and (triclinic) the bounding box.
     pub fn set_global_box(&mut self) {
         for d in 0..3 {
             self.prd[d] = self.boxhi[d] - self.boxlo[d];
+            self.h[d] = self.prd[d];
+            self.h_inv[d] = 1.0 / self.h[d];
+        }
+        if self.triclinic {
+            let h = &mut self.h;
+            h[3] = self.yz;
+            h[4] = self.xz;
+            h[5] = self.xy;
+            self.h_inv[3] = -h[3] / (h[1] * h[2]);
+            self.h_inv[4] = (h[3] * h[5] - h[1] * h[4]) / (h[0] * h[1] * h[2]);
+            self.h_inv[5] = -h[5] / (h[0] * h[1]);
+            let (lo, hi) = (self.boxlo, self.boxhi);
+            let mut l0 = lo[0].min(lo[0] + self.xy);
+            l0 = l0.min(l0 + self.xz);
+            let mut h0 = hi[0].max(hi[0] + self.xy);
+            h0 = h0.max(h0 + self.xz);
+            self.boxlo_bound = [l0, lo[1].min(lo[1] + self.yz), lo[2]];
+            self.boxhi_bound = [h0, hi[1].max(hi[1] + self.yz), hi[2]];
+        } else {
+            self.boxlo_bound = self.boxlo;
+            self.boxhi_bound = self.boxhi;
+        }
+    }
+
+    /// Box coordinates to lamda (fractional) coordinates, `lamda = H^-1 (x - boxlo)`.
+    #[inline]
+    pub fn x2lamda(&self, x: &[f64; 3]) -> [f64; 3] {
+        let hi = &self.h_inv;
+        let d0 = x[0] - self.boxlo[0];
+        let d1 = x[1] - self.boxlo[1];
+        let d2 = x[2] - self.boxlo[2];
+        [
+            hi[0] * d0 + hi[5] * d1 + hi[4] * d2,
+            hi[1] * d1 + hi[3] * d2,
+            hi[2] * d2,
+        ]
+    }
+
+    /// Lamda coordinates to box coordinates, `x = H lamda + boxlo`.
+    #[inline]
+    pub fn lamda2x(&self, l: &[f64; 3]) -> [f64; 3] {
+        let h = &self.h;
+        [
+            h[0] * l[0] + h[5] * l[1] + h[4] * l[2] + self.boxlo[0],
+            h[1] * l[1] + h[3] * l[2] + self.boxlo[1],
+            h[2] * l[2] + self.boxlo[2],
+        ]
+    }
+
+    pub fn x2lamda_all(&self, x: &mut [[f64; 3]]) {
+        for p in x.iter_mut() {
+            *p = self.x2lamda(p);
+        }
+    }
+
+    pub fn lamda2x_all(&self, x: &mut [[f64; 3]]) {
+        for p in x.iter_mut() {
+            *p = self.lamda2x(p);
+        }
+    }
+
+    /// LAMMPS `Domain::bbox`: bounding box in box coordinates of the lamda box `lo..hi`
+    /// (its 8 corners, x fastest).
+    pub fn bbox(&self, lo: &[f64; 3], hi: &[f64; 3]) -> ([f64; 3], [f64; 3]) {
+        const BIG: f64 = 1.0e20;
+        let mut blo = [BIG; 3];
+        let mut bhi = [-BIG; 3];
+        for k in 0..2 {
+            for j in 0..2 {
+                for i in 0..2 {
+                    let c = [
+                        if i == 0 { lo[0] } else { hi[0] },
+                        if j == 0 { lo[1] } else { hi[1] },
+                        if k == 0 { lo[2] } else { hi[2] },
+                    ];
+                    let x = self.lamda2x(&c);
+                    for d in 0..3 {
+                        blo[d] = blo[d].min(x[d]);
+                        bhi[d] = bhi[d].max(x[d]);
+                    }
+                }
+            }
+        }
+        (blo, bhi)
+    }
+
+    /// Shift of a periodic image in box coordinates: `pbc` = image offsets in x, y, z
+    /// (LAMMPS `pack_comm` with tilt terms for triclinic boxes).
+    pub fn image_shift(&self, pbc: [i32; 3]) -> [f64; 3] {
+        let [a, b, c] = [pbc[0] as f64, pbc[1] as f64, pbc[2] as f64];
+        if self.triclinic {
+            [
+                a * self.prd[0] + b * self.xy + c * self.xz,
+                b * self.prd[1] + c * self.yz,
+                c * self.prd[2],
+            ]
+        } else {
+            [a * self.prd[0], b * self.prd[1], c * self.prd[2]]
         }
     }
 
@@ -130,14 +240,36 @@ impl Domain {
         out
     }
 
-    /// Wrap a point into the periodic box, updating the image flags
-    /// (LAMMPS `Domain::remap` for orthogonal boxes: loops until inside).
+    /// Wrap a point into the periodic box, updating the image flags (LAMMPS
+    /// `Domain::remap`: loops until inside; triclinic boxes wrap in lamda coordinates).
     pub fn remap(&self, x: &mut [f64; 3], image: &mut [i32; 3]) {
+        if self.triclinic {
+            let mut l = self.x2lamda(x);
+            Self::wrap_loop(
+                &mut l,
+                image,
+                &[0.0; 3],
+                &[1.0; 3],
+                &[1.0; 3],
+                self.periodic,
+            );
+            *x = self.lamda2x(&l);
+        } else {
+            Self::wrap_loop(x, image, &self.boxlo, &self.boxhi, &self.prd, self.periodic);
+        }
+    }
+
+    fn wrap_loop(
+        x: &mut [f64; 3],
+        image: &mut [i32; 3],
+        lo: &[f64; 3],
+        hi: &[f64; 3],
+        prd: &[f64; 3],
+        periodic: [bool; 3],
+    ) {
         for d in 0..3 {
-            if self.periodic[d] {
-                let lo = self.boxlo[d];
-                let hi = self.boxhi[d];
-                let period = self.prd[d];
+            if periodic[d] {
+                let (lo, hi, period) = (lo[d], hi[d], prd[d]);
                 while x[d] < lo {
                     x[d] += period;
                     image[d] -= 1;
@@ -151,16 +283,41 @@ impl Domain {
         }
     }
 
+    /// LAMMPS `Domain::pbc` on lamda coordinates (triclinic boxes: lo 0, hi 1, period 1).
+    pub fn pbc_lamda(&self, x: &mut [[f64; 3]], image: &mut [[i32; 3]]) {
+        self.pbc_with(x, image, &[0.0; 3], &[1.0; 3], &[1.0; 3]);
+    }
+
     /// Periodic wrap applied on reneighbor steps (LAMMPS `Domain::pbc`): at most one period
     /// per call in each direction.
+    /// Triclinic boxes: converted to lamda coordinates, wrapped and converted back.
     pub fn pbc(&self, x: &mut [[f64; 3]], image: &mut [[i32; 3]]) {
+        if self.triclinic {
+            self.x2lamda_all(x);
+            self.pbc_lamda(x, image);
+            self.lamda2x_all(x);
+            return;
+        }
+        let (lo, hi, prd) = (self.boxlo, self.boxhi, self.prd);
+        self.pbc_with(x, image, &lo, &hi, &prd);
+    }
+
+    fn pbc_with(
+        &self,
+        x: &mut [[f64; 3]],
+        image: &mut [[i32; 3]],
+        lo: &[f64; 3],
+        hi: &[f64; 3],
+        prd: &[f64; 3],
+    ) {
+        // LAMMPS wraps atom by atom, x then y then z; the dimensions are independent
         for d in 0..3 {
             if !self.periodic[d] {
                 continue;
             }
-            let lo = self.boxlo[d];
-            let hi = self.boxhi[d];
-            let period = self.prd[d];
+            let lo = lo[d];
+            let hi = hi[d];
+            let period = prd[d];
             for (xi, im) in x.iter_mut().zip(image.iter_mut()) {
                 if xi[d] < lo {
                     xi[d] += period;
@@ -177,6 +334,15 @@ impl Domain {
 
     /// Unwrapped coordinate: x + image*prd.
     pub fn unmap(&self, x: &[f64; 3], image: &[i32; 3]) -> [f64; 3] {
+        if self.triclinic {
+            let h = &self.h;
+            let [xb, yb, zb] = [image[0] as f64, image[1] as f64, image[2] as f64];
+            return [
+                x[0] + h[0] * xb + h[5] * yb + h[4] * zb,
+                x[1] + h[1] * yb + h[3] * zb,
+                x[2] + h[2] * zb,
+            ];
+        }
         [
             x[0] + image[0] as f64 * self.prd[0],
             x[1] + image[1] as f64 * self.prd[1],
@@ -186,6 +352,43 @@ impl Domain {
 
     /// Minimum-image convention applied to a separation vector (orthogonal box).
     pub fn minimum_image(&self, dx: &mut [f64; 3]) {
+        if self.triclinic {
+            let half = [0.5 * self.prd[0], 0.5 * self.prd[1], 0.5 * self.prd[2]];
+            if self.periodic[2] {
+                while dx[2].abs() > half[2] {
+                    if dx[2] < 0.0 {
+                        dx[2] += self.prd[2];
+                        dx[1] += self.yz;
+                        dx[0] += self.xz;
+                    } else {
+                        dx[2] -= self.prd[2];
+                        dx[1] -= self.yz;
+                        dx[0] -= self.xz;
+                    }
+                }
+            }
+            if self.periodic[1] {
+                while dx[1].abs() > half[1] {
+                    if dx[1] < 0.0 {
+                        dx[1] += self.prd[1];
+                        dx[0] += self.xy;
+                    } else {
+                        dx[1] -= self.prd[1];
+                        dx[0] -= self.xy;
+                    }
+                }
+            }
+            if self.periodic[0] {
+                while dx[0].abs() > half[0] {
+                    if dx[0] < 0.0 {
+                        dx[0] += self.prd[0];
+                    } else {
+                        dx[0] -= self.prd[0];
+                    }
+                }
+            }
+            return;
+        }
         for d in 0..3 {
             if self.periodic[d] {
                 let p = self.prd[d];
@@ -209,6 +412,10 @@ impl Domain {
 
     /// Is the point inside the box (lo inclusive, hi exclusive), per LAMMPS sub-domain tests.
     pub fn inside(&self, x: &[f64; 3]) -> bool {
+        if self.triclinic {
+            let l = self.x2lamda(x);
+            return (0..3).all(|d| l[d] >= 0.0 && l[d] < 1.0);
+        }
         (0..3).all(|d| x[d] >= self.boxlo[d] && x[d] < self.boxhi[d])
     }
 
@@ -242,6 +449,12 @@ impl Domain {
         if !self.shrinkwrap_any() || x.is_empty() {
             return;
         }
+        if self.triclinic {
+            let mut l: Vec<[f64; 3]> = x.iter().map(|p| self.x2lamda(p)).collect();
+            let mut im = vec![[0i32; 3]; l.len()];
+            self.reset_box_lamda(&mut l, &mut im);
+            return;
+        }
         for d in 0..3 {
             if self.periodic[d] {
                 continue;
@@ -264,6 +477,92 @@ impl Domain {
             }
         }
         self.set_global_box();
+    }
+
+    /// LAMMPS `Domain::reset_box` for a triclinic box with the atoms in lamda coordinates:
+    /// the lamda extent of the atoms sets the shrink-wrapped faces (converted to box
+    /// coordinates along each axis), then the atoms are converted back to box coordinates
+    /// with the old box, to lamda with the new one, and wrapped again.
+    pub fn reset_box_lamda(&mut self, x: &mut [[f64; 3]], image: &mut [[i32; 3]]) {
+        if x.is_empty() {
+            return;
+        }
+        if !self.shrinkwrap_any() {
+            self.set_global_box();
+            return;
+        }
+        const BIG: f64 = 1.0e20;
+        let mut mn = [BIG; 3];
+        let mut mx = [-BIG; 3];
+        for p in x.iter() {
+            for d in 0..3 {
+                mn[d] = mn[d].min(p[d]);
+                mx[d] = mx[d].max(p[d]);
+            }
+        }
+        self.lamda2x_all(x);
+        for d in 0..3 {
+            if self.periodic[d] {
+                continue;
+            }
+            let mut lo = [0.0; 3];
+            let mut hi = [0.0; 3];
+            lo[d] = mn[d];
+            hi[d] = mx[d];
+            let lo = self.lamda2x(&lo)[d];
+            let hi = self.lamda2x(&hi)[d];
+            match self.boundary[d][0] {
+                Face::S => self.boxlo[d] = lo - self.small[d],
+                Face::M => self.boxlo[d] = (lo - self.small[d]).min(self.minlo[d]),
+                _ => {}
+            }
+            match self.boundary[d][1] {
+                Face::S => self.boxhi[d] = hi + self.small[d],
+                Face::M => self.boxhi[d] = (hi + self.small[d]).max(self.minhi[d]),
+                _ => {}
+            }
+        }
+        self.set_global_box();
+        self.x2lamda_all(x);
+        self.pbc_lamda(x, image);
+    }
+
+    /// What LAMMPS commands do before touching atoms (`x2lamda`, `pbc`, `reset_box`,
+    /// `lamda2x` for triclinic boxes): wrap into the periodic box, shrink-wrap.
+    pub fn pbc_reset_box(&mut self, x: &mut [[f64; 3]], image: &mut [[i32; 3]]) {
+        if self.triclinic {
+            self.x2lamda_all(x);
+            self.pbc_lamda(x, image);
+            self.reset_box_lamda(x, image);
+            self.lamda2x_all(x);
+        } else {
+            self.pbc(x, image);
+            self.shrink_wrap(x);
+        }
+    }
+
+    /// Lamda coordinates of the tilted box's sub-domain (one rank: the unit cube).
+    pub const SUBLO_LAMDA: [f64; 3] = [0.0; 3];
+    pub const SUBHI_LAMDA: [f64; 3] = [1.0; 3];
+
+    /// LAMMPS `Comm::setup` ghost cutoff per dimension: `cut` itself for orthogonal boxes,
+    /// `cut` times the lengths of the rows of `h_inv` (in lamda units) for triclinic ones.
+    pub fn cutghost_dims(&self, cut: f64) -> [f64; 3] {
+        if !self.triclinic {
+            return [cut; 3];
+        }
+        let [lx, ly, lz] = self.lamda_lengths();
+        [cut * lx, cut * ly, cut * lz]
+    }
+
+    /// The `length0..2` factors of `cutghost_dims`.
+    pub fn lamda_lengths(&self) -> [f64; 3] {
+        let hi = &self.h_inv;
+        [
+            (hi[0] * hi[0] + hi[5] * hi[5] + hi[4] * hi[4]).sqrt(),
+            (hi[1] * hi[1] + hi[3] * hi[3]).sqrt(),
+            hi[2],
+        ]
     }
 
     pub fn volume(&self) -> f64 {

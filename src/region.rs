@@ -72,14 +72,8 @@ impl Region {
                 rsq <= r * r && x[*axis] >= *lo && x[*axis] <= *hi
             }
             Shape::Prism { lo, hi, xy, xz, yz } => {
-                // convert to lamda coords of the prism
-                let h = [hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]];
-                let dz = x[2] - lo[2];
-                let c = dz / h[2];
-                let dy = x[1] - lo[1] - yz * c;
-                let b = dy / h[1];
-                let dx = x[0] - lo[0] - xy * b - xz * c;
-                let a = dx / h[0];
+                // RegPrism::inside: tilt coordinates through the prism's inverse matrix
+                let (a, b, c) = prism_abc(lo, hi, *xy, *xz, *yz, x);
                 (0.0..=1.0).contains(&a) && (0.0..=1.0).contains(&b) && (0.0..=1.0).contains(&c)
             }
         };
@@ -121,14 +115,41 @@ impl Region {
                 Some((l, h))
             }
             Shape::Prism { lo, hi, xy, xz, yz } => {
-                let xl = lo[0] + 0f64.min(*xy).min(*xz).min(xy + xz);
-                let xh = hi[0] + 0f64.max(*xy).max(*xz).max(xy + xz);
-                let yl = lo[1] + 0f64.min(*yz);
-                let yh = hi[1] + 0f64.max(*yz);
+                let mut xl = lo[0].min(lo[0] + xy);
+                xl = xl.min(xl + xz);
+                let mut xh = hi[0].max(hi[0] + xy);
+                xh = xh.max(xh + xz);
+                let yl = lo[1].min(lo[1] + yz);
+                let yh = hi[1].max(hi[1] + yz);
                 Some(([xl, yl, lo[2]], [xh, yh, hi[2]]))
             }
         }
     }
+}
+
+/// Tilt coordinates (0..1 inside) of a point in a prism, as LAMMPS `RegPrism` computes them
+/// from its inverse box matrix.
+pub fn prism_abc(
+    lo: &[f64; 3],
+    hi: &[f64; 3],
+    xy: f64,
+    xz: f64,
+    yz: f64,
+    x: &[f64; 3],
+) -> (f64, f64, f64) {
+    let h00 = hi[0] - lo[0];
+    let h11 = hi[1] - lo[1];
+    let h22 = hi[2] - lo[2];
+    let i00 = 1.0 / h00;
+    let i01 = -xy / (h00 * h11);
+    let i02 = (xy * yz - xz * h11) / (h00 * h11 * h22);
+    let i11 = 1.0 / h11;
+    let i12 = -yz / (h11 * h22);
+    let i22 = 1.0 / h22;
+    let a = i00 * (x[0] - lo[0]) + i01 * (x[1] - lo[1]) + i02 * (x[2] - lo[2]);
+    let b = i11 * (x[1] - lo[1]) + i12 * (x[2] - lo[2]);
+    let c = i22 * (x[2] - lo[2]);
+    (a, b, c)
 }
 
 /// Context for resolving region arguments.
@@ -285,9 +306,31 @@ pub fn parse_region(id: &str, args: &[String], ctx: &RegionCtx) -> Result<Region
                 lo[d] = bound(&a[2 * d], d, true, ctx, sc[d])?;
                 hi[d] = bound(&a[2 * d + 1], d, false, ctx, sc[d])?;
             }
+            // RegPrism: INF is +-1e20 (BIG), a finite number a prism's matrix can invert
+            const BIG: f64 = 1.0e20;
+            for d in 0..3 {
+                for (k, v) in [(2 * d, &mut lo[d]), (2 * d + 1, &mut hi[d])] {
+                    match a[k].as_str() {
+                        "INF" | "-INF" | "+INF" => *v = if k % 2 == 0 { -BIG } else { BIG },
+                        _ => {}
+                    }
+                }
+            }
             let xy = crate::args::numeric(&a[6])? * sc[0];
             let xz = crate::args::numeric(&a[7])? * sc[0];
             let yz = crate::args::numeric(&a[8])? * sc[1];
+            if lo[0] >= hi[0] || lo[1] >= hi[1] || lo[2] >= hi[2] {
+                bail!("Illegal region prism command: lo >= hi in some dimension");
+            }
+            let inf = |d: usize| lo[d] == -BIG && hi[d] == BIG;
+            if (xy != 0.0 && (inf(0) || inf(1)))
+                || (xz != 0.0 && (inf(0) || inf(2)))
+                || (yz != 0.0 && (inf(1) || inf(2)))
+            {
+                bail!(
+                    "Illegal region prism command: non-zero tilt with a dimension INF on both ends"
+                );
+            }
             Shape::Prism { lo, hi, xy, xz, yz }
         }
         _ => unreachable!("style checked above"),

@@ -175,15 +175,36 @@ pub fn init(lmp: &mut Lammps) -> Result<()> {
 /// Neighbor rebuild including the periodic wrap, lost-atom removal and the spatial sort.
 pub fn reneighbor(lmp: &mut Lammps, setup: bool) -> Result<()> {
     let atom = &mut lmp.atom;
-    lmp.domain.pbc(&mut atom.x, &mut atom.image);
-    if lmp.domain.shrinkwrap_any() {
-        lmp.domain.shrink_wrap(&atom.x);
-    }
-    // atoms outside a non-periodic boundary are lost (serial comm->exchange drops them)
-    if lmp.domain.nonperiodic_any() {
-        let lost: Vec<bool> = atom.x.iter().map(|x| !lmp.domain.inside(x)).collect();
-        if lost.iter().any(|&b| b) {
-            atom.delete_where(&lost);
+    let tri = lmp.domain.triclinic;
+    if tri {
+        // Verlet: x2lamda, pbc, reset_box, exchange, sort and borders in lamda coordinates;
+        // the neighbor build converts back (lamda2x) after making the ghosts
+        lmp.domain.x2lamda_all(&mut atom.x);
+        lmp.domain.pbc_lamda(&mut atom.x, &mut atom.image);
+        if lmp.domain.shrinkwrap_any() {
+            lmp.domain.reset_box_lamda(&mut atom.x, &mut atom.image);
+        }
+        if lmp.domain.nonperiodic_any() {
+            let lost: Vec<bool> = atom
+                .x
+                .iter()
+                .map(|l| (0..3).any(|d| l[d] < 0.0 || l[d] >= 1.0))
+                .collect();
+            if lost.iter().any(|&b| b) {
+                atom.delete_where(&lost);
+            }
+        }
+    } else {
+        lmp.domain.pbc(&mut atom.x, &mut atom.image);
+        if lmp.domain.shrinkwrap_any() {
+            lmp.domain.shrink_wrap(&atom.x);
+        }
+        // atoms outside a non-periodic boundary are lost (serial comm->exchange drops them)
+        if lmp.domain.nonperiodic_any() {
+            let lost: Vec<bool> = atom.x.iter().map(|x| !lmp.domain.inside(x)).collect();
+            if lost.iter().any(|&b| b) {
+                atom.delete_where(&lost);
+            }
         }
     }
     let ts = lmp.update.ntimestep;
@@ -208,6 +229,14 @@ pub fn reneighbor(lmp: &mut Lammps, setup: bool) -> Result<()> {
         periodic: lmp.domain.periodic,
         dimension: lmp.domain.dimension,
         triclinic: lmp.domain.triclinic,
+        tri_domain: if tri { Some(&lmp.domain) } else { None },
+        angstrom: match lmp.units.style {
+            "si" => 1.0e-10,
+            "cgs" => 1.0e-8,
+            "micro" => 1.0e-4,
+            "nano" => 0.1,
+            _ => 1.0,
+        },
         newton: lmp.newton_pair,
         cutghostuser: lmp.comm.cutghostuser,
         comm_multi: lmp.comm.mode_multi,
@@ -217,9 +246,14 @@ pub fn reneighbor(lmp: &mut Lammps, setup: bool) -> Result<()> {
     if lmp.pair.is_some() {
         lmp.neighbor.build(&inp, hsize, &transfer)?;
     } else {
-        lmp.neighbor.xhold = atom.x.clone();
         lmp.neighbor.ago = 0;
         lmp.neighbor.ncalls += 1;
+    }
+    if tri {
+        lmp.domain.lamda2x_all(&mut lmp.atom.x);
+    }
+    if lmp.pair.is_none() {
+        lmp.neighbor.xhold = lmp.atom.x.clone();
     }
     Ok(())
 }

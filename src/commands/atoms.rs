@@ -94,8 +94,20 @@ pub fn create_atoms(lmp: &mut Lammps, w: &[String]) -> Result<()> {
             if remap {
                 lmp.domain.remap(&mut x, &mut im);
             }
-            // a point outside the box creates no atom (LAMMPS reports `Created 0 atoms`)
-            if lmp.domain.inside(&x) {
+            // a point outside the box creates no atom (LAMMPS reports `Created 0 atoms`);
+            // triclinic boxes test lamda coordinates, remapped ones forgiving round-off
+            let inside = if lmp.domain.triclinic {
+                let mut l = lmp.domain.x2lamda(&x);
+                for d in 0..3 {
+                    if remap && lmp.domain.periodic[d] && !(0.0..1.0).contains(&l[d]) {
+                        l[d] = 0.0;
+                    }
+                }
+                (0..3).all(|d| l[d] >= 0.0 && l[d] < 1.0)
+            } else {
+                lmp.domain.inside(&x)
+            };
+            if inside {
                 tag += 1;
                 lmp.atom.add(tag, itype, x, im);
             }
@@ -123,8 +135,12 @@ pub fn create_atoms(lmp: &mut Lammps, w: &[String]) -> Result<()> {
                 rng.uniform();
             }
             let d = &lmp.domain;
-            let mut lo = d.boxlo;
-            let mut hi = d.boxhi;
+            // a triclinic box draws points in its bounding box (and tests lamda coords)
+            let (mut lo, mut hi) = if d.triclinic {
+                (d.boxlo_bound, d.boxhi_bound)
+            } else {
+                (d.boxlo, d.boxhi)
+            };
             if let Some((rl, rh)) = region.as_ref().and_then(|r| r.extent()) {
                 for k in 0..3 {
                     lo[k] = lo[k].max(rl[k]);
@@ -149,6 +165,12 @@ pub fn create_atoms(lmp: &mut Lammps, w: &[String]) -> Result<()> {
                     }
                     if let Some(r) = &region {
                         if !r.contains(&x) {
+                            continue;
+                        }
+                    }
+                    if lmp.domain.triclinic {
+                        let l = lmp.domain.x2lamda(&x);
+                        if (0..3).any(|k| l[k] < 0.0 || l[k] >= 1.0) {
                             continue;
                         }
                     }
@@ -204,8 +226,15 @@ pub fn create_atoms(lmp: &mut Lammps, w: &[String]) -> Result<()> {
             }
             let lat = lmp.lattice.clone();
             let d = &lmp.domain;
-            let mut lo = d.boxlo;
-            let mut hi = d.boxhi;
+            // triclinic: lattice points of the box's bounding box, kept by lamda coords
+            let (mut lo, mut hi) = if d.triclinic {
+                d.bbox(
+                    &crate::domain::Domain::SUBLO_LAMDA,
+                    &crate::domain::Domain::SUBHI_LAMDA,
+                )
+            } else {
+                (d.boxlo, d.boxhi)
+            };
             if let Some((rl, rh)) = region.as_ref().and_then(|r| r.extent()) {
                 for k in 0..3 {
                     lo[k] = lo[k].max(rl[k]);
@@ -258,9 +287,9 @@ pub fn create_atoms(lmp: &mut Lammps, w: &[String]) -> Result<()> {
     let created = lmp.atom.nlocal() - nbefore;
     lmp.atom.natoms_total = lmp.atom.nlocal() as u64;
     lmp.console.println(&format!("Created {} atoms", created));
-    let t = crate::commands::boxcmd::box_text(lmp);
+    let t = crate::commands::boxcmd::box_line(lmp);
     lmp.console.println(&format!(
-        "  using {} units in orthogonal box = {}",
+        "  using {} units in {}",
         if units_lattice { "lattice" } else { "box" },
         t
     ));
@@ -1223,10 +1252,20 @@ pub fn sort(lmp: &mut Lammps) {
         return;
     }
     let d = &lmp.domain;
+    // LAMMPS `Atom::setup_sort_bins`: a triclinic box sorts over its bounding box, while the
+    // atoms it bins are in lamda coordinates (the sort runs between x2lamda and lamda2x)
+    let (blo, bhi) = if d.triclinic {
+        d.bbox(
+            &crate::domain::Domain::SUBLO_LAMDA,
+            &crate::domain::Domain::SUBHI_LAMDA,
+        )
+    } else {
+        (d.boxlo, d.boxhi)
+    };
     let mut nb = [1usize; 3];
     let mut inv = [0.0; 3];
     for k in 0..3 {
-        let len = d.boxhi[k] - d.boxlo[k];
+        let len = bhi[k] - blo[k];
         nb[k] = ((len / binsize) as usize).max(1);
         if lmp.domain.dimension == 2 && k == 2 {
             nb[k] = 1;
@@ -1239,7 +1278,7 @@ pub fn sort(lmp: &mut Lammps) {
     let bin = |x: &[f64; 3]| -> usize {
         let mut c = [0usize; 3];
         for k in 0..3 {
-            let v = ((x[k] - d.boxlo[k]) * inv[k]) as i64;
+            let v = ((x[k] - blo[k]) * inv[k]) as i64;
             c[k] = v.clamp(0, nb[k] as i64 - 1) as usize;
         }
         c[2] * nb[1] * nb[0] + c[1] * nb[0] + c[0]

@@ -19,6 +19,39 @@ pub fn box_text(lmp: &Lammps) -> String {
     )
 }
 
+/// LAMMPS `Domain::print_box` text after its prefix: `orthogonal box = (..) to (..)` or
+/// `triclinic box = (..) to (..) with tilt (xy xz yz)`.
+pub fn box_line(lmp: &Lammps) -> String {
+    let d = &lmp.domain;
+    if d.triclinic {
+        format!(
+            "triclinic box = {} with tilt ({} {} {})",
+            box_text(lmp),
+            fmt_g(d.xy, 8),
+            fmt_g(d.xz, 8),
+            fmt_g(d.yz, 8)
+        )
+    } else {
+        format!("orthogonal box = {}", box_text(lmp))
+    }
+}
+
+/// The tilt checks of LAMMPS `Domain::set_initial_box` (tilt small: an error beyond half a
+/// box length in a periodic dimension; 2d boxes cannot tilt in z).
+pub fn check_tilt(d: &crate::domain::Domain) -> Result<()> {
+    if d.dimension == 2 && (d.xz != 0.0 || d.yz != 0.0) {
+        bail!("Cannot skew triclinic box in z for 2d simulation");
+    }
+    if d.triclinic
+        && (((d.xy / (d.boxhi[0] - d.boxlo[0])).abs() > 0.5 && d.periodic[0])
+            || ((d.xz / (d.boxhi[0] - d.boxlo[0])).abs() > 0.5 && d.periodic[0])
+            || ((d.yz / (d.boxhi[1] - d.boxlo[1])).abs() > 0.5 && d.periodic[1]))
+    {
+        bail!("Triclinic box skew is too large");
+    }
+    Ok(())
+}
+
 pub fn create_box(lmp: &mut Lammps, w: &[String]) -> Result<()> {
     if w.len() < 2 {
         bail!("Illegal create_box command: missing argument(s)");
@@ -61,26 +94,35 @@ pub fn create_box(lmp: &mut Lammps, w: &[String]) -> Result<()> {
             lmp.domain.boxlo = lo;
             lmp.domain.boxhi = hi;
         }
-        Shape::Prism { .. } => {
-            bail!("triclinic boxes (region prism) are not yet implemented in lmp-rs")
+        Shape::Prism { lo, hi, xy, xz, yz } => {
+            if !r.inside {
+                bail!("Create_box region must be of type inside");
+            }
+            lmp.domain.triclinic = true;
+            lmp.domain.boxlo = lo;
+            lmp.domain.boxhi = hi;
+            lmp.domain.xy = xy;
+            lmp.domain.xz = xz;
+            lmp.domain.yz = yz;
         }
         _ => bail!("Create_box region does not support a bounding box"),
     }
     if lmp.domain.dimension == 2 && (lmp.domain.boxlo[2] >= 0.0 || lmp.domain.boxhi[2] <= 0.0) {
         bail!("Create_box region zlo/zhi for 2d simulation must straddle 0.0");
     }
+    let t = box_line(lmp);
     lmp.domain.set_global_box();
     lmp.domain.minlo = lmp.domain.boxlo;
     lmp.domain.minhi = lmp.domain.boxhi;
+    check_tilt(&lmp.domain)?;
     lmp.domain.set_initial_box(true);
+    lmp.domain.set_global_box();
     lmp.domain.box_exist = true;
     lmp.atom.ntypes = n as usize;
     if let Some(p) = lmp.pair.as_mut() {
         p.fit_to_ntypes(n as usize)?;
     }
-    let t = box_text(lmp);
-    lmp.console
-        .println(&format!("Created orthogonal box = {}", t));
+    lmp.console.println(&format!("Created {}", t));
     lmp.console.println("  1 by 1 by 1 MPI processor grid");
     Ok(())
 }
@@ -91,6 +133,10 @@ enum BoxOp {
     Final(usize, f64, f64),
     Delta(usize, f64, f64),
     Scale(usize, f64),
+    /// tilt index (0 xy, 1 xz, 2 yz), final?, value
+    Tilt(usize, bool, f64),
+    Ortho,
+    Triclinic,
     /// index of the first of the three boundary words
     Boundary(usize),
     Set,
@@ -163,10 +209,27 @@ pub fn change_box(lmp: &mut Lammps, w: &[String]) -> Result<()> {
                 }
             }
             "xy" | "xz" | "yz" => {
-                if dimension == 3 || w[i] == "xy" {
+                if dimension == 2 && w[i] != "xy" {
+                    bail!("Cannot change_box in xz or yz for 2d simulation");
+                }
+                if !lmp.domain.triclinic {
                     bail!("Cannot change box tilt factors for orthogonal box");
                 }
-                bail!("Cannot change_box in xz or yz for 2d simulation");
+                if i + 3 > w.len() {
+                    bail!("Illegal change_box {} command: missing argument(s)", w[i]);
+                }
+                let t = match w[i].as_str() {
+                    "xy" => 0,
+                    "xz" => 1,
+                    _ => 2,
+                };
+                let fin = match w[i + 1].as_str() {
+                    "final" => true,
+                    "delta" => false,
+                    o => bail!("Unknown change_box {} argument: {}", w[i], o),
+                };
+                ops.push(BoxOp::Tilt(t, fin, args::numeric(&w[i + 2])?));
+                i += 3;
             }
             "boundary" => {
                 if i + 4 > w.len() {
@@ -175,8 +238,13 @@ pub fn change_box(lmp: &mut Lammps, w: &[String]) -> Result<()> {
                 ops.push(BoxOp::Boundary(i + 1));
                 i += 4;
             }
-            "ortho" | "triclinic" => {
-                bail!("change_box {} is not yet implemented in lmp-rs", w[i])
+            "ortho" => {
+                ops.push(BoxOp::Ortho);
+                i += 1;
+            }
+            "triclinic" => {
+                ops.push(BoxOp::Triclinic);
+                i += 1;
             }
             "set" => {
                 ops.push(BoxOp::Set);
@@ -217,10 +285,9 @@ pub fn change_box(lmp: &mut Lammps, w: &[String]) -> Result<()> {
     // atoms into the current box, shrink-wrapped faces to the atoms, then remember the box
     {
         let a = &mut lmp.atom;
-        lmp.domain.pbc(&mut a.x, &mut a.image);
-        lmp.domain.shrink_wrap(&a.x);
+        lmp.domain.pbc_reset_box(&mut a.x, &mut a.image);
     }
-    let mut saved = (lmp.domain.boxlo, inv_prd(lmp));
+    let mut saved = (lmp.domain.boxlo, lmp.domain.h_inv);
     for op in &ops {
         match *op {
             BoxOp::Final(d, lo, hi) => {
@@ -275,33 +342,61 @@ pub fn change_box(lmp: &mut Lammps, w: &[String]) -> Result<()> {
                 lmp.domain.set_initial_box(true);
                 lmp.domain.set_global_box();
             }
-            BoxOp::Set => saved = (lmp.domain.boxlo, inv_prd(lmp)),
-            BoxOp::Remap => {
-                // fractional coordinates in the remembered box, then positions in this one
-                let (lo, h_inv) = saved;
+            BoxOp::Tilt(t, fin, v) => {
+                let sc = if t == 2 { scale[1] } else { scale[0] };
+                let d = &mut lmp.domain;
+                let tilt = match t {
+                    0 => &mut d.xy,
+                    1 => &mut d.xz,
+                    _ => &mut d.yz,
+                };
+                if fin {
+                    *tilt = sc * v;
+                } else {
+                    *tilt += sc * v;
+                }
+                box_changed(lmp)?;
+            }
+            BoxOp::Ortho | BoxOp::Triclinic => {
+                let to_tri = matches!(op, BoxOp::Triclinic);
                 let d = &lmp.domain;
-                let (blo, h) = (d.boxlo, d.prd);
+                if !to_tri && (d.xy != 0.0 || d.yz != 0.0 || d.xz != 0.0) {
+                    bail!("Cannot change box to orthogonal when tilt is non-zero");
+                }
+                if !lmp.output.dumps.is_empty() {
+                    bail!("Cannot change box ortho/triclinic with dumps defined");
+                }
+                lmp.domain.triclinic = to_tri;
+                box_changed(lmp)?;
+            }
+            BoxOp::Set => saved = (lmp.domain.boxlo, lmp.domain.h_inv),
+            BoxOp::Remap => {
+                // lamda coordinates in the remembered box, then positions in this one
+                // (LAMMPS x2lamda with the saved boxlo/h_inv, lamda2x with the new box)
+                let (lo, hi) = saved;
+                let d = &lmp.domain;
                 let a = &mut lmp.atom;
                 for k in 0..a.nlocal() {
                     if a.mask[k] & groupbit != 0 {
                         let x = &mut a.x[k];
-                        let lamda = [
-                            h_inv[0] * (x[0] - lo[0]),
-                            h_inv[1] * (x[1] - lo[1]),
-                            h_inv[2] * (x[2] - lo[2]),
+                        let d0 = x[0] - lo[0];
+                        let d1 = x[1] - lo[1];
+                        let d2 = x[2] - lo[2];
+                        let l = [
+                            hi[0] * d0 + hi[5] * d1 + hi[4] * d2,
+                            hi[1] * d1 + hi[3] * d2,
+                            hi[2] * d2,
                         ];
-                        x[0] = h[0] * lamda[0] + blo[0];
-                        x[1] = h[1] * lamda[1] + blo[1];
-                        x[2] = h[2] * lamda[2] + blo[2];
+                        *x = d.lamda2x(&l);
                     }
                 }
-                saved = (lmp.domain.boxlo, inv_prd(lmp));
+                saved = (lmp.domain.boxlo, lmp.domain.h_inv);
             }
         }
     }
-    {
-        let a = &lmp.atom;
-        lmp.domain.shrink_wrap(&a.x);
+    if lmp.domain.shrinkwrap_any() {
+        let a = &mut lmp.atom;
+        reset_box_roundtrip(&mut lmp.domain, &mut a.x, &mut a.image);
     }
     if !move_atoms {
         return Ok(());
@@ -314,14 +409,20 @@ pub fn change_box(lmp: &mut Lammps, w: &[String]) -> Result<()> {
         a.x[k] = x;
         a.image[k] = im;
     }
-    lmp.domain.shrink_wrap(&lmp.atom.x);
+    reset_box_roundtrip(&mut lmp.domain, &mut a.x, &mut a.image);
     Ok(())
 }
 
 /// LAMMPS's `h_inv` diagonal of an orthogonal box: 1/prd.
-fn inv_prd(lmp: &Lammps) -> [f64; 3] {
-    let p = lmp.domain.prd;
-    [1.0 / p[0], 1.0 / p[1], 1.0 / p[2]]
+/// `if (triclinic) x2lamda; reset_box(); if (triclinic) lamda2x` of ChangeBox.
+fn reset_box_roundtrip(d: &mut crate::domain::Domain, x: &mut [[f64; 3]], image: &mut [[i32; 3]]) {
+    if d.triclinic {
+        d.x2lamda_all(x);
+        d.reset_box_lamda(x, image);
+        d.lamda2x_all(x);
+    } else {
+        d.shrink_wrap(x);
+    }
 }
 
 /// After a change of box bounds: LAMMPS's validity check, new lengths, the box line.
@@ -330,9 +431,9 @@ fn box_changed(lmp: &mut Lammps) -> Result<()> {
     if (0..3).any(|k| d.boxlo[k] >= d.boxhi[k]) {
         return Err(crate::err_one!("Box bounds are invalid or missing"));
     }
+    check_tilt(&lmp.domain)?;
     lmp.domain.set_initial_box(true);
     lmp.domain.set_global_box();
-    lmp.console
-        .println(&format!("  orthogonal box = {}", box_text(lmp)));
+    lmp.console.println(&format!("  {}", box_line(lmp)));
     Ok(())
 }

@@ -789,8 +789,8 @@ fn setup_box(lmp: &mut Lammps, h: &Header, o: &Opts) -> Result<[f64; 3]> {
             );
         }
     }
-    let t = crate::commands::boxcmd::box_text(lmp);
-    lmp.console.println(&format!("  orthogonal box = {}", t));
+    let t = crate::commands::boxcmd::box_line(lmp);
+    lmp.console.println(&format!("  {}", t));
     let d = &mut lmp.domain;
     if (0..3).any(|k| d.boxlo[k] >= d.boxhi[k]) {
         return Err(err_one!("Box bounds are invalid or missing"));
@@ -1118,6 +1118,20 @@ pub fn write_data(lmp: &mut Lammps, w: &[String]) -> Result<()> {
 /// a dimension are dropped, one dimension after the other, the last atom filling each hole.
 pub fn wrap_and_exchange(lmp: &mut Lammps) {
     let a = &mut lmp.atom;
+    if lmp.domain.triclinic {
+        // the same in lamda coordinates, between x2lamda and lamda2x
+        lmp.domain.x2lamda_all(&mut a.x);
+        lmp.domain.pbc_lamda(&mut a.x, &mut a.image);
+        lmp.domain.reset_box_lamda(&mut a.x, &mut a.image);
+        for k in 0..3 {
+            let out: Vec<bool> = a.x.iter().map(|l| l[k] < 0.0 || l[k] >= 1.0).collect();
+            if out.iter().any(|&b| b) {
+                a.delete_where(&out);
+            }
+        }
+        lmp.domain.lamda2x_all(&mut a.x);
+        return;
+    }
     lmp.domain.pbc(&mut a.x, &mut a.image);
     if lmp.domain.shrinkwrap_any() {
         lmp.domain.shrink_wrap(&a.x);

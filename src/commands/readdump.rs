@@ -711,9 +711,9 @@ pub fn read_dump(lmp: &mut Lammps, w: &[String]) -> Result<()> {
     let natoms_prev = lmp.atom.natoms_total;
     let c = process(lmp, &rd, &frame, &lay)?;
     rd.reader = None;
-    let t = crate::commands::boxcmd::box_text(lmp);
+    let t = crate::commands::boxcmd::box_line(lmp);
     lmp.console.print(&format!(
-        "  orthogonal box = {}\n  {} atoms before read\n  {} atoms in snapshot\n  {} atoms purged\n  {} atoms replaced\n  {} atoms trimmed\n  {} atoms added\n  {} atoms after read\n",
+        "  {}\n  {} atoms before read\n  {} atoms in snapshot\n  {} atoms purged\n  {} atoms replaced\n  {} atoms trimmed\n  {} atoms added\n  {} atoms after read\n",
         t, natoms_prev, frame.natoms, c.purge, c.replace, c.trim, c.add, lmp.atom.natoms_total
     ));
     Ok(())

@@ -5,7 +5,7 @@
 //! point, the linked bin lists, and the stencil of bin offsets for a cutoff. Everything is
 //! computed with LAMMPS's formulas and roundings because the bin an atom lands in decides the
 //! order of its neighbors, and that order is the order in which contact forces are summed.
-//! Orthogonal boxes only.
+//! Triclinic boxes bin in box coordinates over the tilted box's bounding box.
 use crate::bail;
 use crate::error::Result;
 
@@ -37,6 +37,39 @@ impl BinGrid {
         sublo: [f64; 3],
         subhi: [f64; 3],
         cutghost: f64,
+        binsize_optimal: f64,
+        dimension: usize,
+        check_flat_z: bool,
+    ) -> Result<BinGrid> {
+        let bsublo = [
+            sublo[0] - cutghost,
+            sublo[1] - cutghost,
+            sublo[2] - cutghost,
+        ];
+        let bsubhi = [
+            subhi[0] + cutghost,
+            subhi[1] + cutghost,
+            subhi[2] + cutghost,
+        ];
+        Self::setup_bsub(
+            bboxlo,
+            bboxhi,
+            bsublo,
+            bsubhi,
+            binsize_optimal,
+            dimension,
+            check_flat_z,
+        )
+    }
+
+    /// `setup_bins` with the ghost-extended sub-box `bsublo..bsubhi` given directly (for a
+    /// triclinic box: the bounding box of the lamda sub-box extended by the lamda ghost
+    /// cutoffs; `bboxlo..bboxhi` is then the bounding box of the tilted box).
+    pub fn setup_bsub(
+        bboxlo: [f64; 3],
+        bboxhi: [f64; 3],
+        bsublo: [f64; 3],
+        bsubhi: [f64; 3],
         binsize_optimal: f64,
         dimension: usize,
         check_flat_z: bool,
@@ -86,12 +119,12 @@ impl BinGrid {
                 g.mbin[d] = 1;
                 continue;
             }
-            let coord = sublo[d] - cutghost - SMALL * bbox[d];
+            let coord = bsublo[d] - SMALL * bbox[d];
             let mut lo = ((coord - bboxlo[d]) * g.bininv[d]) as i64;
             if coord < bboxlo[d] {
                 lo -= 1;
             }
-            let coord = subhi[d] + cutghost + SMALL * bbox[d];
+            let coord = bsubhi[d] + SMALL * bbox[d];
             let hi = ((coord - bboxlo[d]) * g.bininv[d]) as i64;
             g.mbinlo[d] = lo - 1;
             g.mbin[d] = (hi + 1) - (lo - 1) + 1;

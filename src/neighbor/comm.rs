@@ -55,6 +55,10 @@ pub struct BorderBox {
     pub prd: [f64; 3],
     pub periodic: [bool; 3],
     pub dimension: usize,
+    /// Factor turning a cutoff into this box's units per dimension: 1 for orthogonal boxes,
+    /// the `h_inv` row lengths for triclinic ones, whose ghosts are made in lamda coordinates
+    /// (LAMMPS `Comm::setup`: `cutghost[dim] = cut * length_dim`).
+    pub scale: [f64; 3],
 }
 
 impl Ghosts {
@@ -83,7 +87,7 @@ impl Ghosts {
             if !bx.periodic[dim] || (bx.dimension == 2 && dim == 2) {
                 continue;
             }
-            let maxneed = (cutmax * 1.0 / bx.prd[dim]) as i64 + 1;
+            let maxneed = (cutmax * bx.scale[dim] * 1.0 / bx.prd[dim]) as i64 + 1;
             let mut nlast = 0usize;
             let mut nfirst = 0usize;
             for ineed in 0..2 * maxneed {
@@ -100,7 +104,7 @@ impl Ghosts {
                     } else {
                         (self.x[i - nlocal], self.owner[i - nlocal])
                     };
-                    let c = cut(own as usize);
+                    let c = cut(own as usize) * bx.scale[dim];
                     let (lo, hi) = if even {
                         (if ineed < 2 { -BIG } else { mid }, bx.sublo[dim] + c)
                     } else {
@@ -124,6 +128,24 @@ impl Ghosts {
                 // positions of this swap's ghosts are needed by later swaps' scans
                 self.forward_swap(x, sw);
             }
+        }
+    }
+
+    /// Triclinic boxes: ghosts were made in lamda coordinates (shifts of one box length in
+    /// lamda units); convert their positions with `lamda2x` (LAMMPS converts owned and ghost
+    /// atoms after `borders`) and give each swap its box-coordinate shift for forward
+    /// communication (`image_shift` of the swap's image offsets).
+    pub fn lamda_to_box(
+        &mut self,
+        lamda2x: &dyn Fn(&[f64; 3]) -> [f64; 3],
+        image_shift: &dyn Fn([i32; 3]) -> [f64; 3],
+    ) {
+        for p in self.x.iter_mut() {
+            *p = lamda2x(p);
+        }
+        for sw in self.swaps.iter_mut() {
+            let pbc = [sw.shift[0] as i32, sw.shift[1] as i32, sw.shift[2] as i32];
+            sw.shift = image_shift(pbc);
         }
     }
 
@@ -275,6 +297,7 @@ mod tests {
             prd: [l; 3],
             periodic: [true, true, false],
             dimension: 3,
+            scale: [1.0; 3],
         }
     }
 

@@ -183,6 +183,11 @@ pub struct BuildInput<'a> {
     pub periodic: [bool; 3],
     pub dimension: usize,
     pub triclinic: bool,
+    /// The box of a triclinic run (then `x` holds lamda coordinates, LAMMPS's state between
+    /// `x2lamda` and `lamda2x` around `borders`).
+    pub tri_domain: Option<&'a crate::domain::Domain>,
+    /// LAMMPS `force->angstrom` (the triclinic half list's coordinate tolerance is 0.01 of it).
+    pub angstrom: f64,
     pub newton: bool,
     /// `comm_modify cutoff`.
     pub cutghostuser: f64,
@@ -260,9 +265,19 @@ impl Neighbor {
     /// (`FixNeighHistory::post_neighbor`). `hsize` history values per pair; `transfer` is
     /// the factor applied to each value for the partner's copy.
     pub fn build(&mut self, inp: &BuildInput, hsize: usize, transfer: &[f64]) -> Result<()> {
-        if inp.triclinic {
-            crate::bail!("Neighbor lists for triclinic boxes are not yet implemented in lmp-rs");
-        }
+        let tri = if inp.triclinic {
+            let d = inp
+                .tri_domain
+                .ok_or_else(|| crate::err!("invariant: a triclinic build needs its box"))?;
+            if self.style != NeighStyle::Bin {
+                crate::bail!(
+                    "neighbor style multi/nsq in a triclinic box is not yet implemented in lmp-rs"
+                );
+            }
+            Some(d)
+        } else {
+            None
+        };
         let saved = if hsize > 0 && self.list.hsize == hsize {
             self.save_history(transfer)
         } else {
@@ -300,12 +315,24 @@ impl Neighbor {
             }
         }
         self.cutghost = cutghost;
-        let bx = BorderBox {
-            sublo: inp.boxlo,
-            subhi: inp.boxhi,
-            prd: inp.prd,
-            periodic: inp.periodic,
-            dimension: inp.dimension,
+        let bx = match tri {
+            // Comm::setup for triclinic: the lamda sub-box, lamda ghost cutoffs
+            Some(d) => BorderBox {
+                sublo: crate::domain::Domain::SUBLO_LAMDA,
+                subhi: crate::domain::Domain::SUBHI_LAMDA,
+                prd: [1.0; 3],
+                periodic: inp.periodic,
+                dimension: inp.dimension,
+                scale: d.lamda_lengths(),
+            },
+            None => BorderBox {
+                sublo: inp.boxlo,
+                subhi: inp.boxhi,
+                prd: inp.prd,
+                periodic: inp.periodic,
+                dimension: inp.dimension,
+                scale: [1.0; 3],
+            },
         };
         match &colls {
             Some(c) if inp.comm_multi => {
@@ -314,6 +341,17 @@ impl Neighbor {
             }
             _ => self.ghosts.borders(inp.x, &bx, cutghost, &|_| cutghost),
         }
+        let mut xall = Vec::with_capacity(nlocal + self.ghosts.nghost());
+        match tri {
+            Some(d) => {
+                // Verlet: lamda2x over owned and ghost atoms after borders
+                self.ghosts
+                    .lamda_to_box(&|l| d.lamda2x(l), &|pbc| d.image_shift(pbc));
+                xall.extend(inp.x.iter().map(|l| d.lamda2x(l)));
+            }
+            None => xall.extend_from_slice(inp.x),
+        }
+        xall.extend_from_slice(&self.ghosts.x);
         let ng = self.ghosts.nghost();
         let own = |j: usize| -> usize {
             if j < nlocal {
@@ -322,9 +360,6 @@ impl Neighbor {
                 self.ghosts.owner[j - nlocal] as usize
             }
         };
-        let mut xall = Vec::with_capacity(nlocal + ng);
-        xall.extend_from_slice(inp.x);
-        xall.extend_from_slice(&self.ghosts.x);
         let radius: Vec<f64> = (0..nlocal + ng).map(|j| inp.radius[own(j)]).collect();
         let type_: Vec<usize> = (0..nlocal + ng).map(|j| inp.type_[own(j)]).collect();
         let mask: Vec<u32> = (0..nlocal + ng).map(|j| inp.mask[own(j)]).collect();
@@ -398,31 +433,65 @@ impl Neighbor {
             } else {
                 0.5 * self.cutneighmax
             };
-            let grid = BinGrid::setup(
-                inp.boxlo,
-                inp.boxhi,
-                inp.boxlo,
-                inp.boxhi,
-                cutghost,
-                binsize,
-                inp.dimension,
-                true,
-            )?;
+            let grid = match tri {
+                Some(d) => {
+                    // NBinStandard::setup_bins for triclinic: bounding boxes
+                    let cg = d.cutghost_dims(cutghost);
+                    let lo = [0.0 - cg[0], 0.0 - cg[1], 0.0 - cg[2]];
+                    let hi = [1.0 + cg[0], 1.0 + cg[1], 1.0 + cg[2]];
+                    let (bsublo, bsubhi) = d.bbox(&lo, &hi);
+                    BinGrid::setup_bsub(
+                        d.boxlo_bound,
+                        d.boxhi_bound,
+                        bsublo,
+                        bsubhi,
+                        binsize,
+                        inp.dimension,
+                        true,
+                    )?
+                }
+                None => BinGrid::setup(
+                    inp.boxlo,
+                    inp.boxhi,
+                    inp.boxlo,
+                    inp.boxhi,
+                    cutghost,
+                    binsize,
+                    inp.dimension,
+                    true,
+                )?,
+            };
             self.binned
                 .bin_atoms(std::slice::from_ref(&grid), &xall, &|_| 0)?;
             let cut = self.cutneighmax;
-            let stencil = grid.stencil(cut, cut * cut, inp.newton, inp.dimension);
-            npair::half_size_bin(
-                &mut self.built,
-                &all,
-                &grid,
-                &self.binned,
-                &stencil,
-                inp.newton,
-                &ex,
-                self.skin,
-                one,
-            )?;
+            if tri.is_some() && inp.newton {
+                // NStencilBin<HALF, 3D, TRI>: a full stencil; NPairBin<.., TRI=1, ..>
+                let stencil = grid.stencil(cut, cut * cut, false, inp.dimension);
+                npair::half_size_bin_tri(
+                    &mut self.built,
+                    &all,
+                    &|j| inp.tag[own(j)],
+                    &self.binned,
+                    &stencil,
+                    &ex,
+                    self.skin,
+                    one,
+                    0.01 * inp.angstrom,
+                )?;
+            } else {
+                let stencil = grid.stencil(cut, cut * cut, inp.newton, inp.dimension);
+                npair::half_size_bin(
+                    &mut self.built,
+                    &all,
+                    &grid,
+                    &self.binned,
+                    &stencil,
+                    inp.newton,
+                    &ex,
+                    self.skin,
+                    one,
+                )?;
+            }
             self.grids = vec![grid];
         }
 
@@ -456,7 +525,7 @@ impl Neighbor {
             }
         }
         self.list = list;
-        self.xhold = inp.x.to_vec();
+        self.xhold = xall[..nlocal].to_vec();
         let mb = self.mobile_bits;
         self.mobile = (0..inp.x.len() as u32)
             .filter(|&i| inp.mask[i as usize] & mb != 0)

@@ -148,6 +148,75 @@ pub fn half_size_bin(
     Ok(())
 }
 
+/// `NPairBin<HALF=1, NEWTON=1, TRI=1, SIZE=1>`: triclinic half list with newton on. The
+/// stencil is full (no home bin first), so every atom j > i of every stencil bin is a
+/// candidate; a ghost j is kept by the tag-parity rule, or for an image of i itself when it
+/// lies above i (z, then y, then x, each compared only when the coordinates differ by more
+/// than `delta` = 0.01 Angstrom... in the unit of length: LAMMPS `0.01 * force->angstrom`).
+#[allow(clippy::too_many_arguments)]
+pub fn half_size_bin_tri(
+    out: &mut Built,
+    a: &AllAtoms,
+    tag: &dyn Fn(usize) -> i64,
+    bins: &Binned,
+    stencil: &[isize],
+    ex: &Exclusion,
+    skin: f64,
+    one: usize,
+    delta: f64,
+) -> Result<()> {
+    out.clear();
+    let head = &bins.head[0];
+    let next = &bins.next;
+    for i in 0..a.nlocal {
+        let ibin = bins.atom2bin[i] as isize;
+        let xi = a.x[i];
+        let itag = tag(i);
+        let (ti, mi) = (a.type_[i], a.mask[i]);
+        for &s in stencil {
+            let mut j = head[(ibin + s) as usize];
+            while j >= 0 {
+                let ju = j as usize;
+                j = next[ju];
+                if ju <= i {
+                    continue;
+                }
+                if ju >= a.nlocal {
+                    let jtag = tag(ju);
+                    if itag > jtag {
+                        if (itag + jtag) % 2 == 0 {
+                            continue;
+                        }
+                    } else if itag < jtag {
+                        if (itag + jtag) % 2 == 1 {
+                            continue;
+                        }
+                    } else {
+                        let xj = a.x[ju];
+                        if (xj[2] - xi[2]).abs() > delta {
+                            if xj[2] < xi[2] {
+                                continue;
+                            }
+                        } else if (xj[1] - xi[1]).abs() > delta {
+                            if xj[1] < xi[1] {
+                                continue;
+                            }
+                        } else if xj[0] < xi[0] {
+                            continue;
+                        }
+                    }
+                }
+                if ex.any && ex.excluded(ti, a.type_[ju], mi, a.mask[ju]) {
+                    continue;
+                }
+                out.test(a, i, ju, skin);
+            }
+        }
+        out.close_atom(one)?;
+    }
+    Ok(())
+}
+
 /// LAMMPS `NPairNsq` half/size (newton on or off, orthogonal): each owned i against every
 /// later atom, owned or ghost, in index order. With newton on a ghost pair is kept by the
 /// tag-parity rule (and for an image of i itself, by the "above" rule); with newton off every

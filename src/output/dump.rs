@@ -442,6 +442,22 @@ fn local_rows(lmp: &Lammps, d: &Dump) -> Result<(usize, Vec<f64>)> {
     Ok((n, values))
 }
 
+/// Box bounds a dump header prints: the box, or for a triclinic box its bounding box
+/// (LAMMPS `Dump::write`: `boxlo_bound`/`boxhi_bound`).
+fn box_bounds(dom: &crate::domain::Domain) -> [[f64; 2]; 3] {
+    let (lo, hi) = if dom.triclinic {
+        (dom.boxlo_bound, dom.boxhi_bound)
+    } else {
+        (dom.boxlo, dom.boxhi)
+    };
+    [[lo[0], hi[0]], [lo[1], hi[1]], [lo[2], hi[2]]]
+}
+
+/// Tilt factors of the `ITEM: BOX BOUNDS xy xz yz` header of a triclinic box.
+fn box_tilt(dom: &crate::domain::Domain) -> Option<[f64; 3]> {
+    dom.triclinic.then_some([dom.xy, dom.xz, dom.yz])
+}
+
 /// Build the snapshot of dump `k` at the current step and write it.
 fn write_one(lmp: &mut Lammps, k: usize) -> Result<()> {
     let ts = lmp.update.ntimestep;
@@ -454,12 +470,8 @@ fn write_one(lmp: &mut Lammps, k: usize) -> Result<()> {
             timestep: ts,
             natoms: n as u64,
             boundary: Some(dom.boundary_string()),
-            triclinic: None,
-            bounds: [
-                [dom.boxlo[0], dom.boxhi[0]],
-                [dom.boxlo[1], dom.boxhi[1]],
-                [dom.boxlo[2], dom.boxhi[2]],
-            ],
+            triclinic: box_tilt(dom),
+            bounds: box_bounds(dom),
             columns: d.header_columns(),
             values,
             strings: vec![],
@@ -536,12 +548,8 @@ fn write_one(lmp: &mut Lammps, k: usize) -> Result<()> {
         timestep: ts,
         natoms: sel.len() as u64,
         boundary: Some(dom.boundary_string()),
-        triclinic: None,
-        bounds: [
-            [dom.boxlo[0], dom.boxhi[0]],
-            [dom.boxlo[1], dom.boxhi[1]],
-            [dom.boxlo[2], dom.boxhi[2]],
-        ],
+        triclinic: box_tilt(dom),
+        bounds: box_bounds(dom),
         columns: d.header_columns(),
         values,
         strings,

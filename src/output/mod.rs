@@ -32,6 +32,8 @@ pub struct Output {
 pub fn init(lmp: &mut Lammps) -> Result<()> {
     runinfo::neighbor_info(lmp, None);
     lmp.output.memflag = true;
+    let box_change = lmp.domain.shrinkwrap_any();
+    lmp.output.thermo.set_auto_vol(box_change);
     // validate thermo references now, as LAMMPS does at init
     // (LAMMPS reports these without the input line)
     for it in lmp.output.thermo.items.clone() {

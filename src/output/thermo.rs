@@ -43,6 +43,9 @@ pub struct Thermo {
     pub format_col: Vec<(usize, CFormat)>,
     /// The user modified settings since the last thermo_style (for the LAMMPS warning).
     pub modified: bool,
+    /// A `Volume` column added by `init` (LAMMPS `Thermo::init`: styles other than custom
+    /// get one while the box can change, e.g. shrink-wrapped).
+    pub auto_vol: bool,
     /// The row being computed is the first of a run (LAMMPS `firstflag`): cpu keywords are 0.
     pub firstflag: Cell<bool>,
     /// State of the `tpcpu`/`spcpu` keywords: simulation time, step and cpu at their last use.
@@ -167,6 +170,7 @@ impl Default for Thermo {
             format_float: None,
             format_col: vec![],
             modified: false,
+            auto_vol: false,
             firstflag: Cell::new(false),
             last_time: Cell::new(0.0),
             last_tpcpu: Cell::new(0.0),
@@ -252,6 +256,7 @@ impl Thermo {
             }
         }
         self.style = style.to_string();
+        self.auto_vol = false;
         self.items = items;
         self.default_names = names.clone();
         self.names = names;
@@ -269,6 +274,27 @@ impl Thermo {
         self.flush = false;
         self.modified = false;
         Ok(())
+    }
+
+    /// LAMMPS `Thermo::init`: the `Volume` column of non-custom styles follows whether the
+    /// box can change during the run.
+    pub fn set_auto_vol(&mut self, box_change: bool) {
+        let want = box_change && self.style != "custom";
+        if want == self.auto_vol {
+            return;
+        }
+        if want {
+            self.items.push(Item::Keyword("vol".into()));
+            self.names.push(header_name("vol"));
+            self.default_names.push(header_name("vol"));
+            self.words.push("vol".into());
+        } else {
+            self.items.pop();
+            self.names.pop();
+            self.default_names.pop();
+            self.words.pop();
+        }
+        self.auto_vol = want;
     }
 
     pub fn modify(&mut self, words: &[String]) -> Result<()> {

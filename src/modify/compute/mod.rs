@@ -285,6 +285,21 @@ pub fn atom_attr(lmp: &Lammps, name: &str) -> Result<Vec<f64>> {
         "x" => col3(&a.x, 0),
         "y" => col3(&a.x, 1),
         "z" => col3(&a.x, 2),
+        "xu" | "yu" | "zu" if d.triclinic => {
+            let k = (name.as_bytes()[0] - b'x') as usize;
+            (0..n).map(|i| d.unmap(&a.x[i], &a.image[i])[k]).collect()
+        }
+        "xs" | "ys" | "zs" if d.triclinic => {
+            // LAMMPS pack_xs_triclinic: the lamda coordinate
+            let k = (name.as_bytes()[0] - b'x') as usize;
+            (0..n).map(|i| d.x2lamda(&a.x[i])[k]).collect()
+        }
+        "xsu" | "ysu" | "zsu" if d.triclinic => {
+            let k = (name.as_bytes()[0] - b'x') as usize;
+            (0..n)
+                .map(|i| d.x2lamda(&a.x[i])[k] + (a.image[i][k] + 512) as f64 - 512.0)
+                .collect()
+        }
         "xu" | "yu" | "zu" => {
             let k = (name.as_bytes()[0] - b'x') as usize;
             (0..n)
