@@ -143,6 +143,22 @@ pub fn keyword_value(lmp: &Lammps, kw: &str) -> Option<Result<Val>> {
         "nbuild" => Val::I(lmp.neighbor.ncalls),
         "ndanger" => Val::I(lmp.neighbor.ndanger),
         "cella" => Val::F(d.prd[0]),
+        "cellb" | "cellc" | "cellalpha" | "cellbeta" | "cellgamma" if d.triclinic => {
+            // LAMMPS Thermo::compute_cell*: lengths and angles of the tilted edge vectors
+            let h = &d.h;
+            let lb = (h[1] * h[1] + h[5] * h[5]).sqrt();
+            let lc = (h[2] * h[2] + h[3] * h[3] + h[4] * h[4]).sqrt();
+            let deg = |c: f64| c.acos() * 180.0 / std::f64::consts::PI;
+            Val::F(match kw {
+                "cellb" => lb,
+                "cellc" => lc,
+                "cellalpha" => deg((h[5] * h[4] + h[1] * h[3])
+                    / ((h[1] * h[1] + h[5] * h[5]) * (h[2] * h[2] + h[3] * h[3] + h[4] * h[4]))
+                        .sqrt()),
+                "cellbeta" => deg(h[4] / lc),
+                _ => deg(h[5] / lb),
+            })
+        }
         "cellb" => Val::F(d.prd[1]),
         "cellc" => Val::F(d.prd[2]),
         "cellalpha" | "cellbeta" | "cellgamma" => Val::F(90.0),
