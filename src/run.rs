@@ -166,6 +166,11 @@ pub fn init(lmp: &mut Lammps) -> Result<()> {
         f.borrow_mut().init(lmp)?;
     }
     crate::output::init(lmp)?;
+    // Neighbor::init: the rebuild trigger follows the box when a fix changes it
+    let d = &lmp.domain;
+    let any_periodic = d.periodic[0] || d.periodic[1] || (d.dimension == 3 && d.periodic[2]);
+    let box_change = lmp.modify.fixes.iter().any(|f| f.borrow().box_change());
+    lmp.neighbor.boxcheck = box_change && any_periodic;
     // LAMMPS `Update::init` sets first_update: computes may be invoked from here on, e.g.
     // by variables that fix print evaluates during setup
     lmp.update.first_run_done = true;

@@ -91,6 +91,11 @@ pub trait Fix {
     fn time_depend(&self) -> bool {
         false
     }
+    /// The fix changes the box during a run (LAMMPS `box_change`): the neighbor rebuild
+    /// trigger then shrinks by the box motion (`Neighbor::boxcheck`).
+    fn box_change(&self) -> bool {
+        false
+    }
     /// The fix keeps its frozen-group role for pair granular's effective mass (`fix freeze`).
     fn is_freeze(&self) -> bool {
         false

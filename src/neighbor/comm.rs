@@ -46,6 +46,9 @@ pub struct Ghosts {
     /// Ghosts whose `f`/`torque` received something this step (pair loop scratch).
     pub dirty: Vec<bool>,
     pub dirty_list: Vec<u32>,
+    /// The shifts changed since positions were last made (`set_prd`): the next `forward`
+    /// recomputes every ghost, not only the mobile ones.
+    all_stale: bool,
 }
 
 /// What `borders` needs to know about the box.
@@ -78,6 +81,7 @@ impl Ghosts {
         self.owner.clear();
         self.x.clear();
         self.swaps.clear();
+        self.all_stale = false;
         const BIG: f64 = 1.0e20;
         for dim in 0..3 {
             if !bx.periodic[dim] || (bx.dimension == 2 && dim == 2) {
@@ -145,6 +149,11 @@ impl Ghosts {
             self.nlocal,
             "invariant: ghosts built for these atoms"
         );
+        if self.all_stale {
+            self.all_stale = false;
+            self.forward_all(x);
+            return;
+        }
         let nlocal = self.nlocal;
         for k in 0..self.mobile.len() {
             let (g, sh) = self.mobile[k];
@@ -161,6 +170,28 @@ impl Ghosts {
             let sw = self.swaps[k];
             self.forward_swap(x, sw);
         }
+    }
+
+    /// The box lengths changed (fix deform): every swap's shift becomes its sign times the
+    /// new period, as LAMMPS's forward communication computes `pbc * prd` from the current
+    /// box. Which ghosts exist stays as `borders` made them until the next rebuild.
+    pub fn set_prd(&mut self, prd: [f64; 3]) {
+        let rescale = |sh: &mut [f64; 3]| {
+            for d in 0..3 {
+                if sh[d] > 0.0 {
+                    sh[d] = prd[d];
+                } else if sh[d] < 0.0 {
+                    sh[d] = -prd[d];
+                }
+            }
+        };
+        for sw in &mut self.swaps {
+            rescale(&mut sw.shift);
+        }
+        for m in &mut self.mobile {
+            rescale(&mut m.1);
+        }
+        self.all_stale = true;
     }
 
     /// Record which ghosts are images of the atoms in `mobile` (ascending owned indices).

@@ -127,6 +127,13 @@ pub struct Neighbor {
     pub ghosts: Ghosts,
     /// Boundary crossing check needs positions at the last build.
     pub last_setup_cut: f64,
+    /// LAMMPS `boxcheck`: a fix changes the box during the run and some dimension is
+    /// periodic; the rebuild trigger then shrinks by how far the box bounds moved since the
+    /// last build (set at run init).
+    pub boxcheck: bool,
+    /// Box bounds at the last build (`boxlo_hold`/`boxhi_hold`) and now.
+    pub box_hold: [[f64; 3]; 2],
+    pub box_now: [[f64; 3]; 2],
     grids: Vec<BinGrid>,
     binned: Binned,
     built: Built,
@@ -162,6 +169,9 @@ impl Default for Neighbor {
             list: NeighList::default(),
             ghosts: Ghosts::default(),
             last_setup_cut: 0.0,
+            boxcheck: false,
+            box_hold: [[0.0; 3]; 2],
+            box_now: [[0.0; 3]; 2],
             grids: Vec::new(),
             binned: Binned::default(),
             built: Built::default(),
@@ -218,7 +228,7 @@ impl Neighbor {
     }
 
     fn check_distance(&self, x: &[[f64; 3]]) -> bool {
-        let triggersq = 0.25 * self.skin * self.skin;
+        let triggersq = self.trigger_sq();
         if x.len() != self.xhold.len() {
             return true;
         }
@@ -234,6 +244,36 @@ impl Neighbor {
             }
         }
         false
+    }
+
+    /// The squared displacement that triggers a rebuild: (skin/2)², or with `boxcheck`
+    /// half of the skin less the distances the lo and hi box corners moved since the last
+    /// build (LAMMPS `Neighbor::check_distance`, orthogonal box).
+    fn trigger_sq(&self) -> f64 {
+        if !self.boxcheck {
+            return 0.25 * self.skin * self.skin;
+        }
+        let moved = |k: usize| {
+            let (a, b) = (self.box_now[k], self.box_hold[k]);
+            let dx = a[0] - b[0];
+            let dy = a[1] - b[1];
+            let dz = a[2] - b[2];
+            (dx * dx + dy * dy + dz * dz).sqrt()
+        };
+        let (delta1, delta2) = (moved(0), moved(1));
+        let mut delta = 0.5 * (self.skin - (delta1 + delta2));
+        if delta < 0.0 {
+            delta = 0.0;
+        }
+        delta * delta
+    }
+
+    /// A fix changed the box between builds (fix deform): ghost images now sit one new
+    /// period away (LAMMPS's forward communication shifts by the current box length) and
+    /// the rebuild trigger measures the box motion from the last build.
+    pub fn box_changed(&mut self, boxlo: [f64; 3], boxhi: [f64; 3], prd: [f64; 3]) {
+        self.box_now = [boxlo, boxhi];
+        self.ghosts.set_prd(prd);
     }
 
     pub fn excluded(&self, ti: usize, tj: usize, mi: u32, mj: u32) -> bool {
@@ -457,6 +497,8 @@ impl Neighbor {
         }
         self.list = list;
         self.xhold = inp.x.to_vec();
+        self.box_hold = [inp.boxlo, inp.boxhi];
+        self.box_now = self.box_hold;
         let mb = self.mobile_bits;
         self.mobile = (0..inp.x.len() as u32)
             .filter(|&i| inp.mask[i as usize] & mb != 0)

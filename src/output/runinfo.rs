@@ -305,9 +305,10 @@ pub fn nghost(lmp: &Lammps) -> usize {
         if !d.periodic[dim] || (dim == 2 && d.dimension == 2) {
             continue;
         }
-        let lo = d.boxlo[dim];
-        let hi = d.boxhi[dim];
-        let prd = d.prd[dim];
+        // the box of that build (fix deform may have changed it since)
+        let [blo, bhi] = lmp.neighbor.box_hold;
+        let (lo, hi) = (blo[dim], bhi[dim]);
+        let prd = hi - lo;
         // several slabs when the cutoff exceeds the box length
         let need = ((cut / prd).ceil() as i64).max(1);
         let nlast = pts.len();

@@ -1,6 +1,7 @@
 //! Fix styles and their registry (name → constructor).
 pub mod adapt;
 pub mod ave_time;
+pub mod deform;
 pub mod freeze;
 pub mod gravity;
 pub mod halt;
@@ -85,6 +86,11 @@ pub static FIX_STYLES: &[FixStyle] = &[
         name: "ave/time",
         summary: "time averages of global scalars",
         create: ctor!(ave_time::AveTime),
+    },
+    FixStyle {
+        name: "deform",
+        summary: "change the box size every N steps",
+        create: ctor!(deform::Deform),
     },
     FixStyle {
         name: "halt",
