@@ -96,6 +96,8 @@ pub struct Lammps {
     pub compat_twist_flip: bool,
     /// The command being executed, for `Last input line:` in error messages.
     pub last_line: String,
+    /// `min_style` / `min_modify` settings.
+    pub min: crate::min::MinParams,
 }
 
 impl Default for Lammps {
@@ -126,6 +128,7 @@ impl Lammps {
             reader: crate::input::reader::ScriptReader::new(),
             compat_twist_flip: false,
             last_line: String::new(),
+            min: crate::min::MinParams::default(),
         };
         lmp.vars.set_rng_factory(|seed| {
             Box::new(MarsRng(

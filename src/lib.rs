@@ -18,6 +18,7 @@ pub mod group;
 pub mod input;
 pub mod lammps;
 pub mod lattice;
+pub mod min;
 pub mod modify;
 pub mod neighbor;
 pub mod output;

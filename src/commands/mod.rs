@@ -100,6 +100,9 @@ pub static COMMANDS: &[Command] = &[
         "read one snapshot of a dump file"
     ),
     cmd!("rerun", readdump::rerun, "re-evaluate dump file snapshots"),
+    cmd!("minimize", crate::min::minimize, "energy minimization (cg)"),
+    cmd!("min_style", crate::min::min_style, "minimizer style"),
+    cmd!("min_modify", crate::min::min_modify, "minimizer settings"),
     cmd!(
         "write_dump",
         readdump::write_dump,

@@ -69,6 +69,14 @@ pub trait Fix {
     fn global_freq(&self) -> i64 {
         1
     }
+    /// Setup of a minimization (LAMMPS `min_setup`; most fixes do nothing then).
+    fn min_setup(&mut self, _lmp: &mut Lammps) -> Result<()> {
+        Ok(())
+    }
+    /// Force contribution during minimization (LAMMPS `min_post_force`).
+    fn min_post_force(&mut self, _lmp: &mut Lammps) -> Result<()> {
+        Ok(())
+    }
     fn post_run(&mut self, _lmp: &mut Lammps) -> Result<()> {
         Ok(())
     }

@@ -27,6 +27,8 @@ pub struct Output {
     pub neigh_signature: Option<runinfo::NeighSignature>,
     /// A full `init` preceded this setup: print the memory line (LAMMPS `Output::setup(1)`).
     pub memflag: bool,
+    /// The `Minimization stats:` block of the summary of a `minimize` (set by `crate::min`).
+    pub min_stats: Option<String>,
 }
 
 pub fn init(lmp: &mut Lammps) -> Result<()> {

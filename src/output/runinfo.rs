@@ -386,6 +386,9 @@ pub fn finish(lmp: &mut Lammps, nsteps: i64, t: &Timing, full: bool, cpu_pct: f6
         "{}% CPU use with 1 MPI tasks x 1 OpenMP threads\n\n",
         fmt::fmt_f(cpu_pct, 1)
     ));
+    if let Some(m) = &lmp.output.min_stats {
+        s.push_str(m);
+    }
     s.push_str("MPI task timing breakdown:\n");
     s.push_str("Section |  min time  |  avg time  |  max time  |%varavg| %total\n");
     s.push_str("---------------------------------------------------------------\n");
@@ -443,6 +446,10 @@ pub fn finish(lmp: &mut Lammps, nsteps: i64, t: &Timing, full: bool, cpu_pct: f6
         s.push_str(&format!("Ave neighs/atom = {}\n", fmt::fmt_g(ave, 8)));
     }
     s.push_str(&format!("Neighbor list builds = {}\n", lmp.neighbor.ncalls));
-    s.push_str(&format!("Dangerous builds = {}\n", lmp.neighbor.ndanger));
+    if lmp.neighbor.check {
+        s.push_str(&format!("Dangerous builds = {}\n", lmp.neighbor.ndanger));
+    } else {
+        s.push_str("Dangerous builds not checked\n");
+    }
     lmp.console.print(&s);
 }

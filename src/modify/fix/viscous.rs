@@ -52,6 +52,13 @@ impl Fix for Viscous {
     fn as_any(&self) -> &dyn std::any::Any {
         self
     }
+    /// LAMMPS `FixViscous::min_setup`/`min_post_force`: the drag also acts in minimization.
+    fn min_setup(&mut self, lmp: &mut Lammps) -> Result<()> {
+        self.post_force(lmp)
+    }
+    fn min_post_force(&mut self, lmp: &mut Lammps) -> Result<()> {
+        self.post_force(lmp)
+    }
     fn post_force(&mut self, lmp: &mut Lammps) -> Result<()> {
         let a = &mut lmp.atom;
         let g = self.base.groupbit;
