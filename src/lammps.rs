@@ -98,6 +98,8 @@ pub struct Lammps {
     pub last_line: String,
     /// Fix data left by `read_restart`, and the periodic `restart` settings.
     pub restart: crate::restart::RestartState,
+    /// `min_style` / `min_modify` settings.
+    pub min: crate::min::MinParams,
 }
 
 impl Default for Lammps {
@@ -129,6 +131,7 @@ impl Lammps {
             compat_twist_flip: false,
             last_line: String::new(),
             restart: Default::default(),
+            min: crate::min::MinParams::default(),
         };
         lmp.vars.set_rng_factory(|seed| {
             Box::new(MarsRng(

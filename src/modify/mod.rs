@@ -69,6 +69,14 @@ pub trait Fix {
     fn global_freq(&self) -> i64 {
         1
     }
+    /// Setup of a minimization (LAMMPS `min_setup`; most fixes do nothing then).
+    fn min_setup(&mut self, _lmp: &mut Lammps) -> Result<()> {
+        Ok(())
+    }
+    /// Force contribution during minimization (LAMMPS `min_post_force`).
+    fn min_post_force(&mut self, _lmp: &mut Lammps) -> Result<()> {
+        Ok(())
+    }
     fn post_run(&mut self, _lmp: &mut Lammps) -> Result<()> {
         Ok(())
     }
@@ -89,6 +97,11 @@ pub trait Fix {
     }
     /// Fix is time-dependent (reset_timestep refuses to run while it exists).
     fn time_depend(&self) -> bool {
+        false
+    }
+    /// The fix changes the box during a run (LAMMPS `box_change`): the neighbor rebuild
+    /// trigger then shrinks by the box motion (`Neighbor::boxcheck`).
+    fn box_change(&self) -> bool {
         false
     }
     /// The fix keeps its frozen-group role for pair granular's effective mass (`fix freeze`).

@@ -317,9 +317,10 @@ pub fn nghost(lmp: &Lammps) -> usize {
         if !d.periodic[dim] || (dim == 2 && d.dimension == 2) {
             continue;
         }
-        let lo = d.boxlo[dim];
-        let hi = d.boxhi[dim];
-        let prd = d.prd[dim];
+        // the box of that build (fix deform may have changed it since)
+        let [blo, bhi] = lmp.neighbor.box_hold;
+        let (lo, hi) = (blo[dim], bhi[dim]);
+        let prd = hi - lo;
         // several slabs when the cutoff exceeds the box length
         let need = ((cut / prd).ceil() as i64).max(1);
         let nlast = pts.len();
@@ -397,6 +398,9 @@ pub fn finish(lmp: &mut Lammps, nsteps: i64, t: &Timing, full: bool, cpu_pct: f6
         "{}% CPU use with 1 MPI tasks x 1 OpenMP threads\n\n",
         fmt::fmt_f(cpu_pct, 1)
     ));
+    if let Some(m) = &lmp.output.min_stats {
+        s.push_str(m);
+    }
     s.push_str("MPI task timing breakdown:\n");
     s.push_str("Section |  min time  |  avg time  |  max time  |%varavg| %total\n");
     s.push_str("---------------------------------------------------------------\n");
@@ -454,6 +458,10 @@ pub fn finish(lmp: &mut Lammps, nsteps: i64, t: &Timing, full: bool, cpu_pct: f6
         s.push_str(&format!("Ave neighs/atom = {}\n", fmt::fmt_g(ave, 8)));
     }
     s.push_str(&format!("Neighbor list builds = {}\n", lmp.neighbor.ncalls));
-    s.push_str(&format!("Dangerous builds = {}\n", lmp.neighbor.ndanger));
+    if lmp.neighbor.check {
+        s.push_str(&format!("Dangerous builds = {}\n", lmp.neighbor.ndanger));
+    } else {
+        s.push_str("Dangerous builds not checked\n");
+    }
     lmp.console.print(&s);
 }
