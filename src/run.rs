@@ -165,6 +165,10 @@ pub fn init(lmp: &mut Lammps) -> Result<()> {
     for f in fixes {
         f.borrow_mut().init(lmp)?;
     }
+    let computes = lmp.modify.computes.clone();
+    for c in &computes {
+        c.init(lmp)?;
+    }
     crate::output::init(lmp)?;
     // LAMMPS `Update::init` sets first_update: computes may be invoked from here on, e.g.
     // by variables that fix print evaluates during setup
@@ -264,6 +268,10 @@ pub fn setup(lmp: &mut Lammps) -> Result<()> {
         }
     }
     crate::force::pair::compute(lmp, false)?;
+    let computes = lmp.modify.computes.clone();
+    for c in &computes {
+        c.setup(lmp)?;
+    }
     for f in &fixes {
         f.borrow_mut().setup(lmp)?;
     }

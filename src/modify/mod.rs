@@ -83,6 +83,15 @@ pub trait Fix {
     fn vector_len(&self) -> usize {
         0
     }
+    /// Global array element, 1-based (`f_ID[i][j]`).
+    fn array(&self, _lmp: &Lammps, _i: usize, _j: usize) -> Option<Result<f64>> {
+        None
+    }
+    /// Global array size (rows, columns); rows `usize::MAX` when the row count varies
+    /// (LAMMPS `size_array_rows_variable`: rows past the current count read as 0).
+    fn array_size(&self) -> Option<(usize, usize)> {
+        None
+    }
     /// Per-atom output (`f_ID` / `f_ID[i]` in atom-style contexts).
     fn peratom(&self, _lmp: &Lammps, _col: Option<usize>) -> Option<Result<Vec<f64>>> {
         None
@@ -126,6 +135,19 @@ pub trait Compute {
     }
     /// Forget cached values (LAMMPS `Modify::init` resets the `invoked_*` steps).
     fn clear_cache(&self) {}
+    /// LAMMPS `Compute::init`, at the start of every run (after the fixes' init).
+    fn init(&self, _lmp: &Lammps) -> Result<()> {
+        Ok(())
+    }
+    /// LAMMPS `Compute::setup`, in the run setup before the fixes' setup.
+    fn setup(&self, _lmp: &Lammps) -> Result<()> {
+        Ok(())
+    }
+    /// The concrete compute, for commands that drive a compute style directly
+    /// (fix ave/chunk and compute chunk/atom).
+    fn as_any(&self) -> Option<&dyn std::any::Any> {
+        None
+    }
 }
 
 pub type FixRef = Rc<RefCell<dyn Fix>>;
@@ -252,6 +274,15 @@ impl Compute for Cached {
     }
     fn extscalar(&self) -> bool {
         self.inner.extscalar()
+    }
+    fn init(&self, lmp: &Lammps) -> Result<()> {
+        self.inner.init(lmp)
+    }
+    fn setup(&self, lmp: &Lammps) -> Result<()> {
+        self.inner.setup(lmp)
+    }
+    fn as_any(&self) -> Option<&dyn std::any::Any> {
+        self.inner.as_any()
     }
     fn clear_cache(&self) {
         *self.scalar.borrow_mut() = None;

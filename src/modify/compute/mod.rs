@@ -1,5 +1,7 @@
 //! Compute styles: ke, erotate/sphere, temp, com, reduce, property/atom, pair/local,
 //! contact/atom — and the thermo temperature/pressure they share.
+pub mod chunk_atom;
+
 use crate::error::Result;
 use crate::lammps::Lammps;
 use crate::modify::Compute;
@@ -657,6 +659,7 @@ impl PairLocal {
 
 /// The compute styles [`create`] knows (for `-help` and "Did you mean").
 pub const STYLES: &[&str] = &[
+    "chunk/atom",
     "com",
     "contact/atom",
     "erotate/sphere",
@@ -789,6 +792,7 @@ pub fn create(lmp: &Lammps, words: &[String]) -> Result<std::rc::Rc<dyn Compute>
         "temp" => std::rc::Rc::new(Temp(base)),
         "com" => std::rc::Rc::new(Com(base)),
         "msd" => std::rc::Rc::new(Msd::new(lmp, base, rest)?),
+        "chunk/atom" => std::rc::Rc::new(chunk_atom::ChunkAtom::new(lmp, base, rest)?),
         "contact/atom" => {
             if !rest.is_empty() {
                 bail!("compute contact/atom group2 is not yet implemented in lmp-rs");
