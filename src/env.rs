@@ -376,7 +376,7 @@ impl Env for Lammps {
                 Some(Provides {
                     scalar,
                     vector,
-                    array: None,
+                    array: b.array_size(),
                     peratom,
                 })
             }
@@ -416,6 +416,28 @@ impl Env for Lammps {
                     .map_err(|_| err!("Fix {} in variable is busy", id))?;
                 b.vector(self, i)
                     .ok_or_else(|| err!("Variable formula fix vector is accessed out-of-range"))?
+            }
+        }
+    }
+
+    fn array_element(&self, kind: Provider, id: &str, i: usize, j: usize) -> Result<f64> {
+        match kind {
+            Provider::Compute => bail!(
+                "Global arrays of {} {} are not available in lmp-rs",
+                kind.word(),
+                id
+            ),
+            Provider::Fix => {
+                let f = formula_fix(self, id)?;
+                let b = f
+                    .try_borrow()
+                    .map_err(|_| err!("Fix {} in variable is busy", id))?;
+                // LAMMPS: a fix's global output is current only on its global_freq steps
+                if self.update.run_active && self.update.ntimestep % b.global_freq().max(1) != 0 {
+                    bail!("Fix {} in variable not computed at a compatible time", id);
+                }
+                b.array(self, i, j)
+                    .ok_or_else(|| err!("Mismatched fix in variable formula"))?
             }
         }
     }

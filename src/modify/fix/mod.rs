@@ -1,5 +1,6 @@
 //! Fix styles and their registry (name → constructor).
 pub mod adapt;
+pub mod ave_chunk;
 pub mod ave_time;
 pub mod freeze;
 pub mod gravity;
@@ -85,6 +86,11 @@ pub static FIX_STYLES: &[FixStyle] = &[
         name: "ave/time",
         summary: "time averages of global scalars",
         create: ctor!(ave_time::AveTime),
+    },
+    FixStyle {
+        name: "ave/chunk",
+        summary: "per-chunk time averages over a compute chunk/atom",
+        create: ctor!(ave_chunk::AveChunk),
     },
     FixStyle {
         name: "halt",
