@@ -434,7 +434,7 @@ impl Env for Lammps {
                     .map_err(|_| err!("Fix {} in variable is busy", id))?;
                 // LAMMPS: a fix's global output is current only on its global_freq steps
                 if self.update.run_active && self.update.ntimestep % b.global_freq().max(1) != 0 {
-                    bail!("Fix {} in variable not computed at a compatible time", id);
+                    return Err(err!("{}", crate::input::env::FIX_NOT_CURRENT));
                 }
                 b.array(self, i, j)
                     .ok_or_else(|| err!("Mismatched fix in variable formula"))?

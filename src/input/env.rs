@@ -25,6 +25,10 @@ pub struct StepInfo {
     pub box_exists: bool,
 }
 
+/// LAMMPS's error for a fix output read off its `global_freq` steps during a run (the
+/// formula evaluator prefixes the variable name).
+pub const FIX_NOT_CURRENT: &str = "Fix in variable not computed at a compatible time";
+
 /// Whether a `c_`/`f_` reference names a compute or a fix.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Provider {

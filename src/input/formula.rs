@@ -798,7 +798,15 @@ impl Ctx<'_> {
                             w
                         )));
                     }
-                    Ok(ATree::S(self.env.array_element(p, id, i, j)?))
+                    // the engine's currency error carries the variable name, as LAMMPS's
+                    let v = self.env.array_element(p, id, i, j).map_err(|e| {
+                        if e.msg == crate::input::env::FIX_NOT_CURRENT {
+                            self.fail(&e.msg)
+                        } else {
+                            e
+                        }
+                    })?;
+                    Ok(ATree::S(v))
                 }
                 None => Err(self.fail(&format!("Mismatched {} in variable formula", w))),
             },
