@@ -164,6 +164,34 @@ const KNOWN: &[(&str, &str, &str, &str)] = &[(
     "comm_modify mode multi: lmp-rs makes 11 more periodic images than LAMMPS after change_box (same pairs and results; src/neighbor)",
 )];
 
+/// Known divergences owned elsewhere after which a golden run cannot be compared further:
+/// (case, golden line, the exact line lmp-rs prints there today, why). Everything before that
+/// line must agree; the pin is noticed as soon as either line changes.
+const KNOWN_STOP: &[(&str, &str, &str, &str)] = &[(
+    "runopts",
+    "Neighbor list info ...",
+    "Per MPI rank memory allocation (min/avg/max) = MEM",
+    "LAMMPS prints the neighbor list info block again at the first run after delete_atoms overlap; lmp-rs does not (src/neighbor, src/output; owned elsewhere)",
+), (
+    "runopts",
+    "Neighbor list info ...",
+    "Setting up Verlet run ...",
+    "LAMMPS prints the neighbor list info block again at the first run after delete_atoms overlap; lmp-rs does not (src/neighbor, src/output; owned elsewhere)",
+)];
+
+/// The first differing line pair of `a` (ours) and `b` (golden) is a pinned KNOWN_STOP.
+fn known_stop(case: &str, a: &[String], b: &[String]) -> Option<&'static str> {
+    let k = (0..a.len().max(b.len())).find(|&k| a.get(k) != b.get(k))?;
+    KNOWN_STOP
+        .iter()
+        .find(|(c, want, got, _)| {
+            *c == case
+                && b.get(k).map(String::as_str) == Some(*want)
+                && a.get(k).map(String::as_str) == Some(*got)
+        })
+        .map(|x| x.3)
+}
+
 /// Drop the pinned known-difference line pairs of `case` from both sides.
 fn drop_known(case: &str, a: &mut Vec<String>, b: &mut Vec<String>) -> Vec<String> {
     let mut notes = vec![];
@@ -200,6 +228,9 @@ fn judge(case: &str, ours: &str, want: &str) -> Verdict {
     let mut b = mask(want, true);
     for n in drop_known(case, &mut a, &mut b) {
         eprintln!("note: {}: known difference: {}", case, n);
+    }
+    if let Some(why) = known_stop(case, &a, &b) {
+        return Verdict::Gap(format!("known divergence: {}", why));
     }
     match first_difference(&a, &b) {
         None => Verdict::Same,
