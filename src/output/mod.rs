@@ -39,7 +39,7 @@ pub fn init(lmp: &mut Lammps) -> Result<()> {
             Item::Compute(id, _) if lmp.modify.find_compute(id).is_none() => {
                 Some(format!("Could not find thermo compute with ID {}", id))
             }
-            Item::Fix(id, _) if lmp.modify.find_fix(id).is_none() => {
+            Item::Fix(id, _) | Item::FixArray(id, _, _) if lmp.modify.find_fix(id).is_none() => {
                 Some(format!("Could not find thermo fix ID {}", id))
             }
             Item::Var(name, _) if !lmp.vars.exists(name) => {
@@ -49,6 +49,22 @@ pub fn init(lmp: &mut Lammps) -> Result<()> {
         };
         if let Some(m) = missing {
             return Err(err!("{}", m).no_last_line());
+        }
+        // LAMMPS Thermo::init: a fix's global output is current only every global_freq steps
+        if let Item::Fix(id, _) | Item::FixArray(id, _, _) = &it {
+            if let Some(k) = lmp.modify.find_fix(id) {
+                let gf = lmp.modify.fixes[k]
+                    .try_borrow()
+                    .map(|b| b.global_freq())
+                    .unwrap_or(1)
+                    .max(1);
+                if lmp.output.thermo.every % gf != 0 {
+                    return Err(
+                        err!("Thermo and fix {} not computed at compatible times", id)
+                            .no_last_line(),
+                    );
+                }
+            }
         }
     }
     Ok(())
@@ -202,6 +218,18 @@ fn item_value(lmp: &Lammps, it: &Item) -> Result<Val> {
                     .vector(lmp, *i)
                     .ok_or_else(|| err!("Thermo fix {} does not compute vector", id))??,
             };
+            Ok(Val::F(v))
+        }
+        Item::FixArray(id, i, j) => {
+            let k = lmp
+                .modify
+                .find_fix(id)
+                .ok_or_else(|| err!("Could not find thermo fix ID {}", id))?;
+            let f = lmp.modify.fixes[k].clone();
+            let b = f.try_borrow().map_err(|_| err!("Fix {} is busy", id))?;
+            let v = b
+                .array(lmp, *i, *j)
+                .ok_or_else(|| err!("Thermo fix {} does not compute array", id))??;
             Ok(Val::F(v))
         }
         Item::Var(name, idx) => {

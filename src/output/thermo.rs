@@ -21,6 +21,18 @@ pub enum Item {
     Compute(String, Option<usize>),
     Fix(String, Option<usize>),
     Var(String, Option<usize>),
+    /// `f_ID[i][j]`: element of a fix's global array (1-based).
+    FixArray(String, usize, usize),
+}
+
+/// `f_ID[i][j]` -> (ID, i, j); None for any other word.
+pub fn parse_fix_array_ref(word: &str) -> Option<(String, usize, usize)> {
+    let rest = word.strip_prefix("f_")?;
+    let p = rest.find('[')?;
+    let idx = rest[p..].strip_prefix('[')?.strip_suffix(']')?;
+    let (i, j) = idx.split_once("][")?;
+    let (i, j) = (i.parse().ok()?, j.parse().ok()?);
+    (p > 0).then(|| (rest[..p].to_string(), i, j))
 }
 
 #[derive(Debug, Clone)]
@@ -235,6 +247,11 @@ impl Thermo {
         let mut items = vec![];
         let mut names = vec![];
         for kw in &kws {
+            if let Some((id, i, j)) = parse_fix_array_ref(kw) {
+                items.push(Item::FixArray(id, i, j));
+                names.push(kw.clone());
+                continue;
+            }
             if let Some((k, id, idx)) = parse_ref(kw) {
                 items.push(match k {
                     'c' => Item::Compute(id, idx),
@@ -604,6 +621,17 @@ pub fn check_refs(lmp: &Lammps, words: &[String]) -> Result<()> {
         return Ok(());
     }
     for (k, w) in words.iter().enumerate().skip(1) {
+        if let Some((id, _, _)) = parse_fix_array_ref(w) {
+            let Some(f) = lmp.modify.find_fix(&id) else {
+                return Err(err!("Could not find thermo custom fix ID: {}", id).at_arg(k));
+            };
+            let f = lmp.modify.fixes[f].clone();
+            let b = f.try_borrow().map_err(|_| err!("Fix {} is busy", id))?;
+            if b.array_size().is_none() {
+                return Err(err!("Thermo custom fix {} does not compute an array", id).at_arg(k));
+            }
+            continue;
+        }
         match parse_ref(w) {
             Some(('c', id, idx)) => {
                 let Some(c) = lmp.modify.find_compute(&id) else {
