@@ -175,6 +175,10 @@ pub fn init(lmp: &mut Lammps) -> Result<()> {
     for f in fixes {
         f.borrow_mut().init(lmp)?;
     }
+    let computes = lmp.modify.computes.clone();
+    for c in &computes {
+        c.init(lmp)?;
+    }
     crate::output::init(lmp)?;
     // Neighbor::init: the rebuild trigger follows the box when a fix changes it
     let d = &lmp.domain;
@@ -313,6 +317,10 @@ pub fn setup(lmp: &mut Lammps) -> Result<()> {
         }
     }
     crate::force::pair::compute(lmp, false)?;
+    let computes = lmp.modify.computes.clone();
+    for c in &computes {
+        c.setup(lmp)?;
+    }
     for f in &fixes {
         f.borrow_mut().setup(lmp)?;
     }
