@@ -161,21 +161,7 @@ impl Env for Lammps {
     }
 
     fn thermo_keyword(&self, word: &str) -> Option<Result<f64>> {
-        let needs_init = matches!(word, "ke" | "temp" | "press" | "pe" | "etotal" | "enthalpy");
         let r = crate::output::keyword_value(self, word)?;
-        if needs_init && !self.update.first_run_done {
-            return Some(Err(err!(
-                "Thermo keyword {} in variable requires thermo to use/init {}",
-                word,
-                if word == "press" {
-                    "press"
-                } else if word == "pe" {
-                    "pe"
-                } else {
-                    "temp"
-                }
-            )));
-        }
         Some(r.map(|v| match v {
             Val::I(i) => i as f64,
             Val::F(x) => x,

@@ -85,6 +85,8 @@ pub fn doc_code(msg: &str) -> Option<u32> {
         Some(19)
     } else if msg.starts_with("Incorrect args for pair coefficients") {
         Some(21)
+    } else if msg == "Energy was not tallied on needed timestep" {
+        Some(22)
     } else if msg.starts_with("No fixes with time integration") {
         Some(28)
     } else if msg.ends_with("before simulation box is defined") {

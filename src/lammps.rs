@@ -32,6 +32,9 @@ pub struct Update {
     pub run_active: bool,
     /// At least one run (or run 0) has been set up since the box was made.
     pub first_run_done: bool,
+    /// The last step whose forces tallied the global energy (LAMMPS `Update::eflag_global`;
+    /// -1: none yet). Energy keywords in variables need it to be the current step.
+    pub eflag_global: i64,
     /// `-skiprun`: every run is skipped.
     pub skiprun: bool,
 }
@@ -51,6 +54,7 @@ impl Default for Update {
             nsteps: 0,
             run_active: false,
             first_run_done: false,
+            eflag_global: -1,
             skiprun: false,
         }
     }
@@ -139,6 +143,8 @@ impl Lammps {
                     .unwrap_or_else(|_| crate::random::RanMars::new(1).expect("seed 1 is valid")),
             ))
         });
+        crate::output::create_default_computes(&mut lmp)
+            .expect("the default thermo computes are valid commands");
         lmp.update.dt = units.dt;
         lmp.neighbor.skin = units.skin;
         lmp

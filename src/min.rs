@@ -214,6 +214,8 @@ impl Minimizer {
 
     /// LAMMPS `Min::energy_force`: reneighbor if due, forces, minimization fixes.
     fn energy_force(&mut self, lmp: &mut Lammps, resetflag: bool) -> Result<f64> {
+        // every force evaluation of a minimization tallies the energy
+        lmp.update.eflag_global = lmp.update.ntimestep;
         let nflag = lmp.neighbor.decide(&lmp.atom.x);
         if nflag {
             crate::run::reneighbor(lmp, false)?;
@@ -586,6 +588,7 @@ fn minimize_body(
     m.ensure_len(lmp);
     lmp.atom.clear_forces();
     crate::force::pair::compute(lmp, false)?;
+    lmp.update.eflag_global = lmp.update.ntimestep;
     for f in &m.fixes {
         f.borrow_mut().min_setup(lmp)?;
     }

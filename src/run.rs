@@ -291,6 +291,8 @@ fn run_hook(
 
 /// The setup pass of `Verlet::setup`.
 pub fn setup(lmp: &mut Lammps) -> Result<()> {
+    // the setup force computation tallies energy (Verlet::setup's ev_set)
+    lmp.update.eflag_global = lmp.update.ntimestep;
     lmp.console.screen(&format!(
         "Setting up Verlet run ...\n  Unit style    : {}\n  Current step  : {}\n  Time step     : {}\n",
         lmp.units.style,
@@ -340,6 +342,10 @@ pub fn verlet(lmp: &mut Lammps, n: i64, timing: &mut Timing) -> Result<i64> {
         }
         done += 1;
         lmp.update.ntimestep += 1;
+        // LAMMPS tallies energy (Integrate::ev_set) on the steps thermo output needs it
+        if lmp.update.ntimestep == lmp.output.next_thermo {
+            lmp.update.eflag_global = lmp.update.ntimestep;
+        }
         let t0 = Instant::now();
         run_hook(&hooks.initial, lmp, |f, l| f.initial_integrate(l))?;
         let t1 = Instant::now();

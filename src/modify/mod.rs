@@ -172,6 +172,16 @@ pub trait Compute {
     fn as_any(&self) -> Option<&dyn std::any::Any> {
         None
     }
+    /// Temperature computes (LAMMPS `tempflag`): the group they use, for their degrees of
+    /// freedom and the thermo_modify group warning.
+    fn temperature_group(&self) -> Option<u32> {
+        None
+    }
+    /// Pressure computes (LAMMPS `pressflag`): point them at another temperature compute
+    /// (LAMMPS `reset_extra_compute_fix`). Returns false for other computes.
+    fn reset_temperature(&self, _id: &str) -> bool {
+        false
+    }
 }
 
 pub type FixRef = Rc<RefCell<dyn Fix>>;
@@ -307,6 +317,16 @@ impl Compute for Cached {
     }
     fn as_any(&self) -> Option<&dyn std::any::Any> {
         self.inner.as_any()
+    }
+    fn temperature_group(&self) -> Option<u32> {
+        self.inner.temperature_group()
+    }
+    fn reset_temperature(&self, id: &str) -> bool {
+        let done = self.inner.reset_temperature(id);
+        if done {
+            self.clear_cache();
+        }
+        done
     }
     fn clear_cache(&self) {
         *self.scalar.borrow_mut() = None;

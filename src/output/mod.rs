@@ -38,11 +38,23 @@ pub fn init(lmp: &mut Lammps) -> Result<()> {
     lmp.output.thermo.set_auto_vol(box_change);
     // validate thermo references now, as LAMMPS does at init
     // (LAMMPS reports these without the input line)
+    let th = &lmp.output.thermo;
+    for (id, _) in &th.slots {
+        if lmp.modify.find_compute(id).is_none() {
+            return Err(err!("Could not find thermo compute with ID {}", id).no_last_line());
+        }
+    }
+    let id_of = |k: Option<usize>| k.map(|k| th.slots[k].0.clone());
+    let (t, p, e) = (
+        id_of(th.temp_slot),
+        id_of(th.press_slot.or(th.pressv_slot)),
+        id_of(th.pe_slot),
+    );
+    lmp.output.thermo.init_temp = t;
+    lmp.output.thermo.init_press = p;
+    lmp.output.thermo.init_pe = e;
     for it in lmp.output.thermo.items.clone() {
         let missing = match &it {
-            Item::Compute(id, _) if lmp.modify.find_compute(id).is_none() => {
-                Some(format!("Could not find thermo compute with ID {}", id))
-            }
             Item::Fix(id, _) | Item::FixArray(id, _, _) if lmp.modify.find_fix(id).is_none() => {
                 Some(format!("Could not find thermo fix ID {}", id))
             }
@@ -97,31 +109,49 @@ pub fn keyword_value(lmp: &Lammps, kw: &str) -> Option<Result<Val>> {
         "timeremain" => Val::F(0.0),
         "part" => Val::I(0),
         "atoms" => Val::I(natoms as i64),
-        "temp" => Val::F(crate::modify::compute::temperature(lmp, 1).0),
-        "ke" => {
-            let (t, dof) = crate::modify::compute::temperature(lmp, 1);
-            Val::F(ext(t * (0.5 * dof * lmp.units.boltz)))
+        "temp" => match thermo_temperature(lmp, kw) {
+            Ok((t, _)) => Val::F(t),
+            Err(e) => return Some(Err(e)),
+        },
+        "ke" | "etotal" | "econserve" => {
+            if kw != "ke" {
+                if let Err(e) = thermo_pe(lmp, kw) {
+                    return Some(Err(e));
+                }
+            }
+            // Thermo::compute_ke: T * dof/2 * kB of the thermo temperature compute; etotal
+            // = pe + ke (granular pair styles tally no energy)
+            let (t, dof) = match thermo_temperature(lmp, kw) {
+                Ok(v) => v,
+                Err(e) => return Some(Err(e)),
+            };
+            let ke = t * (0.5 * dof * lmp.units.boltz);
+            Val::F(ext(if kw == "ke" { ke } else { 0.0 + ke }))
         }
         "pe" | "evdwl" | "ecoul" | "epair" | "ebond" | "eangle" | "edihed" | "eimp" | "emol"
-        | "elong" | "etail" | "ecouple" => Val::F(0.0),
-        "etotal" | "econserve" => {
-            // pe + ke, as LAMMPS sums them (granular pair styles tally no energy)
-            let (t, dof) = crate::modify::compute::temperature(lmp, 1);
-            Val::F(ext(0.0 + t * (0.5 * dof * lmp.units.boltz)))
-        }
+        | "elong" => match thermo_pe(lmp, kw) {
+            Ok(()) => Val::F(0.0),
+            Err(e) => return Some(Err(e)),
+        },
+        "etail" | "ecouple" => Val::F(0.0),
         "enthalpy" => {
             return Some(Err(err!(
                 "thermo keyword enthalpy is not yet implemented in lmp-rs"
             )))
         }
-        "press" => Val::F(crate::modify::compute::pressure(lmp)[0]),
+        "press" => match thermo_pressure(lmp, kw, None) {
+            Ok(p) => Val::F(p),
+            Err(e) => return Some(Err(e)),
+        },
         "pxx" | "pyy" | "pzz" | "pxy" | "pxz" | "pyz" => {
-            let p = crate::modify::compute::pressure(lmp);
-            let k = ["", "pxx", "pyy", "pzz", "pxy", "pxz", "pyz"]
+            let k = ["pxx", "pyy", "pzz", "pxy", "pxz", "pyz"]
                 .iter()
                 .position(|s| *s == kw)
                 .unwrap_or(0);
-            Val::F(p[k])
+            match thermo_pressure(lmp, kw, Some(k)) {
+                Ok(p) => Val::F(p),
+                Err(e) => return Some(Err(e)),
+            }
         }
         "vol" => Val::F(d.volume()),
         "density" => {
@@ -190,12 +220,106 @@ pub fn keyword_value(lmp: &Lammps, kw: &str) -> Option<Result<Val>> {
     Some(Ok(v))
 }
 
+fn needs_init(kw: &str, what: &str) -> crate::error::LmpError {
+    err!(
+        "Thermo keyword {} in variable requires thermo to use/init {}",
+        kw,
+        what
+    )
+}
+
+/// The thermo temperature compute (the style's temperature slot, see `thermo_modify temp`)
+/// as the last run's init found it: (T, dof).
+fn thermo_temperature(lmp: &Lammps, kw: &str) -> Result<(f64, f64)> {
+    let id = lmp
+        .output
+        .thermo
+        .init_temp
+        .as_deref()
+        .ok_or_else(|| needs_init(kw, "temperature"))?;
+    let k = lmp
+        .modify
+        .find_compute(id)
+        .ok_or_else(|| err!("Could not find thermo compute with ID {}", id))?;
+    let c = lmp.modify.computes[k].clone();
+    let group = c.temperature_group().ok_or_else(|| {
+        err!(
+            "Thermo temperature compute {} does not compute temperature",
+            id
+        )
+    })?;
+    let t = c
+        .scalar(lmp)
+        .ok_or_else(|| err!("Thermo compute {} does not compute scalar", id))??;
+    Ok((t, crate::modify::compute::temperature(lmp, group).1))
+}
+
+/// The thermo pressure compute: its scalar, or element `k` (0-based) of its tensor.
+fn thermo_pressure(lmp: &Lammps, kw: &str, k: Option<usize>) -> Result<f64> {
+    let id = lmp
+        .output
+        .thermo
+        .init_press
+        .as_deref()
+        .ok_or_else(|| needs_init(kw, "press"))?;
+    let i = lmp
+        .modify
+        .find_compute(id)
+        .ok_or_else(|| err!("Could not find thermo compute with ID {}", id))?;
+    let c = lmp.modify.computes[i].clone();
+    match k {
+        None => c
+            .scalar(lmp)
+            .ok_or_else(|| err!("Thermo compute {} does not compute scalar", id))?,
+        Some(k) => {
+            let v = c
+                .vector(lmp)
+                .ok_or_else(|| err!("Thermo compute {} does not compute vector", id))??;
+            v.get(k)
+                .copied()
+                .ok_or_else(|| err!("Thermo compute vector is accessed out-of-range"))
+        }
+    }
+}
+
+/// The energy keywords need the thermo potential-energy compute; every interaction lmp-rs
+/// has tallies no energy, so their value is 0 once it exists.
+fn thermo_pe(lmp: &Lammps, kw: &str) -> Result<()> {
+    if lmp.update.eflag_global != lmp.update.ntimestep {
+        bail!("Energy was not tallied on needed timestep");
+    }
+    lmp.output
+        .thermo
+        .init_pe
+        .as_ref()
+        .map(|_| ())
+        .ok_or_else(|| needs_init(kw, "potential energy"))
+}
+
+/// LAMMPS `Output::Output`: the computes thermo output uses, created at start-up (and again
+/// after `clear`), as if the script began with
+/// `compute thermo_temp all temp`, `compute thermo_press all pressure thermo_temp`,
+/// `compute thermo_pe all pe`.
+pub fn create_default_computes(lmp: &mut Lammps) -> Result<()> {
+    for line in [
+        "thermo_temp all temp",
+        "thermo_press all pressure thermo_temp",
+        "thermo_pe all pe",
+    ] {
+        let w: Vec<String> = line.split(' ').map(String::from).collect();
+        let c = crate::modify::compute::create(lmp, &w)?;
+        lmp.modify.computes.push(crate::modify::Cached::wrap(c));
+    }
+    Ok(())
+}
+
 fn item_value(lmp: &Lammps, it: &Item) -> Result<Val> {
     match it {
         Item::Keyword(kw) => {
             keyword_value(lmp, kw).unwrap_or_else(|| Err(err!("Unknown thermo keyword {}", kw)))
         }
-        Item::Compute(id, idx) => {
+        Item::Compute(slot, idx) => {
+            let id = &lmp.output.thermo.slots[*slot].0;
             let k = lmp
                 .modify
                 .find_compute(id)

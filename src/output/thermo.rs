@@ -17,8 +17,9 @@ pub enum LineStyle {
 #[derive(Debug, Clone)]
 pub enum Item {
     Keyword(String),
-    /// `c_ID`, `c_ID[i]`
-    Compute(String, Option<usize>),
+    /// `c_ID`, `c_ID[i]`: a slot of `Thermo::slots` (which `thermo_modify temp|press` can
+    /// point at another compute) and the vector index.
+    Compute(usize, Option<usize>),
     Fix(String, Option<usize>),
     Var(String, Option<usize>),
     /// `f_ID[i][j]`: element of a fix's global array (1-based).
@@ -58,6 +59,22 @@ pub struct Thermo {
     /// A `Volume` column added by `init` (LAMMPS `Thermo::init`: styles other than custom
     /// get one while the box can change, e.g. shrink-wrapped).
     pub auto_vol: bool,
+    /// The computes of the table, as LAMMPS `Thermo` keeps them: (compute ID, vector?) with
+    /// one slot per distinct pair, shared by the keywords and `c_ID` columns that name the
+    /// same ID the same way (so `thermo_modify temp X` also redirects a `c_thermo_temp`
+    /// column when the style uses the temperature).
+    pub slots: Vec<(String, bool)>,
+    /// Slots of the temperature (temp, ke, etotal), the pressure scalar (press) and tensor
+    /// (pxx...), and the potential energy (pe, evdwl, epair, etotal...).
+    pub temp_slot: Option<usize>,
+    pub press_slot: Option<usize>,
+    pub pressv_slot: Option<usize>,
+    pub pe_slot: Option<usize>,
+    /// The computes the keywords use, set at each run's init from the slots (LAMMPS
+    /// `Thermo::init`; until then thermo keywords in variables are an error).
+    pub init_temp: Option<String>,
+    pub init_press: Option<String>,
+    pub init_pe: Option<String>,
     /// The row being computed is the first of a run (LAMMPS `firstflag`): cpu keywords are 0.
     pub firstflag: Cell<bool>,
     /// State of the `tpcpu`/`spcpu` keywords: simulation time, step and cpu at their last use.
@@ -183,6 +200,14 @@ impl Default for Thermo {
             format_col: vec![],
             modified: false,
             auto_vol: false,
+            slots: vec![],
+            temp_slot: None,
+            press_slot: None,
+            pressv_slot: None,
+            pe_slot: None,
+            init_temp: None,
+            init_press: None,
+            init_pe: None,
             firstflag: Cell::new(false),
             last_time: Cell::new(0.0),
             last_tpcpu: Cell::new(0.0),
@@ -250,7 +275,47 @@ impl Thermo {
         };
         let mut items = vec![];
         let mut names = vec![];
+        let mut slots: Vec<(String, bool)> = vec![];
+        let mut slot = |id: &str, vector: bool| -> usize {
+            match slots.iter().position(|(i, v)| i == id && *v == vector) {
+                Some(k) => k,
+                None => {
+                    slots.push((id.to_string(), vector));
+                    slots.len() - 1
+                }
+            }
+        };
+        let (mut temp_slot, mut press_slot, mut pressv_slot, mut pe_slot) =
+            (None, None, None, None);
         for kw in &kws {
+            // the computes each keyword uses (LAMMPS Thermo::parse_fields)
+            let kw_str = kw.as_str();
+            if matches!(
+                kw_str,
+                "pe" | "evdwl"
+                    | "ecoul"
+                    | "epair"
+                    | "ebond"
+                    | "eangle"
+                    | "edihed"
+                    | "eimp"
+                    | "emol"
+                    | "elong"
+                    | "etotal"
+                    | "enthalpy"
+                    | "econserve"
+            ) {
+                pe_slot = Some(slot("thermo_pe", false));
+            }
+            if matches!(kw_str, "temp" | "ke" | "etotal" | "enthalpy" | "econserve") {
+                temp_slot = Some(slot("thermo_temp", false));
+            }
+            if matches!(kw_str, "press" | "enthalpy") {
+                press_slot = Some(slot("thermo_press", false));
+            }
+            if matches!(kw_str, "pxx" | "pyy" | "pzz" | "pxy" | "pxz" | "pyz") {
+                pressv_slot = Some(slot("thermo_press", true));
+            }
             if let Some((id, i, j)) = parse_fix_array_ref(kw) {
                 items.push(Item::FixArray(id, i, j));
                 names.push(kw.clone());
@@ -258,7 +323,7 @@ impl Thermo {
             }
             if let Some((k, id, idx)) = parse_ref(kw) {
                 items.push(match k {
-                    'c' => Item::Compute(id, idx),
+                    'c' => Item::Compute(slot(&id, idx.is_some()), idx),
                     'f' => Item::Fix(id, idx),
                     _ => Item::Var(id, idx),
                 });
@@ -272,6 +337,14 @@ impl Thermo {
                 names.push(h);
             }
         }
+        self.slots = slots;
+        self.temp_slot = temp_slot;
+        self.press_slot = press_slot;
+        self.pressv_slot = pressv_slot;
+        self.pe_slot = pe_slot;
+        self.init_temp = None;
+        self.init_press = None;
+        self.init_pe = None;
         self.style = style.to_string();
         self.auto_vol = false;
         self.items = items;
@@ -314,7 +387,10 @@ impl Thermo {
         self.auto_vol = want;
     }
 
-    pub fn modify(&mut self, words: &[String]) -> Result<()> {
+    /// `thermo_modify` settings of the table itself; returns the `temp` / `press` (keyword,
+    /// compute ID) pairs, in order, which the caller resolves against the computes.
+    pub fn modify(&mut self, words: &[String]) -> Result<Vec<(String, String)>> {
+        let mut computes = vec![];
         let mut i = 0;
         if words.is_empty() {
             bail!("Illegal thermo_modify command");
@@ -347,8 +423,12 @@ impl Thermo {
                     };
                     i += 2;
                 }
-                "lost/bond" | "warn" | "temp" | "press" => {
+                "lost/bond" | "warn" => {
                     need(1)?;
+                    i += 2;
+                }
+                "temp" | "press" => {
+                    computes.push((words[i].clone(), need(1)?.clone()));
                     i += 2;
                 }
                 "line" => {
@@ -433,7 +513,7 @@ impl Thermo {
             }
         }
         self.modified = true;
-        Ok(())
+        Ok(computes)
     }
 
     pub fn is_int_item(&self, k: usize) -> bool {

@@ -53,23 +53,26 @@ pub fn ke_tensor(lmp: &Lammps, groupbit: u32) -> [f64; 6] {
     t
 }
 
-/// Pressure scalar and tensor (LAMMPS `ComputePressure`): [p, pxx, pyy, pzz, pxy, pxz, pyz].
-pub fn pressure(lmp: &Lammps) -> [f64; 7] {
-    let (t, dof) = temperature(lmp, 1);
-    let vir = lmp.pair.as_ref().map(|p| p.virial).unwrap_or([0.0; 6]);
-    let vol = lmp.domain.volume();
-    let inv_volume = 1.0 / vol;
+/// Pressure scalar of ComputePressure::compute_scalar from temperature `t` with `dof`
+/// degrees of freedom and the virial.
+pub fn pressure_scalar(lmp: &Lammps, t: f64, dof: f64, vir: &[f64; 6]) -> f64 {
+    let inv_volume = 1.0 / lmp.domain.volume();
     let nktv2p = lmp.units.nktv2p;
     let boltz = lmp.units.boltz;
-    let p = if lmp.domain.dimension == 3 {
+    if lmp.domain.dimension == 3 {
         (dof * boltz * t + vir[0] + vir[1] + vir[2]) / 3.0 * inv_volume * nktv2p
     } else {
         (dof * boltz * t + vir[0] + vir[1]) / 2.0 * inv_volume * nktv2p
-    };
-    let ke = ke_tensor(lmp, 1);
-    let mut out = [p, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0];
+    }
+}
+
+/// Pressure tensor of ComputePressure::compute_vector (xx yy zz xy xz yz).
+pub fn pressure_tensor(lmp: &Lammps, ke: &[f64; 6], vir: &[f64; 6]) -> [f64; 6] {
+    let inv_volume = 1.0 / lmp.domain.volume();
+    let nktv2p = lmp.units.nktv2p;
+    let mut out = [0.0; 6];
     for k in 0..6 {
-        out[k + 1] = (ke[k] + vir[k]) * inv_volume * nktv2p;
+        out[k] = (ke[k] + vir[k]) * inv_volume * nktv2p;
     }
     out
 }
@@ -147,6 +150,152 @@ impl Compute for Temp {
     }
     fn vector(&self, lmp: &Lammps) -> Option<Result<Vec<f64>>> {
         Some(Ok(ke_tensor(lmp, self.0.groupbit).to_vec()))
+    }
+    fn temperature_group(&self) -> Option<u32> {
+        Some(self.0.groupbit)
+    }
+}
+
+/// `compute ID all pressure temp-ID|NULL [ke] [pair] [virial]` (LAMMPS `ComputePressure`):
+/// the scalar pressure and the tensor (xx yy zz xy xz yz) from the kinetic part of the
+/// temperature compute and the pair virial. Without keywords both parts are included;
+/// `virial` means every part but ke (here: the pair's).
+pub struct Pressure {
+    base: Base,
+    temp_id: std::cell::RefCell<Option<String>>,
+    keflag: bool,
+    pairflag: bool,
+}
+
+impl Pressure {
+    fn new(lmp: &Lammps, base: Base, rest: &[String]) -> Result<Pressure> {
+        if base.groupbit != 1 {
+            bail!("Compute pressure must use group all");
+        }
+        let Some(tid) = rest.first() else {
+            bail!("Illegal compute pressure command: missing argument(s)");
+        };
+        let (mut keflag, mut pairflag) = (true, true);
+        if rest.len() > 1 {
+            keflag = false;
+            pairflag = false;
+            for w in &rest[1..] {
+                match w.as_str() {
+                    "ke" => keflag = true,
+                    "pair" => pairflag = true,
+                    "virial" => pairflag = true,
+                    "bond" | "angle" | "dihedral" | "improper" | "kspace" | "fix" => {}
+                    "pair/hybrid" => {
+                        bail!("compute pressure pair/hybrid is not yet implemented in lmp-rs")
+                    }
+                    k => bail!("Illegal compute pressure command: unknown keyword {}", k),
+                }
+            }
+        }
+        let temp_id = if tid == "NULL" {
+            if keflag {
+                bail!("Compute pressure requires temperature ID to include kinetic energy");
+            }
+            None
+        } else {
+            let k = lmp
+                .modify
+                .find_compute(tid)
+                .ok_or_else(|| err!("Could not find compute pressure temperature ID {}", tid))?;
+            if lmp.modify.computes[k].temperature_group().is_none() {
+                bail!(
+                    "Compute pressure temperature ID {} does not compute temperature",
+                    tid
+                );
+            }
+            Some(tid.clone())
+        };
+        Ok(Pressure {
+            base,
+            temp_id: std::cell::RefCell::new(temp_id),
+            keflag,
+            pairflag,
+        })
+    }
+
+    /// Temperature, its degrees of freedom and kinetic tensor from the temperature compute.
+    fn kinetic(&self, lmp: &Lammps) -> Result<(f64, f64, [f64; 6])> {
+        if !self.keflag {
+            return Ok((0.0, 0.0, [0.0; 6]));
+        }
+        let id = self.temp_id.borrow().clone().unwrap_or_default();
+        let k = lmp
+            .modify
+            .find_compute(&id)
+            .ok_or_else(|| err!("Could not find compute pressure temperature ID {}", id))?;
+        let c = lmp.modify.computes[k].clone();
+        let group = c.temperature_group().ok_or_else(|| {
+            err!(
+                "Compute pressure temperature ID {} does not compute temperature",
+                id
+            )
+        })?;
+        let t = c
+            .scalar(lmp)
+            .ok_or_else(|| err!("Compute {} does not compute scalar", id))??;
+        let v = c
+            .vector(lmp)
+            .ok_or_else(|| err!("Compute {} does not compute vector", id))??;
+        let mut ke = [0.0; 6];
+        ke.copy_from_slice(&v[..6]);
+        Ok((t, temperature(lmp, group).1, ke))
+    }
+
+    fn virial(&self, lmp: &Lammps) -> [f64; 6] {
+        if !self.pairflag {
+            return [0.0; 6];
+        }
+        lmp.pair.as_ref().map(|p| p.virial).unwrap_or([0.0; 6])
+    }
+}
+
+impl Compute for Pressure {
+    fn id(&self) -> &str {
+        &self.base.id
+    }
+    fn style(&self) -> &str {
+        &self.base.style
+    }
+    fn scalar(&self, lmp: &Lammps) -> Option<Result<f64>> {
+        Some(self.kinetic(lmp).map(|(t, dof, _)| {
+            let vir = self.virial(lmp);
+            pressure_scalar(lmp, t, dof, &vir)
+        }))
+    }
+    fn vector(&self, lmp: &Lammps) -> Option<Result<Vec<f64>>> {
+        Some(self.kinetic(lmp).map(|(_, _, ke)| {
+            let vir = self.virial(lmp);
+            pressure_tensor(lmp, &ke, &vir).to_vec()
+        }))
+    }
+    fn reset_temperature(&self, id: &str) -> bool {
+        *self.temp_id.borrow_mut() = Some(id.to_string());
+        true
+    }
+}
+
+/// `compute ID all pe`: the potential energy. Every interaction lmp-rs has (the granular and
+/// zero pair styles, granular walls, gravity as a force) tallies no energy in LAMMPS either,
+/// so the value is 0 there too.
+pub struct Pe(Base);
+
+impl Compute for Pe {
+    fn id(&self) -> &str {
+        &self.0.id
+    }
+    fn style(&self) -> &str {
+        &self.0.style
+    }
+    fn extscalar(&self) -> bool {
+        true
+    }
+    fn scalar(&self, _lmp: &Lammps) -> Option<Result<f64>> {
+        Some(Ok(0.0))
     }
 }
 
@@ -679,7 +828,10 @@ pub const STYLES: &[&str] = &[
     "contact/atom",
     "erotate/sphere",
     "ke",
+    "msd",
     "pair/local",
+    "pe",
+    "pressure",
     "property/atom",
     "reduce",
     "temp",
@@ -805,6 +957,8 @@ pub fn create(lmp: &Lammps, words: &[String]) -> Result<std::rc::Rc<dyn Compute>
         "ke" => std::rc::Rc::new(Ke(base)),
         "erotate/sphere" => std::rc::Rc::new(ERotateSphere(base)),
         "temp" => std::rc::Rc::new(Temp(base)),
+        "pressure" => std::rc::Rc::new(Pressure::new(lmp, base, rest)?),
+        "pe" => std::rc::Rc::new(Pe(base)),
         "com" => std::rc::Rc::new(Com(base)),
         "msd" => std::rc::Rc::new(Msd::new(lmp, base, rest)?),
         "chunk/atom" => std::rc::Rc::new(chunk_atom::ChunkAtom::new(lmp, base, rest)?),
