@@ -134,6 +134,41 @@ fn formula_fix<'a>(lmp: &'a Lammps, id: &str) -> Result<&'a crate::modify::FixRe
     Ok(&lmp.modify.fixes[k])
 }
 
+/// Omega of a (nearly) singular inertia tensor as LAMMPS's `Group::omega`: principal axes by
+/// Jacobi rotations, moments below 1e-6 of the largest taken as zero (no spin about them), the
+/// body-frame angular momentum divided by the others and rotated back.
+fn omega_principal(l: &[f64; 3], inertia: &[[f64; 3]; 3]) -> Result<[f64; 3]> {
+    let (mut idiag, ev) = crate::math_eigen::jacobi3(inertia)
+        .map_err(|_| err!("Insufficient Jacobi rotations for group::omega"))?;
+    let ex = [ev[0][0], ev[1][0], ev[2][0]];
+    let ey = [ev[0][1], ev[1][1], ev[2][1]];
+    // the right-handedness flip of ez in LAMMPS negates exactly and cancels in the result
+    let ez = [ev[0][2], ev[1][2], ev[2][2]];
+    let max = idiag[0].max(idiag[1]).max(idiag[2]);
+    for d in idiag.iter_mut() {
+        if *d < 1.0e-6 * max {
+            *d = 0.0;
+        }
+    }
+    let proj = |e: &[f64; 3], d: f64| {
+        if d == 0.0 {
+            0.0
+        } else {
+            (l[0] * e[0] + l[1] * e[1] + l[2] * e[2]) / d
+        }
+    };
+    let wb = [
+        proj(&ex, idiag[0]),
+        proj(&ey, idiag[1]),
+        proj(&ez, idiag[2]),
+    ];
+    let mut w = [0.0; 3];
+    for k in 0..3 {
+        w[k] = wb[0] * ex[k] + wb[1] * ey[k] + wb[2] * ez[k];
+    }
+    Ok(w)
+}
+
 fn dim_index(arg: Option<&str>) -> Result<usize> {
     match arg {
         Some("x") => Ok(0),
@@ -332,6 +367,8 @@ impl Env for Lammps {
                     for k in 0..3 {
                         w[k] = inv[k][0] * l[0] + inv[k][1] * l[1] + inv[k][2] * l[2];
                     }
+                } else {
+                    w = omega_principal(&l, &i)?;
                 }
                 w[dim_index(arg)?]
             }

@@ -18,6 +18,7 @@ pub mod group;
 pub mod input;
 pub mod lammps;
 pub mod lattice;
+pub mod math_eigen;
 pub mod modify;
 pub mod neighbor;
 pub mod output;

@@ -148,11 +148,6 @@ const CASES: &[Case] = &[
 /// Differences we know of, owned elsewhere, each pinned to the exact golden line and the exact
 /// line lmp-rs prints today (so any change, the fix included, is noticed).
 const KNOWN: &[(&str, &str, &str, &str)] = &[(
-    "formulas",
-    "P6 group: count=3 count(big)=2 mass=2.2252947962927701958e-05 xcm=0.0032941176470588236745 vcm=0.47058823529411764053 bound=0.0020000000000000000416,0.0040000000000000000833 gyr=0.0010000000000000000208 ke=7.8539816339744820473e-06 omega=-17.543859649122900635",
-    "P6 group: count=3 count(big)=2 mass=2.2252947962927701958e-05 xcm=0.0032941176470588236745 vcm=0.47058823529411764053 bound=0.0020000000000000000416,0.0040000000000000000833 gyr=0.0010000000000000000208 ke=7.8539816339744820473e-06 omega=0",
-    "omega(group) lacks LAMMPS's Jacobi branch for a (nearly) singular inertia tensor (src/env.rs)",
-), (
     "workflow",
     "Nghost:             50 ave          50 max          50 min",
     "Nghost:             60 ave          60 max          60 min",
