@@ -1,13 +1,16 @@
-//! Per-atom data of `atom_style sphere`, stored as structure of arrays.
+//! Per-atom data of `atom_style sphere` (and the attribute-poor `atom_style atomic`, LAMMPS's
+//! default), stored as structure of arrays.
 //!
 //! Room: owns the atom arrays and the tag → index map. It knows nothing about forces,
 //! neighbor lists or output; those borrow the fields they need.
 use std::collections::HashMap;
 
-/// Which per-atom fields exist. lmp-rs implements `atom_style sphere` only.
+/// Which per-atom fields exist: `sphere` (radius, rmass, omega, torque) or `atomic` (per-type
+/// masses only; LAMMPS's default style).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum AtomStyle {
     Sphere { dynamic: bool },
+    Atomic,
 }
 
 #[derive(Debug, Clone)]
@@ -26,7 +29,12 @@ pub struct Atom {
     pub omega: Vec<[f64; 3]>,
     pub torque: Vec<[f64; 3]>,
     pub radius: Vec<f64>,
+    /// Per-atom mass. For `atom_style atomic` it mirrors the per-type mass of each atom's type
+    /// (LAMMPS's `mass[type[i]]`), kept current by [`Atom::sync_type_mass`].
     pub rmass: Vec<f64>,
+    /// Per-type masses of `atom_style atomic` (index = type, 0 unused), 0 until set.
+    pub type_mass: Vec<f64>,
+    pub type_mass_set: Vec<bool>,
     /// `atom_modify map` was requested (needed for `x[ID]` references in formulas).
     pub map_user: bool,
     /// `atom_modify sort Nfreq binsize`.
@@ -59,6 +67,8 @@ impl Default for Atom {
             torque: vec![],
             radius: vec![],
             rmass: vec![],
+            type_mass: vec![],
+            type_mass_set: vec![],
             map_user: false,
             sortfreq: 1000,
             sortbin: 0.0,
@@ -71,6 +81,48 @@ impl Default for Atom {
 }
 
 impl Atom {
+    /// The style name as LAMMPS prints it.
+    pub fn style_name(&self) -> &'static str {
+        match self.style {
+            Some(AtomStyle::Sphere { .. }) => "sphere",
+            _ => "atomic",
+        }
+    }
+
+    /// Whether the style carries the per-atom attribute `name` (`radius`, `rmass`, `omega`,
+    /// `torque`: sphere only).
+    pub fn has_attr(&self, name: &str) -> bool {
+        match name {
+            "radius" | "rmass" | "omega" | "torque" => {
+                matches!(self.style, Some(AtomStyle::Sphere { .. }))
+            }
+            _ => true,
+        }
+    }
+
+    /// `atom_style atomic`: per-atom mass = its type's mass (after `mass` or a type change).
+    pub fn sync_type_mass(&mut self) {
+        if self.style != Some(AtomStyle::Atomic) {
+            return;
+        }
+        for i in 0..self.tag.len() {
+            self.rmass[i] = self.type_mass.get(self.type_[i]).copied().unwrap_or(0.0);
+        }
+    }
+
+    /// `atom_style atomic`: every type needs a mass before a run (LAMMPS's `Atom::check_mass`).
+    pub fn check_mass(&self) -> crate::error::Result<()> {
+        if self.style != Some(AtomStyle::Atomic) {
+            return Ok(());
+        }
+        for t in 1..=self.ntypes {
+            if !self.type_mass_set.get(t).copied().unwrap_or(false) {
+                crate::bail!("Not all per-type masses are set. Type {} is missing.", t);
+            }
+        }
+        Ok(())
+    }
+
     pub fn nlocal(&self) -> usize {
         self.tag.len()
     }
@@ -91,8 +143,13 @@ impl Atom {
         self.omega.push([0.0; 3]);
         self.torque.push([0.0; 3]);
         self.radius.push(0.5);
-        self.rmass
-            .push(4.0 * std::f64::consts::PI / 3.0 * 0.5 * 0.5 * 0.5);
+        if self.style == Some(AtomStyle::Atomic) {
+            self.rmass
+                .push(self.type_mass.get(itype).copied().unwrap_or(0.0));
+        } else {
+            self.rmass
+                .push(4.0 * std::f64::consts::PI / 3.0 * 0.5 * 0.5 * 0.5);
+        }
         self.map.insert(tag, self.tag.len() - 1);
         self.generation += 1;
     }

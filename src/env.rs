@@ -227,6 +227,10 @@ impl Env for Lammps {
         Ok(self.atom.map(id))
     }
 
+    fn atom_vector_allocated(&self, name: &str) -> bool {
+        name != "radius" || self.atom.has_attr("radius")
+    }
+
     fn atom_vector(&self, name: &str) -> Result<Vec<f64>> {
         crate::modify::compute::atom_attr(self, name)
     }
@@ -524,7 +528,7 @@ impl Env for Lammps {
             "comm_style" => name == "brick",
             "min_style" => false,
             "run_style" => name == "verlet",
-            "atom_style" => name == "sphere" && self.atom.style.is_some(),
+            "atom_style" => name == self.atom.style_name(),
             "pair_style" => self
                 .pair
                 .as_ref()

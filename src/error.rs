@@ -260,8 +260,10 @@ impl LmpError {
                     s.push('\n');
                 }
                 _ => {
+                    // LAMMPS shows the raw line with every run of white space (inside quotes
+                    // too) as one blank
                     s.push_str("Last input line: ");
-                    s.push_str(last_input);
+                    s.push_str(&last_input.split_whitespace().collect::<Vec<_>>().join(" "));
                     s.push('\n');
                 }
             }

@@ -161,6 +161,7 @@ pub fn init(lmp: &mut Lammps) -> Result<()> {
         c.clear_cache();
     }
     crate::force::pair::init(lmp)?;
+    lmp.atom.check_mass()?;
     let fixes = lmp.modify.fixes.clone();
     for f in fixes {
         f.borrow_mut().init(lmp)?;

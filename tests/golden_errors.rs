@@ -9,8 +9,6 @@ use common::*;
 /// Cases that need a feature lmp-rs lacks, with the error we print instead. The test fails as
 /// soon as such a case starts to agree (remove it here then) or stops with another error.
 const GAPS: &[(&str, &str)] = &[
-    // default atom style `atomic` (and `mass`) are not implemented
-    ("badpair", "lmp-rs needs 'atom_style sphere'"),
     // read_data lives in another branch
 ];
 

@@ -336,6 +336,15 @@ pub fn set(lmp: &mut Lammps, w: &[String]) -> Result<()> {
         };
         let mut count = 0;
         let n = lmp.atom.nlocal();
+        if matches!(kw.as_str(), "diameter" | "density" | "mass" | "omega")
+            && !lmp.atom.has_attr("radius")
+        {
+            bail!(
+                "Cannot set attribute {} for atom style {}",
+                kw,
+                lmp.atom.style_name()
+            );
+        }
         match kw.as_str() {
             "type" => {
                 let t = args::inumeric(&need(1)?)?;
@@ -523,6 +532,7 @@ pub fn set(lmp: &mut Lammps, w: &[String]) -> Result<()> {
         }
         report.push_str(&format!("  {} settings made for {}\n", count, kw));
     }
+    lmp.atom.sync_type_mass();
     lmp.console.print(&report);
     Ok(())
 }
@@ -535,6 +545,7 @@ pub fn velocity(lmp: &mut Lammps, w: &[String]) -> Result<()> {
     if w.len() < 2 {
         bail!("Illegal velocity command: missing argument(s)");
     }
+    lmp.atom.check_mass()?;
     let bit = lmp
         .groups
         .bit(&w[0])

@@ -27,7 +27,8 @@ pub fn create_box(lmp: &mut Lammps, w: &[String]) -> Result<()> {
         bail!("Cannot create_box after simulation box is defined");
     }
     if lmp.atom.style.is_none() {
-        bail!("lmp-rs needs 'atom_style sphere' before create_box (the only atom style it implements)");
+        // LAMMPS's default atom style
+        lmp.atom.style = Some(crate::atom::AtomStyle::Atomic);
     }
     let n = args::inumeric(&w[0])?;
     // zero types is accepted, as by LAMMPS

@@ -82,7 +82,17 @@ pub fn atom_style(lmp: &mut Lammps, w: &[String]) -> Result<()> {
             lmp.atom.style = Some(AtomStyle::Sphere { dynamic });
             Ok(())
         }
-        Some(s) => bail!("atom_style {} is not supported by lmp-rs (only sphere)", s),
+        Some("atomic") => {
+            if w.len() > 1 {
+                bail!("Invalid atom_style command");
+            }
+            lmp.atom.style = Some(AtomStyle::Atomic);
+            Ok(())
+        }
+        Some(s) => bail!(
+            "atom_style {} is not supported by lmp-rs (only sphere and atomic)",
+            s
+        ),
         None => bail!("Illegal atom_style command"),
     }
 }
@@ -177,10 +187,40 @@ pub fn region(lmp: &mut Lammps, w: &[String]) -> Result<()> {
     Ok(())
 }
 
-pub fn mass(lmp: &mut Lammps, _w: &[String]) -> Result<()> {
-    if lmp.atom.style.is_some() || true {
-        bail!("Cannot set per-type atom mass for atom style sphere");
+/// `mass I value`: per-type mass (atom_style atomic only; I may be a range `*`, `m*n`).
+pub fn mass(lmp: &mut Lammps, w: &[String]) -> Result<()> {
+    if w.len() != 2 {
+        bail!(
+            "Illegal mass command: expected 2 arguments but found {}",
+            w.len()
+        );
     }
+    if !lmp.domain.box_exist {
+        bail!("Mass command before simulation box is defined");
+    }
+    if lmp.atom.style != Some(AtomStyle::Atomic) {
+        bail!(
+            "Cannot set per-type atom mass for atom style {}",
+            lmp.atom.style_name()
+        );
+    }
+    let ntypes = lmp.atom.ntypes;
+    let (lo, hi) = args::bounds(&w[0], 1, ntypes as i64)?;
+    let value = args::numeric(&w[1])?;
+    let a = &mut lmp.atom;
+    if a.type_mass.len() < ntypes + 1 {
+        a.type_mass.resize(ntypes + 1, 0.0);
+        a.type_mass_set.resize(ntypes + 1, false);
+    }
+    for t in lo..=hi {
+        let t = t as usize;
+        a.type_mass[t] = value;
+        a.type_mass_set[t] = true;
+        if value <= 0.0 {
+            bail!("Invalid atom mass value {} for type {}", w[1], t);
+        }
+    }
+    a.sync_type_mass();
     Ok(())
 }
 

@@ -257,10 +257,20 @@ pub fn init(lmp: &mut Lammps) -> Result<()> {
     let skin = lmp.neighbor.skin;
     let ntypes_now = lmp.atom.ntypes;
     let lmp_twist_flip = lmp.compat_twist_flip;
+    let sphere = lmp.atom.has_attr("radius");
     let Some(p) = lmp.pair.as_mut() else {
         lmp.neighbor.cutneighmax = 0.0;
         return Ok(());
     };
+    if !sphere {
+        match p.style {
+            Style::Granular => bail!("Pair granular requires atom attributes radius, rmass, omega"),
+            Style::Classic(_) => {
+                bail!("Pair gran/h* requires atom attributes radius, rmass, omega")
+            }
+            Style::Zero => {}
+        }
+    }
     let nt = p.ntypes;
     if nt != ntypes_now {
         bail!(

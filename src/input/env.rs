@@ -111,8 +111,12 @@ pub trait Env {
         None
     }
 
+    /// Whether the atom style stores the per-atom vector `name` (`radius` is sphere-only).
     /// Per-atom vector names usable bare in atom-style formulas and as `name[I]` in equal style:
     /// `id mass type mol radius q x y z vx vy vz fx fy fz` (engine may add more).
+    fn atom_vector_allocated(&self, _name: &str) -> bool {
+        true
+    }
     fn is_atom_vector(&self, name: &str) -> bool {
         matches!(
             name,

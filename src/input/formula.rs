@@ -627,6 +627,12 @@ impl Ctx<'_> {
                     if !atom {
                         return Err(self.fail("Atom vector in equal-style variable formula"));
                     }
+                    if !self.env.atom_vector_allocated(w) {
+                        return Err(err_one!(
+                            "Variable uses atom property '{}' that isn't allocated",
+                            w
+                        ));
+                    }
                     ATree::V(Rc::new(self.env.atom_vector(w)?))
                 } else {
                     if !self.env.step_info().box_exists {
@@ -656,6 +662,10 @@ impl Ctx<'_> {
                     )));
                 }
                 let id = self.index(ix)?;
+                self.env.atom_index(id)?;
+                if !self.env.atom_vector_allocated(name) {
+                    return Err(err_one!("Variable uses atom property that isn't allocated"));
+                }
                 let vec = self.env.atom_vector(name)?;
                 ATree::S(self.atom_of(id, &vec)?)
             }

@@ -178,6 +178,9 @@ pub fn dump_command(lmp: &mut Lammps, words: &[String]) -> Result<()> {
         if let AtomInput::Attr(a) = &inp {
             crate::modify::compute::atom_attr(lmp, a)
                 .map_err(|_| err!("Invalid attribute {} in dump {} command", a, words[2]))?;
+            if !crate::modify::compute::sphere_attr_ok(lmp, a) {
+                bail!("Dumping an atom property that isn't allocated");
+            }
         }
         if let AtomInput::Compute(cid, _) = &inp {
             if lmp.modify.find_compute(cid).is_none() {

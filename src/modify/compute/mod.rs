@@ -270,6 +270,16 @@ pub fn parse_atom_input(w: &str) -> AtomInput {
     }
 }
 
+/// Whether the per-atom attribute `name` exists in this atom style (radius, diameter, omega
+/// and torque components are sphere-only).
+pub fn sphere_attr_ok(lmp: &Lammps, name: &str) -> bool {
+    let sphere_only = matches!(
+        name,
+        "radius" | "diameter" | "omegax" | "omegay" | "omegaz" | "tqx" | "tqy" | "tqz"
+    );
+    !sphere_only || lmp.atom.has_attr("radius")
+}
+
 /// Per-atom attribute by name (`x`, `vx`, `radius`, `diameter`, `mass`, `omegax`, `tqx`, ...).
 pub fn atom_attr(lmp: &Lammps, name: &str) -> Result<Vec<f64>> {
     let a = &lmp.atom;
@@ -785,7 +795,12 @@ pub fn create(lmp: &Lammps, words: &[String]) -> Result<std::rc::Rc<dyn Compute>
     let rest = &words[3..];
     Ok(match style.as_str() {
         "ke" => std::rc::Rc::new(Ke(base)),
-        "erotate/sphere" => std::rc::Rc::new(ERotateSphere(base)),
+        "erotate/sphere" => {
+            if !lmp.atom.has_attr("omega") {
+                bail!("Compute erotate/sphere requires atom attribute omega");
+            }
+            std::rc::Rc::new(ERotateSphere(base))
+        }
         "temp" => std::rc::Rc::new(Temp(base)),
         "com" => std::rc::Rc::new(Com(base)),
         "msd" => std::rc::Rc::new(Msd::new(lmp, base, rest)?),
@@ -888,6 +903,16 @@ pub fn create(lmp: &Lammps, words: &[String]) -> Result<std::rc::Rc<dyn Compute>
             for w in rest {
                 if w == "element" {
                     // a dump-only column
+                    bail!("Compute property/atom {} is not available", w);
+                }
+                if w == "rmass" && !lmp.atom.has_attr("rmass") {
+                    bail!(
+                        "Invalid keyword {} for atom style {} in compute property/atom command ",
+                        w,
+                        lmp.atom.style_name()
+                    );
+                }
+                if !sphere_attr_ok(lmp, w) {
                     bail!("Compute property/atom {} is not available", w);
                 }
                 atom_attr(lmp, w)

@@ -13,6 +13,9 @@ pub struct Freeze {
 
 impl Freeze {
     pub fn new(lmp: &mut Lammps, base: FixBase, args: &[String]) -> Result<Self> {
+        if !lmp.atom.has_attr("torque") {
+            bail!("Fix freeze requires atom attribute torque");
+        }
         if !args.is_empty() {
             bail!("Illegal fix freeze command: unexpected argument(s)");
         }

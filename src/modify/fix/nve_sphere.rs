@@ -65,6 +65,9 @@ impl NveSphere {
 
 impl NveSphere {
     pub fn new(lmp: &mut Lammps, base: FixBase, args: &[String]) -> Result<Self> {
+        if !lmp.atom.has_attr("omega") {
+            bail!("Fix nve/sphere requires atom attribute omega");
+        }
         let mut inertia = 0.4;
         let mut i = 0;
         while i < args.len() {

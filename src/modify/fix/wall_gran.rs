@@ -74,6 +74,9 @@ fn bound(w: &str, null: f64) -> Result<f64> {
 
 impl WallGran {
     pub fn new(lmp: &mut Lammps, base: FixBase, a: &[String]) -> Result<Self> {
+        if !lmp.atom.has_attr("omega") {
+            bail!("Fix wall/gran requires atom attribute omega");
+        }
         if a.is_empty() {
             bail!("Illegal fix wall/gran command: missing argument(s)");
         }
