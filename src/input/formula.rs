@@ -8,7 +8,7 @@ use super::cfmt;
 use super::env::{Env, GroupFn, Provider, Provides};
 use super::variable::{Style, Variables};
 use crate::error::{LmpError, Result};
-use crate::{err, err_one};
+use crate::{bail, err, err_one};
 use nom::branch::alt;
 use nom::bytes::complete::take_while;
 use nom::character::complete::{char as ch, digit0, digit1, one_of, satisfy};
@@ -486,6 +486,8 @@ pub struct Ctx<'a> {
     pub vars: &'a Variables,
     pub env: &'a dyn Env,
     pub name: Option<&'a str>,
+    /// A vector-style formula: `ATree::V` leaves are global vectors, combined element-wise.
+    pub vector: bool,
 }
 
 impl Ctx<'_> {
@@ -547,6 +549,27 @@ impl Ctx<'_> {
             ATree::S(x) => Ok(x),
             t => self.eval_at(&t, 0),
         }
+    }
+
+    /// Vector-style values: every vector leaf must have the same length, and there must be one.
+    pub fn eval_vector(&self, e: &Expr) -> Result<Vec<f64>> {
+        let t = self.resolve(e, false)?;
+        let n = match vector_len(&t) {
+            Some(Some(n)) => n,
+            None => return Err(self.fail("Vector-style variable has zero length")),
+            Some(None) => return Err(self.fail("Inconsistent lengths in vector-style variable")),
+        };
+        if n == 0 {
+            return Err(self.fail("Vector-style variable has zero length"));
+        }
+        // element-wise evaluation errors carry no variable name (LAMMPS's eval_tree)
+        let plain = Ctx {
+            vars: self.vars,
+            env: self.env,
+            name: None,
+            vector: true,
+        };
+        (0..n).map(|i| plain.eval_at(&t, i)).collect()
     }
 
     /// Atom-style values for every local atom; atoms where `mask` is false get 0 and are not
@@ -623,7 +646,11 @@ impl Ctx<'_> {
             Expr::Group(g, args) => ATree::S(self.group(*g, args)?),
             Expr::Special(name, args) => self.special(name, args, atom)?,
             Expr::Word(w) => {
-                if self.env.is_atom_vector(w) {
+                if self.env.is_atom_vector(w) && self.vector {
+                    // LAMMPS's vector-style evaluation gives a bare atom vector no length
+                    // and the value 0
+                    ATree::S(0.0)
+                } else if self.env.is_atom_vector(w) {
                     if !atom {
                         return Err(self.fail("Atom vector in equal-style variable formula"));
                     }
@@ -686,16 +713,23 @@ impl Ctx<'_> {
 
     fn var_ref(&self, name: &str, idx: &[Index], atom: bool) -> Result<ATree> {
         let Some(style) = self.vars.style_of(name) else {
-            return Err(self.fail(&format!(
-                "Invalid variable reference v_{} in variable formula",
-                name
-            )));
+            // LAMMPS names no variable here
+            bail!("Invalid variable reference v_{} in variable formula", name);
         };
         match (style, idx.len()) {
             (Style::Internal, 0) => Ok(ATree::S(self.vars.internal_value(name).unwrap_or(0.0))),
             (Style::Atom | Style::AtomFile, 0) => {
+                if self.vector {
+                    bail!(
+                        "Variable {}: Atom-style variable in vector-style variable formula",
+                        name
+                    );
+                }
                 if !atom {
-                    return Err(self.fail("Atom-style variable in equal-style variable formula"));
+                    bail!(
+                        "Variable {}: Atom-style variable in equal-style variable formula",
+                        name
+                    );
                 }
                 Ok(ATree::V(Rc::new(
                     self.vars.compute_atom(name, self.env, None)?,
@@ -707,14 +741,24 @@ impl Ctx<'_> {
                 Ok(ATree::S(self.atom_of(id, &v)?))
             }
             (Style::Vector, 0) => {
-                Err(self.fail("Vector-style variable in equal-style variable formula"))
+                if self.vector {
+                    return Ok(ATree::V(Rc::new(self.vars.compute_vector(name, self.env)?)));
+                }
+                bail!(
+                    "Variable {}: Vector-style variable in {}-style variable formula",
+                    name,
+                    if atom { "atom" } else { "equal" }
+                )
             }
             (Style::Vector, 1) => {
                 let i = self.index(&idx[0])? as usize;
                 let v = self.vars.compute_vector(name, self.env)?;
-                match v.get(i - 1) {
+                match v.get(i.wrapping_sub(1)) {
                     Some(x) => Ok(ATree::S(*x)),
-                    None => Err(self.fail("Variable formula vector is accessed out-of-range")),
+                    None => bail!(
+                        "Variable {}: Invalid index into vector-style variable",
+                        name
+                    ),
                 }
             }
             (_, 0) => {
@@ -728,7 +772,28 @@ impl Ctx<'_> {
         }
     }
 
+    /// LAMMPS reports an uninitialised compute with the evaluated variable's name.
     fn provider_ref(
+        &self,
+        kind: RefKind,
+        upper: bool,
+        id: &str,
+        idx: &[Index],
+        atom: bool,
+    ) -> Result<ATree> {
+        self.provider_ref_inner(kind, upper, id, idx, atom)
+            .map_err(|e| {
+                const NOINIT: &str =
+                    "Variable formula compute cannot be invoked before initialization by a run";
+                if e.msg == NOINIT {
+                    self.fail(NOINIT)
+                } else {
+                    e
+                }
+            })
+    }
+
+    fn provider_ref_inner(
         &self,
         kind: RefKind,
         upper: bool,
@@ -756,6 +821,30 @@ impl Ctx<'_> {
             };
             let v = self.env.peratom(p, id, col)?;
             return Ok(ATree::S(self.atom_of(ix[0], &v)?));
+        }
+        if self.vector && ix.len() < 2 {
+            // vector style: c_ID / f_ID is a global vector, c_ID[j] / f_ID[j] an array column
+            let col = match (ix.len(), pr.vector, pr.array) {
+                (0, Some(n), _) => {
+                    if n == 0 {
+                        return Err(
+                            self.fail(&format!("Variable formula {} vector is zero length", w))
+                        );
+                    }
+                    None
+                }
+                (1, _, Some((_, c))) => {
+                    if ix[0] as usize > c {
+                        return Err(self.fail(&format!(
+                            "Variable formula {} array is accessed out-of-range",
+                            w
+                        )));
+                    }
+                    Some(ix[0] as usize)
+                }
+                _ => return Err(self.fail(&format!("Mismatched {} in variable formula", w))),
+            };
+            return Ok(ATree::V(Rc::new(self.env.global_vector(p, id, col)?)));
         }
         match ix.len() {
             0 => {
@@ -844,7 +933,7 @@ impl Ctx<'_> {
     }
 
     fn special(&self, name: &str, args: &[String], atom: bool) -> Result<ATree> {
-        let bad = || self.fail("Invalid special function in variable formula");
+        let bad = || err!("Invalid special function in variable formula");
         let narg = |n: usize| if args.len() == n { Ok(()) } else { Err(bad()) };
         let b = |x: bool| ATree::S(if x { 1.0 } else { 0.0 });
         match name {
@@ -852,6 +941,20 @@ impl Ctx<'_> {
                 narg(1)?;
                 let v = self.global_vector_arg(&args[0])?;
                 Ok(ATree::S(reduce(name, &v)))
+            }
+            "sort" | "rsort" => {
+                if !self.vector {
+                    return Err(self.fail("Invalid syntax in variable formula"));
+                }
+                narg(1)?;
+                let mut v = self.global_vector_arg(&args[0])?;
+                // NaN-free data: a total order as qsort with a < / > comparison gives
+                if name == "sort" {
+                    v.sort_by(|a, b| a.partial_cmp(b).unwrap_or(std::cmp::Ordering::Equal));
+                } else {
+                    v.sort_by(|a, b| b.partial_cmp(a).unwrap_or(std::cmp::Ordering::Equal));
+                }
+                Ok(ATree::V(Rc::new(v)))
             }
             "gmask" | "rmask" | "grmask" => {
                 narg(if name == "grmask" { 2 } else { 1 })?;
@@ -941,7 +1044,7 @@ impl Ctx<'_> {
 
     /// Argument of sum()/min()/...: c_ID, c_ID[N], f_ID, f_ID[N] or v_name (vector style).
     fn global_vector_arg(&self, a: &str) -> Result<Vec<f64>> {
-        let bad = || self.fail("Invalid special function in variable formula");
+        let bad = || err!("Invalid special function in variable formula");
         let Ok(Expr::Ref {
             kind,
             upper: false,
@@ -952,8 +1055,13 @@ impl Ctx<'_> {
             return Err(bad());
         };
         if kind == RefKind::Var {
-            if !idx.is_empty() || self.vars.style_of(&id) != Some(Style::Vector) {
-                return Err(self.fail("Mismatched variable in variable formula"));
+            match self.vars.style_of(&id) {
+                None => return Err(bad()),
+                Some(Style::Vector) if idx.is_empty() => {}
+                Some(_) => bail!(
+                    "Variable {}: Mis-matched special function variable in variable formula",
+                    id
+                ),
             }
             return self.vars.compute_vector(&id, self.env);
         }
@@ -1263,6 +1371,23 @@ fn not(x: f64) -> f64 {
         1.0
     } else {
         0.0
+    }
+}
+
+/// Length of the vector leaves of a vector-style tree: `None` without any, `Some(None)` when
+/// two differ.
+fn vector_len(t: &ATree) -> Option<Option<usize>> {
+    let merge = |a: Option<Option<usize>>, b: Option<Option<usize>>| match (a, b) {
+        (None, x) | (x, None) => x,
+        (Some(Some(x)), Some(Some(y))) if x == y => Some(Some(x)),
+        _ => Some(None),
+    };
+    match t {
+        ATree::S(_) => None,
+        ATree::V(v) => Some(Some(v.len())),
+        ATree::Neg(a) | ATree::Not(a) => vector_len(a),
+        ATree::Bin(_, a, b) => merge(vector_len(a), vector_len(b)),
+        ATree::Math(_, args) => args.iter().fold(None, |acc, a| merge(acc, vector_len(a))),
     }
 }
 

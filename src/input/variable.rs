@@ -61,6 +61,8 @@ struct Var {
     pad: usize,
     /// internal/timer value.
     dvalue: f64,
+    /// vector style given as a `[a,b,...]` literal: its constant values.
+    vec: Option<Vec<f64>>,
 }
 
 impl Var {
@@ -75,6 +77,7 @@ impl Var {
             last: 0,
             pad: 0,
             dvalue: 0.0,
+            vec: None,
         }
     }
     fn count(&self) -> usize {
@@ -134,6 +137,28 @@ fn inumeric(s: &str) -> Result<i64> {
             s
         )
     })
+}
+
+/// A vector-style definition `[a,b,...]`: the constant values (numbers only, as LAMMPS reads
+/// them with `utils::numeric`); `None` for a formula.
+fn vector_literal(text: &str) -> Result<Option<Vec<f64>>> {
+    let t = text.trim();
+    if !t.starts_with('[') {
+        return Ok(None);
+    }
+    let Some(inner) = t.strip_prefix('[').and_then(|t| t.strip_suffix(']')) else {
+        bail!(
+            "Vector variable formula lacks opening or closing brace: {}",
+            text
+        );
+    };
+    inner
+        .split(',')
+        .map(|w| w.trim())
+        .filter(|w| !w.is_empty())
+        .map(numeric)
+        .collect::<Result<Vec<f64>>>()
+        .map(Some)
 }
 
 fn numeric(s: &str) -> Result<f64> {
@@ -369,7 +394,7 @@ impl Variables {
             _ => {
                 if let Some(i) = existing {
                     if self.vars[i].style != style {
-                        bail!("Cannot redefine variable as a different style");
+                        bail!("Cannot redefine variable {} with a different style", name);
                     }
                 }
                 match style {
@@ -377,7 +402,17 @@ impl Variables {
                         nargs_exact(3)?;
                         v.data = vec![subst::substitute(&args[2], self, env, Some(echo))?];
                     }
-                    Style::Getenv | Style::Equal | Style::Atom | Style::Vector => {
+                    Style::Equal | Style::Atom | Style::Vector => {
+                        // LAMMPS joins the words of a formula given unquoted
+                        if narg < 3 {
+                            nargs_exact(3)?;
+                        }
+                        v.data = vec![args[2..].join(" ")];
+                        if style == Style::Vector {
+                            v.vec = vector_literal(&v.data[0])?;
+                        }
+                    }
+                    Style::Getenv => {
                         nargs_exact(3)?;
                         v.data = vec![args[2].clone()];
                     }
@@ -523,8 +558,9 @@ impl Variables {
                 cfmt::sprintf1(&v.data[1], x)
             }
             Style::Vector => {
+                // LAMMPS writes each value with {fmt}'s shortest round trip
                 let vals = self.compute_vector(name, env)?;
-                let parts: Vec<String> = vals.iter().map(|&x| cfmt::g15(x)).collect();
+                let parts: Vec<String> = vals.iter().map(|&x| crate::fmt::shortest(x)).collect();
                 format!("[{}]", parts.join(","))
             }
             Style::Atom | Style::AtomFile | Style::Python => return Ok(None),
@@ -556,9 +592,29 @@ impl Variables {
             vars: self,
             env,
             name,
+            vector: false,
         };
         match &*self.parsed(text) {
             Ok(e) => ctx.eval_equal(e),
+            Err(ParseError(m)) => Err(ctx.fail(m)),
+        }
+    }
+
+    /// Evaluate a vector-style formula text: element-wise over the global vectors it names.
+    pub fn evaluate_vector(
+        &self,
+        text: &str,
+        name: Option<&str>,
+        env: &dyn Env,
+    ) -> Result<Vec<f64>> {
+        let ctx = Ctx {
+            vars: self,
+            env,
+            name,
+            vector: true,
+        };
+        match &*self.parsed(text) {
+            Ok(e) => ctx.eval_vector(e),
             Err(ParseError(m)) => Err(ctx.fail(m)),
         }
     }
@@ -575,6 +631,7 @@ impl Variables {
             vars: self,
             env,
             name,
+            vector: false,
         };
         match &*self.parsed(text) {
             Ok(e) => ctx.eval_atom(e, mask),
@@ -629,17 +686,10 @@ impl Variables {
         if v.style != Style::Vector {
             bail!("Variable {} is not vector-style", name);
         }
-        let text = v.data[0].trim();
-        self.guarded(name, || {
-            if let Some(inner) = text.strip_prefix('[').and_then(|t| t.strip_suffix(']')) {
-                formula::split_args(inner)
-                    .iter()
-                    .map(|a| self.evaluate(a, Some(name), env))
-                    .collect()
-            } else {
-                Ok(vec![self.evaluate(text, Some(name), env)?])
-            }
-        })
+        if let Some(c) = &v.vec {
+            return Ok(c.clone());
+        }
+        self.guarded(name, || self.evaluate_vector(&v.data[0], Some(name), env))
     }
 
     /// One draw for random()/normal(): `None` for an invalid seed, `Some(Err)` when no generator

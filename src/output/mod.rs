@@ -5,9 +5,9 @@ pub mod dump;
 pub mod runinfo;
 pub mod thermo;
 
+use crate::err;
 use crate::error::Result;
 use crate::lammps::Lammps;
-use crate::{bail, err};
 use thermo::{Item, Lost, Thermo, Val};
 
 #[derive(Default)]
@@ -205,8 +205,10 @@ fn item_value(lmp: &Lammps, it: &Item) -> Result<Val> {
             Ok(Val::F(v))
         }
         Item::Var(name, idx) => {
-            if idx.is_some() {
-                bail!("Thermo vector-style variables are not yet implemented in lmp-rs");
+            if let Some(i) = idx {
+                // LAMMPS's Thermo::compute_variable: an index past the end gives 0
+                let v = lmp.vars.compute_vector(name, lmp)?;
+                return Ok(Val::F(v.get(i.wrapping_sub(1)).copied().unwrap_or(0.0)));
             }
             Ok(Val::F(crate::env::equal_variable(lmp, name)?))
         }

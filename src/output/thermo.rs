@@ -638,11 +638,26 @@ pub fn check_refs(lmp: &Lammps, words: &[String]) -> Result<()> {
                     );
                 }
             }
-            Some((_, name, _)) => {
-                if !lmp.vars.exists(&name) {
+            Some((_, name, idx)) => {
+                use crate::input::variable::Style as VS;
+                let Some(style) = lmp.vars.style_of(&name) else {
                     return Err(
                         err!("Could not find thermo custom variable name: {}", name).at_arg(k)
                     );
+                };
+                if idx.is_none() && style == VS::Vector {
+                    return Err(err!(
+                        "Thermo custom variable {} is not an equal-style variable",
+                        name
+                    )
+                    .at_arg(k));
+                }
+                if idx.is_some() && style != VS::Vector {
+                    return Err(err!(
+                        "Thermo custom variable {} is not a vector-style variable",
+                        name
+                    )
+                    .at_arg(k));
                 }
             }
             None => {

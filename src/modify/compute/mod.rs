@@ -846,6 +846,17 @@ pub fn create(lmp: &Lammps, words: &[String]) -> Result<std::rc::Rc<dyn Compute>
                 if local && !matches!(inp, AtomInput::Compute(..)) {
                     bail!("compute reduce inputs local takes compute local values (c_ID[N]) in lmp-rs");
                 }
+                if let AtomInput::Var(name) = &inp {
+                    use crate::input::variable::Style as VS;
+                    if let Some(s) = lmp.vars.style_of(name) {
+                        if !matches!(s, VS::Atom | VS::AtomFile) {
+                            bail!(
+                                "Compute reduce variable {} is not atom-style variable",
+                                name
+                            );
+                        }
+                    }
+                }
                 inputs.push(inp);
                 k += 1;
             }
