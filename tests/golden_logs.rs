@@ -147,17 +147,7 @@ const CASES: &[Case] = &[
 
 /// Differences we know of, owned elsewhere, each pinned to the exact golden line and the exact
 /// line lmp-rs prints today (so any change, the fix included, is noticed).
-const KNOWN: &[(&str, &str, &str, &str)] = &[(
-    "workflow",
-    "Nghost:             50 ave          50 max          50 min",
-    "Nghost:             60 ave          60 max          60 min",
-    "comm_modify mode multi reduce/multi: lmp-rs makes 10 more periodic images than LAMMPS (same pairs and results; src/neighbor)",
-), (
-    "workflow",
-    "Nghost:            117 ave         117 max         117 min",
-    "Nghost:            128 ave         128 max         128 min",
-    "comm_modify mode multi: lmp-rs makes 11 more periodic images than LAMMPS after change_box (same pairs and results; src/neighbor)",
-)];
+const KNOWN: &[(&str, &str, &str, &str)] = &[];
 
 /// Drop the pinned known-difference line pairs of `case` from both sides.
 fn drop_known(case: &str, a: &mut Vec<String>, b: &mut Vec<String>) -> Vec<String> {

@@ -290,46 +290,13 @@ pub fn memory_line(lmp: &mut Lammps) {
     ));
 }
 
-/// Number of ghost atoms LAMMPS's serial `Comm::borders` would create at the last neighbor
-/// build: per periodic dimension, every atom (and earlier ghost) within the ghost cutoff of
-/// the low face is copied above the high face and vice versa.
+/// Number of ghost atoms of the last neighbor build: the images `Comm::borders` made (per
+/// collection cutoffs in comm mode multi), none without a pair style.
 pub fn nghost(lmp: &Lammps) -> usize {
-    let d = &lmp.domain;
-    let cut = cutghost(lmp);
-    let mut pts: Vec<[f64; 3]> = lmp.neighbor.xhold.clone();
-    let nlocal = pts.len();
-    if nlocal == 0 || lmp.pair.is_none() {
+    if lmp.neighbor.xhold.is_empty() || lmp.pair.is_none() {
         return 0;
     }
-    for dim in 0..3 {
-        if !d.periodic[dim] || (dim == 2 && d.dimension == 2) {
-            continue;
-        }
-        let lo = d.boxlo[dim];
-        let hi = d.boxhi[dim];
-        let prd = d.prd[dim];
-        // several slabs when the cutoff exceeds the box length
-        let need = ((cut / prd).ceil() as i64).max(1);
-        let nlast = pts.len();
-        let mut add = vec![];
-        for p in &pts[..nlast] {
-            for k in 0..need {
-                let kf = k as f64;
-                if p[dim] <= lo + cut - kf * prd {
-                    let mut q = *p;
-                    q[dim] += (kf + 1.0) * prd;
-                    add.push(q);
-                }
-                if p[dim] >= hi - cut + kf * prd {
-                    let mut q = *p;
-                    q[dim] -= (kf + 1.0) * prd;
-                    add.push(q);
-                }
-            }
-        }
-        pts.extend(add);
-    }
-    pts.len() - nlocal
+    lmp.neighbor.nghost()
 }
 
 /// `Performance:` line of LAMMPS `Finish::end` for `units lj` (LAMMPS prints none for si and
