@@ -46,6 +46,9 @@ fn is_float_syntax(s: &str) -> bool {
 
 /// A floating point argument (LAMMPS `utils::numeric`).
 pub fn numeric(s: &str) -> Result<f64> {
+    if s.is_empty() {
+        bail!("Expected floating point parameter instead of NULL or empty string in input script or data file");
+    }
     if !is_float_syntax(s) {
         bail!(
             "Expected floating point parameter instead of '{}' in input script or data file",

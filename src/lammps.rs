@@ -71,6 +71,9 @@ pub struct Comm {
     /// `comm_modify reduce/multi`: ghosts of a collection only as far as collections no
     /// larger than it need (newton on only).
     pub reduce_multi: bool,
+    /// `comm_modify cutoff/multi`: per-collection user ghost cutoffs (-1 = unset), LAMMPS
+    /// `cutusermulti`; dropped when the number of collections changes.
+    pub cutusermulti: Option<Vec<f64>>,
 }
 
 pub struct Lammps {

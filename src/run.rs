@@ -162,6 +162,13 @@ pub fn init(lmp: &mut Lammps) -> Result<()> {
     }
     crate::force::pair::init(lmp)?;
     lmp.atom.check_mass()?;
+    // LAMMPS Comm::init
+    if lmp.comm.mode_multi && lmp.comm.reduce_multi && !lmp.newton_pair {
+        bail!("Cannot use multi/reduce communication with Newton off");
+    }
+    if lmp.comm.reduce_multi && !lmp.comm.mode_multi {
+        bail!("Cannot use multi/reduce communication without mode multi");
+    }
     let fixes = lmp.modify.fixes.clone();
     for f in fixes {
         f.borrow_mut().init(lmp)?;
@@ -213,6 +220,7 @@ pub fn reneighbor(lmp: &mut Lammps, setup: bool) -> Result<()> {
         cutghostuser: lmp.comm.cutghostuser,
         comm_multi: lmp.comm.mode_multi,
         multi_reduce: lmp.comm.reduce_multi,
+        cutusermulti: lmp.comm.cutusermulti.as_deref(),
         beyond_contact: false,
     };
     if lmp.pair.is_some() {

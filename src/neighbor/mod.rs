@@ -189,6 +189,8 @@ pub struct BuildInput<'a> {
     /// `comm_modify mode multi` and its `reduce/multi` flag.
     pub comm_multi: bool,
     pub multi_reduce: bool,
+    /// `comm_modify cutoff/multi` values per collection (-1 = unset).
+    pub cutusermulti: Option<&'a [f64]>,
     /// The pair style interacts beyond contact (LAMMPS `beyond_contact`): history is
     /// restored for every listed pair, not only those touching at the build.
     pub beyond_contact: bool,
@@ -309,7 +311,7 @@ impl Neighbor {
         };
         match &colls {
             Some(c) if inp.comm_multi => {
-                let cg = c.cutghost(inp.multi_reduce);
+                let cg = c.cutghost(inp.multi_reduce, inp.cutusermulti);
                 self.ghosts.borders(inp.x, &bx, cutghost, &|i| cg[coll[i]]);
             }
             _ => self.ghosts.borders(inp.x, &bx, cutghost, &|_| cutghost),

@@ -133,11 +133,12 @@ impl Collections {
     }
 
     /// Ghost cutoff of each collection in comm mode multi (`CommBrick::setup`): the largest
-    /// cutoff to any collection, or with `reduce/multi` to any not larger than itself.
-    pub fn cutghost(&self, reduce: bool) -> Vec<f64> {
+    /// cutoff to any collection, or with `reduce/multi` to any not larger than itself, and at
+    /// least the user's `cutoff/multi` value of the collection.
+    pub fn cutghost(&self, reduce: bool, user: Option<&[f64]>) -> Vec<f64> {
         (0..self.n)
             .map(|i| {
-                let mut c: f64 = 0.0;
+                let mut c: f64 = user.and_then(|u| u.get(i).copied()).unwrap_or(0.0);
                 for j in 0..self.n {
                     if reduce && self.cutsq(j, j) > self.cutsq(i, i) {
                         continue;
