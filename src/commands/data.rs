@@ -571,9 +571,9 @@ pub fn read_data(lmp: &mut Lammps, w: &[String]) -> Result<()> {
     if o.add != Add::None && o.extra_types > 0 {
         bail!("Cannot use any read_data extra/*/types keyword with add keyword");
     }
-    if lmp.atom.style.is_none() {
+    if !lmp.atom.has_attr("radius") {
         bail!(
-            "lmp-rs needs 'atom_style sphere' before read_data (the only atom style it implements)"
+            "lmp-rs needs 'atom_style sphere' before read_data (the only atom style whose data files it reads)"
         );
     }
     if let Err(e) = std::fs::File::open(&o.file) {
@@ -1043,6 +1043,9 @@ pub enum PairFlag {
 pub fn write_data(lmp: &mut Lammps, w: &[String]) -> Result<()> {
     if !lmp.domain.box_exist {
         bail!("Write_data command before simulation box is defined");
+    }
+    if !lmp.atom.has_attr("radius") {
+        bail!("write_data for atom_style atomic is not yet implemented in lmp-rs");
     }
     if w.is_empty() {
         bail!("Illegal write_data command: missing argument(s)");

@@ -805,6 +805,9 @@ pub fn create(lmp: &Lammps, words: &[String]) -> Result<std::rc::Rc<dyn Compute>
         "com" => std::rc::Rc::new(Com(base)),
         "msd" => std::rc::Rc::new(Msd::new(lmp, base, rest)?),
         "contact/atom" => {
+            if !lmp.atom.has_attr("radius") {
+                bail!("Compute contact/atom requires atom attribute radius");
+            }
             if !rest.is_empty() {
                 bail!("compute contact/atom group2 is not yet implemented in lmp-rs");
             }

@@ -191,6 +191,10 @@ impl Fix for Adapt {
         if let Some(AtomStyle::Sphere { dynamic: false }) = lmp.atom.style {
             bail!("Fix adapt changes atom radii but atom_style sphere is not dynamic");
         }
+        if !lmp.atom.has_attr("radius") {
+            // LAMMPS reports this one without the input line
+            return Err(crate::err!("Fix adapt requires atom attribute diameter").no_last_line());
+        }
         match var_kind(lmp, &self.var) {
             None => bail!("Variable name {} for fix adapt does not exist", self.var),
             Some(VarKind::Equal) => {}

@@ -263,6 +263,9 @@ impl Fix for Langevin {
                 Some(_) => bail!("Variable {} for fix langevin is invalid style", name),
             }
         }
+        if self.oflag && !lmp.atom.has_attr("omega") {
+            bail!("Fix langevin omega requires atom attribute omega");
+        }
         if self.oflag {
             let a = &lmp.atom;
             for i in 0..a.nlocal() {
