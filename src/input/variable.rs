@@ -107,6 +107,9 @@ pub struct Variables {
     vars: Vec<Var>,
     cache: RefCell<HashMap<String, Rc<std::result::Result<Expr, ParseError>>>>,
     in_progress: RefCell<Vec<String>>,
+    /// Vector-style formula values and the timestep they were computed on: LAMMPS evaluates
+    /// a vector variable once per timestep (a redefinition keeps the values of that step).
+    vec_values: RefCell<HashMap<String, (i64, Vec<f64>)>>,
     rng_factory: Option<RngFactory>,
     rng_equal: RefCell<RngSlot>,
     rng_atom: RefCell<RngSlot>,
@@ -183,6 +186,7 @@ impl Variables {
             vars: Vec::new(),
             cache: RefCell::new(HashMap::new()),
             in_progress: RefCell::new(Vec::new()),
+            vec_values: RefCell::new(HashMap::new()),
             rng_factory: None,
             rng_equal: RefCell::new(RngSlot::Unset),
             rng_atom: RefCell::new(RngSlot::Unset),
@@ -271,6 +275,7 @@ impl Variables {
             if let Some(i) = self.find(name) {
                 self.vars.remove(i);
             }
+            self.vec_values.borrow_mut().remove(name);
             return Ok(());
         }
         if !is_id(name) {
@@ -689,7 +694,17 @@ impl Variables {
         if let Some(c) = &v.vec {
             return Ok(c.clone());
         }
-        self.guarded(name, || self.evaluate_vector(&v.data[0], Some(name), env))
+        let step = env.step_info().ntimestep;
+        if let Some((s, vals)) = self.vec_values.borrow().get(name) {
+            if *s == step {
+                return Ok(vals.clone());
+            }
+        }
+        let vals = self.guarded(name, || self.evaluate_vector(&v.data[0], Some(name), env))?;
+        self.vec_values
+            .borrow_mut()
+            .insert(name.to_string(), (step, vals.clone()));
+        Ok(vals)
     }
 
     /// One draw for random()/normal(): `None` for an invalid seed, `Some(Err)` when no generator
