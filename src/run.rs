@@ -171,6 +171,14 @@ pub fn init(lmp: &mut Lammps) -> Result<()> {
         let a = &mut lmp.atom;
         lmp.domain.pbc_reset_box(&mut a.x, &mut a.image);
     }
+    lmp.atom.check_mass()?;
+    // LAMMPS Comm::init
+    if lmp.comm.mode_multi && lmp.comm.reduce_multi && !lmp.newton_pair {
+        bail!("Cannot use multi/reduce communication with Newton off");
+    }
+    if lmp.comm.reduce_multi && !lmp.comm.mode_multi {
+        bail!("Cannot use multi/reduce communication without mode multi");
+    }
     let fixes = lmp.modify.fixes.clone();
     for f in fixes {
         f.borrow_mut().init(lmp)?;
@@ -260,6 +268,7 @@ pub fn reneighbor(lmp: &mut Lammps, setup: bool) -> Result<()> {
         cutghostuser: lmp.comm.cutghostuser,
         comm_multi: lmp.comm.mode_multi,
         multi_reduce: lmp.comm.reduce_multi,
+        cutusermulti: lmp.comm.cutusermulti.as_deref(),
         beyond_contact: false,
     };
     if lmp.pair.is_some() {

@@ -82,7 +82,17 @@ pub fn atom_style(lmp: &mut Lammps, w: &[String]) -> Result<()> {
             lmp.atom.style = Some(AtomStyle::Sphere { dynamic });
             Ok(())
         }
-        Some(s) => bail!("atom_style {} is not supported by lmp-rs (only sphere)", s),
+        Some("atomic") => {
+            if w.len() > 1 {
+                bail!("Invalid atom_style command");
+            }
+            lmp.atom.style = Some(AtomStyle::Atomic);
+            Ok(())
+        }
+        Some(s) => bail!(
+            "atom_style {} is not supported by lmp-rs (only sphere and atomic)",
+            s
+        ),
         None => bail!("Illegal atom_style command"),
     }
 }
@@ -177,10 +187,40 @@ pub fn region(lmp: &mut Lammps, w: &[String]) -> Result<()> {
     Ok(())
 }
 
-pub fn mass(lmp: &mut Lammps, _w: &[String]) -> Result<()> {
-    if lmp.atom.style.is_some() || true {
-        bail!("Cannot set per-type atom mass for atom style sphere");
+/// `mass I value`: per-type mass (atom_style atomic only; I may be a range `*`, `m*n`).
+pub fn mass(lmp: &mut Lammps, w: &[String]) -> Result<()> {
+    if w.len() != 2 {
+        bail!(
+            "Illegal mass command: expected 2 arguments but found {}",
+            w.len()
+        );
     }
+    if !lmp.domain.box_exist {
+        bail!("Mass command before simulation box is defined");
+    }
+    if lmp.atom.style != Some(AtomStyle::Atomic) {
+        bail!(
+            "Cannot set per-type atom mass for atom style {}",
+            lmp.atom.style_name()
+        );
+    }
+    let ntypes = lmp.atom.ntypes;
+    let (lo, hi) = args::bounds(&w[0], 1, ntypes as i64)?;
+    let value = args::numeric(&w[1])?;
+    let a = &mut lmp.atom;
+    if a.type_mass.len() < ntypes + 1 {
+        a.type_mass.resize(ntypes + 1, 0.0);
+        a.type_mass_set.resize(ntypes + 1, false);
+    }
+    for t in lo..=hi {
+        let t = t as usize;
+        a.type_mass[t] = value;
+        a.type_mass_set[t] = true;
+        if value <= 0.0 {
+            bail!("Invalid atom mass value {} for type {}", w[1], t);
+        }
+    }
+    a.sync_type_mass();
     Ok(())
 }
 
@@ -407,6 +447,9 @@ pub fn comm_modify(lmp: &mut Lammps, w: &[String]) -> Result<()> {
                 i += 2;
             }
             "cutoff" => {
+                if lmp.comm.mode_multi {
+                    bail!("Use cutoff/multi keyword to set cutoff in multi mode");
+                }
                 let c = args::numeric(need(1)?)?;
                 if c < 0.0 {
                     return Err(
@@ -417,22 +460,69 @@ pub fn comm_modify(lmp: &mut Lammps, w: &[String]) -> Result<()> {
                 i += 2;
             }
             "mode" => {
-                lmp.comm.mode_multi = match need(1)?.as_str() {
-                    "single" => false,
-                    "multi" => true,
-                    m => bail!("Illegal comm_modify mode: {}", m),
-                };
+                // switching mode drops the user cutoffs of the other mode (LAMMPS)
+                match need(1)?.as_str() {
+                    "single" => {
+                        if lmp.comm.mode_multi {
+                            lmp.comm.cutghostuser = 0.0;
+                        }
+                        lmp.comm.cutusermulti = None;
+                        lmp.comm.mode_multi = false;
+                    }
+                    "multi" => {
+                        if lmp.neighbor.style != crate::neighbor::NeighStyle::Multi {
+                            bail!(
+                                "Cannot use comm mode 'multi' without 'multi' style neighbor lists"
+                            );
+                        }
+                        if !lmp.comm.mode_multi {
+                            lmp.comm.cutghostuser = 0.0;
+                        }
+                        lmp.comm.mode_multi = true;
+                    }
+                    "multi/old" => {
+                        bail!("comm_modify mode multi/old is not supported by lmp-rs")
+                    }
+                    m => bail!("Unknown comm_modify mode argument: {}", m),
+                }
                 i += 2;
             }
             "reduce/multi" => {
-                if !lmp.newton_pair {
-                    bail!("Cannot use multi/reduce communication with Newton off");
+                if !lmp.comm.mode_multi {
+                    bail!("Use reduce/multi in mode multi only");
                 }
                 lmp.comm.reduce_multi = true;
                 i += 1;
             }
             "cutoff/multi" => {
-                need(2)?;
+                if !lmp.comm.mode_multi {
+                    bail!("Use cutoff keyword to set cutoff in single mode");
+                }
+                if !lmp.domain.box_exist {
+                    bail!("Cannot set cutoff/multi before simulation box is defined");
+                }
+                let n = &lmp.neighbor;
+                let ncoll = match (&n.collection_types, &n.collection_interval) {
+                    (Some(t), _) => t.len(),
+                    (_, Some(b)) => b.len(),
+                    _ => lmp.atom.ntypes,
+                };
+                let u = lmp.comm.cutusermulti.get_or_insert_with(Vec::new);
+                if u.len() != ncoll {
+                    *u = vec![-1.0; ncoll];
+                }
+                let (lo, hi) = args::bounds(need(1)?, 1, ncoll as i64)?;
+                let s = w.get(i + 2).map(|s| s.as_str()).unwrap_or("");
+                let cut = args::numeric(s)?;
+                lmp.comm.cutghostuser = lmp.comm.cutghostuser.max(cut);
+                if cut < 0.0 {
+                    bail!("Invalid cutoff {} in comm_modify command", s);
+                }
+                if let Some(u) = lmp.comm.cutusermulti.as_mut() {
+                    for k in lo..=hi {
+                        u[k as usize - 1] = cut;
+                    }
+                }
                 i += 3;
             }
             "group" => {

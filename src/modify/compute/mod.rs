@@ -421,6 +421,16 @@ pub fn parse_atom_input(w: &str) -> AtomInput {
     }
 }
 
+/// Whether the per-atom attribute `name` exists in this atom style (radius, diameter, omega
+/// and torque components are sphere-only).
+pub fn sphere_attr_ok(lmp: &Lammps, name: &str) -> bool {
+    let sphere_only = matches!(
+        name,
+        "radius" | "diameter" | "omegax" | "omegay" | "omegaz" | "tqx" | "tqy" | "tqz"
+    );
+    !sphere_only || lmp.atom.has_attr("radius")
+}
+
 /// Per-atom attribute by name (`x`, `vx`, `radius`, `diameter`, `mass`, `omegax`, `tqx`, ...).
 pub fn atom_attr(lmp: &Lammps, name: &str) -> Result<Vec<f64>> {
     let a = &lmp.atom;
@@ -955,7 +965,12 @@ pub fn create(lmp: &Lammps, words: &[String]) -> Result<std::rc::Rc<dyn Compute>
     let rest = &words[3..];
     Ok(match style.as_str() {
         "ke" => std::rc::Rc::new(Ke(base)),
-        "erotate/sphere" => std::rc::Rc::new(ERotateSphere(base)),
+        "erotate/sphere" => {
+            if !lmp.atom.has_attr("omega") {
+                bail!("Compute erotate/sphere requires atom attribute omega");
+            }
+            std::rc::Rc::new(ERotateSphere(base))
+        }
         "temp" => std::rc::Rc::new(Temp(base)),
         "pressure" => std::rc::Rc::new(Pressure::new(lmp, base, rest)?),
         "pe" => std::rc::Rc::new(Pe(base)),
@@ -963,6 +978,9 @@ pub fn create(lmp: &Lammps, words: &[String]) -> Result<std::rc::Rc<dyn Compute>
         "msd" => std::rc::Rc::new(Msd::new(lmp, base, rest)?),
         "chunk/atom" => std::rc::Rc::new(chunk_atom::ChunkAtom::new(lmp, base, rest)?),
         "contact/atom" => {
+            if !lmp.atom.has_attr("radius") {
+                bail!("Compute contact/atom requires atom attribute radius");
+            }
             if !rest.is_empty() {
                 bail!("compute contact/atom group2 is not yet implemented in lmp-rs");
             }
@@ -1003,6 +1021,17 @@ pub fn create(lmp: &Lammps, words: &[String]) -> Result<std::rc::Rc<dyn Compute>
                 let inp = parse_atom_input(w);
                 if local && !matches!(inp, AtomInput::Compute(..)) {
                     bail!("compute reduce inputs local takes compute local values (c_ID[N]) in lmp-rs");
+                }
+                if let AtomInput::Var(name) = &inp {
+                    use crate::input::variable::Style as VS;
+                    if let Some(s) = lmp.vars.style_of(name) {
+                        if !matches!(s, VS::Atom | VS::AtomFile) {
+                            bail!(
+                                "Compute reduce variable {} is not atom-style variable",
+                                name
+                            );
+                        }
+                    }
                 }
                 inputs.push(inp);
                 k += 1;
@@ -1061,6 +1090,16 @@ pub fn create(lmp: &Lammps, words: &[String]) -> Result<std::rc::Rc<dyn Compute>
             for w in rest {
                 if w == "element" {
                     // a dump-only column
+                    bail!("Compute property/atom {} is not available", w);
+                }
+                if w == "rmass" && !lmp.atom.has_attr("rmass") {
+                    bail!(
+                        "Invalid keyword {} for atom style {} in compute property/atom command ",
+                        w,
+                        lmp.atom.style_name()
+                    );
+                }
+                if !sphere_attr_ok(lmp, w) {
                     bail!("Compute property/atom {} is not available", w);
                 }
                 atom_attr(lmp, w)
