@@ -5,9 +5,9 @@ pub mod dump;
 pub mod runinfo;
 pub mod thermo;
 
-use crate::{bail, err};
 use crate::error::Result;
 use crate::lammps::Lammps;
+use crate::{bail, err};
 use thermo::{Item, Lost, Thermo, Val};
 
 #[derive(Default)]
@@ -228,20 +228,27 @@ fn needs_init(kw: &str, what: &str) -> crate::error::LmpError {
     )
 }
 
-/// The thermo temperature compute (the style's temperature slot, see `thermo_modify temp`)
-/// as the last run's init found it: (T, dof).
-fn thermo_temperature(lmp: &Lammps, kw: &str) -> Result<(f64, f64)> {
-    let id = lmp
-        .output
-        .thermo
-        .init_temp
-        .as_deref()
-        .ok_or_else(|| needs_init(kw, "temperature"))?;
+/// The compute a thermo keyword uses, as the last run's init set it (`ptr`); `what` names it
+/// in LAMMPS's error for a keyword whose compute thermo does not use.
+fn keyword_compute(
+    lmp: &Lammps,
+    ptr: &Option<String>,
+    kw: &str,
+    what: &str,
+) -> Result<crate::modify::ComputeRef> {
+    let id = ptr.as_deref().ok_or_else(|| needs_init(kw, what))?;
     let k = lmp
         .modify
         .find_compute(id)
         .ok_or_else(|| err!("Could not find thermo compute with ID {}", id))?;
-    let c = lmp.modify.computes[k].clone();
+    Ok(lmp.modify.computes[k].clone())
+}
+
+/// The thermo temperature compute (the style's temperature slot, see `thermo_modify temp`):
+/// (T, dof).
+fn thermo_temperature(lmp: &Lammps, kw: &str) -> Result<(f64, f64)> {
+    let c = keyword_compute(lmp, &lmp.output.thermo.init_temp, kw, "temperature")?;
+    let id = c.id().to_string();
     let group = c.temperature_group().ok_or_else(|| {
         err!(
             "Thermo temperature compute {} does not compute temperature",
@@ -256,17 +263,8 @@ fn thermo_temperature(lmp: &Lammps, kw: &str) -> Result<(f64, f64)> {
 
 /// The thermo pressure compute: its scalar, or element `k` (0-based) of its tensor.
 fn thermo_pressure(lmp: &Lammps, kw: &str, k: Option<usize>) -> Result<f64> {
-    let id = lmp
-        .output
-        .thermo
-        .init_press
-        .as_deref()
-        .ok_or_else(|| needs_init(kw, "press"))?;
-    let i = lmp
-        .modify
-        .find_compute(id)
-        .ok_or_else(|| err!("Could not find thermo compute with ID {}", id))?;
-    let c = lmp.modify.computes[i].clone();
+    let c = keyword_compute(lmp, &lmp.output.thermo.init_press, kw, "press")?;
+    let id = c.id().to_string();
     match k {
         None => c
             .scalar(lmp)
