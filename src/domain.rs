@@ -50,6 +50,15 @@ pub struct Domain {
     /// Bounding box of a triclinic box (`boxlo_bound`/`boxhi_bound`).
     pub boxlo_bound: [f64; 3],
     pub boxhi_bound: [f64; 3],
+    /// LAMMPS `h_rate` (rates of xprd yprd zprd yz xz xy) and `h_ratelo` (rates of the lower
+    /// bounds), set by fix deform for `remap v` and read by the ghost velocity shifts.
+    pub h_rate: [f64; 6],
+    pub h_ratelo: [f64; 3],
+    /// LAMMPS `deform_vremap` / `deform_groupbit`: a fix deform with `remap v` exists (set at
+    /// init): atoms of its group crossing a periodic face and their ghost images get their
+    /// velocity shifted by the box rate.
+    pub deform_vremap: bool,
+    pub deform_groupbit: u32,
 }
 
 impl Default for Domain {
@@ -73,6 +82,10 @@ impl Default for Domain {
             h_inv: [1.0, 1.0, 1.0, 0.0, 0.0, 0.0],
             boxlo_bound: [-0.5; 3],
             boxhi_bound: [0.5; 3],
+            h_rate: [0.0; 6],
+            h_ratelo: [0.0; 3],
+            deform_vremap: false,
+            deform_groupbit: 0,
         }
     }
 }
@@ -286,6 +299,102 @@ impl Domain {
     /// LAMMPS `Domain::pbc` on lamda coordinates (triclinic boxes: lo 0, hi 1, period 1).
     pub fn pbc_lamda(&self, x: &mut [[f64; 3]], image: &mut [[i32; 3]]) {
         self.pbc_with(x, image, &[0.0; 3], &[1.0; 3], &[1.0; 3]);
+    }
+
+    /// `Domain::pbc` as a run's reneighboring does it: with `deform_vremap` the velocities of
+    /// the deform group's atoms that cross a periodic face change by the box rate (x face:
+    /// `h_rate[0]`; y face: `h_rate[5]`, `h_rate[1]`; z face: `h_rate[4]`, `h_rate[3]`,
+    /// `h_rate[2]`), added on the lower face and subtracted on the upper, in LAMMPS's order.
+    /// `lamda`: the atoms are in lamda coordinates (triclinic box).
+    pub fn pbc_vremap(
+        &self,
+        x: &mut [[f64; 3]],
+        image: &mut [[i32; 3]],
+        v: &mut [[f64; 3]],
+        mask: &[u32],
+        lamda: bool,
+    ) {
+        if !self.deform_vremap {
+            if lamda {
+                self.pbc_lamda(x, image);
+            } else {
+                self.pbc(x, image);
+            }
+            return;
+        }
+        let (lo, hi, prd) = if lamda {
+            ([0.0; 3], [1.0; 3], [1.0; 3])
+        } else {
+            (self.boxlo, self.boxhi, self.prd)
+        };
+        let hr = &self.h_rate;
+        let bit = self.deform_groupbit;
+        for i in 0..x.len() {
+            let shift = mask[i] & bit != 0;
+            for d in 0..3 {
+                if !self.periodic[d] {
+                    continue;
+                }
+                let xi = &mut x[i];
+                let vi = &mut v[i];
+                if xi[d] < lo[d] {
+                    xi[d] += prd[d];
+                    if shift {
+                        match d {
+                            0 => vi[0] += hr[0],
+                            1 => {
+                                vi[0] += hr[5];
+                                vi[1] += hr[1];
+                            }
+                            _ => {
+                                vi[0] += hr[4];
+                                vi[1] += hr[3];
+                                vi[2] += hr[2];
+                            }
+                        }
+                    }
+                    image[i][d] -= 1;
+                }
+                if xi[d] >= hi[d] {
+                    xi[d] -= prd[d];
+                    xi[d] = xi[d].max(lo[d]);
+                    if shift {
+                        match d {
+                            0 => vi[0] -= hr[0],
+                            1 => {
+                                vi[0] -= hr[5];
+                                vi[1] -= hr[1];
+                            }
+                            _ => {
+                                vi[0] -= hr[4];
+                                vi[1] -= hr[3];
+                                vi[2] -= hr[2];
+                            }
+                        }
+                    }
+                    image[i][d] += 1;
+                }
+            }
+        }
+    }
+
+    /// LAMMPS `Domain::image_flip(m, n, p)`: image flags after a box flip that shifted B by
+    /// `m` A (xy), C by `n` A (xz) and by `p` B (yz), so unwrapped positions are unchanged.
+    pub fn image_flip(image: &mut [[i32; 3]], m: i32, n: i32, p: i32) {
+        for im in image.iter_mut() {
+            im[1] -= p * im[2];
+            im[0] -= m * im[1] + n * im[2];
+        }
+    }
+
+    /// LAMMPS `Domain::box_corners`: the 8 corners of the (tilted) box, x fastest.
+    pub fn box_corners(&self) -> [[f64; 3]; 8] {
+        let mut c = [[0.0; 3]; 8];
+        for (k, cc) in c.iter_mut().enumerate() {
+            let l = [(k & 1) as f64, ((k >> 1) & 1) as f64, ((k >> 2) & 1) as f64];
+            *cc = self.lamda2x(&l);
+        }
+        c
     }
 
     /// Periodic wrap applied on reneighbor steps (LAMMPS `Domain::pbc`): at most one period

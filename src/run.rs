@@ -13,6 +13,7 @@ use std::time::Instant;
 struct Hooks {
     initial: Vec<FixRef>,
     pre_force: Vec<FixRef>,
+    pre_exchange: Vec<FixRef>,
     post_force: Vec<FixRef>,
     final_: Vec<FixRef>,
     end: Vec<FixRef>,
@@ -31,6 +32,7 @@ impl Hooks {
         Hooks {
             initial: pick(modify::INITIAL_INTEGRATE),
             pre_force: pick(modify::PRE_FORCE),
+            pre_exchange: pick(modify::PRE_EXCHANGE),
             post_force: pick(modify::POST_FORCE),
             final_: pick(modify::FINAL_INTEGRATE),
             end: pick(modify::END_OF_STEP),
@@ -163,6 +165,9 @@ pub fn init(lmp: &mut Lammps) -> Result<()> {
     crate::restart::before_pair_init(lmp);
     crate::force::pair::init(lmp)?;
     crate::restart::after_pair_init(lmp);
+    // Domain::init: fix deform sets remap v (and the box rates) in its init
+    lmp.domain.deform_vremap = false;
+    lmp.domain.deform_groupbit = 0;
     // Triclinic boxes: LAMMPS's init leaves the atoms one x2lamda/pbc/reset_box/lamda2x
     // cycle further than the Verlet setup alone (found from golden data.tri and the
     // tri_periodic_gravity reference positions, which agree bitwise with this cycle; the
@@ -199,7 +204,8 @@ pub fn reneighbor(lmp: &mut Lammps, setup: bool) -> Result<()> {
         // Verlet: x2lamda, pbc, reset_box, exchange, sort and borders in lamda coordinates;
         // the neighbor build converts back (lamda2x) after making the ghosts
         lmp.domain.x2lamda_all(&mut atom.x);
-        lmp.domain.pbc_lamda(&mut atom.x, &mut atom.image);
+        lmp.domain
+            .pbc_vremap(&mut atom.x, &mut atom.image, &mut atom.v, &atom.mask, true);
         if lmp.domain.shrinkwrap_any() {
             lmp.domain.reset_box_lamda(&mut atom.x, &mut atom.image);
         }
@@ -214,7 +220,8 @@ pub fn reneighbor(lmp: &mut Lammps, setup: bool) -> Result<()> {
             }
         }
     } else {
-        lmp.domain.pbc(&mut atom.x, &mut atom.image);
+        lmp.domain
+            .pbc_vremap(&mut atom.x, &mut atom.image, &mut atom.v, &atom.mask, false);
         if lmp.domain.shrinkwrap_any() {
             lmp.domain.shrink_wrap(&atom.x);
         }
@@ -344,7 +351,9 @@ pub fn verlet(lmp: &mut Lammps, n: i64, timing: &mut Timing) -> Result<i64> {
         run_hook(&hooks.initial, lmp, |f, l| f.initial_integrate(l))?;
         let t1 = Instant::now();
         timing.modify += (t1 - t0).as_secs_f64();
-        if lmp.neighbor.decide(&lmp.atom.x) {
+        let ts = lmp.update.ntimestep;
+        if lmp.neighbor.forced_at(ts) || lmp.neighbor.decide(&lmp.atom.x) {
+            run_hook(&hooks.pre_exchange, lmp, |f, l| f.pre_exchange(l))?;
             reneighbor(lmp, false)?;
             timing.neigh += t1.elapsed().as_secs_f64();
         }

@@ -408,6 +408,13 @@ pub fn compute(lmp: &mut Lammps, history_update: bool) -> Result<()> {
     if gh.nlocal == nlocal {
         gh.forward(&atom.x);
     }
+    // fix deform remap v: ghost images carry the box's shear velocity
+    let d = &lmp.domain;
+    if d.deform_vremap && gh.nlocal == nlocal {
+        gh.forward_vel(&atom.v, &atom.mask, d.deform_groupbit, &d.h_rate, d.triclinic);
+    } else {
+        gh.v.clear();
+    }
     let ng = gh.nghost();
     // ghost force buffers: all zero between steps (only written entries are cleared)
     if gh.f.len() != ng {
@@ -439,6 +446,7 @@ pub fn compute(lmp: &mut Lammps, history_update: bool) -> Result<()> {
         type_: &atom.type_,
         gx: &gh.x,
         gowner: &gh.owner,
+        gv: &gh.v,
         nlocal,
         firstneigh: &list.firstneigh,
         pairs: &list.pairs,
@@ -576,6 +584,8 @@ struct Phase1<'a> {
     type_: &'a [usize],
     gx: &'a [[f64; 3]],
     gowner: &'a [u32],
+    /// Ghost velocities when they differ from their owners' (fix deform remap v), else empty.
+    gv: &'a [[f64; 3]],
     nlocal: usize,
     firstneigh: &'a [u32],
     pairs: &'a [u32],
@@ -641,7 +651,11 @@ impl Phase1<'_> {
                 let inp = ContactInput {
                     dx,
                     vi: self.v[i],
-                    vj: self.v[jo],
+                    vj: if j >= nlocal && !self.gv.is_empty() {
+                        self.gv[j - nlocal]
+                    } else {
+                        self.v[jo]
+                    },
                     omegai: self.omega[i],
                     omegaj: self.omega[jo],
                     ri,

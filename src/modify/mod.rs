@@ -17,6 +17,7 @@ pub const POST_FORCE: u32 = 2;
 pub const FINAL_INTEGRATE: u32 = 4;
 pub const END_OF_STEP: u32 = 8;
 pub const PRE_FORCE: u32 = 16;
+pub const PRE_EXCHANGE: u32 = 32;
 
 /// Fields every fix has.
 #[derive(Debug, Clone)]
@@ -49,6 +50,10 @@ pub trait Fix {
         Ok(())
     }
     fn pre_force(&mut self, _lmp: &mut Lammps) -> Result<()> {
+        Ok(())
+    }
+    /// On reneighboring steps of a run, before the periodic wrap (LAMMPS `pre_exchange`).
+    fn pre_exchange(&mut self, _lmp: &mut Lammps) -> Result<()> {
         Ok(())
     }
     fn post_force(&mut self, _lmp: &mut Lammps) -> Result<()> {

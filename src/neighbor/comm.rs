@@ -24,6 +24,8 @@ struct Swap {
     n: usize,
     /// `pbc * prd` in each dimension (LAMMPS adds all three; two are zero).
     shift: [f64; 3],
+    /// The swap's image offsets (`pbc[0..3]`: +1 for the even swap of a pair, -1 for the odd).
+    image: [i32; 3],
 }
 
 /// Ghost atoms, indexed `0..nghost`; as a neighbor index ghost `g` is `nlocal + g`.
@@ -49,6 +51,9 @@ pub struct Ghosts {
     /// The shifts changed since positions were last made (`set_prd`): the next `forward`
     /// recomputes every ghost, not only the mobile ones.
     all_stale: bool,
+    /// Ghost velocities made by [`Ghosts::forward_vel`] (fix deform `remap v`); empty when
+    /// ghosts take their owner's velocity.
+    pub v: Vec<[f64; 3]>,
 }
 
 /// What `borders` needs to know about the box.
@@ -86,6 +91,7 @@ impl Ghosts {
         self.x.clear();
         self.swaps.clear();
         self.all_stale = false;
+        self.v.clear();
         const BIG: f64 = 1.0e20;
         for dim in 0..3 {
             if !bx.periodic[dim] || (bx.dimension == 2 && dim == 2) {
@@ -123,10 +129,13 @@ impl Ghosts {
                 let mut shift = [0.0; 3];
                 let pbc = if even { 1.0 } else { -1.0 };
                 shift[dim] = pbc * bx.prd[dim];
+                let mut image = [0; 3];
+                image[dim] = if even { 1 } else { -1 };
                 let sw = Swap {
                     first,
                     n: self.src.len() - first,
                     shift,
+                    image,
                 };
                 self.swaps.push(sw);
                 // positions of this swap's ghosts are needed by later swaps' scans
@@ -214,6 +223,74 @@ impl Ghosts {
             rescale(&mut m.1);
         }
         self.all_stale = true;
+    }
+
+    /// The box changed shape (fix deform with tilts): every swap's shift becomes
+    /// `image_shift` of its image offsets, as LAMMPS's forward communication computes
+    /// `pbc[0]*xprd + pbc[5]*xy + pbc[4]*xz` etc. from the current box.
+    pub fn set_shifts(&mut self, image_shift: &dyn Fn([i32; 3]) -> [f64; 3]) {
+        for sw in &mut self.swaps {
+            sw.shift = image_shift(sw.image);
+        }
+        let mut k = 0;
+        for sw in &self.swaps {
+            for g in sw.first..sw.first + sw.n {
+                if k < self.mobile.len() && self.mobile[k].0 as usize == g {
+                    self.mobile[k].1 = sw.shift;
+                    k += 1;
+                }
+            }
+        }
+        self.all_stale = true;
+    }
+
+    /// Ghost velocities with fix deform `remap v` (LAMMPS `pack_border_vel`/`pack_comm_vel`
+    /// with `deform_vremap`): swap by swap, each ghost gets its source's velocity plus the
+    /// swap's box-rate shift `dv = (p0 h0 + p5 h5 + p4 h4, p1 h1 + p3 h3, p2 h2)`, where
+    /// `p` is LAMMPS's 6-entry `pbc` of the swap (tilt entries only for triclinic boxes). As
+    /// in LAMMPS, the group test reads the mask of the atom whose index is the ghost's
+    /// position in the swap's send list, not of the atom sent (the same atom when the group
+    /// is all).
+    pub fn forward_vel(
+        &mut self,
+        v: &[[f64; 3]],
+        mask: &[u32],
+        groupbit: u32,
+        h_rate: &[f64; 6],
+        triclinic: bool,
+    ) {
+        let nlocal = self.nlocal;
+        self.v.clear();
+        self.v.resize(self.src.len(), [0.0; 3]);
+        let mask_of = |k: usize, owner: &[u32]| -> u32 {
+            if k < nlocal {
+                mask[k]
+            } else {
+                mask[owner[k - nlocal] as usize]
+            }
+        };
+        for sw in &self.swaps {
+            let [a, b, c] = sw.image;
+            let p = if triclinic {
+                [a, b, c, c, c, b]
+            } else {
+                [a, b, c, 0, 0, 0]
+            };
+            let p: [f64; 6] = p.map(|q| q as f64);
+            let dvx = p[0] * h_rate[0] + p[5] * h_rate[5] + p[4] * h_rate[4];
+            let dvy = p[1] * h_rate[1] + p[3] * h_rate[3];
+            let dvz = p[2] * h_rate[2];
+            for k in 0..sw.n {
+                let g = sw.first + k;
+                let s = self.src[g] as usize;
+                let vs = if s < nlocal { v[s] } else { self.v[s - nlocal] };
+                self.v[g] = if mask_of(k, &self.owner) & groupbit != 0 {
+                    [vs[0] + dvx, vs[1] + dvy, vs[2] + dvz]
+                } else {
+                    vs
+                };
+            }
+        }
     }
 
     /// Record which ghosts are images of the atoms in `mobile` (ascending owned indices).

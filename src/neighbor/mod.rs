@@ -137,6 +137,14 @@ pub struct Neighbor {
     /// Box bounds at the last build (`boxlo_hold`/`boxhi_hold`) and now.
     pub box_hold: [[f64; 3]; 2],
     pub box_now: [[f64; 3]; 2],
+    /// Triclinic boxes: the 8 box corners at the last build (`corners_hold`) and now; the
+    /// trigger then uses the two largest corner displacements (LAMMPS `check_distance`).
+    pub corners_hold: Option<[[f64; 3]; 8]>,
+    pub corners_now: [[f64; 3]; 8],
+    /// Steps on which a fix forces reneighboring (LAMMPS `next_reneighbor` of fixes with
+    /// `force_reneighbor`, e.g. fix deform after a box flip), checked before the every/delay
+    /// logic without counting the step in `ago` (see [`Self::forced_at`]).
+    pub forced: Vec<i64>,
     grids: Vec<BinGrid>,
     binned: Binned,
     built: Built,
@@ -176,6 +184,9 @@ impl Default for Neighbor {
             boxcheck: false,
             box_hold: [[0.0; 3]; 2],
             box_now: [[0.0; 3]; 2],
+            corners_hold: None,
+            corners_now: [[0.0; 3]; 8],
+            forced: vec![],
             grids: Vec::new(),
             binned: Binned::default(),
             built: Built::default(),
@@ -215,6 +226,12 @@ pub struct BuildInput<'a> {
 
 impl Neighbor {
     /// LAMMPS `Neighbor::decide`: is a rebuild due on this step?
+    /// A fix forces reneighboring on step `ts` (LAMMPS `Neighbor::decide`'s `must_check`,
+    /// which returns before `ago` is incremented).
+    pub fn forced_at(&self, ts: i64) -> bool {
+        self.forced.contains(&ts)
+    }
+
     pub fn decide(&mut self, x: &[[f64; 3]]) -> bool {
         self.ago += 1;
         if self.ago >= self.delay && self.ago % self.every == 0 {
@@ -262,6 +279,25 @@ impl Neighbor {
         if !self.boxcheck {
             return 0.25 * self.skin * self.skin;
         }
+        if let Some(hold) = &self.corners_hold {
+            let (mut delta1, mut delta2) = (0.0, 0.0);
+            for (a, b) in self.corners_now.iter().zip(hold.iter()) {
+                let dx = a[0] - b[0];
+                let dy = a[1] - b[1];
+                let dz = a[2] - b[2];
+                let delta = (dx * dx + dy * dy + dz * dz).sqrt();
+                if delta > delta1 {
+                    delta1 = delta;
+                } else if delta > delta2 {
+                    delta2 = delta;
+                }
+            }
+            let mut delta = 0.5 * (self.skin - (delta1 + delta2));
+            if delta < 0.0 {
+                delta = 0.0;
+            }
+            return delta * delta;
+        }
         let moved = |k: usize| {
             let (a, b) = (self.box_now[k], self.box_hold[k]);
             let dx = a[0] - b[0];
@@ -283,6 +319,19 @@ impl Neighbor {
     pub fn box_changed(&mut self, boxlo: [f64; 3], boxhi: [f64; 3], prd: [f64; 3]) {
         self.box_now = [boxlo, boxhi];
         self.ghosts.set_prd(prd);
+    }
+
+    /// [`Self::box_changed`] for any box: a triclinic box's ghost shifts follow its current
+    /// lengths and tilts (LAMMPS `pack_comm`: `pbc * prd` plus the tilt terms) and its
+    /// corners feed the rebuild trigger.
+    pub fn box_changed_domain(&mut self, d: &crate::domain::Domain) {
+        if !d.triclinic {
+            self.box_changed(d.boxlo, d.boxhi, d.prd);
+            return;
+        }
+        self.box_now = [d.boxlo, d.boxhi];
+        self.corners_now = d.box_corners();
+        self.ghosts.set_shifts(&|pbc| d.image_shift(pbc));
     }
 
     pub fn excluded(&self, ti: usize, tj: usize, mi: u32, mj: u32) -> bool {
@@ -582,6 +631,10 @@ impl Neighbor {
         self.xhold = xall[..nlocal].to_vec();
         self.box_hold = [inp.boxlo, inp.boxhi];
         self.box_now = self.box_hold;
+        self.corners_hold = inp.tri_domain.map(|d| d.box_corners());
+        if let Some(c) = self.corners_hold {
+            self.corners_now = c;
+        }
         let mb = self.mobile_bits;
         self.mobile = (0..inp.x.len() as u32)
             .filter(|&i| inp.mask[i as usize] & mb != 0)

@@ -17,7 +17,7 @@
 //! can be added).
 use crate::error::Result;
 use crate::lammps::Lammps;
-use crate::modify::{Fix, FixBase, END_OF_STEP};
+use crate::modify::{Fix, FixBase, END_OF_STEP, PRE_EXCHANGE};
 use crate::{args, bail};
 
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -33,6 +33,39 @@ enum Style {
     Wiggle { amplitude: f64, period: f64 },
     Variable,
 }
+
+/// A tilt factor's style (LAMMPS `set[3..6]`: yz, xz, xy).
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum TiltStyle {
+    None,
+    Final(f64),
+    Delta(f64),
+    Vel(f64),
+    Erate(f64),
+    Trate(f64),
+    Wiggle { amplitude: f64, period: f64 },
+    Variable,
+}
+
+/// One tilt factor's setting and its values at fix definition, run start and stop, the
+/// current target and the value after a flip; `min`/`max` bound a wiggle over the run.
+#[derive(Debug, Clone)]
+struct Tilt {
+    style: TiltStyle,
+    vars: Option<(String, String)>,
+    initial: f64,
+    start: f64,
+    stop: f64,
+    target: f64,
+    flip: f64,
+    min: f64,
+    max: f64,
+}
+
+/// Tilt slots in LAMMPS's order: 0 = yz, 1 = xz, 2 = xy (LAMMPS indices 3, 4, 5).
+const YZ: usize = 0;
+const XZ: usize = 1;
+const XY: usize = 2;
 
 /// How a `volume` dimension follows the others (LAMMPS ONE_FROM_ONE, ONE_FROM_TWO,
 /// TWO_FROM_ONE).
@@ -74,8 +107,16 @@ pub struct Deform {
     base: FixBase,
     nevery: i64,
     dims: Vec<Dim>,
+    tilts: Vec<Tilt>,
+    triclinic: bool,
     pub remap: Remap,
     pub flip: bool,
+    /// A flip is pending for the next reneighboring (LAMMPS `flip`) and its B/C shifts
+    /// (`flipxy`, `flipxz`, `flipyz`).
+    flip_pending: bool,
+    flipxy: i32,
+    flipxz: i32,
+    flipyz: i32,
 }
 
 fn dim_of(w: &str) -> Option<usize> {
@@ -114,6 +155,20 @@ impl Deform {
                 hi_stop: d.boxhi[i],
                 lo_target: d.boxlo[i],
                 hi_target: d.boxhi[i],
+            })
+            .collect();
+        let tilt0 = [d.yz, d.xz, d.xy];
+        let mut tilts: Vec<Tilt> = (0..3)
+            .map(|t| Tilt {
+                style: TiltStyle::None,
+                vars: None,
+                initial: tilt0[t],
+                start: tilt0[t],
+                stop: tilt0[t],
+                target: tilt0[t],
+                flip: tilt0[t],
+                min: 0.0,
+                max: 0.0,
             })
             .collect();
         let mut iarg = 1;
@@ -189,10 +244,55 @@ impl Deform {
                 if !lmp.domain.triclinic {
                     bail!("Fix {} tilt factors require triclinic box", base.style);
                 }
-                bail!(
-                    "Fix {} tilt factors (xy, xz, yz) are not yet implemented in lmp-rs",
-                    base.style
-                );
+                let t = match w {
+                    "xy" => XY,
+                    "xz" => XZ,
+                    _ => YZ,
+                };
+                need(iarg, 2, "")?;
+                let st = a[iarg + 1].as_str();
+                let (style, n) = match st {
+                    "final" | "delta" | "vel" | "erate" | "trate" => {
+                        need(iarg, 3, st)?;
+                        let v = args::numeric(&a[iarg + 2])?;
+                        let s = match st {
+                            "final" => TiltStyle::Final(v),
+                            "delta" => TiltStyle::Delta(v),
+                            "vel" => TiltStyle::Vel(v),
+                            "erate" => TiltStyle::Erate(v),
+                            _ => TiltStyle::Trate(v),
+                        };
+                        (s, 3)
+                    }
+                    "wiggle" => {
+                        need(iarg, 4, st)?;
+                        let amplitude = args::numeric(&a[iarg + 2])?;
+                        let period = args::numeric(&a[iarg + 3])?;
+                        if period <= 0.0 {
+                            bail!("Illegal fix {} wiggle period, must be positive", base.style);
+                        }
+                        (TiltStyle::Wiggle { amplitude, period }, 4)
+                    }
+                    "variable" => {
+                        need(iarg, 4, st)?;
+                        let mut names = vec![];
+                        for k in 2..4 {
+                            match a[iarg + k].strip_prefix("v_") {
+                                Some(n) => names.push(n.to_string()),
+                                None => bail!(
+                                    "Illegal fix {} variable name {}",
+                                    base.style,
+                                    a[iarg + k]
+                                ),
+                            }
+                        }
+                        tilts[t].vars = Some((names[0].clone(), names[1].clone()));
+                        (TiltStyle::Variable, 4)
+                    }
+                    _ => bail!("Illegal fix {} command argument: {}", base.style, st),
+                };
+                tilts[t].style = style;
+                iarg += n;
             } else {
                 break;
             }
@@ -242,11 +342,31 @@ impl Deform {
             }
         }
 
+        // no tilt deformation when its 2nd dimension is shrink-wrapped (reset_box sets it)
+        for (t, second) in [(YZ, 2), (XZ, 2), (XY, 1)] {
+            let b = lmp.domain.boundary[second];
+            let shrink = |f: Face| matches!(f, Face::S | Face::M);
+            if tilts[t].style != TiltStyle::None && (shrink(b[0]) || shrink(b[1])) {
+                bail!(
+                    "Cannot use fix {} tilt on a shrink-wrapped 2nd dim",
+                    base.style
+                );
+            }
+        }
+
         // lattice scaling of the styles with distance units
         let any_dist = dims.iter().any(|d| {
             matches!(
                 d.style,
                 Style::Final { .. } | Style::Delta { .. } | Style::Vel(_) | Style::Wiggle { .. }
+            )
+        }) || tilts.iter().any(|t| {
+            matches!(
+                t.style,
+                TiltStyle::Final(_)
+                    | TiltStyle::Delta(_)
+                    | TiltStyle::Vel(_)
+                    | TiltStyle::Wiggle { .. }
             )
         });
         let scale = if any_dist && scaleflag {
@@ -267,6 +387,21 @@ impl Deform {
                 },
                 Style::Vel(v) => Style::Vel(v * m),
                 Style::Wiggle { amplitude, period } => Style::Wiggle {
+                    amplitude: amplitude * m,
+                    period,
+                },
+                s => s,
+            };
+        }
+
+        // tilts scale with their first dimension: x for xy and xz, y for yz
+        for (t, first) in [(YZ, 1), (XZ, 0), (XY, 0)] {
+            let m = scale[first];
+            tilts[t].style = match tilts[t].style {
+                TiltStyle::Final(v) => TiltStyle::Final(v * m),
+                TiltStyle::Delta(v) => TiltStyle::Delta(v * m),
+                TiltStyle::Vel(v) => TiltStyle::Vel(v * m),
+                TiltStyle::Wiggle { amplitude, period } => TiltStyle::Wiggle {
                     amplitude: amplitude * m,
                     period,
                 },
@@ -315,16 +450,19 @@ impl Deform {
             });
         }
 
-        if remap == Remap::V {
-            bail!("Fix deform remap v is not yet implemented in lmp-rs");
-        }
-
+        let triclinic = lmp.domain.triclinic;
         Ok(Deform {
             base,
             nevery,
             dims,
+            tilts,
+            triclinic,
             remap,
             flip,
+            flip_pending: false,
+            flipxy: 0,
+            flipxz: 0,
+            flipyz: 0,
         })
     }
 
@@ -333,14 +471,16 @@ impl Deform {
         [0, 1, 2].map(|i| self.dims[i].style != Style::None)
     }
 
-    /// New targets from the strain styles (LAMMPS `apply_strain`).
-    fn apply_strain(&mut self, lmp: &Lammps) -> Result<()> {
+    /// New targets from the strain styles (LAMMPS `apply_strain`); the styles whose rate
+    /// changes during the run (trate, wiggle, variable) also set `h_rate` here.
+    fn apply_strain(&mut self, lmp: &mut Lammps) -> Result<()> {
         let u = &lmp.update;
         let mut delta = (u.ntimestep - u.beginstep) as f64;
         if delta != 0.0 {
             delta /= (u.endstep - u.beginstep) as f64;
         }
         let elapsed = (u.ntimestep - u.beginstep) as f64 * u.dt;
+        const TWOPI: f64 = std::f64::consts::TAU;
         for i in 0..3 {
             let dm = &mut self.dims[i];
             match dm.style {
@@ -352,18 +492,28 @@ impl Deform {
                     let shift = 0.5 * ((dm.hi_start - dm.lo_start) * (rate * elapsed).exp());
                     dm.lo_target = 0.5 * (dm.lo_start + dm.hi_start) - shift;
                     dm.hi_target = 0.5 * (dm.lo_start + dm.hi_start) + shift;
+                    let d = &mut lmp.domain;
+                    d.h_rate[i] = rate * d.h[i];
+                    d.h_ratelo[i] = -0.5 * d.h_rate[i];
                 }
                 Style::Wiggle { amplitude, period } => {
-                    let shift = 0.5 * amplitude * (std::f64::consts::TAU * elapsed / period).sin();
+                    let shift = 0.5 * amplitude * (TWOPI * elapsed / period).sin();
                     dm.lo_target = dm.lo_start - shift;
                     dm.hi_target = dm.hi_start + shift;
+                    let d = &mut lmp.domain;
+                    d.h_rate[i] = TWOPI / period * amplitude * (TWOPI * elapsed / period).cos();
+                    d.h_ratelo[i] = -0.5 * d.h_rate[i];
                 }
                 Style::Variable => {
-                    let (name, _) = dm.vars.clone().unwrap_or_default();
+                    let (name, rname) = dm.vars.clone().unwrap_or_default();
                     let del = crate::env::equal_variable(lmp, &name)?;
                     let dm = &mut self.dims[i];
                     dm.lo_target = dm.lo_start - 0.5 * del;
                     dm.hi_target = dm.hi_start + 0.5 * del;
+                    let r = crate::env::equal_variable(lmp, &rname)?;
+                    let d = &mut lmp.domain;
+                    d.h_rate[i] = r;
+                    d.h_ratelo[i] = -0.5 * d.h_rate[i];
                 }
                 Style::Final { .. }
                 | Style::Delta { .. }
@@ -376,11 +526,46 @@ impl Deform {
                 Style::Volume => {}
             }
         }
+        if !self.triclinic {
+            return Ok(());
+        }
+        for t in 0..3 {
+            let hi = 3 + t;
+            let tl = &mut self.tilts[t];
+            match tl.style {
+                TiltStyle::None => {
+                    tl.target = [lmp.domain.yz, lmp.domain.xz, lmp.domain.xy][t];
+                }
+                TiltStyle::Trate(rate) => {
+                    tl.target = tl.start * (rate * elapsed).exp();
+                    let d = &mut lmp.domain;
+                    d.h_rate[hi] = rate * d.h[hi];
+                }
+                TiltStyle::Wiggle { amplitude, period } => {
+                    tl.target = tl.start + amplitude * (TWOPI * elapsed / period).sin();
+                    lmp.domain.h_rate[hi] =
+                        TWOPI / period * amplitude * (TWOPI * elapsed / period).cos();
+                }
+                TiltStyle::Variable => {
+                    let (name, rname) = tl.vars.clone().unwrap_or_default();
+                    let del = crate::env::equal_variable(lmp, &name)?;
+                    let tl = &mut self.tilts[t];
+                    tl.target = tl.start + del;
+                    lmp.domain.h_rate[hi] = crate::env::equal_variable(lmp, &rname)?;
+                }
+                TiltStyle::Final(_)
+                | TiltStyle::Delta(_)
+                | TiltStyle::Vel(_)
+                | TiltStyle::Erate(_) => {
+                    tl.target = tl.start + delta * (tl.stop - tl.start);
+                }
+            }
+        }
         Ok(())
     }
 
     /// Targets of the `volume` dimensions from the others (LAMMPS `apply_volume`).
-    fn apply_volume(&mut self) {
+    fn apply_volume(&mut self, lmp: &mut Lammps) {
         for i in 0..3 {
             let Some(link) = self.dims[i].link else {
                 continue;
@@ -399,25 +584,110 @@ impl Deform {
                     0.5 * (v0 * len_s(i) / len_t(dynamic) / len_s(fixed)).sqrt()
                 }
             };
+            let d = &mut lmp.domain;
+            d.h_rate[i] = (2.0 * shift / (d.boxhi[i] - d.boxlo[i]) - 1.0) / lmp.update.dt;
+            d.h_ratelo[i] = -0.5 * d.h_rate[i];
             let dm = &mut self.dims[i];
             dm.lo_target = 0.5 * (dm.lo_start + dm.hi_start) - shift;
             dm.hi_target = 0.5 * (dm.lo_start + dm.hi_start) + shift;
         }
     }
 
-    /// Set the new box and carry the group's atoms along (LAMMPS `update_domain`, orthogonal).
+    /// Set the new box and carry the group's atoms along (LAMMPS `update_domain`).
     fn update_domain(&mut self, lmp: &mut Lammps) {
+        if self.triclinic {
+            // tilt targets may be far from the current tilt: add or subtract box lengths
+            // until the target is the image closest to the current tilt
+            let h = lmp.domain.h;
+            for t in 0..3 {
+                let idenom = if t == YZ { 1 } else { 0 };
+                let denom = self.dims[idenom].hi_target - self.dims[idenom].lo_target;
+                let current = h[3 + t] / h[idenom];
+                let tl = &mut self.tilts[t];
+                while tl.target / denom - current > 0.0 {
+                    tl.target -= denom;
+                }
+                while tl.target / denom - current < 0.0 {
+                    tl.target += denom;
+                }
+                if (tl.target / denom - 1.0 - current).abs() < (tl.target / denom - current).abs()
+                {
+                    tl.target -= denom;
+                }
+            }
+        }
+
+        // a tilt past half its box length flips the box on the next reneighboring (only
+        // across periodic dimensions: B by one A for xy, C by one A for xz, C by one B for yz)
+        if self.triclinic && self.flip {
+            let xprd = self.dims[0].hi_target - self.dims[0].lo_target;
+            let yprd = self.dims[1].hi_target - self.dims[1].lo_target;
+            let xprdinv = 1.0 / xprd;
+            let yprdinv = 1.0 / yprd;
+            let tg = |t: usize| self.tilts[t].target;
+            let out = |r: f64| !(-0.5..=0.5).contains(&r);
+            if out(tg(YZ) * yprdinv) || out(tg(XZ) * xprdinv) || out(tg(XY) * xprdinv) {
+                for t in 0..3 {
+                    self.tilts[t].flip = self.tilts[t].target;
+                }
+                let (mut fxy, mut fxz, mut fyz) = (0, 0, 0);
+                let per = lmp.domain.periodic;
+                if per[1] {
+                    if self.tilts[YZ].flip * yprdinv < -0.5 {
+                        self.tilts[YZ].flip += yprd;
+                        self.tilts[XZ].flip += self.tilts[XY].flip;
+                        fyz = 1;
+                    } else if self.tilts[YZ].flip * yprdinv > 0.5 {
+                        self.tilts[YZ].flip -= yprd;
+                        self.tilts[XZ].flip -= self.tilts[XY].flip;
+                        fyz = -1;
+                    }
+                }
+                if per[0] {
+                    if self.tilts[XZ].flip * xprdinv < -0.5 {
+                        self.tilts[XZ].flip += xprd;
+                        fxz = 1;
+                    }
+                    if self.tilts[XZ].flip * xprdinv > 0.5 {
+                        self.tilts[XZ].flip -= xprd;
+                        fxz = -1;
+                    }
+                    if self.tilts[XY].flip * xprdinv < -0.5 {
+                        self.tilts[XY].flip += xprd;
+                        fxy = 1;
+                    }
+                    if self.tilts[XY].flip * xprdinv > 0.5 {
+                        self.tilts[XY].flip -= xprd;
+                        fxy = -1;
+                    }
+                }
+                self.flipxy = fxy;
+                self.flipxz = fxz;
+                self.flipyz = fyz;
+                self.flip_pending = fxy != 0 || fxz != 0 || fyz != 0;
+                if self.flip_pending {
+                    lmp.neighbor.forced = vec![lmp.update.ntimestep + 1];
+                }
+            }
+        }
+
+        // remap x: the group's atoms keep their lamda coordinates in the new box
         let bit = self.base.groupbit;
         let remap_x = self.remap == Remap::X;
-        // reduced coordinates in the old box: h_inv * (x - boxlo), h_inv = 1/prd
+        let tri = self.triclinic;
         let old_lo = lmp.domain.boxlo;
         let h_inv = [0, 1, 2].map(|d| 1.0 / lmp.domain.prd[d]);
         if remap_x {
+            let dom = &lmp.domain;
             let atom = &mut lmp.atom;
             for (x, &m) in atom.x.iter_mut().zip(atom.mask.iter()) {
                 if m & bit != 0 {
-                    for d in 0..3 {
-                        x[d] = h_inv[d] * (x[d] - old_lo[d]);
+                    if tri {
+                        *x = dom.x2lamda(x);
+                    } else {
+                        for d in 0..3 {
+                            x[d] = h_inv[d] * (x[d] - old_lo[d]);
+                        }
                     }
                 }
             }
@@ -429,21 +699,36 @@ impl Deform {
                 lmp.domain.boxhi[d] = self.dims[d].hi_target;
             }
         }
+        if tri {
+            if self.tilts[YZ].style != TiltStyle::None {
+                lmp.domain.yz = self.tilts[YZ].target;
+            }
+            if self.tilts[XZ].style != TiltStyle::None {
+                lmp.domain.xz = self.tilts[XZ].target;
+            }
+            if self.tilts[XY].style != TiltStyle::None {
+                lmp.domain.xy = self.tilts[XY].target;
+            }
+        }
         lmp.domain.set_global_box();
         if remap_x {
             let lo = lmp.domain.boxlo;
             let h = lmp.domain.prd;
+            let dom = &lmp.domain;
             let atom = &mut lmp.atom;
             for (x, &m) in atom.x.iter_mut().zip(atom.mask.iter()) {
                 if m & bit != 0 {
-                    for d in 0..3 {
-                        x[d] = h[d] * x[d] + lo[d];
+                    if tri {
+                        *x = dom.lamda2x(x);
+                    } else {
+                        for d in 0..3 {
+                            x[d] = h[d] * x[d] + lo[d];
+                        }
                     }
                 }
             }
         }
-        let d = &lmp.domain;
-        lmp.neighbor.box_changed(d.boxlo, d.boxhi, d.prd);
+        lmp.neighbor.box_changed_domain(&lmp.domain);
     }
 }
 
@@ -452,13 +737,48 @@ impl Fix for Deform {
         &self.base
     }
     fn mask(&self) -> u32 {
-        END_OF_STEP
+        // reneighboring is forced (and the flip done in pre_exchange) only when tilts can flip
+        let tilting = self.tilts.iter().any(|t| t.style != TiltStyle::None);
+        if self.flip && tilting {
+            END_OF_STEP | PRE_EXCHANGE
+        } else {
+            END_OF_STEP
+        }
     }
     fn nevery(&self) -> i64 {
         self.nevery
     }
     fn box_change(&self) -> bool {
         true
+    }
+    /// The box flipped on the previous step (LAMMPS `pre_exchange`): set the flipped tilts,
+    /// adjust the image flags (`image_flip`, before the remap changes them) and remap the
+    /// atoms into the new box.
+    fn pre_exchange(&mut self, lmp: &mut Lammps) -> Result<()> {
+        if !self.flip_pending {
+            return Ok(());
+        }
+        for t in 0..3 {
+            self.tilts[t].target = self.tilts[t].flip;
+        }
+        let d = &mut lmp.domain;
+        d.yz = self.tilts[YZ].flip;
+        d.xz = self.tilts[XZ].flip;
+        d.xy = self.tilts[XY].flip;
+        d.set_global_box();
+        let atom = &mut lmp.atom;
+        crate::domain::Domain::image_flip(&mut atom.image, self.flipxy, self.flipxz, self.flipyz);
+        for (x, im) in atom.x.iter_mut().zip(atom.image.iter_mut()) {
+            d.remap(x, im);
+        }
+        // x2lamda, (serial) irregular migration, lamda2x
+        for x in atom.x.iter_mut() {
+            *x = d.lamda2x(&d.x2lamda(x));
+        }
+        self.flip_pending = false;
+        lmp.neighbor.forced.clear();
+        lmp.neighbor.box_changed_domain(&lmp.domain);
+        Ok(())
     }
     fn init(&mut self, lmp: &mut Lammps) -> Result<()> {
         let count = lmp
@@ -476,8 +796,13 @@ impl Fix for Deform {
         }
         let u = &lmp.update;
         let delt = (u.endstep - u.beginstep) as f64 * u.dt;
-        for dm in &self.dims {
-            if let Some((h, r)) = &dm.vars {
+        let names = self
+            .dims
+            .iter()
+            .map(|d| &d.vars)
+            .chain(self.tilts.iter().map(|t| &t.vars));
+        for vars in names {
+            if let Some((h, r)) = vars {
                 for name in [h, r] {
                     match super::var_kind(lmp, name) {
                         None => bail!("Variable name {} for fix deform does not exist", name),
@@ -541,11 +866,133 @@ impl Fix for Deform {
                 Style::None | Style::Volume | Style::Variable => {}
             }
         }
+        let tilt_now = [d.yz, d.xz, d.xy];
+        // the second dimension's start length for erate (z for yz and xz, y for xy)
+        let len_start = |k: usize| self.dims[k].hi_start - self.dims[k].lo_start;
+        let h_bb = [len_start(2), len_start(2), len_start(1)];
+        for t in 0..3 {
+            let tl = &mut self.tilts[t];
+            tl.start = if single { tilt_now[t] } else { tl.initial };
+            let start = tl.start;
+            match tl.style {
+                TiltStyle::Final(f) => tl.stop = f,
+                TiltStyle::Delta(dt) => tl.stop = start + dt,
+                TiltStyle::Vel(v) => tl.stop = start + delt * v,
+                TiltStyle::Erate(r) => tl.stop = start + delt * r * h_bb[t],
+                TiltStyle::Trate(r) => tl.stop = start * (r * delt).exp(),
+                TiltStyle::Wiggle { amplitude, period } => {
+                    let shift = amplitude * (std::f64::consts::TAU * delt / period).sin();
+                    tl.stop = start + shift;
+                    // extremes the tilt reaches during the run
+                    let (mn, mx) = if amplitude >= 0.0 {
+                        if delt < 0.25 * period {
+                            (start, start + shift)
+                        } else if delt < 0.5 * period {
+                            (start, start + amplitude)
+                        } else if delt < 0.75 * period {
+                            (start - shift, start + amplitude)
+                        } else {
+                            (start - amplitude, start + amplitude)
+                        }
+                    } else if delt < 0.25 * period {
+                        (start - shift, start)
+                    } else if delt < 0.5 * period {
+                        (start - amplitude, start)
+                    } else if delt < 0.75 * period {
+                        (start - amplitude, start + shift)
+                    } else {
+                        (start - amplitude, start + amplitude)
+                    };
+                    tl.min = mn;
+                    tl.max = mx;
+                }
+                TiltStyle::None | TiltStyle::Variable => {}
+            }
+        }
+        for t in 0..3 {
+            if matches!(self.tilts[t].style, TiltStyle::Trate(_)) && self.tilts[t].start == 0.0 {
+                bail!("Cannot use fix deform trate on a box with zero tilt");
+            }
+        }
+
+        // a yz change that would flip the box cannot go with a changing xy (the flips would
+        // change xz continuously)
+        let (yz, xy) = (&self.tilts[YZ], &self.tilts[XY]);
+        if yz.style != TiltStyle::None && xy.style != TiltStyle::None {
+            if self.flip && yz.style == TiltStyle::Variable {
+                bail!("Fix deform cannot use yz variable with xy");
+            }
+            let (lo, hi) = if matches!(yz.style, TiltStyle::Wiggle { .. }) {
+                (yz.min, yz.max)
+            } else {
+                (yz.stop, yz.stop)
+            };
+            if self.flip {
+                let y = &self.dims[1];
+                let mut bad = false;
+                let ls = y.hi_start - y.lo_start;
+                if lo / ls < -0.5 || hi / ls > 0.5 {
+                    bad = true;
+                }
+                if y.style != Style::None {
+                    let le = y.hi_stop - y.lo_stop;
+                    if lo / le < -0.5 || hi / le > 0.5 {
+                        bad = true;
+                    }
+                }
+                if bad {
+                    bail!("Fix deform is changing yz too much with xy");
+                }
+            }
+        }
+
+        // box rates for remap v: constant for the linear styles, set every step by the others
+        let dom = &mut lmp.domain;
+        for i in 0..3 {
+            let dm = &self.dims[i];
+            dom.h_rate[i] = 0.0;
+            dom.h_ratelo[i] = 0.0;
+            if matches!(
+                dm.style,
+                Style::Final { .. }
+                    | Style::Delta { .. }
+                    | Style::Scale(_)
+                    | Style::Vel(_)
+                    | Style::Erate(_)
+            ) {
+                let (dlo_dt, dhi_dt) = if delt != 0.0 {
+                    (
+                        (dm.lo_stop - dm.lo_start) / delt,
+                        (dm.hi_stop - dm.hi_start) / delt,
+                    )
+                } else {
+                    (0.0, 0.0)
+                };
+                dom.h_rate[i] = dhi_dt - dlo_dt;
+                dom.h_ratelo[i] = dlo_dt;
+            }
+        }
+        for t in 0..3 {
+            let tl = &self.tilts[t];
+            dom.h_rate[3 + t] = 0.0;
+            if matches!(
+                tl.style,
+                TiltStyle::Final(_) | TiltStyle::Delta(_) | TiltStyle::Vel(_) | TiltStyle::Erate(_)
+            ) && delt != 0.0
+            {
+                dom.h_rate[3 + t] = (tl.stop - tl.start) / delt;
+            }
+        }
+        // Domain::init: remap v shifts velocities across periodic faces
+        if self.remap == Remap::V {
+            dom.deform_vremap = true;
+            dom.deform_groupbit = self.base.groupbit;
+        }
         Ok(())
     }
     fn end_of_step(&mut self, lmp: &mut Lammps) -> Result<()> {
         self.apply_strain(lmp)?;
-        self.apply_volume();
+        self.apply_volume(lmp);
         self.update_domain(lmp);
         Ok(())
     }
