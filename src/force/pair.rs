@@ -411,7 +411,13 @@ pub fn compute(lmp: &mut Lammps, history_update: bool) -> Result<()> {
     // fix deform remap v: ghost images carry the box's shear velocity
     let d = &lmp.domain;
     if d.deform_vremap && gh.nlocal == nlocal {
-        gh.forward_vel(&atom.v, &atom.mask, d.deform_groupbit, &d.h_rate, d.triclinic);
+        gh.forward_vel(
+            &atom.v,
+            &atom.mask,
+            d.deform_groupbit,
+            &d.h_rate,
+            d.triclinic,
+        );
     } else {
         gh.v.clear();
     }

@@ -54,6 +54,10 @@ pub struct Ghosts {
     /// Ghost velocities made by [`Ghosts::forward_vel`] (fix deform `remap v`); empty when
     /// ghosts take their owner's velocity.
     pub v: Vec<[f64; 3]>,
+    /// Triclinic ghosts were just made from lamda coordinates (`lamda_to_box`): the next
+    /// `forward` keeps them, as LAMMPS computes forces right after `borders` without a
+    /// forward communication (`x + shift` in box coordinates differs in the last bits).
+    fresh: bool,
 }
 
 /// What `borders` needs to know about the box.
@@ -91,6 +95,7 @@ impl Ghosts {
         self.x.clear();
         self.swaps.clear();
         self.all_stale = false;
+        self.fresh = false;
         self.v.clear();
         const BIG: f64 = 1.0e20;
         for dim in 0..3 {
@@ -156,6 +161,7 @@ impl Ghosts {
         for p in self.x.iter_mut() {
             *p = lamda2x(p);
         }
+        self.fresh = true;
         for sw in self.swaps.iter_mut() {
             let pbc = [sw.shift[0] as i32, sw.shift[1] as i32, sw.shift[2] as i32];
             sw.shift = image_shift(pbc);
@@ -180,6 +186,11 @@ impl Ghosts {
             self.nlocal,
             "invariant: ghosts built for these atoms"
         );
+        if self.fresh {
+            self.fresh = false;
+            self.all_stale = false;
+            return;
+        }
         if self.all_stale {
             self.all_stale = false;
             self.forward_all(x);

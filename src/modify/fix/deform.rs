@@ -11,10 +11,14 @@
 //! the values when the fix was defined when `run start/stop` spans several runs); between
 //! start and stop the bounds move linearly with `delta = (step - beginstep) / (endstep -
 //! beginstep)`; `trate`, `wiggle` and `variable` set the bounds directly from the elapsed
-//! time; `volume` dimensions follow from the others. Orthogonal boxes only: the tilt
-//! parameters `xy`, `xz`, `yz` are refused on an orthogonal box with LAMMPS's error and are
-//! not yet implemented on a triclinic one (the settings array keeps their slots 3..6 so they
-//! can be added).
+//! time; `volume` dimensions follow from the others. Triclinic boxes: the tilts `xy`, `xz`,
+//! `yz` (final delta vel erate trate wiggle variable) move the same way; each step the tilt
+//! target is moved by whole box lengths to the image nearest the current tilt, and with
+//! `flip yes` a tilt past half its box length flips the box at the next reneighboring
+//! (`pre_exchange`: image flags by `Domain::image_flip`, atoms remapped); `remap x` carries
+//! atoms in lamda coordinates. The box rates `h_rate`/`h_ratelo` are kept in the domain for
+//! `remap v`: ghost images then carry the rate of their periodic shift and atoms crossing a
+//! periodic face get it added or removed (`Domain::pbc_vremap`, `Ghosts::forward_vel`).
 use crate::error::Result;
 use crate::lammps::Lammps;
 use crate::modify::{Fix, FixBase, END_OF_STEP, PRE_EXCHANGE};
@@ -610,8 +614,7 @@ impl Deform {
                 while tl.target / denom - current < 0.0 {
                     tl.target += denom;
                 }
-                if (tl.target / denom - 1.0 - current).abs() < (tl.target / denom - current).abs()
-                {
+                if (tl.target / denom - 1.0 - current).abs() < (tl.target / denom - current).abs() {
                     tl.target -= denom;
                 }
             }
@@ -1046,5 +1049,119 @@ mod tests {
         assert!(e.contains("Unknown fix deform keyword: bogus"));
         let e = error_of(&mut lmp, "fix d all deform 1 x wiggle 0.1 0");
         assert!(e.contains("wiggle period, must be positive"));
+    }
+
+    fn lmp_with_prism(boundary: &str) -> Lammps {
+        let mut lmp = Lammps::new();
+        for l in [
+            "units si",
+            "atom_style sphere",
+            boundary,
+            "region box prism 0 1 0 1 0 1 0 0 0 units box",
+            "create_box 1 box",
+        ] {
+            assert!(lmp.one(l).is_ok(), "{l}");
+        }
+        lmp
+    }
+
+    /// Each script line in turn; the error of the first failing one (texts checked against
+    /// LAMMPS 22 Jul 2025).
+    fn first_error(lmp: &mut Lammps, lines: &[&str]) -> String {
+        for l in lines {
+            let e = error_of(lmp, l);
+            if e != "no error" {
+                return e;
+            }
+        }
+        String::from("no error")
+    }
+
+    #[test]
+    fn tilt_errors_as_lammps() {
+        let cases: [(&str, &[&str], &str); 8] = [
+            (
+                "boundary p p p",
+                &["fix d all deform 1 xy final 0.1 yz final 0.6", "run 0"],
+                "Fix deform is changing yz too much with xy",
+            ),
+            (
+                "boundary p p p",
+                &[
+                    "fix d all deform 1 yz wiggle 0.7 1e-8 xy final 0.1",
+                    "run 10",
+                ],
+                "Fix deform is changing yz too much with xy",
+            ),
+            (
+                "boundary p p p",
+                &[
+                    "variable a equal 0",
+                    "variable b equal 0",
+                    "fix d all deform 1 yz variable v_a v_b xy final 0.1",
+                    "run 0",
+                ],
+                "Fix deform cannot use yz variable with xy",
+            ),
+            (
+                "boundary p p p",
+                &["fix d all deform 1 xy trate 0.1", "run 0"],
+                "Cannot use fix deform trate on a box with zero tilt",
+            ),
+            (
+                "boundary p s p",
+                &["fix d all deform 1 xy final 0.1"],
+                "Cannot use fix deform tilt on a shrink-wrapped 2nd dim",
+            ),
+            (
+                "boundary p p p",
+                &["fix d all deform 1 xy bogus 1"],
+                "Illegal fix deform command argument: bogus",
+            ),
+            (
+                "boundary p p p",
+                &["fix d all deform 1 xz final"],
+                "Illegal fix deform final command: missing argument(s)",
+            ),
+            (
+                "boundary p p p",
+                &["fix d all deform 1 xy erate 0.1 remap q"],
+                "Illegal fix deform remap command: q",
+            ),
+        ];
+        for (b, lines, want) in cases {
+            let mut lmp = lmp_with_prism(b);
+            let e = first_error(&mut lmp, lines);
+            assert!(e.contains(want), "{lines:?}: {e}");
+        }
+        // without the flip check, yz may change freely along with xy (LAMMPS accepts it)
+        let mut lmp = lmp_with_prism("boundary p p p");
+        let e = first_error(
+            &mut lmp,
+            &[
+                "fix d all deform 1 yz final 0.6 xy final 0.1 flip no",
+                "run 0",
+            ],
+        );
+        assert_eq!(e, "no error");
+    }
+
+    #[test]
+    fn remap_v_sets_domain_rates() {
+        let mut lmp = lmp_with_prism("boundary p p p");
+        for l in [
+            "fix d all deform 1 xy erate 0.5 x vel 0.2 remap v",
+            "timestep 0.01",
+            "run 10",
+        ] {
+            assert!(lmp.one(l).is_ok(), "{l}");
+        }
+        let d = &lmp.domain;
+        assert!(d.deform_vremap);
+        // xy erate: rate times the start y length; x vel: the length rate, lo moving at -v/2
+        // (LAMMPS: (stop - start) / delt over the run, 0 for a run of 0 steps)
+        assert_eq!(d.h_rate[5], 0.5);
+        assert!((d.h_rate[0] - 0.2).abs() < 1e-12, "{}", d.h_rate[0]);
+        assert!((d.h_ratelo[0] + 0.1).abs() < 1e-12, "{}", d.h_ratelo[0]);
     }
 }
