@@ -167,6 +167,7 @@ pub fn init(lmp: &mut Lammps) -> Result<()> {
     // cycle further than the Verlet setup alone (found from golden data.tri and the
     // tri_periodic_gravity reference positions, which agree bitwise with this cycle; the
     // LAMMPS call that makes it was not located)
+    lmp.output.neigh_bbox = Some(crate::output::runinfo::bbox(lmp));
     if lmp.domain.triclinic {
         let a = &mut lmp.atom;
         lmp.domain.pbc_reset_box(&mut a.x, &mut a.image);

@@ -25,6 +25,9 @@ pub struct Output {
     pub cited: Vec<&'static str>,
     /// The neighbor setup last described by a `Neighbor list info` block.
     pub neigh_signature: Option<runinfo::NeighSignature>,
+    /// The (bounding) box as `init` found it, before its triclinic wrap cycle: the box
+    /// LAMMPS's `Neighbor::init` bins in the `Neighbor list info` block.
+    pub neigh_bbox: Option<[[f64; 3]; 2]>,
     /// A full `init` preceded this setup: print the memory line (LAMMPS `Output::setup(1)`).
     pub memflag: bool,
     /// The `Minimization stats:` block of the summary of a `minimize` (set by `crate::min`).

@@ -90,36 +90,58 @@ pub fn cutghost(lmp: &Lammps) -> f64 {
     lmp.neighbor.cutneighmax.max(lmp.comm.cutghostuser)
 }
 
-/// The bin grid of our search (`neighbor/mod.rs`): bins of edge = master cutoff over the box
-/// plus the ghost shell of periodic dimensions.
-fn bins(lmp: &Lammps) -> (f64, [i64; 3]) {
-    let cut = lmp.neighbor.cutneighmax;
-    let mut nb = [1i64; 3];
-    if cut == 0.0 && lmp.neighbor.binsize_user == 0.0 {
-        // no cutoff (pair granular after read_restart): LAMMPS bins by the box's x length
-        // and prints ceil(box length / binsize) per dimension
-        let bs = lmp.domain.prd[0];
-        for (d, b) in nb.iter_mut().enumerate() {
-            *b = ((lmp.domain.prd[d] / bs).ceil() as i64).max(1);
-        }
-        if lmp.domain.dimension == 2 {
-            nb[2] = 1;
-        }
-        return (bs, nb);
+/// LAMMPS `Neighbor::print_pairwise_info`: the bin size it aims for (the `neigh_modify
+/// binsize` if given, else half the master cutoff for style bin or half the smallest type-pair
+/// cutoff for style multi; the box's x extent when that is zero) and, per dimension, the
+/// extent of the (bounding) box over that size rounded up. In 2d the z count is whatever the
+/// box's z extent gives; `bins` are doubles printed with `%g`.
+fn bins(lmp: &Lammps) -> (f64, [f64; 3]) {
+    let [lo, hi] = lmp.output.neigh_bbox.unwrap_or_else(|| bbox(lmp));
+    let bbox = [hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]];
+    let n = &lmp.neighbor;
+    let mut binsize = if n.binsize_user != 0.0 {
+        n.binsize_user
+    } else if n.style == NeighStyle::Multi {
+        0.5 * cutneighmin(lmp)
+    } else {
+        0.5 * n.cutneighmax
+    };
+    if binsize == 0.0 {
+        binsize = bbox[0];
     }
-    if cut > 0.0 {
-        for (d, b) in nb.iter_mut().enumerate() {
-            let mut len = lmp.domain.prd[d];
-            if lmp.domain.periodic[d] {
-                len += 2.0 * cut;
-            }
-            *b = ((len / cut) as i64).max(1);
+    let nb = [
+        (bbox[0] / binsize).ceil(),
+        (bbox[1] / binsize).ceil(),
+        (bbox[2] / binsize).ceil(),
+    ];
+    (binsize, nb)
+}
+
+/// The box LAMMPS bins over: the box, or the bounding box of a triclinic one.
+pub fn bbox(lmp: &Lammps) -> [[f64; 3]; 2] {
+    let d = &lmp.domain;
+    if d.triclinic {
+        [d.boxlo_bound, d.boxhi_bound]
+    } else {
+        [d.boxlo, d.boxhi]
+    }
+}
+
+/// LAMMPS `cutneighmin`: the smallest (pair cutoff + skin) over all type pairs.
+fn cutneighmin(lmp: &Lammps) -> f64 {
+    let t = &lmp.neighbor.cutneighsq;
+    let nt1 = (t.len() as f64).sqrt() as usize;
+    let mut m = f64::INFINITY;
+    for i in 1..nt1 {
+        for j in 1..nt1 {
+            m = m.min(t[i * nt1 + j].sqrt());
         }
     }
-    if lmp.domain.dimension == 2 {
-        nb[2] = 1;
+    if m.is_finite() {
+        m
+    } else {
+        lmp.neighbor.cutneighmax
     }
-    (cut, nb)
 }
 
 /// Print the `Neighbor list info ...` block if the neighbor setup changed since the last one.
@@ -164,10 +186,10 @@ pub fn neighbor_info(lmp: &mut Lammps, command: Option<&str>) {
         let (bs, nb) = bins(lmp);
         s.push_str(&format!(
             "  binsize = {}, bins = {} {} {}\n",
-            fmt::fmt_g(bs, 6),
-            nb[0],
-            nb[1],
-            nb[2]
+            fmt::fmt_g(bs, 8),
+            fmt::fmt_g(nb[0], 6),
+            fmt::fmt_g(nb[1], 6),
+            fmt::fmt_g(nb[2], 6)
         ));
     }
     let nperp = sig.requests.iter().filter(|r| r.perpetual).count();

@@ -90,8 +90,7 @@ fn replace_after(l: &str, prefix: &str, what: &str) -> Option<String> {
 
 /// Mask one log/screen text. Masked, and only these: the banner suffix, OpenMP lines (golden
 /// side only), source locations of reports, `Loop time` value, `% CPU use` value, timing-table
-/// numbers, memory numbers, the `binsize = ..., bins = ...` numbers (our grid is our own),
-/// `Performance:` numbers, `X CPU = N seconds` values of setup commands, the multi-style
+/// numbers, memory numbers, `Performance:` numbers, `X CPU = N seconds` values of setup commands, the multi-style
 /// `CPU = ... (sec)` value, the thermo CPU, T/CPU, S/CPU and CPULeft columns (as tokens; the
 /// row length is kept), the `Total wall time` value, and the ` (data file F, line N)` that
 /// lmp-rs adds to an ERROR about a malformed data file.
@@ -128,9 +127,6 @@ pub fn mask(text: &str, golden: bool) -> Vec<String> {
         }
         if let Some(m) = replace_after(&l, "Per MPI rank memory allocation (min/avg/max) = ", "MEM")
         {
-            l = m;
-        }
-        if let Some(m) = replace_after(&l, "  binsize = ", "BINS") {
             l = m;
         }
         if let Some(m) = replace_after(&l, "Performance: ", "RATES") {
