@@ -167,17 +167,7 @@ const KNOWN: &[(&str, &str, &str, &str)] = &[(
 /// Known divergences owned elsewhere after which a golden run cannot be compared further:
 /// (case, golden line, the exact line lmp-rs prints there today, why). Everything before that
 /// line must agree; the pin is noticed as soon as either line changes.
-const KNOWN_STOP: &[(&str, &str, &str, &str)] = &[(
-    "runopts",
-    "Neighbor list info ...",
-    "Per MPI rank memory allocation (min/avg/max) = MEM",
-    "LAMMPS prints the neighbor list info block again at the first run after delete_atoms overlap; lmp-rs does not (src/neighbor, src/output; owned elsewhere)",
-), (
-    "runopts",
-    "Neighbor list info ...",
-    "Setting up Verlet run ...",
-    "LAMMPS prints the neighbor list info block again at the first run after delete_atoms overlap; lmp-rs does not (src/neighbor, src/output; owned elsewhere)",
-)];
+const KNOWN_STOP: &[(&str, &str, &str, &str)] = &[];
 
 /// The first differing line pair of `a` (ours) and `b` (golden) is a pinned KNOWN_STOP.
 fn known_stop(case: &str, a: &[String], b: &[String]) -> Option<&'static str> {
@@ -306,9 +296,38 @@ fn golden_logs_and_screens() {
         "parse/substitution",
         "parse/control",
         "create/lattice",
+        "runopts/runopts",
+        "./triclinic",
     ] {
         assert!(full.iter().any(|f| f == must), "{} no longer agrees", must);
     }
+}
+
+/// The files `runopts/in.runopts` writes (fix print, fix ave/time, fix ave/chunk) equal
+/// LAMMPS's byte for byte: they follow delete_atoms overlap, the velocity commands, the wall
+/// and gravity through every run option.
+#[test]
+fn runopts_files_are_lammps_byte_for_byte() {
+    let src = golden("runopts");
+    let dir = scratch("runopts-files");
+    copy_files(&src, &dir);
+    for f in ["fixprint.txt", "avetime.txt", "avechunk.txt"] {
+        let _ = std::fs::remove_file(dir.join(f));
+    }
+    let r = run_lmp(&dir, &["-in", "in.runopts", "-log", "log.ours"]);
+    assert_eq!(r.code, 0, "{}{}", r.stdout, r.stderr);
+    for f in ["fixprint.txt", "avetime.txt", "avechunk.txt"] {
+        let ours = std::fs::read_to_string(dir.join(f)).unwrap_or_default();
+        let want = std::fs::read_to_string(src.join(f)).unwrap();
+        assert!(
+            ours == want,
+            "{}:\n--- ours\n{}\n--- LAMMPS\n{}",
+            f,
+            ours,
+            want
+        );
+    }
+    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]

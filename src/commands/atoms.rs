@@ -889,30 +889,37 @@ pub fn delete_atoms(lmp: &mut Lammps, w: &[String]) -> Result<()> {
             lmp.console.print("System init for delete_atoms ...\n");
             crate::force::pair::init(lmp)?;
             crate::output::runinfo::neighbor_info(lmp, Some("delete_atoms"));
-            // LAMMPS deletes atom i (group1) if a j (group2) within cut has not itself been
-            // deleted; for i,j both in both groups the lower-tag... keep the lmp-rs rule simple:
-            // delete i if an undeleted j within cut exists and (j not in group1 or tag j < tag i).
+            // LAMMPS DeleteAtoms::delete_overlap over its full list, atoms i in index order:
+            // i (group1) goes if some j (group2) lies within cut and either j is an owned
+            // atom not yet deleted, or j is a periodic image (ghost) and not (i in group2,
+            // j in group1 and tag i > tag j)
             let a = &lmp.atom;
+            let cutsq = cut * cut;
             let mut del = vec![false; n];
             for ii in 0..n {
                 if a.mask[ii] & b1 == 0 {
                     continue;
                 }
                 for jj in 0..n {
-                    if jj == ii || del[jj] || a.mask[jj] & b2 == 0 {
+                    if a.mask[jj] & b2 == 0 {
                         continue;
                     }
-                    let mut dx = [
+                    let d = [
                         a.x[ii][0] - a.x[jj][0],
                         a.x[ii][1] - a.x[jj][1],
                         a.x[ii][2] - a.x[jj][2],
                     ];
-                    lmp.domain.minimum_image(&mut dx);
-                    let rsq = dx[0] * dx[0] + dx[1] * dx[1] + dx[2] * dx[2];
-                    if rsq >= cut * cut {
+                    if jj != ii && d[0] * d[0] + d[1] * d[1] + d[2] * d[2] < cutsq && !del[jj] {
+                        del[ii] = true;
+                        break;
+                    }
+                    // the nearest periodic image of j, when that is not j itself
+                    let mut dm = d;
+                    lmp.domain.minimum_image(&mut dm);
+                    if dm == d || dm[0] * dm[0] + dm[1] * dm[1] + dm[2] * dm[2] >= cutsq {
                         continue;
                     }
-                    if a.mask[jj] & b1 != 0 && a.mask[ii] & b2 != 0 && a.tag[ii] < a.tag[jj] {
+                    if a.mask[ii] & b2 != 0 && a.mask[jj] & b1 != 0 && a.tag[ii] > a.tag[jj] {
                         continue;
                     }
                     del[ii] = true;

@@ -287,6 +287,8 @@ impl Lammps {
             "run" => {
                 let mut cb = |lmp: &mut Lammps, cmds: &[String]| -> Result<()> {
                     for c in cmds {
+                        // LAMMPS `Input::one` echoes each command as the file loop does
+                        lmp.console.echo(c);
                         match lmp.one(c) {
                             Ok(()) => {}
                             Err(Stop::Error(e)) => return Err(e),

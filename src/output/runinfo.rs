@@ -151,13 +151,9 @@ pub fn neighbor_info(lmp: &mut Lammps, command: Option<&str>) {
     if lmp.output.neigh_signature.as_ref() == Some(&sig) {
         return;
     }
-    // a command's occasional list is dropped afterwards: the next run compares without it
-    let remembered = if command.is_some() {
-        signature(lmp, None)
-    } else {
-        sig.clone()
-    };
-    lmp.output.neigh_signature = Some(remembered);
+    // LAMMPS archives the requests of this setup, a command's own list included: the next
+    // run, without that list, differs and prints the block again
+    lmp.output.neigh_signature = Some(sig.clone());
     if sig.requests.is_empty() {
         return;
     }
