@@ -5,8 +5,11 @@ use crate::{args, bail};
 #[derive(Debug, Clone)]
 pub struct Lattice {
     pub style: String,
-    /// Spacings xlattice, ylattice, zlattice.
+    /// Spacings xlattice, ylattice, zlattice (what `units lattice` scales by; the
+    /// `spacing` keyword sets them apart from the unit cell).
     pub spacing: [f64; 3],
+    /// The lattice constant: the unit cell's edge, which places the sites.
+    pub scale: f64,
     /// Basis atoms in fractional coordinates.
     pub basis: Vec<[f64; 3]>,
     pub origin: [f64; 3],
@@ -17,6 +20,7 @@ impl Default for Lattice {
         Lattice {
             style: "none".into(),
             spacing: [1.0; 3],
+            scale: 1.0,
             basis: vec![],
             origin: [0.0; 3],
         }
@@ -39,6 +43,7 @@ impl Lattice {
             return Ok(Lattice {
                 style: "none".into(),
                 spacing: [scale; 3],
+                scale,
                 basis: vec![],
                 origin: [0.0; 3],
             });
@@ -62,6 +67,7 @@ impl Lattice {
         let mut lat = Lattice {
             style: style.into(),
             spacing: [scale; 3],
+            scale,
             basis,
             origin: [0.0; 3],
         };

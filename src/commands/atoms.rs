@@ -151,6 +151,14 @@ pub fn create_atoms(lmp: &mut Lammps, w: &[String]) -> Result<()> {
                 bail!("No overlap of box and region for create_atoms");
             }
             let zmid = lo[2] + 0.5 * (hi[2] - lo[2]);
+            // LAMMPS scales the overlap distance by the x lattice spacing in lattice units
+            let overlap = overlap.map(|o| {
+                if units_lattice {
+                    o * lmp.lattice.spacing[0]
+                } else {
+                    o
+                }
+            });
             let odistsq = overlap.map(|o| o * o);
             let mut ninsert = 0;
             for _ in 0..n {
@@ -241,11 +249,38 @@ pub fn create_atoms(lmp: &mut Lammps, w: &[String]) -> Result<()> {
                     hi[k] = hi[k].min(rh[k]);
                 }
             }
+            // LAMMPS keeps a site whose (lamda, if triclinic) coordinates lie in the box
+            // shifted down by EPSILON along periodic dimensions (of the length, orthogonal),
+            // so that exactly one of two periodic images on the boundary is made
+            const EPSILON: f64 = 1.0e-6;
+            let tri = lmp.domain.triclinic;
+            let mut sublo = if tri { [0.0; 3] } else { lmp.domain.boxlo };
+            let mut subhi = if tri { [1.0; 3] } else { lmp.domain.boxhi };
+            for k in 0..3 {
+                if lmp.domain.periodic[k] {
+                    let eps = if tri {
+                        EPSILON
+                    } else {
+                        lmp.domain.prd[k] * EPSILON
+                    };
+                    sublo[k] -= eps;
+                    subhi[k] -= 2.0 * eps;
+                }
+            }
+            // sites: (cell index + basis) times the lattice constant, shifted by the origin
+            // in spacings (LAMMPS `Lattice::lattice2box` for the default orientation); the
+            // index range covers the box in cells
+            let sc = lat.scale;
+            let shift = [
+                lat.spacing[0] * lat.origin[0],
+                lat.spacing[1] * lat.origin[1],
+                lat.spacing[2] * lat.origin[2],
+            ];
             let mut ilo = [0i64; 3];
             let mut ihi = [0i64; 3];
             for k in 0..3 {
-                ilo[k] = (lo[k] / lat.spacing[k]).floor() as i64 - 1;
-                ihi[k] = (hi[k] / lat.spacing[k]).ceil() as i64 + 1;
+                ilo[k] = ((lo[k] - shift[k]) / sc).floor() as i64 - 1;
+                ihi[k] = ((hi[k] - shift[k]) / sc).ceil() as i64 + 1;
             }
             if lmp.domain.dimension == 2 {
                 ilo[2] = 0;
@@ -256,18 +291,16 @@ pub fn create_atoms(lmp: &mut Lammps, w: &[String]) -> Result<()> {
                     for kx in ilo[0]..=ihi[0] {
                         for b in &lat.basis {
                             let x = [
-                                (kx as f64 + b[0]) * lat.spacing[0]
-                                    + lat.origin[0] * lat.spacing[0],
-                                (ky as f64 + b[1]) * lat.spacing[1]
-                                    + lat.origin[1] * lat.spacing[1],
+                                (kx as f64 + b[0]) * sc + shift[0],
+                                (ky as f64 + b[1]) * sc + shift[1],
                                 if lmp.domain.dimension == 2 {
                                     0.0
                                 } else {
-                                    (kz as f64 + b[2]) * lat.spacing[2]
-                                        + lat.origin[2] * lat.spacing[2]
+                                    (kz as f64 + b[2]) * sc + shift[2]
                                 },
                             ];
-                            if !lmp.domain.inside(&x) {
+                            let c = if tri { lmp.domain.x2lamda(&x) } else { x };
+                            if (0..3).any(|k| c[k] < sublo[k] || c[k] >= subhi[k]) {
                                 continue;
                             }
                             if let Some(r) = &region {
