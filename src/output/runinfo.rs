@@ -172,11 +172,11 @@ pub fn neighbor_info(lmp: &mut Lammps, command: Option<&str>) {
     ));
     s.push_str(&format!(
         "  master list distance cutoff = {}\n",
-        fmt::fmt_g(n.cutneighmax, 6)
+        fmt::fmt_g(n.cutneighmax, 8)
     ));
     s.push_str(&format!(
         "  ghost atom cutoff = {}\n",
-        fmt::fmt_g(cutghost(lmp), 6)
+        fmt::fmt_g(cutghost(lmp), 8)
     ));
     if n.style != NeighStyle::Nsq {
         let (bs, nb) = bins(lmp);
