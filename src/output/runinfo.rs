@@ -3,9 +3,8 @@
 //! memory allocation` line, and the end-of-run summary of LAMMPS `Finish::end` (spec
 //! formats.md §5.3 and §5.7).
 //!
-//! Numbers that describe LAMMPS internals we do not have are our own: the bin grid is the one
-//! our search would use (edge = master cutoff), and the memory figure is an estimate of the
-//! arrays lmp-rs itself holds.
+//! The `binsize = ..., bins = ...` line is LAMMPS's (the bin size it aims for and the box over
+//! it, rounded up). The memory figure is our own: an estimate of the arrays lmp-rs holds.
 use crate::fmt::{self, CArg};
 use crate::lammps::Lammps;
 use crate::neighbor::NeighStyle;
