@@ -151,6 +151,14 @@ pub fn create_atoms(lmp: &mut Lammps, w: &[String]) -> Result<()> {
                 bail!("No overlap of box and region for create_atoms");
             }
             let zmid = lo[2] + 0.5 * (hi[2] - lo[2]);
+            // LAMMPS scales the overlap distance by the x lattice spacing in lattice units
+            let overlap = overlap.map(|o| {
+                if units_lattice {
+                    o * lmp.lattice.spacing[0]
+                } else {
+                    o
+                }
+            });
             let odistsq = overlap.map(|o| o * o);
             let mut ninsert = 0;
             for _ in 0..n {
@@ -241,11 +249,38 @@ pub fn create_atoms(lmp: &mut Lammps, w: &[String]) -> Result<()> {
                     hi[k] = hi[k].min(rh[k]);
                 }
             }
+            // LAMMPS keeps a site whose (lamda, if triclinic) coordinates lie in the box
+            // shifted down by EPSILON along periodic dimensions (of the length, orthogonal),
+            // so that exactly one of two periodic images on the boundary is made
+            const EPSILON: f64 = 1.0e-6;
+            let tri = lmp.domain.triclinic;
+            let mut sublo = if tri { [0.0; 3] } else { lmp.domain.boxlo };
+            let mut subhi = if tri { [1.0; 3] } else { lmp.domain.boxhi };
+            for k in 0..3 {
+                if lmp.domain.periodic[k] {
+                    let eps = if tri {
+                        EPSILON
+                    } else {
+                        lmp.domain.prd[k] * EPSILON
+                    };
+                    sublo[k] -= eps;
+                    subhi[k] -= 2.0 * eps;
+                }
+            }
+            // sites: (cell index + basis) times the lattice constant, shifted by the origin
+            // in spacings (LAMMPS `Lattice::lattice2box` for the default orientation); the
+            // index range covers the box in cells
+            let sc = lat.scale;
+            let shift = [
+                lat.spacing[0] * lat.origin[0],
+                lat.spacing[1] * lat.origin[1],
+                lat.spacing[2] * lat.origin[2],
+            ];
             let mut ilo = [0i64; 3];
             let mut ihi = [0i64; 3];
             for k in 0..3 {
-                ilo[k] = (lo[k] / lat.spacing[k]).floor() as i64 - 1;
-                ihi[k] = (hi[k] / lat.spacing[k]).ceil() as i64 + 1;
+                ilo[k] = ((lo[k] - shift[k]) / sc).floor() as i64 - 1;
+                ihi[k] = ((hi[k] - shift[k]) / sc).ceil() as i64 + 1;
             }
             if lmp.domain.dimension == 2 {
                 ilo[2] = 0;
@@ -256,18 +291,16 @@ pub fn create_atoms(lmp: &mut Lammps, w: &[String]) -> Result<()> {
                     for kx in ilo[0]..=ihi[0] {
                         for b in &lat.basis {
                             let x = [
-                                (kx as f64 + b[0]) * lat.spacing[0]
-                                    + lat.origin[0] * lat.spacing[0],
-                                (ky as f64 + b[1]) * lat.spacing[1]
-                                    + lat.origin[1] * lat.spacing[1],
+                                (kx as f64 + b[0]) * sc + shift[0],
+                                (ky as f64 + b[1]) * sc + shift[1],
                                 if lmp.domain.dimension == 2 {
                                     0.0
                                 } else {
-                                    (kz as f64 + b[2]) * lat.spacing[2]
-                                        + lat.origin[2] * lat.spacing[2]
+                                    (kz as f64 + b[2]) * sc + shift[2]
                                 },
                             ];
-                            if !lmp.domain.inside(&x) {
+                            let c = if tri { lmp.domain.x2lamda(&x) } else { x };
+                            if (0..3).any(|k| c[k] < sublo[k] || c[k] >= subhi[k]) {
                                 continue;
                             }
                             if let Some(r) = &region {
@@ -900,30 +933,37 @@ pub fn delete_atoms(lmp: &mut Lammps, w: &[String]) -> Result<()> {
             lmp.console.print("System init for delete_atoms ...\n");
             crate::force::pair::init(lmp)?;
             crate::output::runinfo::neighbor_info(lmp, Some("delete_atoms"));
-            // LAMMPS deletes atom i (group1) if a j (group2) within cut has not itself been
-            // deleted; for i,j both in both groups the lower-tag... keep the lmp-rs rule simple:
-            // delete i if an undeleted j within cut exists and (j not in group1 or tag j < tag i).
+            // LAMMPS DeleteAtoms::delete_overlap over its full list, atoms i in index order:
+            // i (group1) goes if some j (group2) lies within cut and either j is an owned
+            // atom not yet deleted, or j is a periodic image (ghost) and not (i in group2,
+            // j in group1 and tag i > tag j)
             let a = &lmp.atom;
+            let cutsq = cut * cut;
             let mut del = vec![false; n];
             for ii in 0..n {
                 if a.mask[ii] & b1 == 0 {
                     continue;
                 }
                 for jj in 0..n {
-                    if jj == ii || del[jj] || a.mask[jj] & b2 == 0 {
+                    if a.mask[jj] & b2 == 0 {
                         continue;
                     }
-                    let mut dx = [
+                    let d = [
                         a.x[ii][0] - a.x[jj][0],
                         a.x[ii][1] - a.x[jj][1],
                         a.x[ii][2] - a.x[jj][2],
                     ];
-                    lmp.domain.minimum_image(&mut dx);
-                    let rsq = dx[0] * dx[0] + dx[1] * dx[1] + dx[2] * dx[2];
-                    if rsq >= cut * cut {
+                    if jj != ii && d[0] * d[0] + d[1] * d[1] + d[2] * d[2] < cutsq && !del[jj] {
+                        del[ii] = true;
+                        break;
+                    }
+                    // the nearest periodic image of j, when that is not j itself
+                    let mut dm = d;
+                    lmp.domain.minimum_image(&mut dm);
+                    if dm == d || dm[0] * dm[0] + dm[1] * dm[1] + dm[2] * dm[2] >= cutsq {
                         continue;
                     }
-                    if a.mask[jj] & b1 != 0 && a.mask[ii] & b2 != 0 && a.tag[ii] < a.tag[jj] {
+                    if a.mask[ii] & b2 != 0 && a.mask[jj] & b1 != 0 && a.tag[ii] > a.tag[jj] {
                         continue;
                     }
                     del[ii] = true;
