@@ -418,18 +418,26 @@ pub fn compute(lmp: &mut Lammps, history_update: bool) -> Result<()> {
     if gh.nlocal == nlocal {
         gh.forward(&atom.x);
     }
-    // fix deform remap v: ghost images carry the box's shear velocity
+    // fix deform remap v: ghost images carry the box's shear velocity. compute pair/local
+    // evaluates contacts at output time, after final_integrate, with the ghost velocities
+    // of this step's forward communication (LAMMPS keeps them in the ghost atoms): keep
+    // a copy for it.
     let d = &lmp.domain;
-    if d.deform_vremap && gh.nlocal == nlocal {
-        gh.forward_vel(
-            &atom.v,
-            &atom.mask,
-            d.deform_groupbit,
-            &d.h_rate,
-            d.triclinic,
-        );
+    let keep_v = lmp
+        .modify
+        .computes
+        .iter()
+        .any(|c| c.style() == "pair/local");
+    if (d.deform_vremap || keep_v) && gh.nlocal == nlocal {
+        let rate = if d.deform_vremap { d.h_rate } else { [0.0; 6] };
+        gh.forward_vel(&atom.v, &atom.mask, d.deform_groupbit, &rate, d.triclinic);
     } else {
         gh.v.clear();
+    }
+    gh.omega.clear();
+    if keep_v && gh.nlocal == nlocal {
+        gh.omega
+            .extend(gh.owner.iter().map(|&o| atom.omega[o as usize]));
     }
     let ng = gh.nghost();
     // ghost force buffers: all zero between steps (only written entries are cleared)

@@ -54,6 +54,9 @@ pub struct Ghosts {
     /// Ghost velocities made by [`Ghosts::forward_vel`] (fix deform `remap v`); empty when
     /// ghosts take their owner's velocity.
     pub v: Vec<[f64; 3]>,
+    /// Ghost angular velocities as of the last force computation, kept (with `v`) only
+    /// while a compute pair/local needs them after the owners have moved on.
+    pub omega: Vec<[f64; 3]>,
     /// Triclinic ghosts were just made from lamda coordinates (`lamda_to_box`): the next
     /// `forward` keeps them, as LAMMPS computes forces right after `borders` without a
     /// forward communication (`x + shift` in box coordinates differs in the last bits).

@@ -788,12 +788,23 @@ impl PairLocal {
                 if a.mask[j] & pair.freeze_bit != 0 {
                     meff = mi;
                 }
+                // a ghost's velocity is the one forward communication gave it this step
+                let vj = if jraw >= nlocal && !nb.ghosts.v.is_empty() {
+                    nb.ghosts.v[jraw - nlocal]
+                } else {
+                    a.v[j]
+                };
+                let omegaj = if jraw >= nlocal && !nb.ghosts.omega.is_empty() {
+                    nb.ghosts.omega[jraw - nlocal]
+                } else {
+                    a.omega[j]
+                };
                 let inp = ContactInput {
                     dx,
                     vi: a.v[i],
-                    vj: a.v[j],
+                    vj,
                     omegai: a.omega[i],
-                    omegaj: a.omega[j],
+                    omegaj,
                     ri: a.radius[i],
                     rj: a.radius[j],
                     meff,
