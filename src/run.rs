@@ -163,14 +163,6 @@ pub fn init(lmp: &mut Lammps) -> Result<()> {
     crate::restart::before_pair_init(lmp);
     crate::force::pair::init(lmp)?;
     crate::restart::after_pair_init(lmp);
-    // Triclinic boxes: LAMMPS's init leaves the atoms one x2lamda/pbc/reset_box/lamda2x
-    // cycle further than the Verlet setup alone (found from golden data.tri and the
-    // tri_periodic_gravity reference positions, which agree bitwise with this cycle; the
-    // LAMMPS call that makes it was not located)
-    if lmp.domain.triclinic {
-        let a = &mut lmp.atom;
-        lmp.domain.pbc_reset_box(&mut a.x, &mut a.image);
-    }
     let fixes = lmp.modify.fixes.clone();
     for f in fixes {
         f.borrow_mut().init(lmp)?;

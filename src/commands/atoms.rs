@@ -1252,8 +1252,7 @@ pub fn sort(lmp: &mut Lammps) {
         return;
     }
     let d = &lmp.domain;
-    // LAMMPS `Atom::setup_sort_bins`: a triclinic box sorts over its bounding box, while the
-    // atoms it bins are in lamda coordinates (the sort runs between x2lamda and lamda2x)
+    // LAMMPS `Atom::setup_sort_bins`: a triclinic box sorts over its bounding box
     let (blo, bhi) = if d.triclinic {
         d.bbox(
             &crate::domain::Domain::SUBLO_LAMDA,
@@ -1283,7 +1282,17 @@ pub fn sort(lmp: &mut Lammps) {
         }
         c[2] * nb[1] * nb[0] + c[1] * nb[0] + c[0]
     };
+    // LAMMPS `Atom::sort`, triclinic: the atoms (in lamda coordinates here) are binned in
+    // box coordinates against the bounding box, then converted back to lamda: one
+    // lamda2x/x2lamda round trip on every sort, which shows in the last bits of positions
+    let tri = lmp.domain.triclinic;
+    if tri {
+        lmp.domain.lamda2x_all(&mut a.x);
+    }
     let mut keys: Vec<(usize, usize)> = (0..n).map(|i| (bin(&a.x[i]), i)).collect();
+    if tri {
+        lmp.domain.x2lamda_all(&mut a.x);
+    }
     keys.sort();
     let perm: Vec<usize> = keys.into_iter().map(|(_, i)| i).collect();
     if perm.iter().enumerate().all(|(k, &i)| k == i) {

@@ -49,6 +49,11 @@ pub struct Ghosts {
     /// The shifts changed since positions were last made (`set_prd`): the next `forward`
     /// recomputes every ghost, not only the mobile ones.
     all_stale: bool,
+    /// Triclinic boxes: the ghosts hold the positions `borders` gave them in lamda
+    /// coordinates (`lamda2x(lamda + shift)`), which LAMMPS keeps until the next step's
+    /// forward communication: the first `forward` after a build leaves them alone, and the
+    /// one after that recomputes every ghost from its source plus the box-unit shift.
+    fresh: bool,
 }
 
 /// What `borders` needs to know about the box.
@@ -86,6 +91,7 @@ impl Ghosts {
         self.x.clear();
         self.swaps.clear();
         self.all_stale = false;
+        self.fresh = false;
         const BIG: f64 = 1.0e20;
         for dim in 0..3 {
             if !bx.periodic[dim] || (bx.dimension == 2 && dim == 2) {
@@ -151,6 +157,8 @@ impl Ghosts {
             let pbc = [sw.shift[0] as i32, sw.shift[1] as i32, sw.shift[2] as i32];
             sw.shift = image_shift(pbc);
         }
+        self.fresh = true;
+        self.all_stale = true;
     }
 
     fn forward_swap(&mut self, x: &[[f64; 3]], sw: Swap) {
@@ -171,6 +179,11 @@ impl Ghosts {
             self.nlocal,
             "invariant: ghosts built for these atoms"
         );
+        if self.fresh {
+            // the step of a rebuild: LAMMPS makes no forward communication
+            self.fresh = false;
+            return;
+        }
         if self.all_stale {
             self.all_stale = false;
             self.forward_all(x);
@@ -234,6 +247,9 @@ impl Ghosts {
 
     /// Ghost positions for `x` without storing them (for computes that read a `&Lammps`).
     pub fn positions(&self, x: &[[f64; 3]]) -> Vec<[f64; 3]> {
+        if self.fresh {
+            return self.x.clone();
+        }
         let mut g = self.clone();
         g.forward_all(x);
         g.x
