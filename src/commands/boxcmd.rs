@@ -36,18 +36,22 @@ pub fn box_line(lmp: &Lammps) -> String {
     }
 }
 
-/// The tilt checks of LAMMPS `Domain::set_initial_box` (tilt small: an error beyond half a
-/// box length in a periodic dimension; 2d boxes cannot tilt in z).
-pub fn check_tilt(d: &crate::domain::Domain) -> Result<()> {
+/// The tilt checks of LAMMPS 22 Jul 2025 `Domain::set_initial_box`: 2d boxes cannot tilt in
+/// z (an error); a large skew (|xy|/ly above 0.5 with y periodic, or (|xz|+|yz|)/lz above 0.5
+/// with z periodic) is only a warning, which this prints.
+pub fn check_tilt(lmp: &mut Lammps) -> Result<()> {
+    let d = &lmp.domain;
     if d.dimension == 2 && (d.xz != 0.0 || d.yz != 0.0) {
         bail!("Cannot skew triclinic box in z for 2d simulation");
     }
     if d.triclinic
-        && (((d.xy / (d.boxhi[0] - d.boxlo[0])).abs() > 0.5 && d.periodic[0])
-            || ((d.xz / (d.boxhi[0] - d.boxlo[0])).abs() > 0.5 && d.periodic[0])
-            || ((d.yz / (d.boxhi[1] - d.boxlo[1])).abs() > 0.5 && d.periodic[1]))
+        && (((d.xy / (d.boxhi[1] - d.boxlo[1])).abs() > 0.5 && d.periodic[1])
+            || ((d.xz.abs() + d.yz.abs()) / (d.boxhi[2] - d.boxlo[2]) > 0.5 && d.periodic[2]))
     {
-        bail!("Triclinic box skew is too large");
+        crate::warning!(
+            lmp.console,
+            "Triclinic box skew is large. LAMMPS will run inefficiently."
+        );
     }
     Ok(())
 }
@@ -114,7 +118,6 @@ pub fn create_box(lmp: &mut Lammps, w: &[String]) -> Result<()> {
     lmp.domain.set_global_box();
     lmp.domain.minlo = lmp.domain.boxlo;
     lmp.domain.minhi = lmp.domain.boxhi;
-    check_tilt(&lmp.domain)?;
     lmp.domain.set_initial_box(true);
     lmp.domain.set_global_box();
     lmp.domain.box_exist = true;
@@ -123,6 +126,7 @@ pub fn create_box(lmp: &mut Lammps, w: &[String]) -> Result<()> {
         p.fit_to_ntypes(n as usize)?;
     }
     lmp.console.println(&format!("Created {}", t));
+    check_tilt(lmp)?;
     lmp.console.println("  1 by 1 by 1 MPI processor grid");
     Ok(())
 }
@@ -431,7 +435,7 @@ fn box_changed(lmp: &mut Lammps) -> Result<()> {
     if (0..3).any(|k| d.boxlo[k] >= d.boxhi[k]) {
         return Err(crate::err_one!("Box bounds are invalid or missing"));
     }
-    check_tilt(&lmp.domain)?;
+    check_tilt(lmp)?;
     lmp.domain.set_initial_box(true);
     lmp.domain.set_global_box();
     lmp.console.println(&format!("  {}", box_line(lmp)));

@@ -422,6 +422,8 @@ struct Header {
     boxlo: [f64; 3],
     boxhi: [f64; 3],
     triclinic: bool,
+    /// Tilt factors of an `xy xz yz` line.
+    tilt: [f64; 3],
 }
 
 /// Reads the header (LAMMPS `ReadData::header`) and returns it with the line that ended it.
@@ -432,12 +434,29 @@ fn header(lmp: &mut Lammps, lines: &mut Lines, o: &Opts) -> Result<(Header, Opti
         boxlo: [-0.5; 3],
         boxhi: [0.5; 3],
         triclinic: false,
+        tilt: [0.0; 3],
     };
     if o.add == Add::None {
         lmp.atom.ntypes = o.extra_types;
     }
-    if lines.next()?.is_none() {
+    let Some(title) = lines.next()? else {
         bail!("Unexpected end of data file{}", lines.at_eof());
+    };
+    // LAMMPS: a title naming `units = STYLE` other than the current style is warned about
+    if let Some(p) = title.find("units = ") {
+        let rest = &title[p + "units = ".len()..];
+        let style: String = rest
+            .chars()
+            .take_while(|c| c.is_ascii_alphanumeric() || *c == '_')
+            .collect();
+        if !style.is_empty() && style != lmp.units.style {
+            crate::warning!(
+                lmp.console,
+                "Inconsistent units in data file: current = {}, data file = {}",
+                lmp.units.style,
+                style
+            );
+        }
     }
     let mut topo = [0i64; 8];
     let end = loop {
@@ -520,6 +539,7 @@ fn header(lmp: &mut Lammps, lines: &mut Lines, o: &Opts) -> Result<(Header, Opti
             && w[3..6] == ["xy", "xz", "yz"]
         {
             h.triclinic = true;
+            h.tilt = [num(w[0])?, num(w[1])?, num(w[2])?];
         } else {
             break Some(line);
         }
@@ -599,11 +619,18 @@ pub fn read_data(lmp: &mut Lammps, w: &[String]) -> Result<()> {
         lmp.atom.natoms_total as i64
     };
     let natoms_expected = natoms_before + h.natoms;
-    if h.triclinic {
-        bail!(
-            "triclinic boxes (xy xz yz in data file {}) are not yet implemented in lmp-rs",
-            o.file
-        );
+    // LAMMPS 22 Jul 2025: a subsequent file (add) keeps the box's triclinic-ness and tilt
+    if o.add != Add::None {
+        let d = &lmp.domain;
+        if h.triclinic && !d.triclinic {
+            bail!("Read_data subsequent file cannot switch to restricted triclinic");
+        }
+        if h.triclinic && [d.xy, d.xz, d.yz] != h.tilt {
+            bail!("Read_data subsequent file tilt factors must be same as first file");
+        }
+        if !h.triclinic && d.triclinic {
+            bail!("Read_data subsequent file cannot switch to orthogonal");
+        }
     }
     let small = setup_box(lmp, &h, &o)?;
     fit_pair_to_ntypes(lmp)?;
@@ -774,6 +801,10 @@ fn setup_box(lmp: &mut Lammps, h: &Header, o: &Opts) -> Result<[f64; 3]> {
     if o.add == Add::None {
         d.boxlo = h.boxlo;
         d.boxhi = h.boxhi;
+        if h.triclinic {
+            d.triclinic = true;
+            [d.xy, d.xz, d.yz] = h.tilt;
+        }
     } else {
         let s = o.shift.unwrap_or([0.0; 3]);
         let (olo, ohi) = (d.boxlo, d.boxhi);
@@ -798,6 +829,8 @@ fn setup_box(lmp: &mut Lammps, h: &Header, o: &Opts) -> Result<[f64; 3]> {
     if d.dimension == 2 && (d.boxlo[2] >= 0.0 || d.boxhi[2] <= 0.0) {
         bail!("Read_data zlo/zhi for 2d simulation must straddle 0.0");
     }
+    crate::commands::boxcmd::check_tilt(lmp)?;
+    let d = &mut lmp.domain;
     let small = set_initial_box(d);
     d.set_global_box();
     lmp.console.println("  1 by 1 by 1 MPI processor grid");
@@ -839,11 +872,19 @@ fn atoms(
     let dom = lmp.domain.clone();
     let ntypes = lmp.atom.ntypes as i64;
     // ownership bounds of the single processor, with the periodic slack
-    let mut sublo = dom.boxlo;
-    let mut subhi = dom.boxhi;
+    // (triclinic boxes: in lamda coordinates, the slack EPSILON itself)
+    let tri = dom.triclinic;
+    let (mut sublo, mut subhi) = if tri {
+        (
+            crate::domain::Domain::SUBLO_LAMDA,
+            crate::domain::Domain::SUBHI_LAMDA,
+        )
+    } else {
+        (dom.boxlo, dom.boxhi)
+    };
     for k in 0..3 {
         if dom.periodic[k] {
-            let eps = dom.prd[k] * EPSILON;
+            let eps = if tri { EPSILON } else { dom.prd[k] * EPSILON };
             sublo[k] -= eps;
             subhi[k] += 2.0 * eps;
         }
@@ -903,7 +944,8 @@ fn atoms(
             }
         }
         dom.remap(&mut x, &mut image);
-        if !(0..3).all(|k| x[k] >= sublo[k] && x[k] < subhi[k]) {
+        let coord = if tri { dom.x2lamda(&x) } else { x };
+        if !(0..3).all(|k| coord[k] >= sublo[k] && coord[k] < subhi[k]) {
             continue;
         }
         let tag = args::inumeric(w[0]).map_err(oneerr)?;
