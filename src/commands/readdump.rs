@@ -112,6 +112,11 @@ struct Layout {
     wrapped: bool,
     lo: [f64; 3],
     prd: [f64; 3],
+    /// The snapshot's tilt factors (xy, xz, yz) when it is triclinic.
+    tilt: Option<[f64; 3]>,
+    /// Requested-field indices of y and z (scaled triclinic x and y need them).
+    yz_field: [Option<usize>; 2],
+    dimension: usize,
 }
 
 fn dump_err(e: DumpError) -> crate::error::LmpError {
@@ -453,12 +458,17 @@ impl ReadDump {
             _ => (false, false),
         };
         let b = f.box_lo_hi();
+        let yf = self.fields.iter().position(|&fd| fd == Field::Y);
+        let zf = self.fields.iter().position(|&fd| fd == Field::Z);
         Ok(Layout {
             col,
             scaled,
             wrapped,
             lo: [b[0][0], b[1][0], b[2][0]],
             prd: [b[0][1] - b[0][0], b[1][1] - b[1][0], b[2][1] - b[2][0]],
+            tilt: f.triclinic,
+            yz_field: [yf, zf],
+            dimension: lmp.domain.dimension,
         })
     }
 }
@@ -472,11 +482,23 @@ struct Counts {
     add: usize,
 }
 
-fn coord(lay: &Layout, d: usize, v: f64) -> f64 {
-    if lay.scaled {
-        v * lay.prd[d] + lay.lo[d]
-    } else {
-        v
+/// LAMMPS `ReadDump::xfield/yfield/zfield`: coordinate `d` of snapshot atom `i` from its
+/// value `v`; scaled values of a triclinic snapshot add the tilt times the (scaled) y and
+/// z of the same atom, with the snapshot's own box.
+fn coord(lay: &Layout, d: usize, v: f64, f: &Frame, i: usize) -> f64 {
+    if !lay.scaled {
+        return v;
+    }
+    let Some([xy, xz, yz]) = lay.tilt else {
+        return v * lay.prd[d] + lay.lo[d];
+    };
+    let other = |k: usize| lay.yz_field[k].map_or(0.0, |fd| f.get(i, lay.col[fd]));
+    match d {
+        0 if lay.dimension == 2 => lay.prd[0] * v + xy * other(0) + lay.lo[0],
+        0 => lay.prd[0] * v + xy * other(0) + xz * other(1) + lay.lo[0],
+        1 if lay.dimension == 2 => lay.prd[1] * v + lay.lo[1],
+        1 => lay.prd[1] * v + yz * other(1) + lay.lo[1],
+        _ => v * lay.prd[2] + lay.lo[2],
     }
 }
 
@@ -518,9 +540,9 @@ fn process(lmp: &mut Lammps, rd: &ReadDump, f: &Frame, lay: &Layout) -> Result<C
         for k in 1..nf {
             let v = val(i, k);
             match rd.fields[k] {
-                Field::X => a.x[m][0] = coord(lay, 0, v),
-                Field::Y => a.x[m][1] = coord(lay, 1, v),
-                Field::Z => a.x[m][2] = coord(lay, 2, v),
+                Field::X => a.x[m][0] = coord(lay, 0, v, f, i),
+                Field::Y => a.x[m][1] = coord(lay, 1, v, f, i),
+                Field::Z => a.x[m][2] = coord(lay, 2, v, f, i),
                 Field::Vx => a.v[m][0] = v,
                 Field::Vy => a.v[m][1] = v,
                 Field::Vz => a.v[m][2] = v,
@@ -568,9 +590,9 @@ fn process(lmp: &mut Lammps, rd: &ReadDump, f: &Frame, lay: &Layout) -> Result<C
             let mut one = [0.0; 3];
             for k in 1..nf {
                 match rd.fields[k] {
-                    Field::X => one[0] = coord(lay, 0, val(i, k)),
-                    Field::Y => one[1] = coord(lay, 1, val(i, k)),
-                    Field::Z => one[2] = coord(lay, 2, val(i, k)),
+                    Field::X => one[0] = coord(lay, 0, val(i, k), f, i),
+                    Field::Y => one[1] = coord(lay, 1, val(i, k), f, i),
+                    Field::Z => one[2] = coord(lay, 2, val(i, k), f, i),
                     _ => {}
                 }
             }
@@ -622,6 +644,13 @@ fn process(lmp: &mut Lammps, rd: &ReadDump, f: &Frame, lay: &Layout) -> Result<C
             d.boxlo[k] = b[k][0];
             d.boxhi[k] = b[k][1];
         }
+        if let Some([xy, xz, yz]) = f.triclinic {
+            d.xy = xy;
+            if d.dimension == 3 {
+                d.xz = xz;
+                d.yz = yz;
+            }
+        }
         small = Some(crate::commands::data::set_initial_box(d));
         d.set_global_box();
     }
@@ -629,6 +658,17 @@ fn process(lmp: &mut Lammps, rd: &ReadDump, f: &Frame, lay: &Layout) -> Result<C
     let a = &mut lmp.atom;
     for i in 0..a.nlocal() {
         lmp.domain.remap(&mut a.x[i], &mut a.image[i]);
+    }
+    if lmp.domain.triclinic {
+        // x2lamda, reset_box and the migration in lamda coordinates, lamda2x
+        if let Some(s) = small {
+            lmp.domain.small = s;
+        }
+        let d = &mut lmp.domain;
+        d.x2lamda_all(&mut a.x);
+        d.reset_box_lamda(&mut a.x, &mut a.image);
+        d.lamda2x_all(&mut a.x);
+        return Ok(c);
     }
     match small {
         Some(s) => crate::commands::data::reset_box(lmp, s),
@@ -839,6 +879,8 @@ pub fn rerun(lmp: &mut Lammps, w: &[String]) -> Result<()> {
     u.beginstep = u.firststep;
     u.laststep = stop.unwrap_or(last);
     u.endstep = u.laststep;
+    // rerun's init is a run's (Update::whichflag set): Verlet::init warns as for a run
+    crate::output::runinfo::init_warnings(lmp);
     crate::run::init(lmp)?;
     let t0 = Instant::now();
     let Some(mut frame) = rd.seek(first, false)? else {
