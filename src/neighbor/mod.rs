@@ -313,9 +313,9 @@ impl Neighbor {
             let d = inp
                 .tri_domain
                 .ok_or_else(|| crate::err!("invariant: a triclinic build needs its box"))?;
-            if self.style != NeighStyle::Bin {
+            if self.style == NeighStyle::Multi {
                 crate::bail!(
-                    "neighbor style multi/nsq in a triclinic box is not yet implemented in lmp-rs"
+                    "neighbor style multi in a triclinic box is not yet implemented in lmp-rs"
                 );
             }
             Some(d)
@@ -478,6 +478,7 @@ impl Neighbor {
                 &ex,
                 self.skin,
                 one,
+                tri.map(|_| 0.01 * inp.angstrom),
             )?;
             self.grids = vec![];
         } else {

@@ -217,10 +217,11 @@ pub fn half_size_bin_tri(
     Ok(())
 }
 
-/// LAMMPS `NPairNsq` half/size (newton on or off, orthogonal): each owned i against every
-/// later atom, owned or ghost, in index order. With newton on a ghost pair is kept by the
-/// tag-parity rule (and for an image of i itself, by the "above" rule); with newton off every
-/// ghost pair is kept.
+/// LAMMPS `NPairNsq` half/size (newton on or off): each owned i against every later atom,
+/// owned or ghost, in index order. With newton on a ghost pair is kept by the tag-parity
+/// rule (and for an image of i itself, by the "above" rule: exact comparisons in an
+/// orthogonal box, comparisons beyond `tri_delta` in a triclinic one, `NPairNsq<.., TRI=1>`);
+/// with newton off every ghost pair is kept.
 #[allow(clippy::too_many_arguments)]
 pub fn half_size_nsq(
     out: &mut Built,
@@ -230,6 +231,7 @@ pub fn half_size_nsq(
     ex: &Exclusion,
     skin: f64,
     one: usize,
+    tri_delta: Option<f64>,
 ) -> Result<()> {
     out.clear();
     let nall = a.x.len();
@@ -246,6 +248,19 @@ pub fn half_size_nsq(
                     }
                 } else if itag < jtag {
                     if (itag + jtag) % 2 == 1 {
+                        continue;
+                    }
+                } else if let Some(delta) = tri_delta {
+                    let xj = a.x[j];
+                    if (xj[2] - xi[2]).abs() > delta {
+                        if xj[2] < xi[2] {
+                            continue;
+                        }
+                    } else if (xj[1] - xi[1]).abs() > delta {
+                        if xj[1] < xi[1] {
+                            continue;
+                        }
+                    } else if xj[0] < xi[0] {
                         continue;
                     }
                 } else {
