@@ -267,7 +267,7 @@ pub fn create_atoms(lmp: &mut Lammps, w: &[String]) -> Result<()> {
                                         + lat.origin[2] * lat.spacing[2]
                                 },
                             ];
-                            if !lmp.domain.inside(&x) {
+                            if !in_lattice_subbox(&lmp.domain, &x) {
                                 continue;
                             }
                             if let Some(r) = &region {
@@ -295,6 +295,37 @@ pub fn create_atoms(lmp: &mut Lammps, w: &[String]) -> Result<()> {
     ));
     lmp.console.println("  create_atoms CPU = 0.000 seconds");
     Ok(())
+}
+
+/// The ownership test of LAMMPS `CreateAtoms::add_lattice` on one process: the sub-box,
+/// in lamda coordinates for a triclinic box, with periodic dimensions shifted down by
+/// EPSILON at the lo end and 2 EPSILON at the hi end (relative to the box length for an
+/// orthogonal box, absolute in lamda units for a triclinic one), so that exactly one of two
+/// periodic images on the boundary is created.
+fn in_lattice_subbox(d: &crate::domain::Domain, x: &[f64; 3]) -> bool {
+    const EPSILON: f64 = 1.0e-6;
+    let (c, lo, hi) = if d.triclinic {
+        (
+            d.x2lamda(x),
+            crate::domain::Domain::SUBLO_LAMDA,
+            crate::domain::Domain::SUBHI_LAMDA,
+        )
+    } else {
+        (*x, d.boxlo, d.boxhi)
+    };
+    (0..3).all(|k| {
+        let (mut l, mut h) = (lo[k], hi[k]);
+        if d.periodic[k] {
+            let eps = if d.triclinic {
+                EPSILON
+            } else {
+                d.prd[k] * EPSILON
+            };
+            l -= eps;
+            h -= 2.0 * eps;
+        }
+        c[k] >= l && c[k] < h
+    })
 }
 
 /// Selection of `set` / others: which local atoms.
@@ -860,7 +891,6 @@ pub fn delete_atoms(lmp: &mut Lammps, w: &[String]) -> Result<()> {
     if w.len() < 2 {
         bail!("Illegal delete_atoms command: missing argument(s)");
     }
-    let n = lmp.atom.nlocal();
     let (del, next): (Vec<bool>, usize) = match w[0].as_str() {
         "group" => {
             let bit = lmp
@@ -889,37 +919,10 @@ pub fn delete_atoms(lmp: &mut Lammps, w: &[String]) -> Result<()> {
             lmp.console.print("System init for delete_atoms ...\n");
             crate::force::pair::init(lmp)?;
             crate::output::runinfo::neighbor_info(lmp, Some("delete_atoms"));
-            // LAMMPS deletes atom i (group1) if a j (group2) within cut has not itself been
-            // deleted; for i,j both in both groups the lower-tag... keep the lmp-rs rule simple:
-            // delete i if an undeleted j within cut exists and (j not in group1 or tag j < tag i).
-            let a = &lmp.atom;
-            let mut del = vec![false; n];
-            for ii in 0..n {
-                if a.mask[ii] & b1 == 0 {
-                    continue;
-                }
-                for jj in 0..n {
-                    if jj == ii || del[jj] || a.mask[jj] & b2 == 0 {
-                        continue;
-                    }
-                    let mut dx = [
-                        a.x[ii][0] - a.x[jj][0],
-                        a.x[ii][1] - a.x[jj][1],
-                        a.x[ii][2] - a.x[jj][2],
-                    ];
-                    lmp.domain.minimum_image(&mut dx);
-                    let rsq = dx[0] * dx[0] + dx[1] * dx[1] + dx[2] * dx[2];
-                    if rsq >= cut * cut {
-                        continue;
-                    }
-                    if a.mask[jj] & b1 != 0 && a.mask[ii] & b2 != 0 && a.tag[ii] < a.tag[jj] {
-                        continue;
-                    }
-                    del[ii] = true;
-                    break;
-                }
+            if cut > lmp.neighbor.cutneighmax {
+                bail!("Delete_atoms cutoff > max neighbor cutoff");
             }
-            (del, 4)
+            (overlap_deletions(lmp, cut, b1, b2), 4)
         }
         "random" => (delete_random(lmp, w)?, 7),
         s => bail!("Unknown delete_atoms sub-command: {}", s),
@@ -963,6 +966,98 @@ pub fn delete_atoms(lmp: &mut Lammps, w: &[String]) -> Result<()> {
         lmp.atom.nlocal()
     ));
     Ok(())
+}
+
+/// LAMMPS `DeleteAtoms::delete_overlap` on one process. The setup it runs first wraps the
+/// atoms (x2lamda, pbc, reset_box, lamda2x for a triclinic box) and makes the ghost images
+/// (`Comm::borders`); then each owned i of group 1, in order, is deleted when some j of
+/// group 2 lies closer than `cut`: an owned j only if j is not deleted already, a ghost j
+/// only if the pair is not a candidate pair both ways or the tag of i is not above the
+/// tag of j. The separation is taken from the lower tag to the higher one, as LAMMPS does.
+fn overlap_deletions(lmp: &mut Lammps, cut: f64, b1: u32, b2: u32) -> Vec<bool> {
+    let a = &mut lmp.atom;
+    let d = &mut lmp.domain;
+    let tri = d.triclinic;
+    // positions the borders are made from: lamda coordinates for a triclinic box
+    let coords: Vec<[f64; 3]> = if tri {
+        d.x2lamda_all(&mut a.x);
+        d.pbc_lamda(&mut a.x, &mut a.image);
+        d.reset_box_lamda(&mut a.x, &mut a.image);
+        let l = a.x.clone();
+        d.lamda2x_all(&mut a.x);
+        l
+    } else {
+        d.pbc(&mut a.x, &mut a.image);
+        d.shrink_wrap(&a.x);
+        a.x.clone()
+    };
+    let cutghost = lmp.neighbor.cutneighmax.max(lmp.comm.cutghostuser);
+    let bx = if tri {
+        crate::neighbor::comm::BorderBox {
+            sublo: crate::domain::Domain::SUBLO_LAMDA,
+            subhi: crate::domain::Domain::SUBHI_LAMDA,
+            prd: [1.0; 3],
+            periodic: d.periodic,
+            dimension: d.dimension,
+            scale: d.lamda_lengths(),
+        }
+    } else {
+        crate::neighbor::comm::BorderBox {
+            sublo: d.boxlo,
+            subhi: d.boxhi,
+            prd: d.prd,
+            periodic: d.periodic,
+            dimension: d.dimension,
+            scale: [1.0; 3],
+        }
+    };
+    let mut g = crate::neighbor::comm::Ghosts::default();
+    g.borders(&coords, &bx, cutghost, &|_| cutghost);
+    if tri {
+        let d = &lmp.domain;
+        g.lamda_to_box(&|l| d.lamda2x(l), &|pbc| d.image_shift(pbc));
+    }
+    let a = &lmp.atom;
+    let n = a.nlocal();
+    let cutsq = cut * cut;
+    let mut del = vec![false; n];
+    for i in 0..n {
+        if a.mask[i] & b1 == 0 {
+            continue;
+        }
+        let xi = a.x[i];
+        let ti = a.tag[i];
+        for j in 0..n + g.nghost() {
+            if j == i {
+                continue;
+            }
+            let (xj, own) = if j < n {
+                (a.x[j], j)
+            } else {
+                (g.x[j - n], g.owner[j - n] as usize)
+            };
+            let tj = a.tag[own];
+            let dx = if ti < tj {
+                [xi[0] - xj[0], xi[1] - xj[1], xi[2] - xj[2]]
+            } else {
+                [xj[0] - xi[0], xj[1] - xi[1], xj[2] - xi[2]]
+            };
+            let rsq = dx[0] * dx[0] + dx[1] * dx[1] + dx[2] * dx[2];
+            if rsq >= cutsq || a.mask[own] & b2 == 0 {
+                continue;
+            }
+            if j < n {
+                if del[j] {
+                    continue;
+                }
+            } else if a.mask[i] & b2 != 0 && a.mask[own] & b1 != 0 && ti > tj {
+                continue;
+            }
+            del[i] = true;
+            break;
+        }
+    }
+    del
 }
 
 /// `delete_atoms random fraction F exact|count N error group region|NULL seed`: which atoms
@@ -1230,6 +1325,14 @@ pub fn displace_atoms(lmp: &mut Lammps, w: &[String]) -> Result<()> {
         lmp.domain.remap(&mut x, &mut im);
         a.x[k] = x;
         a.image[k] = im;
+    }
+    // triclinic: x2lamda, reset_box and the migration in lamda coordinates, lamda2x (one
+    // more round trip, visible in the last bits)
+    if lmp.domain.triclinic {
+        let d = &mut lmp.domain;
+        d.x2lamda_all(&mut a.x);
+        d.reset_box_lamda(&mut a.x, &mut a.image);
+        d.lamda2x_all(&mut a.x);
     }
     Ok(())
 }
