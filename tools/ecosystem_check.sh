@@ -14,7 +14,9 @@
 # optional. Takes about 40 s on 2 cores.
 #
 # Not written (lmp-rs has no such output yet): dump.lammps.yaml (dump yaml), dump.extxyz
-# (dump extxyz), the triclinic samples (region prism), data.atomic (atom_style atomic).
+# (dump extxyz), data.atomic (atom_style atomic). The triclinic samples (region prism:
+# dump.triclinic.lammpstrj, dump.triclinic_scaled.lammpstrj, data.triclinic,
+# log.triclinic.lammps) come from make_samples.py's triclinic_run script.
 set -u
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
 LMP_RS=${LMP_RS:-$ROOT/target/release/lmp-rs}
@@ -119,6 +121,36 @@ run             1000
 EOF
 }
 
+# make_samples.py triclinic_run: a shifted triclinic box tilted in xy and xz
+triclinic_input() {
+  cat <<'EOF'
+units           si
+atom_style      sphere
+boundary        p p p
+comm_modify     vel yes
+region          box prism -0.005 0.005 -0.002 0.008 0.001 0.011 0.002 0.001 0.0 units box
+create_box      1 box
+create_atoms    1 single 0.0 0.0 0.003 units box
+create_atoms    1 single 0.004 0.003 0.006 units box
+create_atoms    1 single 0.0055 0.007 0.009 units box
+create_atoms    1 single -0.003 0.001 0.0105 units box
+set             type 1 diameter 0.001
+set             group all density 2500
+velocity        all set 0.2 0.1 -0.05 units box
+pair_style      granular
+pair_coeff      * * hooke 1e3 0.5 tangential linear_nohistory 1.0 0.5 damping mass_velocity
+fix             integ all nve/sphere
+timestep        1e-5
+thermo          100
+dump            dt all custom 100 dump.triclinic.lammpstrj id type x y z ix iy iz vx vy vz radius
+dump            ds all custom 100 dump.triclinic_scaled.lammpstrj id type xs ys zs vx vy vz radius
+dump_modify     dt sort id
+dump_modify     ds sort id
+run             300
+write_data      data.triclinic
+EOF
+}
+
 multi_input() { gran; printf 'thermo_style multi\nthermo_modify norm no\nrun 1000\nrun 500\n'; }
 yaml_input() { gran; printf 'thermo_style custom step atoms ke c_rke\nthermo_modify line yaml\nthermo_modify norm no\nrun 1000\nrun 500\n'; }
 
@@ -172,6 +204,7 @@ done
 run_or_report varn log.varN.lammps
 run_or_report multi log.multi.lammps
 run_or_report yaml log.yaml.lammps
+run_or_report triclinic log.triclinic.lammps
 rm -f "$OUT"/err.* "$OUT"/log.lammps
 echo "ecosystem_check: lmp-rs outputs in $OUT"
 if [ ${#NOTES[@]} -gt 0 ]; then echo "notes:"; printf '  %s\n' "${NOTES[@]}" | sort -u; fi
