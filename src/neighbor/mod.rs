@@ -313,11 +313,6 @@ impl Neighbor {
             let d = inp
                 .tri_domain
                 .ok_or_else(|| crate::err!("invariant: a triclinic build needs its box"))?;
-            if self.style == NeighStyle::Multi {
-                crate::bail!(
-                    "neighbor style multi in a triclinic box is not yet implemented in lmp-rs"
-                );
-            }
             Some(d)
         } else {
             None
@@ -447,15 +442,25 @@ impl Neighbor {
             for g in nlocal..nlocal + ng {
                 coll.push(coll[own(g)]);
             }
+            // NBinMulti::setup_bins for triclinic: bounding boxes, as for style bin
+            let tri_boxes = tri.map(|d| {
+                let cg = d.cutghost_dims(cutghost);
+                let lo = [0.0 - cg[0], 0.0 - cg[1], 0.0 - cg[2]];
+                let hi = [1.0 + cg[0], 1.0 + cg[1], 1.0 + cg[2]];
+                let (bsublo, bsubhi) = d.bbox(&lo, &hi);
+                [d.boxlo_bound, d.boxhi_bound, bsublo, bsubhi]
+            });
             self.grids = c.grids(
                 inp.boxlo,
                 inp.boxhi,
                 cutghost,
                 self.binsize_user,
                 inp.dimension,
+                tri_boxes,
             )?;
             self.binned.bin_atoms(&self.grids, &xall, &|i| coll[i])?;
-            let st = c.stencils(&self.grids, inp.newton, inp.dimension);
+            let st = c.stencils(&self.grids, inp.newton, inp.dimension, tri.is_some());
+            let tag_of = |j: usize| inp.tag[own(j)];
             multi::half_size_multi(
                 &mut self.built,
                 &all,
@@ -467,6 +472,7 @@ impl Neighbor {
                 &ex,
                 self.skin,
                 one,
+                tri.map(|_| (&tag_of as &dyn Fn(usize) -> i64, 0.01 * inp.angstrom)),
             )?;
         } else if self.style == NeighStyle::Nsq {
             // NPairNsq: no bins

@@ -150,7 +150,9 @@ impl Collections {
     }
 
     /// One grid per collection (`NBinMulti::setup_bins`); `binsize_user` applies to the
-    /// smallest collection only.
+    /// smallest collection only. `tri`: a triclinic box's bounding box and the bounding box
+    /// of its ghost-extended lamda sub-box (`bboxlo, bboxhi, bsublo, bsubhi`), which replace
+    /// `boxlo..boxhi` extended by `cutghost`.
     #[allow(clippy::too_many_arguments)]
     pub fn grids(
         &self,
@@ -159,6 +161,7 @@ impl Collections {
         cutghost: f64,
         binsize_user: f64,
         dimension: usize,
+        tri: Option<[[f64; 3]; 4]>,
     ) -> Result<Vec<BinGrid>> {
         let mut cmin = 0;
         for c in 0..self.n {
@@ -173,13 +176,28 @@ impl Collections {
                 } else {
                     0.5 * self.cutsq(c, c).sqrt()
                 };
-                BinGrid::setup(boxlo, boxhi, boxlo, boxhi, cutghost, bs, dimension, false)
+                match tri {
+                    Some([blo, bhi, slo, shi]) => {
+                        BinGrid::setup_bsub(blo, bhi, slo, shi, bs, dimension, false)
+                    }
+                    None => {
+                        BinGrid::setup(boxlo, boxhi, boxlo, boxhi, cutghost, bs, dimension, false)
+                    }
+                }
             })
             .collect()
     }
 
-    /// Stencils of every collection pair (`set_stencil_properties` + `create`).
-    pub fn stencils(&self, grids: &[BinGrid], newton: bool, dimension: usize) -> Stencils {
+    /// Stencils of every collection pair (`set_stencil_properties` + `create`). A triclinic
+    /// box (`tri`) always has full stencils; equal-sized collections are still flagged
+    /// `same` (binned in the i collection's grid) for the pair filter.
+    pub fn stencils(
+        &self,
+        grids: &[BinGrid],
+        newton: bool,
+        dimension: usize,
+        tri: bool,
+    ) -> Stencils {
         let n = self.n;
         let mut st = Stencils {
             n,
@@ -197,7 +215,7 @@ impl Collections {
                 let cutsq = self.cutsq(i, j);
                 st.same[i * n + j] = same;
                 st.offsets[i * n + j] =
-                    grids[bin_collection].stencil(cutsq.sqrt(), cutsq, same, dimension);
+                    grids[bin_collection].stencil(cutsq.sqrt(), cutsq, same && !tri, dimension);
             }
         }
         st
@@ -214,7 +232,10 @@ pub struct Stencils {
 }
 
 /// Builds the half size list of style multi. `coll[j]` is the collection of every owned
-/// and ghost atom; atoms are binned in their own collection's grid.
+/// and ghost atom; atoms are binned in their own collection's grid. `tri`: the triclinic
+/// filter of `NPairMulti<.., TRI=1, ..>` (full stencils; for equal-sized collections only
+/// j > i, ghosts by tag parity and, for images of i, coordinates beyond `tag`-equal `delta`;
+/// other collection pairs unfiltered), with `tag` and `delta`.
 #[allow(clippy::too_many_arguments)]
 pub fn half_size_multi(
     out: &mut Built,
@@ -227,6 +248,7 @@ pub fn half_size_multi(
     ex: &Exclusion,
     skin: f64,
     one: usize,
+    tri: Option<(&dyn Fn(usize) -> i64, f64)>,
 ) -> Result<()> {
     out.clear();
     let next = &bins.next;
@@ -266,6 +288,30 @@ pub fn half_size_multi(
             let same = st.same[ic * n + jc];
             let head = &bins.head[jc];
             for (k, &s) in stencil.iter().enumerate() {
+                if let Some((tag, delta)) = tri {
+                    let mut j = head[(jbin + s) as usize];
+                    while j >= 0 {
+                        let ju = j as usize;
+                        j = next[ju];
+                        if !newton {
+                            if ju <= i {
+                                continue;
+                            }
+                        } else if same {
+                            if ju <= i {
+                                continue;
+                            }
+                            if ju >= a.nlocal && !tri_keep(tag, delta, &xi, &a.x[ju], i, ju) {
+                                continue;
+                            }
+                        }
+                        if ex.any && ex.excluded(ti, a.type_[ju], mi, a.mask[ju]) {
+                            continue;
+                        }
+                        out.test(a, i, ju, skin);
+                    }
+                    continue;
+                }
                 let home = newton && k == 0 && ic == jc;
                 let mut j = if home {
                     next[i]
@@ -305,4 +351,28 @@ pub fn half_size_multi(
         out.close_atom(one)?;
     }
     Ok(())
+}
+
+/// The ghost test of a triclinic half list with newton on: tag parity, and for an image of
+/// atom i itself the "above" rule with coordinates compared beyond `delta`.
+fn tri_keep(
+    tag: &dyn Fn(usize) -> i64,
+    delta: f64,
+    xi: &[f64; 3],
+    xj: &[f64; 3],
+    i: usize,
+    j: usize,
+) -> bool {
+    let (itag, jtag) = (tag(i), tag(j));
+    if itag > jtag {
+        (itag + jtag) % 2 != 0
+    } else if itag < jtag {
+        (itag + jtag) % 2 != 1
+    } else if (xj[2] - xi[2]).abs() > delta {
+        xj[2] >= xi[2]
+    } else if (xj[1] - xi[1]).abs() > delta {
+        xj[1] >= xi[1]
+    } else {
+        xj[0] >= xi[0]
+    }
 }
