@@ -168,15 +168,7 @@ pub fn init(lmp: &mut Lammps) -> Result<()> {
     // Domain::init: fix deform sets remap v (and the box rates) in its init
     lmp.domain.deform_vremap = false;
     lmp.domain.deform_groupbit = 0;
-    // Triclinic boxes: LAMMPS's init leaves the atoms one x2lamda/pbc/reset_box/lamda2x
-    // cycle further than the Verlet setup alone (found from golden data.tri and the
-    // tri_periodic_gravity reference positions, which agree bitwise with this cycle; the
-    // LAMMPS call that makes it was not located)
     lmp.output.neigh_bbox = Some(crate::output::runinfo::bbox(lmp));
-    if lmp.domain.triclinic {
-        let a = &mut lmp.atom;
-        lmp.domain.pbc_reset_box(&mut a.x, &mut a.image);
-    }
     lmp.atom.check_mass()?;
     // LAMMPS Comm::init
     if lmp.comm.mode_multi && lmp.comm.reduce_multi && !lmp.newton_pair {

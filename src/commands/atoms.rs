@@ -299,8 +299,7 @@ pub fn create_atoms(lmp: &mut Lammps, w: &[String]) -> Result<()> {
                                     (kz as f64 + b[2]) * sc + shift[2]
                                 },
                             ];
-                            let c = if tri { lmp.domain.x2lamda(&x) } else { x };
-                            if (0..3).any(|k| c[k] < sublo[k] || c[k] >= subhi[k]) {
+                            if !in_lattice_subbox(&lmp.domain, &x) {
                                 continue;
                             }
                             if let Some(r) = &region {
@@ -328,6 +327,37 @@ pub fn create_atoms(lmp: &mut Lammps, w: &[String]) -> Result<()> {
     ));
     lmp.console.println("  create_atoms CPU = 0.000 seconds");
     Ok(())
+}
+
+/// The ownership test of LAMMPS `CreateAtoms::add_lattice` on one process: the sub-box,
+/// in lamda coordinates for a triclinic box, with periodic dimensions shifted down by
+/// EPSILON at the lo end and 2 EPSILON at the hi end (relative to the box length for an
+/// orthogonal box, absolute in lamda units for a triclinic one), so that exactly one of two
+/// periodic images on the boundary is created.
+fn in_lattice_subbox(d: &crate::domain::Domain, x: &[f64; 3]) -> bool {
+    const EPSILON: f64 = 1.0e-6;
+    let (c, lo, hi) = if d.triclinic {
+        (
+            d.x2lamda(x),
+            crate::domain::Domain::SUBLO_LAMDA,
+            crate::domain::Domain::SUBHI_LAMDA,
+        )
+    } else {
+        (*x, d.boxlo, d.boxhi)
+    };
+    (0..3).all(|k| {
+        let (mut l, mut h) = (lo[k], hi[k]);
+        if d.periodic[k] {
+            let eps = if d.triclinic {
+                EPSILON
+            } else {
+                d.prd[k] * EPSILON
+            };
+            l -= eps;
+            h -= 2.0 * eps;
+        }
+        c[k] >= l && c[k] < h
+    })
 }
 
 /// Selection of `set` / others: which local atoms.
@@ -904,7 +934,6 @@ pub fn delete_atoms(lmp: &mut Lammps, w: &[String]) -> Result<()> {
     if w.len() < 2 {
         bail!("Illegal delete_atoms command: missing argument(s)");
     }
-    let n = lmp.atom.nlocal();
     let (del, next): (Vec<bool>, usize) = match w[0].as_str() {
         "group" => {
             let bit = lmp
@@ -933,44 +962,10 @@ pub fn delete_atoms(lmp: &mut Lammps, w: &[String]) -> Result<()> {
             lmp.console.print("System init for delete_atoms ...\n");
             crate::force::pair::init(lmp)?;
             crate::output::runinfo::neighbor_info(lmp, Some("delete_atoms"));
-            // LAMMPS DeleteAtoms::delete_overlap over its full list, atoms i in index order:
-            // i (group1) goes if some j (group2) lies within cut and either j is an owned
-            // atom not yet deleted, or j is a periodic image (ghost) and not (i in group2,
-            // j in group1 and tag i > tag j)
-            let a = &lmp.atom;
-            let cutsq = cut * cut;
-            let mut del = vec![false; n];
-            for ii in 0..n {
-                if a.mask[ii] & b1 == 0 {
-                    continue;
-                }
-                for jj in 0..n {
-                    if a.mask[jj] & b2 == 0 {
-                        continue;
-                    }
-                    let d = [
-                        a.x[ii][0] - a.x[jj][0],
-                        a.x[ii][1] - a.x[jj][1],
-                        a.x[ii][2] - a.x[jj][2],
-                    ];
-                    if jj != ii && d[0] * d[0] + d[1] * d[1] + d[2] * d[2] < cutsq && !del[jj] {
-                        del[ii] = true;
-                        break;
-                    }
-                    // the nearest periodic image of j, when that is not j itself
-                    let mut dm = d;
-                    lmp.domain.minimum_image(&mut dm);
-                    if dm == d || dm[0] * dm[0] + dm[1] * dm[1] + dm[2] * dm[2] >= cutsq {
-                        continue;
-                    }
-                    if a.mask[ii] & b2 != 0 && a.mask[jj] & b1 != 0 && a.tag[ii] > a.tag[jj] {
-                        continue;
-                    }
-                    del[ii] = true;
-                    break;
-                }
+            if cut > lmp.neighbor.cutneighmax {
+                bail!("Delete_atoms cutoff > max neighbor cutoff");
             }
-            (del, 4)
+            (overlap_deletions(lmp, cut, b1, b2), 4)
         }
         "random" => (delete_random(lmp, w)?, 7),
         s => bail!("Unknown delete_atoms sub-command: {}", s),
@@ -1014,6 +1009,98 @@ pub fn delete_atoms(lmp: &mut Lammps, w: &[String]) -> Result<()> {
         lmp.atom.nlocal()
     ));
     Ok(())
+}
+
+/// LAMMPS `DeleteAtoms::delete_overlap` on one process. The setup it runs first wraps the
+/// atoms (x2lamda, pbc, reset_box, lamda2x for a triclinic box) and makes the ghost images
+/// (`Comm::borders`); then each owned i of group 1, in order, is deleted when some j of
+/// group 2 lies closer than `cut`: an owned j only if j is not deleted already, a ghost j
+/// only if the pair is not a candidate pair both ways or the tag of i is not above the
+/// tag of j. The separation is taken from the lower tag to the higher one, as LAMMPS does.
+fn overlap_deletions(lmp: &mut Lammps, cut: f64, b1: u32, b2: u32) -> Vec<bool> {
+    let a = &mut lmp.atom;
+    let d = &mut lmp.domain;
+    let tri = d.triclinic;
+    // positions the borders are made from: lamda coordinates for a triclinic box
+    let coords: Vec<[f64; 3]> = if tri {
+        d.x2lamda_all(&mut a.x);
+        d.pbc_lamda(&mut a.x, &mut a.image);
+        d.reset_box_lamda(&mut a.x, &mut a.image);
+        let l = a.x.clone();
+        d.lamda2x_all(&mut a.x);
+        l
+    } else {
+        d.pbc(&mut a.x, &mut a.image);
+        d.shrink_wrap(&a.x);
+        a.x.clone()
+    };
+    let cutghost = lmp.neighbor.cutneighmax.max(lmp.comm.cutghostuser);
+    let bx = if tri {
+        crate::neighbor::comm::BorderBox {
+            sublo: crate::domain::Domain::SUBLO_LAMDA,
+            subhi: crate::domain::Domain::SUBHI_LAMDA,
+            prd: [1.0; 3],
+            periodic: d.periodic,
+            dimension: d.dimension,
+            scale: d.lamda_lengths(),
+        }
+    } else {
+        crate::neighbor::comm::BorderBox {
+            sublo: d.boxlo,
+            subhi: d.boxhi,
+            prd: d.prd,
+            periodic: d.periodic,
+            dimension: d.dimension,
+            scale: [1.0; 3],
+        }
+    };
+    let mut g = crate::neighbor::comm::Ghosts::default();
+    g.borders(&coords, &bx, cutghost, &|_| cutghost);
+    if tri {
+        let d = &lmp.domain;
+        g.lamda_to_box(&|l| d.lamda2x(l), &|pbc| d.image_shift(pbc));
+    }
+    let a = &lmp.atom;
+    let n = a.nlocal();
+    let cutsq = cut * cut;
+    let mut del = vec![false; n];
+    for i in 0..n {
+        if a.mask[i] & b1 == 0 {
+            continue;
+        }
+        let xi = a.x[i];
+        let ti = a.tag[i];
+        for j in 0..n + g.nghost() {
+            if j == i {
+                continue;
+            }
+            let (xj, own) = if j < n {
+                (a.x[j], j)
+            } else {
+                (g.x[j - n], g.owner[j - n] as usize)
+            };
+            let tj = a.tag[own];
+            let dx = if ti < tj {
+                [xi[0] - xj[0], xi[1] - xj[1], xi[2] - xj[2]]
+            } else {
+                [xj[0] - xi[0], xj[1] - xi[1], xj[2] - xi[2]]
+            };
+            let rsq = dx[0] * dx[0] + dx[1] * dx[1] + dx[2] * dx[2];
+            if rsq >= cutsq || a.mask[own] & b2 == 0 {
+                continue;
+            }
+            if j < n {
+                if del[j] {
+                    continue;
+                }
+            } else if a.mask[i] & b2 != 0 && a.mask[own] & b1 != 0 && ti > tj {
+                continue;
+            }
+            del[i] = true;
+            break;
+        }
+    }
+    del
 }
 
 /// `delete_atoms random fraction F exact|count N error group region|NULL seed`: which atoms
@@ -1282,6 +1369,14 @@ pub fn displace_atoms(lmp: &mut Lammps, w: &[String]) -> Result<()> {
         a.x[k] = x;
         a.image[k] = im;
     }
+    // triclinic: x2lamda, reset_box and the migration in lamda coordinates, lamda2x (one
+    // more round trip, visible in the last bits)
+    if lmp.domain.triclinic {
+        let d = &mut lmp.domain;
+        d.x2lamda_all(&mut a.x);
+        d.reset_box_lamda(&mut a.x, &mut a.image);
+        d.lamda2x_all(&mut a.x);
+    }
     Ok(())
 }
 
@@ -1303,8 +1398,7 @@ pub fn sort(lmp: &mut Lammps) {
         return;
     }
     let d = &lmp.domain;
-    // LAMMPS `Atom::setup_sort_bins`: a triclinic box sorts over its bounding box, while the
-    // atoms it bins are in lamda coordinates (the sort runs between x2lamda and lamda2x)
+    // LAMMPS `Atom::setup_sort_bins`: a triclinic box sorts over its bounding box
     let (blo, bhi) = if d.triclinic {
         d.bbox(
             &crate::domain::Domain::SUBLO_LAMDA,
@@ -1334,7 +1428,17 @@ pub fn sort(lmp: &mut Lammps) {
         }
         c[2] * nb[1] * nb[0] + c[1] * nb[0] + c[0]
     };
+    // LAMMPS `Atom::sort`, triclinic: the atoms (in lamda coordinates here) are binned in
+    // box coordinates against the bounding box, then converted back to lamda: one
+    // lamda2x/x2lamda round trip on every sort, which shows in the last bits of positions
+    let tri = lmp.domain.triclinic;
+    if tri {
+        lmp.domain.lamda2x_all(&mut a.x);
+    }
     let mut keys: Vec<(usize, usize)> = (0..n).map(|i| (bin(&a.x[i]), i)).collect();
+    if tri {
+        lmp.domain.x2lamda_all(&mut a.x);
+    }
     keys.sort();
     let perm: Vec<usize> = keys.into_iter().map(|(_, i)| i).collect();
     if perm.iter().enumerate().all(|(k, &i)| k == i) {

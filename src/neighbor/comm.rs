@@ -57,9 +57,10 @@ pub struct Ghosts {
     /// Ghost angular velocities as of the last force computation, kept (with `v`) only
     /// while a compute pair/local needs them after the owners have moved on.
     pub omega: Vec<[f64; 3]>,
-    /// Triclinic ghosts were just made from lamda coordinates (`lamda_to_box`): the next
-    /// `forward` keeps them, as LAMMPS computes forces right after `borders` without a
-    /// forward communication (`x + shift` in box coordinates differs in the last bits).
+    /// Triclinic boxes: the ghosts hold the positions `borders` gave them in lamda
+    /// coordinates (`lamda2x(lamda + shift)`), which LAMMPS keeps until the next step's
+    /// forward communication: the first `forward` after a build leaves them alone, and the
+    /// one after that recomputes every ghost from its source plus the box-unit shift.
     fresh: bool,
 }
 
@@ -169,6 +170,8 @@ impl Ghosts {
             let pbc = [sw.shift[0] as i32, sw.shift[1] as i32, sw.shift[2] as i32];
             sw.shift = image_shift(pbc);
         }
+        self.fresh = true;
+        self.all_stale = true;
     }
 
     fn forward_swap(&mut self, x: &[[f64; 3]], sw: Swap) {
@@ -190,8 +193,8 @@ impl Ghosts {
             "invariant: ghosts built for these atoms"
         );
         if self.fresh {
+            // the step of a rebuild: LAMMPS makes no forward communication
             self.fresh = false;
-            self.all_stale = false;
             return;
         }
         if self.all_stale {
@@ -325,6 +328,9 @@ impl Ghosts {
 
     /// Ghost positions for `x` without storing them (for computes that read a `&Lammps`).
     pub fn positions(&self, x: &[[f64; 3]]) -> Vec<[f64; 3]> {
+        if self.fresh {
+            return self.x.clone();
+        }
         let mut g = self.clone();
         g.forward_all(x);
         g.x
