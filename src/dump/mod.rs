@@ -16,7 +16,7 @@ mod reader;
 mod writer;
 
 pub use reader::DumpReader;
-pub use writer::{resolve_formats, ColFormat, DumpWriter};
+pub use writer::{resolve_formats, ColFormat, DumpWriter, ExtXyzHeader, Layout, ThermoValue};
 
 use std::fmt;
 

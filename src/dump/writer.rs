@@ -3,6 +3,8 @@
 //! Room: renders [`Frame`]s exactly as LAMMPS lays them out (formats.md §2.1–2.5): header
 //! items, `%-1.16e` box lines, per-column value formats, local-dump trailing blanks, xyz
 //! frames; plain or gzip output. Knows nothing about atoms or timing of snapshots.
+//! [`Layout::Yaml`] and [`Layout::ExtXyz`] render the same frames as LAMMPS's `dump yaml`
+//! and `dump extxyz` (EXTRA-DUMP package) lay them out.
 
 use super::{is_int_column, DumpKind, Frame};
 use crate::fmt::{self as cfmt, CFormat};
@@ -67,6 +69,49 @@ pub fn resolve_formats(
     Ok(out)
 }
 
+/// Which file layout [`DumpWriter::write_frame`] produces.
+#[derive(Clone, Debug, PartialEq, Eq, Default)]
+pub enum Layout {
+    /// The native text dump (`ITEM:` headers), or plain xyz for [`DumpKind::Xyz`] frames.
+    #[default]
+    Native,
+    /// `dump yaml`: one YAML document per snapshot (`---` ... `...`), numbers with the
+    /// per-column formats, box and thermo data with {fmt}'s shortest round trip.
+    Yaml,
+    /// `dump extxyz`: count line, a `key=value` comment line ([`ExtXyzHeader`]), rows of the
+    /// element word then the numbers.
+    ExtXyz,
+}
+
+/// The thermo block of a `dump yaml ... thermo yes` snapshot: keywords and their values.
+#[derive(Clone, Debug, PartialEq)]
+pub enum ThermoValue {
+    Int(i64),
+    Float(f64),
+}
+
+/// The comment-line data of one `dump extxyz` snapshot (besides the timestep).
+#[derive(Clone, Debug, PartialEq, Default)]
+pub struct ExtXyzHeader {
+    /// `Time=` (`%.6f`), unless `dump_modify time no`.
+    pub time: Option<f64>,
+    /// `pbc="T T F"`.
+    pub pbc: [bool; 3],
+    /// `Lattice=` (`%g` each): the edge vectors a, b, c as rows, i.e.
+    /// `xprd 0 0 xy yprd 0 xz yz zprd`.
+    pub lattice: [f64; 9],
+    /// `Potential_energy=`, `Temperature=` ({fmt} `{}`), present when the thermo's compute
+    /// was invoked on this step.
+    pub potential_energy: Option<f64>,
+    pub temperature: Option<f64>,
+    /// The thermo pressure tensor `pxx pyy pzz pxy pxz pyz`, written as the 3x3 `Stress=`.
+    pub stress: Option<[f64; 6]>,
+    /// `Properties=` (e.g. `species:S:1:pos:R:3:vel:R:3:forces:R:3`).
+    pub properties: String,
+    /// `dump_modify format line`: one format for the whole row (element word first).
+    pub line: Option<CFormat>,
+}
+
 enum Sink {
     Plain(BufWriter<File>),
     Gz(GzEncoder<BufWriter<File>>),
@@ -85,6 +130,12 @@ pub struct DumpWriter {
     pub use_raw: bool,
     /// xyz element names by type (`dump_modify element`): type t prints `elements[t-1]`.
     pub elements: Vec<String>,
+    /// File layout (native, yaml, extxyz).
+    pub layout: Layout,
+    /// `dump yaml`: the thermo block of the next snapshot (keywords, values), if any.
+    pub yaml_thermo: Option<(Vec<String>, Vec<ThermoValue>)>,
+    /// `dump extxyz`: the comment-line data of the next snapshot.
+    pub extxyz: ExtXyzHeader,
     snapshots: usize,
     buf: String,
 }
@@ -129,6 +180,9 @@ impl DumpWriter {
             header: true,
             use_raw: true,
             elements: Vec::new(),
+            layout: Layout::Native,
+            yaml_thermo: None,
+            extxyz: ExtXyzHeader::default(),
             snapshots: 0,
             buf: String::with_capacity(1 << 16),
         }
@@ -159,7 +213,15 @@ impl DumpWriter {
 
     /// Appends one snapshot.
     pub fn write_frame(&mut self, f: &Frame) -> std::io::Result<()> {
-        if f.kind == DumpKind::Xyz {
+        if self.layout == Layout::Yaml {
+            if self.header {
+                self.yaml_header(f);
+            }
+            self.yaml_rows(f)?;
+            self.buf.push_str("...\n");
+        } else if self.layout == Layout::ExtXyz {
+            self.extxyz_frame(f)?;
+        } else if f.kind == DumpKind::Xyz {
             self.xyz_frame(f);
         } else {
             if self.header {
@@ -285,6 +347,179 @@ impl DumpWriter {
             }
             if local {
                 self.buf.push(' ');
+            }
+            self.buf.push('\n');
+            if self.buf.len() > 1 << 16 {
+                self.put()?;
+            }
+        }
+        Ok(())
+    }
+
+    /// `dump yaml` header: creator, timestep, optional units/time, natoms, boundary codes,
+    /// the thermo block, box (bounding box, then tilts), keywords.
+    fn yaml_header(&mut self, f: &Frame) {
+        let b = &mut self.buf;
+        b.push_str("---\ncreator: LAMMPS\ntimestep: ");
+        cfmt::write_d(b, f.timestep);
+        b.push('\n');
+        if let Some(u) = &f.units {
+            b.push_str("units: ");
+            b.push_str(u);
+            b.push('\n');
+        }
+        if let Some(t) = f.time {
+            b.push_str("time: ");
+            cfmt::write_g(b, t, 16);
+            b.push('\n');
+        }
+        let _ = std::fmt::Write::write_fmt(b, format_args!("natoms: {}\n", f.natoms));
+        b.push_str("boundary: [ ");
+        if let Some(bd) = &f.boundary {
+            for c in bd.iter().flat_map(|s| s.chars()) {
+                b.push(c);
+                b.push_str(", ");
+            }
+        }
+        b.push_str("]\n");
+        if let Some((kws, vals)) = &self.yaml_thermo {
+            b.push_str("thermo:\n  - keywords: [ ");
+            for k in kws {
+                b.push_str(k);
+                b.push_str(", ");
+            }
+            b.push_str("]\n  - data: [ ");
+            for v in vals {
+                match v {
+                    ThermoValue::Int(n) => cfmt::write_d(b, *n),
+                    ThermoValue::Float(x) => cfmt::write_shortest(b, *x),
+                }
+                b.push_str(", ");
+            }
+            b.push_str("]\n");
+        }
+        b.push_str("box:\n");
+        for d in 0..3 {
+            b.push_str("  - [ ");
+            cfmt::write_shortest(b, f.bounds[d][0]);
+            b.push_str(", ");
+            cfmt::write_shortest(b, f.bounds[d][1]);
+            b.push_str(" ]\n");
+        }
+        if let Some(t) = f.triclinic {
+            b.push_str("  - [ ");
+            for (k, x) in t.iter().enumerate() {
+                if k > 0 {
+                    b.push_str(", ");
+                }
+                cfmt::write_shortest(b, *x);
+            }
+            b.push_str(" ]\n");
+        }
+        b.push_str("keywords: [ ");
+        for c in &f.columns {
+            b.push_str(c);
+            b.push_str(", ");
+        }
+        b.push_str(" ]\ndata:\n");
+    }
+
+    /// `dump yaml` rows: `  - [ v1 , v2 , ..., vn, ]` (each value but the last is followed
+    /// by the blank of its column format).
+    fn yaml_rows(&mut self, f: &Frame) -> std::io::Result<()> {
+        let nc = f.ncols();
+        let nrows = f.values.len().checked_div(nc).unwrap_or(0);
+        for i in 0..nrows {
+            self.buf.push_str("  - [ ");
+            for c in 0..nc {
+                self.write_value(f, i, c, f.values[i * nc + c]);
+                if c + 1 < nc {
+                    self.buf.push(' ');
+                }
+                self.buf.push_str(", ");
+            }
+            self.buf.push_str("]\n");
+            if self.buf.len() > 1 << 16 {
+                self.put()?;
+            }
+        }
+        Ok(())
+    }
+
+    /// `dump extxyz` snapshot. Rows: column 0 is the element word (a [`StrColumn`] of the
+    /// frame), the others `%g`, or all through the user's `format line`.
+    fn extxyz_frame(&mut self, f: &Frame) -> std::io::Result<()> {
+        let h = &self.extxyz;
+        let b = &mut self.buf;
+        let _ =
+            std::fmt::Write::write_fmt(b, format_args!("{}\nTimestep={}", f.natoms, f.timestep));
+        if let Some(t) = h.time {
+            b.push_str(" Time=");
+            cfmt::write_f(b, t, 6);
+        }
+        let tf = |p: bool| if p { "T" } else { "F" };
+        let _ = std::fmt::Write::write_fmt(
+            b,
+            format_args!(
+                " pbc=\"{} {} {}\"",
+                tf(h.pbc[0]),
+                tf(h.pbc[1]),
+                tf(h.pbc[2])
+            ),
+        );
+        b.push_str(" Lattice=\"");
+        for (k, x) in h.lattice.iter().enumerate() {
+            if k > 0 {
+                b.push(' ');
+            }
+            cfmt::write_g(b, *x, 6);
+        }
+        b.push('"');
+        if let Some(e) = h.potential_energy {
+            b.push_str(" Potential_energy=");
+            cfmt::write_shortest(b, e);
+        }
+        if let Some(t) = h.temperature {
+            b.push_str(" Temperature=");
+            cfmt::write_shortest(b, t);
+        }
+        if let Some(p) = h.stress {
+            b.push_str(" Stress=\"");
+            for (k, j) in [0, 3, 4, 3, 1, 5, 4, 5, 2].iter().enumerate() {
+                if k > 0 {
+                    b.push(' ');
+                }
+                cfmt::write_shortest(b, p[*j]);
+            }
+            b.push('"');
+        }
+        b.push_str(" Properties=");
+        b.push_str(&h.properties);
+        b.push('\n');
+        let nc = f.ncols();
+        let nrows = f.values.len().checked_div(nc).unwrap_or(0);
+        let words = f.str_column(0);
+        for i in 0..nrows {
+            let w = words.and_then(|s| s.values.get(i)).map(|s| s.as_str());
+            let w = w.unwrap_or("");
+            let row = &f.values[i * nc..(i + 1) * nc];
+            match &self.extxyz.line {
+                Some(cf) => {
+                    let mut args = Vec::with_capacity(nc);
+                    args.push(cfmt::CArg::Str(w));
+                    args.extend(row[1..].iter().map(|x| cfmt::CArg::Float(*x)));
+                    // C's printf ignores arguments past the format's conversions
+                    args.truncate(cf.nconv());
+                    cf.write_args(&mut self.buf, &args)
+                        .map_err(std::io::Error::other)?;
+                }
+                None => {
+                    self.buf.push_str(w);
+                    for x in &row[1..] {
+                        self.buf.push(' ');
+                        cfmt::write_g(&mut self.buf, *x, 6);
+                    }
+                }
             }
             self.buf.push('\n');
             if self.buf.len() > 1 << 16 {

@@ -164,6 +164,15 @@ pub trait Compute {
     }
     /// Forget cached values (LAMMPS `Modify::init` resets the `invoked_*` steps).
     fn clear_cache(&self) {}
+    /// The step the global scalar was last evaluated on (LAMMPS `invoked_scalar`); only
+    /// the per-timestep cache ([`Cached`]) knows it.
+    fn invoked_scalar(&self) -> Option<i64> {
+        None
+    }
+    /// The step the global vector was last evaluated on (LAMMPS `invoked_vector`).
+    fn invoked_vector(&self) -> Option<i64> {
+        None
+    }
     /// LAMMPS `Compute::init`, at the start of every run (after the fixes' init).
     fn init(&self, _lmp: &Lammps) -> Result<()> {
         Ok(())
@@ -332,6 +341,12 @@ impl Compute for Cached {
             self.clear_cache();
         }
         done
+    }
+    fn invoked_scalar(&self) -> Option<i64> {
+        self.scalar.borrow().as_ref().map(|(s, _)| *s)
+    }
+    fn invoked_vector(&self) -> Option<i64> {
+        self.vector.borrow().as_ref().map(|(s, _)| *s)
     }
     fn clear_cache(&self) {
         *self.scalar.borrow_mut() = None;

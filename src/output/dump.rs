@@ -1,6 +1,8 @@
 //! The `dump`, `dump_modify`, `undump` and `write_dump` commands: what to write and when;
 //! the byte layout is `crate::dump`'s writer (spec formats.md §2).
-use crate::dump::{resolve_formats, DumpKind, DumpWriter, Frame};
+use crate::dump::{
+    resolve_formats, DumpKind, DumpWriter, ExtXyzHeader, Frame, Layout, ThermoValue,
+};
 use crate::error::Result;
 use crate::lammps::Lammps;
 use crate::modify::compute::{atom_input_values, parse_atom_input, AtomInput};
@@ -12,6 +14,10 @@ pub enum Style {
     Custom,
     Xyz,
     Local,
+    /// `dump yaml` (columns as dump custom).
+    Yaml,
+    /// `dump extxyz` (element, position, optional velocity/force/mass columns).
+    ExtXyz,
 }
 
 pub struct Dump {
@@ -42,6 +48,46 @@ pub struct Dump {
     pub fmt_col: Vec<(usize, String)>,
     pub colnames: Vec<(usize, String)>,
     pub wrote_units: bool,
+    /// `dump yaml`: `dump_modify thermo yes` embeds the thermo keywords and values.
+    pub yaml_thermo: bool,
+    /// `dump extxyz`: `dump_modify vel|forces|mass yes|no`.
+    pub ext_vel: bool,
+    pub ext_forces: bool,
+    pub ext_mass: bool,
+    /// Header data of the snapshot being written (yaml thermo block, extxyz comment line).
+    pub pending_thermo: Option<(Vec<String>, Vec<ThermoValue>)>,
+    pub pending_extxyz: Option<ExtXyzHeader>,
+}
+
+/// The columns of a `dump extxyz` snapshot: type (written as its element), position, then
+/// velocity, force and mass as selected.
+fn extxyz_columns(d: &Dump) -> Vec<String> {
+    let mut c = vec!["type", "x", "y", "z"];
+    if d.ext_vel {
+        c.extend(["vx", "vy", "vz"]);
+    }
+    if d.ext_forces {
+        c.extend(["fx", "fy", "fz"]);
+    }
+    if d.ext_mass {
+        c.push("mass");
+    }
+    c.into_iter().map(String::from).collect()
+}
+
+/// The `Properties=` value of a `dump extxyz` snapshot.
+fn extxyz_properties(d: &Dump) -> String {
+    let mut p = String::from("species:S:1:pos:R:3");
+    if d.ext_vel {
+        p.push_str(":vel:R:3");
+    }
+    if d.ext_forces {
+        p.push_str(":forces:R:3");
+    }
+    if d.ext_mass {
+        p.push_str(":mass:R:1");
+    }
+    p
 }
 
 impl Dump {
@@ -74,6 +120,11 @@ impl Dump {
         let mut w = w.map_err(|e| err_one_open(&name, e))?;
         w.header = self.header;
         w.elements = self.elements.clone();
+        w.layout = match self.style {
+            Style::Yaml => Layout::Yaml,
+            Style::ExtXyz => Layout::ExtXyz,
+            _ => Layout::Native,
+        };
         self.writer = Some(w);
         Ok(())
     }
@@ -93,6 +144,8 @@ pub const STYLES: &[&str] = &[
     "local/gz",
     "xyz",
     "xyz/gz",
+    "yaml",
+    "extxyz",
 ];
 
 /// `dump ID group style N file args`.
@@ -114,6 +167,10 @@ pub fn dump_command(lmp: &mut Lammps, words: &[String]) -> Result<()> {
         "custom/gz" => (Style::Custom, true),
         "xyz/gz" => (Style::Xyz, true),
         "local/gz" => (Style::Local, true),
+        // LAMMPS has no yaml/gz or extxyz/gz styles: a file name ending in .gz is piped
+        // through gzip by any style
+        "yaml" => (Style::Yaml, false),
+        "extxyz" => (Style::ExtXyz, false),
         s => return Err(err!("Unrecognized dump style '{}'", s).suggest(s, STYLES.to_vec())),
     };
     let every = args::inumeric(&words[3])?;
@@ -143,13 +200,14 @@ pub fn dump_command(lmp: &mut Lammps, words: &[String]) -> Result<()> {
             .map(|s| s.to_string())
             .collect(),
         Style::Xyz => vec!["type".into(), "x".into(), "y".into(), "z".into()],
-        Style::Custom | Style::Local => words[5..].to_vec(),
+        Style::ExtXyz => vec![],
+        Style::Custom | Style::Local | Style::Yaml => words[5..].to_vec(),
     };
-    if matches!(style, Style::Atom | Style::Xyz) && words.len() > 5 {
+    if matches!(style, Style::Atom | Style::Xyz | Style::ExtXyz) && words.len() > 5 {
         bail!("Illegal dump {} command: too many arguments", words[2]);
     }
-    if style == Style::Custom && columns.is_empty() {
-        bail!("Illegal dump custom command: no attributes");
+    if matches!(style, Style::Custom | Style::Yaml) && columns.is_empty() {
+        bail!("Illegal dump {} command: no attributes", words[2]);
     }
     let mut inputs = vec![];
     if style == Style::Local {
@@ -195,7 +253,7 @@ pub fn dump_command(lmp: &mut Lammps, words: &[String]) -> Result<()> {
             .map(|s| s.to_string())
             .collect();
     }
-    let d = Dump {
+    let mut d = Dump {
         id,
         groupbit,
         style,
@@ -207,7 +265,7 @@ pub fn dump_command(lmp: &mut Lammps, words: &[String]) -> Result<()> {
         next: 0,
         last: -1,
         sort: 0,
-        sort_id: style == Style::Xyz,
+        sort_id: matches!(style, Style::Xyz | Style::ExtXyz),
         first: false,
         pad: 0,
         units: false,
@@ -223,7 +281,19 @@ pub fn dump_command(lmp: &mut Lammps, words: &[String]) -> Result<()> {
         fmt_col: vec![],
         colnames: vec![],
         wrote_units: false,
+        yaml_thermo: false,
+        ext_vel: true,
+        ext_forces: true,
+        ext_mass: false,
+        pending_thermo: None,
+        pending_extxyz: None,
     };
+    if style == Style::ExtXyz {
+        // the element names of LAMMPS type labels would also do; lmp-rs has no labelmap
+        d.time = true;
+        d.columns = extxyz_columns(&d);
+        d.inputs = d.columns.iter().map(|s| parse_atom_input(s)).collect();
+    }
     lmp.output.dumps.push(d);
     Ok(())
 }
@@ -268,6 +338,38 @@ pub fn dump_modify(lmp: &mut Lammps, words: &[String]) -> Result<()> {
                     }
                 }
                 i += 2;
+            }
+            "thermo" if d.style == Style::Yaml => {
+                d.yaml_thermo = args::logical(need(1)?)?;
+                i += 2;
+            }
+            flag @ ("vel" | "forces" | "mass") if d.style == Style::ExtXyz => {
+                let v = args::logical(need(1)?)?;
+                *match flag {
+                    "vel" => &mut d.ext_vel,
+                    "forces" => &mut d.ext_forces,
+                    _ => &mut d.ext_mass,
+                } = v;
+                d.columns = extxyz_columns(d);
+                d.inputs = d.columns.iter().map(|s| parse_atom_input(s)).collect();
+                i += 2;
+            }
+            "format" if d.style == Style::ExtXyz => {
+                // dump xyz/extxyz know only `format line` (one format for the whole row)
+                let what = need(1)?.clone();
+                match what.as_str() {
+                    "none" => {
+                        d.fmt_line = None;
+                        i += 2;
+                    }
+                    "line" => {
+                        let f = need(2)?.clone();
+                        crate::fmt::CFormat::parse(&f).map_err(|e| err!("{}", e))?;
+                        d.fmt_line = Some(f);
+                        i += 3;
+                    }
+                    k => bail!("Unknown dump_modify format keyword: {}", k),
+                }
             }
             "format" => {
                 let what = need(1)?.clone();
@@ -461,6 +563,19 @@ fn box_tilt(dom: &crate::domain::Domain) -> Option<[f64; 3]> {
     dom.triclinic.then_some([dom.xy, dom.xz, dom.yz])
 }
 
+/// LAMMPS `Dump::init` checks, at each run's init.
+pub fn init(lmp: &Lammps) -> Result<()> {
+    for d in &lmp.output.dumps {
+        if d.style == Style::ExtXyz && d.elements.is_empty() {
+            return Err(err!(
+                "Must use either type lables or dump_modify element with dump style extxyz"
+            )
+            .no_last_line());
+        }
+    }
+    Ok(())
+}
+
 /// Build the snapshot of dump `k` at the current step and write it.
 fn write_one(lmp: &mut Lammps, k: usize) -> Result<()> {
     let ts = lmp.update.ntimestep;
@@ -522,7 +637,23 @@ fn write_one(lmp: &mut Lammps, k: usize) -> Result<()> {
     }
     // `element` columns: the element name of each atom's type (LAMMPS's default is C)
     let mut strings = vec![];
-    if d.style == Style::Custom {
+    if d.style == Style::ExtXyz {
+        if d.elements.is_empty() {
+            return Err(err!(
+                "Must use either type lables or dump_modify element with dump style extxyz"
+            )
+            .no_last_line());
+        }
+        let names: Vec<String> = sel
+            .iter()
+            .map(|&i| d.elements.get(a.type_[i] - 1).cloned().unwrap_or_default())
+            .collect();
+        strings.push(crate::dump::StrColumn {
+            col: 0,
+            values: names,
+        });
+    }
+    if matches!(d.style, Style::Custom | Style::Yaml) {
         for (c, name) in d.columns.iter().enumerate() {
             if name == "element" {
                 let names: Vec<String> = sel
@@ -556,7 +687,8 @@ fn write_one(lmp: &mut Lammps, k: usize) -> Result<()> {
         columns: d.header_columns(),
         values,
         strings,
-        units: if d.units && !d.wrote_units {
+        // dump yaml repeats the units in every snapshot
+        units: if d.units && (!d.wrote_units || d.style == Style::Yaml) {
             Some(lmp.units.style.to_string())
         } else {
             None
@@ -568,7 +700,87 @@ fn write_one(lmp: &mut Lammps, k: usize) -> Result<()> {
         },
         raw: None,
     };
+    let yaml_thermo = if d.style == Style::Yaml && d.yaml_thermo {
+        yaml_thermo_block(lmp)?
+    } else {
+        None
+    };
+    let ext = if d.style == Style::ExtXyz {
+        Some(extxyz_header(lmp, d)?)
+    } else {
+        None
+    };
+    let dm = &mut lmp.output.dumps[k];
+    dm.pending_thermo = yaml_thermo;
+    dm.pending_extxyz = ext;
     emit(lmp, k, frame)
+}
+
+/// The thermo block of a `dump yaml ... thermo yes` snapshot: present on the steps thermo
+/// output happened (LAMMPS computes the thermo row before the dumps), with the thermo
+/// keywords' default names (not `thermo_modify colname`) and the values of the row.
+fn yaml_thermo_block(lmp: &Lammps) -> Result<Option<(Vec<String>, Vec<ThermoValue>)>> {
+    if lmp.output.thermo_step != Some(lmp.update.ntimestep) {
+        return Ok(None);
+    }
+    let vals = crate::output::thermo_values(lmp)?;
+    let vals = vals
+        .into_iter()
+        .map(|v| match v {
+            crate::output::thermo::Val::I(n) => ThermoValue::Int(n),
+            crate::output::thermo::Val::F(x) => ThermoValue::Float(x),
+        })
+        .collect();
+    Ok(Some((lmp.output.thermo.default_names.clone(), vals)))
+}
+
+/// The comment line data of a `dump extxyz` snapshot. The energy, temperature and stress
+/// of the thermo's computes appear only when that compute was invoked on this step (by the
+/// thermo row, or anything else such as fix ave/time), as LAMMPS 22 Jul 2025 writes them.
+fn extxyz_header(lmp: &Lammps, d: &Dump) -> Result<ExtXyzHeader> {
+    let ts = lmp.update.ntimestep;
+    let dom = &lmp.domain;
+    let th = &lmp.output.thermo;
+    let compute = |id: &Option<String>| {
+        id.as_deref()
+            .and_then(|id| lmp.modify.find_compute(id))
+            .map(|k| lmp.modify.computes[k].clone())
+    };
+    let mut h = ExtXyzHeader {
+        time: d.time.then(|| lmp.update.time()),
+        pbc: dom.periodic,
+        lattice: [
+            dom.prd[0], 0.0, 0.0, dom.xy, dom.prd[1], 0.0, dom.xz, dom.yz, dom.prd[2],
+        ],
+        properties: extxyz_properties(d),
+        line: match &d.fmt_line {
+            Some(f) => Some(crate::fmt::CFormat::parse(f).map_err(|e| err!("{}", e))?),
+            None => None,
+        },
+        ..Default::default()
+    };
+    if let Some(c) = compute(&th.init_pe) {
+        // lmp-rs's thermo energy keywords do not evaluate the pe compute (it is 0)
+        let by_thermo = lmp.output.thermo_step == Some(ts);
+        if by_thermo || c.invoked_scalar() == Some(ts) {
+            h.potential_energy = c.scalar(lmp).transpose()?;
+        }
+    }
+    if let Some(c) = compute(&th.init_temp) {
+        if c.invoked_scalar() == Some(ts) {
+            h.temperature = c.scalar(lmp).transpose()?;
+        }
+    }
+    if let Some(c) = compute(&th.init_press) {
+        if c.invoked_vector() == Some(ts) {
+            if let Some(v) = c.vector(lmp).transpose()? {
+                if v.len() >= 6 {
+                    h.stress = Some([v[0], v[1], v[2], v[3], v[4], v[5]]);
+                }
+            }
+        }
+    }
+    Ok(h)
 }
 
 /// Open (per `*` file names) and write one frame of dump `k`.
@@ -577,7 +789,7 @@ fn emit(lmp: &mut Lammps, k: usize, frame: Frame) -> Result<()> {
     let d = &lmp.output.dumps[k];
     let formats = resolve_formats(
         &d.columns,
-        d.fmt_line.as_deref(),
+        d.fmt_line.as_deref().filter(|_| d.style != Style::ExtXyz),
         d.fmt_int.as_deref(),
         d.fmt_float.as_deref(),
         &d.fmt_col,
@@ -595,6 +807,10 @@ fn emit(lmp: &mut Lammps, k: usize, frame: Frame) -> Result<()> {
     }
     let w = dm.writer.as_mut().expect("opened above");
     w.formats = formats;
+    w.yaml_thermo = dm.pending_thermo.take();
+    if let Some(h) = dm.pending_extxyz.take() {
+        w.extxyz = h;
+    }
     w.write_frame(&frame)
         .map_err(|e| crate::err_one!("Error writing dump file {}: {}", dm.file, e))?;
     w.flush()

@@ -17,6 +17,9 @@ pub struct Output {
     pub next: i64,
     pub next_thermo: i64,
     pub last_thermo: i64,
+    /// The step of the last thermo row (None before the first; `last_thermo` starts at 0):
+    /// `dump yaml ... thermo yes` embeds the thermo data on such steps only.
+    pub thermo_step: Option<i64>,
     /// Wall-clock start of the current run (for the cpu keyword).
     pub run_start: Option<std::time::Instant>,
     pub neighbor_info_printed: bool,
@@ -86,7 +89,7 @@ pub fn init(lmp: &mut Lammps) -> Result<()> {
             }
         }
     }
-    Ok(())
+    dump::init(lmp)
 }
 
 /// Value of a thermo keyword (also used by formulas). None: not a thermo keyword.
@@ -388,6 +391,13 @@ fn item_value(lmp: &Lammps, it: &Item) -> Result<Val> {
     }
 }
 
+/// The values of the thermo columns now, as a thermo row would print them (for `dump yaml`
+/// with `thermo yes`).
+pub fn thermo_values(lmp: &Lammps) -> Result<Vec<Val>> {
+    let items = lmp.output.thermo.items.clone();
+    items.iter().map(|it| item_value(lmp, it)).collect()
+}
+
 /// Compute and print one thermo row.
 pub fn thermo_compute(lmp: &mut Lammps) -> Result<()> {
     lost_check(lmp)?;
@@ -399,6 +409,7 @@ pub fn thermo_compute(lmp: &mut Lammps) -> Result<()> {
     let cpu = thermo::elapsed(lmp);
     thermo::row(lmp, &vals, cpu);
     lmp.output.last_thermo = lmp.update.ntimestep;
+    lmp.output.thermo_step = Some(lmp.update.ntimestep);
     lmp.output.thermo.firstflag.set(false);
     Ok(())
 }
@@ -440,7 +451,9 @@ pub fn setup(lmp: &mut Lammps) -> Result<()> {
         runinfo::setup_warnings(lmp);
         runinfo::memory_line(lmp);
     }
-    dump::setup(lmp)?;
+    // LAMMPS 22 Jul 2025 computes the thermo row before it writes the dumps (seen with a
+    // `random()` variable used by both: thermo draws first), so dumps see its computes
+    // invoked on this step (dump extxyz's Temperature, dump yaml's thermo block)
     lmp.output.thermo.firstflag.set(true);
     lmp.output
         .thermo
@@ -448,6 +461,7 @@ pub fn setup(lmp: &mut Lammps) -> Result<()> {
         .set(thermo::process_cpu_seconds());
     thermo::header(lmp);
     thermo_compute(lmp)?;
+    dump::setup(lmp)?;
     let every = lmp.output.thermo.every;
     lmp.output.next_thermo = if every > 0 {
         next_multiple(ts, every).min(last)
@@ -473,10 +487,14 @@ fn recompute_next(lmp: &mut Lammps) {
 /// LAMMPS `Output::write`: called on the step `next`.
 pub fn write(lmp: &mut Lammps) -> Result<()> {
     let ts = lmp.update.ntimestep;
+    // thermo first, then dumps (see `setup`)
+    let thermo_due = lmp.output.next_thermo == ts;
+    if thermo_due {
+        thermo_compute(lmp)?;
+    }
     dump::write_due(lmp)?;
     crate::restart::output_write(lmp)?;
-    if lmp.output.next_thermo == ts {
-        thermo_compute(lmp)?;
+    if thermo_due {
         let every = lmp.output.thermo.every;
         let last = lmp.update.laststep;
         lmp.output.next_thermo = if every > 0 {
