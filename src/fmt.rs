@@ -623,7 +623,8 @@ pub fn write_shortest(buf: &mut String, x: f64) {
     }
     let mut sb = StackBuf { b: [0; 64], n: 0 };
     let _ = write!(sb, "{:e}", x.abs());
-    let (d, e) = split_e(&sb.b[..sb.n]);
+    let (mut d, e) = split_e(&sb.b[..sb.n]);
+    shortest_tie_to_even(x.abs(), &mut d, e);
     let nd = d.len() as i32;
     if (-4..16).contains(&e) {
         if e >= 0 {
@@ -650,6 +651,37 @@ pub fn write_shortest(buf: &mut String, x: f64) {
             }
         }
         push_exp(buf, e, false);
+    }
+}
+
+/// {fmt} (Dragonbox) and Rust both print the shortest digits that read back as `x`, the
+/// closest of them to `x`; when two are equally close (`x` lies exactly half-way, e.g.
+/// 1531527395372414.25 between ...414.2 and ...414.3) {fmt} takes the even last digit and
+/// Rust may not. `d`/`e`: Rust's digits and decimal exponent, fixed up in place.
+fn shortest_tie_to_even(x: f64, d: &mut [u8], e: i32) {
+    let n = d.len();
+    let last = d[n - 1];
+    if (last - b'0') % 2 == 0 {
+        return;
+    }
+    // the exact decimal expansion of x (a double has at most 767 significant digits)
+    let exact = format!("{:.800e}", x);
+    let (xd, xe) = split_e(exact.as_bytes());
+    if xe != e || xd.len() <= n {
+        return;
+    }
+    let tail_is_half = xd[n] == b'5' && xd[n + 1..].iter().all(|&c| c == b'0');
+    if !tail_is_half {
+        return;
+    }
+    if xd[..n - 1] != d[..n - 1] {
+        return;
+    }
+    if xd[n - 1] + 1 == last {
+        // Rust rounded the half up to an odd digit: take the even one below
+        d[n - 1] = xd[n - 1];
+    } else if xd[n - 1] == last && last != b'9' {
+        d[n - 1] = last + 1;
     }
 }
 
@@ -737,6 +769,17 @@ mod tests {
     }
     fn ci(f: &str, n: i64) -> String {
         sprintf(f, &[CArg::Int(n)]).unwrap()
+    }
+
+    #[test]
+    fn shortest_ties_go_to_the_even_digit_as_fmt() {
+        // exact halves between two 17-digit candidates (LAMMPS 22 Jul 2025 dump extxyz
+        // Temperature= values)
+        assert_eq!(shortest(1531527395372414.25), "1531527395372414.2");
+        assert_eq!(shortest(1511788553578800.25), "1511788553578800.2");
+        assert_eq!(shortest(3730506241656642.5), "3730506241656642.5");
+        assert_eq!(shortest(0.1), "0.1");
+        assert_eq!(shortest(92838114751180.72), "92838114751180.72");
     }
 
     #[test]

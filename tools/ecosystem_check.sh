@@ -13,8 +13,8 @@
 # Needs: lammps[mpi] (for the LAMMPS checks), MDAnalysis, ase; ovito and lammps-logfile
 # optional. Takes about 40 s on 2 cores.
 #
-# Not written (lmp-rs has no such output yet): dump.lammps.yaml (dump yaml), dump.extxyz
-# (dump extxyz), the triclinic samples (region prism), data.atomic (atom_style atomic).
+# Not written (lmp-rs has no such output yet): the triclinic samples (region prism),
+# data.atomic (atom_style atomic).
 set -u
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
 LMP_RS=${LMP_RS:-$ROOT/target/release/lmp-rs}
@@ -84,7 +84,9 @@ dump.precise.lammpstrj|custom|id type x y z ix iy iz vx vy vz radius|format floa
 dump.timeunits.lammpstrj|custom|id type x y z vx vy vz radius|units yes time yes
 dump.element.lammpstrj|custom|id type element x y z vx vy vz radius|element C O
 dump.unsorted.lammpstrj|custom|id type x y z vx vy vz radius|-
-dump.xyz|xyz||'
+dump.lammps.yaml|yaml|id type x y z vx vy vz radius|
+dump.xyz|xyz||
+dump.extxyz|extxyz||element C O'
 
 main_input() {
   gran
