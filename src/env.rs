@@ -568,8 +568,11 @@ impl Env for Lammps {
 
     fn extract_setting(&self, name: &str) -> Option<f64> {
         Some(match name {
-            "world_rank" | "universe_rank" => 0.0,
-            "world_size" | "universe_size" | "nthreads" => 1.0,
+            // one process per world: rank 0 of a world of size 1
+            "world_rank" => 0.0,
+            "world_size" | "nthreads" => 1.0,
+            "universe_rank" => self.vars.place().universe_rank as f64,
+            "universe_size" => self.vars.place().universe_size as f64,
             "dimension" => self.domain.dimension as f64,
             "box_exist" => self.domain.box_exist as i32 as f64,
             "triclinic" => self.domain.triclinic as i32 as f64,

@@ -31,3 +31,4 @@ pub mod run;
 #[doc(hidden)]
 pub mod testutil;
 pub mod units;
+pub mod universe;

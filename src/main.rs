@@ -1,9 +1,10 @@
 //! `lmp-rs`: run a LAMMPS input script (`lmp-rs -in in.script -var NAME VALUE ...`), or
 //! `lmp-rs dump ...` for the dump-file tool.
 use lmp_rs::error::{ErrorKind, LmpError, MPI_ABORT_LINE};
-use lmp_rs::input::cmdline::{self, Dest};
+use lmp_rs::input::cmdline::{self, CmdLine, Dest};
 use lmp_rs::input::Stop;
 use lmp_rs::lammps::Lammps;
+use lmp_rs::universe::WorldSpec;
 use std::io::Write;
 use std::time::Instant;
 
@@ -123,7 +124,70 @@ fn main() {
         print!("{}", help_text());
         std::process::exit(0);
     }
+    let procs = match cl.worlds() {
+        Ok(p) => p,
+        Err(e) => early_exit(&e),
+    };
+    if procs.is_empty() {
+        if cl.pscreen != Dest::Default {
+            early_exit(&lmp_rs::err!(
+                "Can only use -pscreen with multiple partitions"
+            ));
+        }
+        if cl.plog != Dest::Default {
+            early_exit(&lmp_rs::err!("Can only use -plog with multiple partitions"));
+        }
+        std::process::exit(run_world(&cl, start, None));
+    }
+    if cl.input.is_none() {
+        early_exit(&lmp_rs::err!(
+            "Must use -in switch with multiple partitions"
+        ));
+    }
+    let world = |spec: WorldSpec| run_world(&cl, start, Some(spec));
+    match lmp_rs::universe::run_partitions(&cl, &procs, BANNER, &world) {
+        Ok(code) => std::process::exit(code),
+        Err(e) => early_exit(&e),
+    }
+}
+
+/// Open a screen or log file of a world: the error LAMMPS reports (an `error->one`).
+fn open_for(what: &str, path: &str) -> Result<std::fs::File, LmpError> {
+    std::fs::File::create(path).map_err(|e| {
+        lmp_rs::err_one!(
+            "Cannot open {} {}: {}",
+            what,
+            path,
+            lmp_rs::input::reader::io_reason(&e)
+        )
+    })
+}
+
+/// Run one world: the whole program without `-partition` (`spec` = None), one partition's
+/// thread with it. Returns the exit status.
+fn run_world(cl: &CmdLine, start: Instant, spec: Option<WorldSpec>) -> i32 {
     let mut lmp = Lammps::new();
+    let partition = spec.as_ref().map(|s| s.place.iworld);
+    if let Some(spec) = &spec {
+        // a partition's screen and log come first, then its input (LAMMPS's order)
+        lmp.vars.set_place(spec.place.clone());
+        lmp.console.screen = None;
+        if let Some(f) = &spec.screen {
+            match open_for("screen file", f) {
+                Ok(h) => lmp.console.screen = Some(Box::new(std::io::BufWriter::new(h))),
+                Err(e) => early_exit(&e),
+            }
+        }
+        if let Some(f) = &spec.log {
+            if let Err(e) = lmp.console.open_log(f, false) {
+                early_exit(&lmp_rs::err_one!(
+                    "Cannot open logfile {}: {}",
+                    f,
+                    lmp_rs::input::reader::io_reason(&e)
+                ));
+            }
+        }
+    }
     // the input script is opened first: LAMMPS reports a missing one before the banner
     let opened = match cl.input.as_deref() {
         Some("none") => Ok(()),
@@ -134,32 +198,35 @@ fn main() {
         }
     };
     if let Err(e) = opened {
+        if spec.is_some() {
+            // LAMMPS's error->one: the world reports it, then the whole universe aborts
+            lmp.console.print(&e.report(""));
+            lmp.console.flush();
+        }
         early_exit(&e);
     }
-    match &cl.screen {
-        Dest::None => lmp.console.screen = None,
-        Dest::File(f) => match std::fs::File::create(f) {
-            Ok(h) => lmp.console.screen = Some(Box::new(std::io::BufWriter::new(h))),
-            Err(e) => early_exit(&lmp_rs::err_one!(
-                "Cannot open screen file {}: {}",
-                f,
-                lmp_rs::input::reader::io_reason(&e)
-            )),
-        },
-        Dest::Default => {}
-    }
-    let log = match &cl.log {
-        Dest::None => None,
-        Dest::File(f) => Some(f.clone()),
-        Dest::Default => Some("log.lammps".to_string()),
-    };
-    if let Some(l) = log {
-        if let Err(e) = lmp.console.open_log(&l, false) {
-            early_exit(&lmp_rs::err_one!(
-                "Cannot open logfile {}: {}",
-                l,
-                lmp_rs::input::reader::io_reason(&e)
-            ));
+    if spec.is_none() {
+        match &cl.screen {
+            Dest::None => lmp.console.screen = None,
+            Dest::File(f) => match open_for("screen file", f) {
+                Ok(h) => lmp.console.screen = Some(Box::new(std::io::BufWriter::new(h))),
+                Err(e) => early_exit(&e),
+            },
+            Dest::Default => {}
+        }
+        let log = match &cl.log {
+            Dest::None => None,
+            Dest::File(f) => Some(f.clone()),
+            Dest::Default => Some("log.lammps".to_string()),
+        };
+        if let Some(l) = log {
+            if let Err(e) = lmp.console.open_log(&l, false) {
+                early_exit(&lmp_rs::err_one!(
+                    "Cannot open logfile {}: {}",
+                    l,
+                    lmp_rs::input::reader::io_reason(&e)
+                ));
+            }
         }
     }
     let (es, el) = match cl.echo.as_str() {
@@ -175,6 +242,9 @@ fn main() {
     lmp.compat_twist_flip = cl.twist_flip;
     lmp.output.nocite = cl.nocite || cl.cite.as_deref() == Some("none");
     lmp.console.println(BANNER);
+    if let Some(p) = partition {
+        lmp.console.println(&format!("Processor partition = {}", p));
+    }
     if cl.skiprun {
         // LAMMPS implements -skiprun as this timer command, echoed and acknowledged
         lmp.console.echo("timer timeout 0 every 1");
@@ -208,10 +278,14 @@ fn main() {
             let _ = std::io::stdout().flush();
             if e.kind == ErrorKind::One {
                 eprintln!("{}", MPI_ABORT_LINE);
+                if spec.is_some() {
+                    // MPI_Abort ends every partition
+                    std::process::exit(1);
+                }
             }
             1
         }
     };
     lmp.console.flush();
-    std::process::exit(code);
+    code
 }

@@ -40,7 +40,8 @@ pub struct CmdLine {
     pub suffix: Vec<String>,
     /// `-package style args...`, each run as a `package` command before the script.
     pub packages: Vec<Vec<String>>,
-    /// `-partition` words (only one world is supported: `1` or `1x1`).
+    /// `-partition` words as given (`2x1`, `4`, ...); empty: no `-partition` (one world, no
+    /// partition files). See [`CmdLine::worlds`].
     pub partition: Vec<String>,
 }
 
@@ -75,15 +76,45 @@ fn dest(s: &str) -> Dest {
     }
 }
 
-/// Number of worlds a `-partition` word asks for (`MxN` = M worlds, `N` = 1 world).
-fn worlds(word: &str) -> Option<usize> {
-    match word.split_once('x') {
+/// The worlds one `-partition` word asks for, as LAMMPS's `Universe::add_world` reads it:
+/// `MxN` = M worlds of N processes each, `N` = one world of N processes. Only digits and one
+/// inner `x` are allowed, and both numbers must be at least 1.
+pub fn partition_word(word: &str) -> Result<(usize, usize)> {
+    let bad = || crate::err!("Invalid partition string '{}'", word);
+    if word.is_empty() || !word.bytes().all(|b| b.is_ascii_digit() || b == b'x') {
+        return Err(bad());
+    }
+    let (n, nper) = match word.split_once('x') {
         Some((m, n)) => {
-            let m: usize = m.parse().ok()?;
-            let _n: usize = n.parse().ok()?;
-            Some(m)
+            if m.is_empty() || n.is_empty() {
+                return Err(bad());
+            }
+            (m.parse::<usize>().map_err(|_| bad())?, leading_int(n))
         }
-        None => word.parse::<usize>().ok().map(|_| 1),
+        None => (1, word.parse::<usize>().map_err(|_| bad())?),
+    };
+    if n < 1 || nper < 1 {
+        return Err(bad());
+    }
+    Ok((n, nper))
+}
+
+/// C `atoi` of digits possibly followed by more text (`1x3` -> 1).
+fn leading_int(s: &str) -> usize {
+    let d: String = s.chars().take_while(|c| c.is_ascii_digit()).collect();
+    d.parse().unwrap_or(0)
+}
+
+impl CmdLine {
+    /// Processes asked for by each world of `-partition`, in world order (empty without
+    /// `-partition`).
+    pub fn worlds(&self) -> Result<Vec<usize>> {
+        let mut out = Vec::new();
+        for w in &self.partition {
+            let (n, nper) = partition_word(w)?;
+            out.extend(std::iter::repeat_n(nper, n));
+        }
+        Ok(out)
     }
 }
 
@@ -191,14 +222,9 @@ pub fn parse(args: &[String]) -> Result<CmdLine> {
                 if end == i + 1 {
                     return Err(bad(a));
                 }
-                c.partition = args[i + 1..end].to_vec();
-                let mut total = 0;
-                for w in &c.partition {
-                    total += worlds(w).ok_or_else(|| bad(w))?;
-                }
-                if total != 1 {
-                    // One process: only a single world fits, as LAMMPS on one rank says.
-                    bail!("Processor partitions do not match number of allocated processors");
+                c.partition.extend(args[i + 1..end].iter().cloned());
+                for w in &args[i + 1..end] {
+                    partition_word(w)?;
                 }
                 i = end;
             }
@@ -235,8 +261,21 @@ mod tests {
             p("-bogus").unwrap_err().msg,
             "Invalid command-line argument: -bogus"
         );
-        assert!(p("-partition 1").is_ok());
-        assert!(p("-partition 2x1").is_err());
         assert!(p("-in").is_err());
+    }
+
+    #[test]
+    fn partitions() {
+        assert_eq!(p("-partition 1").unwrap().worlds().unwrap(), vec![1]);
+        assert_eq!(p("-p 2x1 -in x").unwrap().worlds().unwrap(), vec![1, 1]);
+        assert_eq!(p("-p 8x2 4 5").unwrap().worlds().unwrap().len(), 10);
+        assert_eq!(p("-p 2x3").unwrap().worlds().unwrap(), vec![3, 3]);
+        assert!(p("").unwrap().worlds().unwrap().is_empty());
+        for w in ["x2", "2x", "0x1", "2x0", "a", "0"] {
+            assert_eq!(
+                p(&format!("-p {}", w)).unwrap_err().msg,
+                format!("Invalid partition string '{}'", w)
+            );
+        }
     }
 }

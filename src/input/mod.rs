@@ -176,7 +176,12 @@ impl Lammps {
                 self.reader.push_file(&args[0])?;
             }
             "next" => {
-                if self.vars.next(args)? {
+                let r = self.vars.next(args);
+                for l in self.vars.take_increments() {
+                    // a single world's universe streams are its own screen and log
+                    self.console.println(&l);
+                }
+                if r? {
                     self.reader.set_skip_next_jump();
                 }
             }
@@ -271,15 +276,26 @@ impl Lammps {
                 return Err(err!("shell command is not supported by lmp-rs").into());
             }
             "partition" => {
-                // single partition: `partition yes 1 cmd` runs cmd, `partition no 1 cmd` does not
+                // `partition yes|no N command...`: run the command on partitions N (1-based,
+                // `*` ranges allowed) or on all others
                 if args.len() < 3 {
                     return Err(err!("Illegal partition command: missing argument(s)").into());
                 }
                 let yes = crate::args::logical(&args[0])?;
-                let (lo, hi) = crate::args::bounds(&args[1], 1, 1)?;
-                let inside = lo <= 1 && 1 <= hi;
-                if yes == inside {
-                    let text = args[2..].join(" ");
+                let place = self.vars.place();
+                let (me, n) = (place.iworld as i64 + 1, place.nworlds as i64);
+                let (lo, hi) = crate::args::bounds(&args[1], 1, n)?;
+                if args[2] == "partition" {
+                    return Err(err!("Illegal partition command").into());
+                }
+                if yes == (lo <= me && me <= hi) {
+                    // LAMMPS runs the rest of the input line from where the command word
+                    // first appears in it (quotes kept), echoed as a new command
+                    let text = match self.last_line.find(args[2].as_str()) {
+                        Some(p) => self.last_line[p..].to_string(),
+                        None => args[2..].join(" "),
+                    };
+                    self.console.echo(&text);
                     self.one(&text)?;
                 }
             }
@@ -323,6 +339,7 @@ impl Lammps {
         // LAMMPS's print puts the substituted text in its input line (seen in error reports)
         self.last_line = text.clone();
         let mut screen = true;
+        let mut universe = false;
         let mut file: Option<(String, bool)> = None;
         let mut k = 1;
         while k < args.len() {
@@ -343,7 +360,7 @@ impl Lammps {
                     let v = v.ok_or_else(|| {
                         err!("Illegal print universe command: missing argument(s)")
                     })?;
-                    crate::args::logical(v)?;
+                    universe = crate::args::logical(v)?;
                 }
                 w => bail!("Unknown print keyword: {}", w),
             }
@@ -365,6 +382,9 @@ impl Lammps {
         if screen {
             self.console.print(&text);
             self.console.print("\n");
+        }
+        if universe {
+            crate::universe::print_universe(self, &text);
         }
         Ok(())
     }

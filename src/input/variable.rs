@@ -114,6 +114,10 @@ pub struct Variables {
     rng_equal: RefCell<RngSlot>,
     rng_atom: RefCell<RngSlot>,
     start: std::time::Instant,
+    /// Where this instance's world sits in the universe (world/universe/uloop need it).
+    place: crate::universe::Place,
+    /// `Increment via next` lines of a single world, for the caller to print.
+    increments: Vec<String>,
 }
 
 impl Default for Variables {
@@ -191,7 +195,24 @@ impl Variables {
             rng_equal: RefCell::new(RngSlot::Unset),
             rng_atom: RefCell::new(RngSlot::Unset),
             start: std::time::Instant::now(),
+            place: crate::universe::Place::default(),
+            increments: Vec::new(),
         }
+    }
+
+    /// Where this world sits in the universe (set by the partition driver).
+    pub fn place(&self) -> &crate::universe::Place {
+        &self.place
+    }
+
+    pub fn set_place(&mut self, place: crate::universe::Place) {
+        self.place = place;
+    }
+
+    /// `Increment via next: ...` lines of a single world not yet printed (a partitioned world
+    /// writes them to the universe streams itself).
+    pub fn take_increments(&mut self) -> Vec<String> {
+        std::mem::take(&mut self.increments)
     }
 
     /// Plug in the RanMars constructor for `random()`/`normal()`.
@@ -334,18 +355,44 @@ impl Variables {
                         if narg < 3 {
                             bail!("Illegal variable {} command: missing argument(s)", args[1]);
                         }
-                        if style == Style::World && narg != 3 {
-                            bail!("World variable count doesn't match # of partitions");
-                        }
                         v.data = args[2..].to_vec();
+                        if style == Style::World {
+                            // one string per partition; each world takes its own
+                            if v.data.len() != self.place.nworlds {
+                                bail!("World variable count doesn't match # of partitions");
+                            }
+                            v.which.set(self.place.iworld);
+                        }
+                        if style == Style::Universe {
+                            self.universe_start(&v)?;
+                        }
                     }
-                    Style::Loop | Style::ULoop => {
+                    Style::ULoop => {
+                        if !(3..=4).contains(&narg) {
+                            bail!(
+                                "Illegal variable command: expected 3 or 4 arguments but found {}",
+                                narg
+                            );
+                        }
+                        if narg == 4 && args[3] != "pad" {
+                            bail!("Invalid variable uloop argument: {}", args[3]);
+                        }
+                        let n = inumeric(&args[2])?;
+                        if n < self.place.nworlds as i64 {
+                            bail!("Universe/uloop variable count < # of partitions");
+                        }
+                        v.first = 1;
+                        v.last = n;
+                        v.pad = if narg == 4 { n.to_string().len() } else { 0 };
+                        self.universe_start(&v)?;
+                    }
+                    Style::Loop => {
                         let rest = &args[2..];
                         let pad = rest.last().is_some_and(|s| s == "pad");
                         let nums = if pad { &rest[..rest.len() - 1] } else { rest };
-                        let (first, last) = match (style, nums.len()) {
-                            (_, 1) => (1, inumeric(&nums[0])?),
-                            (Style::Loop, 2) => (inumeric(&nums[0])?, inumeric(&nums[1])?),
+                        let (first, last) = match nums.len() {
+                            1 => (1, inumeric(&nums[0])?),
+                            2 => (inumeric(&nums[0])?, inumeric(&nums[1])?),
                             _ => bail!(
                                 "Illegal variable {} command: wrong number of arguments",
                                 args[1]
@@ -450,6 +497,17 @@ impl Variables {
         Ok(())
     }
 
+    /// A universe/uloop variable `v` is being defined: it needs at least one value per world,
+    /// each world starts on its own value (world N on value N+1), and universe rank 0 starts
+    /// the shared `next` counter (LAMMPS writes `tmp.lammps.variable` here).
+    fn universe_start(&self, v: &Var) -> Result<()> {
+        if v.count() < self.place.nworlds {
+            bail!("Universe/uloop variable count < # of partitions");
+        }
+        v.which.set(self.place.iworld);
+        crate::universe::counter_start(&self.place)
+    }
+
     /// The `next` command. Returns `true` when a variable ran out (and was deleted), i.e. the
     /// next `jump` must be skipped.
     pub fn next(&mut self, names: &[String]) -> Result<bool> {
@@ -496,11 +554,25 @@ impl Variables {
             }
         }
         let mut exhausted = false;
-        for &i in &idx {
-            let v = &mut self.vars[i];
-            v.which.set(v.which.get() + 1);
-            if v.which.get() >= v.count() {
-                exhausted = true;
+        if matches!(style, Style::Universe | Style::ULoop) {
+            // every listed variable jumps to the next value no world has taken yet
+            let (next, line) =
+                crate::universe::counter_next(&self.place, self.vars[idx[0]].which.get())?;
+            self.increments.extend(line);
+            for &i in &idx {
+                let v = &mut self.vars[i];
+                v.which.set(next);
+                if next >= v.count() {
+                    exhausted = true;
+                }
+            }
+        } else {
+            for &i in &idx {
+                let v = &mut self.vars[i];
+                v.which.set(v.which.get() + 1);
+                if v.which.get() >= v.count() {
+                    exhausted = true;
+                }
             }
         }
         if exhausted {
@@ -782,14 +854,8 @@ mod tests {
         assert_eq!(get(&v, "i"), "2");
         assert!(v.next(&["i".into()]).unwrap());
         assert!(!v.exists("i"));
-        def(&mut v, "u uloop 3").unwrap();
-        def(&mut v, "p universe a b c").unwrap();
-        assert_eq!(
-            v.next(&["u".into()]).unwrap_err().msg,
-            "Next command must list all universe and uloop variables"
-        );
-        assert!(!v.next(&["p".into(), "u".into()]).unwrap());
-        assert_eq!((get(&v, "u"), get(&v, "p")), ("2".into(), "b".into()));
+        // universe/uloop (they write the counter file in the working directory): see
+        // tests/partition.rs
         def(&mut v, "e equal 1").unwrap();
         assert!(v.next(&["e".into()]).is_err());
         assert!(def(&mut v, "w world a b").is_err());
