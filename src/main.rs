@@ -272,16 +272,30 @@ fn run_world(cl: &CmdLine, start: Instant, spec: Option<WorldSpec>) -> i32 {
         }
         Err(Stop::Quit(n)) => n,
         Err(Stop::Error(e)) => {
+            if let Some(spec) = &spec {
+                // with partitions LAMMPS aborts the whole universe on any error
+                let rank = spec.place.universe_rank;
+                if lmp_rs::universe::is_universe_error(&e.msg) {
+                    let text = e.to_string().replacen(
+                        "ERROR on proc 0:",
+                        &format!("ERROR on proc {}:", rank),
+                        1,
+                    );
+                    lmp_rs::universe::write_universe(&spec.place, &format!("{}\n", text));
+                } else {
+                    lmp.console.print(&e.report(&lmp.last_line));
+                }
+                lmp.console.flush();
+                let _ = std::io::stdout().flush();
+                eprintln!("{}", lmp_rs::universe::abort_line(rank));
+                std::process::exit(1);
+            }
             let report = e.report(&lmp.last_line);
             lmp.console.print(&report);
             lmp.console.flush();
             let _ = std::io::stdout().flush();
             if e.kind == ErrorKind::One {
                 eprintln!("{}", MPI_ABORT_LINE);
-                if spec.is_some() {
-                    // MPI_Abort ends every partition
-                    std::process::exit(1);
-                }
             }
             1
         }

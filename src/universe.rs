@@ -127,6 +127,28 @@ pub fn print_universe(lmp: &mut Lammps, text: &str) {
     }
 }
 
+/// Errors LAMMPS raises with `error->universe_one`: reported on the universe screen of the
+/// rank (not on the world's screen and log), then the universe aborts.
+pub fn is_universe_error(msg: &str) -> bool {
+    msg == "Next command must list all universe and uloop variables"
+}
+
+/// Text on the universe streams of `place`'s rank (partitioned runs; nothing otherwise).
+pub fn write_universe(place: &Place, text: &str) {
+    if let Some(s) = &place.streams {
+        s.write(place.universe_rank, text);
+    }
+}
+
+/// MPICH's stderr line when universe rank `rank` calls MPI_Abort.
+pub fn abort_line(rank: usize) -> String {
+    format!(
+        "Abort(1) on node {r} (rank {r} in comm 0): application called \
+         MPI_Abort(MPI_COMM_WORLD, 1) - process {r}",
+        r = rank
+    )
+}
+
 /// Serialises the counter protocol between the worlds of this process (the file protocol
 /// alone relies on `rename` being atomic, which LAMMPS notes it is not everywhere).
 static COUNTER: Mutex<()> = Mutex::new(());

@@ -359,7 +359,12 @@ impl Variables {
                         if style == Style::World {
                             // one string per partition; each world takes its own
                             if v.data.len() != self.place.nworlds {
-                                bail!("World variable count doesn't match # of partitions");
+                                return Err(err!(
+                                    "World variable count {} doesn't match # of partitions {}",
+                                    v.data.len(),
+                                    self.place.nworlds
+                                )
+                                .at_arg(narg - 1));
                             }
                             v.which.set(self.place.iworld);
                         }
@@ -378,9 +383,6 @@ impl Variables {
                             bail!("Invalid variable uloop argument: {}", args[3]);
                         }
                         let n = inumeric(&args[2])?;
-                        if n < self.place.nworlds as i64 {
-                            bail!("Universe/uloop variable count < # of partitions");
-                        }
                         v.first = 1;
                         v.last = n;
                         v.pad = if narg == 4 { n.to_string().len() } else { 0 };
@@ -501,8 +503,23 @@ impl Variables {
     /// each world starts on its own value (world N on value N+1), and universe rank 0 starts
     /// the shared `next` counter (LAMMPS writes `tmp.lammps.variable` here).
     fn universe_start(&self, v: &Var) -> Result<()> {
-        if v.count() < self.place.nworlds {
-            bail!("Universe/uloop variable count < # of partitions");
+        let n = match v.style {
+            Style::ULoop => v.last,
+            _ => v.data.len() as i64,
+        };
+        if n < self.place.nworlds as i64 {
+            // LAMMPS marks the last word of the definition
+            let last = if v.style == Style::ULoop {
+                2
+            } else {
+                v.data.len() + 1
+            };
+            return Err(err!(
+                "Universe/uloop variable count {} < # of partitions {}",
+                n,
+                self.place.nworlds
+            )
+            .at_arg(last));
         }
         v.which.set(self.place.iworld);
         crate::universe::counter_start(&self.place)
