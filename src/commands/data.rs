@@ -16,6 +16,8 @@ use crate::{args, bail, err, err_one};
 use std::io::{BufRead, BufReader, Write};
 use std::time::Instant;
 
+mod atomic;
+
 /// LAMMPS `MY_4PI3` (`4.0 * MY_PI / 3.0`, as computed, not the rounded literal).
 const MY_4PI3: f64 = 4.0 * std::f64::consts::PI / 3.0;
 /// Lines per chunk of `read_lines_from_file`; the column count is taken per chunk.
@@ -591,11 +593,11 @@ pub fn read_data(lmp: &mut Lammps, w: &[String]) -> Result<()> {
     if o.add != Add::None && o.extra_types > 0 {
         bail!("Cannot use any read_data extra/*/types keyword with add keyword");
     }
-    if !lmp.atom.has_attr("radius") {
-        bail!(
-            "lmp-rs needs 'atom_style sphere' before read_data (the only atom style whose data files it reads)"
-        );
+    if lmp.atom.style.is_none() {
+        // LAMMPS's default atom style
+        lmp.atom.style = Some(crate::atom::AtomStyle::Atomic);
     }
+    let is_atomic = lmp.atom.style == Some(crate::atom::AtomStyle::Atomic);
     if let Err(e) = std::fs::File::open(&o.file) {
         bail!("Cannot open file {}: {}", o.file, sys_error(&e));
     }
@@ -634,6 +636,9 @@ pub fn read_data(lmp: &mut Lammps, w: &[String]) -> Result<()> {
     }
     let small = setup_box(lmp, &h, &o)?;
     fit_pair_to_ntypes(lmp)?;
+    if is_atomic {
+        atomic::fit_mass_arrays(lmp);
+    }
 
     let mut sec = Section {
         kw: kw.unwrap_or_default(),
@@ -644,13 +649,17 @@ pub fn read_data(lmp: &mut Lammps, w: &[String]) -> Result<()> {
         match sec.kw.as_str() {
             "Atoms" => {
                 atomflag = true;
-                if !style_match(&sec.style, "sphere") {
+                if !style_match(&sec.style, lmp.atom.style_name()) {
                     crate::warning!(
                         lmp.console,
                         "Atom style in data file differs from currently defined atom style"
                     );
                 }
-                atoms(lmp, &mut lines, &o, &h, &mut reset_image)?;
+                if is_atomic {
+                    atomic::atoms(lmp, &mut lines, &o, &h, &mut reset_image)?;
+                } else {
+                    atoms(lmp, &mut lines, &o, &h, &mut reset_image)?;
+                }
                 for (d, name) in ["x", "y", "z"].iter().enumerate() {
                     if reset_image[d] {
                         crate::warning!(
@@ -676,8 +685,13 @@ pub fn read_data(lmp: &mut Lammps, w: &[String]) -> Result<()> {
                 if !atomflag {
                     bail!("Must read Atoms before Velocities{}", lines.at());
                 }
-                velocities(lmp, &mut lines, &o, &h)?;
+                if is_atomic {
+                    atomic::velocities(lmp, &mut lines, &o, &h)?;
+                } else {
+                    velocities(lmp, &mut lines, &o, &h)?;
+                }
             }
+            "Masses" if is_atomic => atomic::masses(lmp, &mut lines, &o, &h)?,
             "Masses" => {
                 for _ in 0..h.ntypes {
                     lines.need()?;
@@ -786,6 +800,7 @@ pub fn read_data(lmp: &mut Lammps, w: &[String]) -> Result<()> {
         }
     }
     reset_box(lmp, small);
+    lmp.atom.sync_type_mass();
     lmp.atom.natoms_total = lmp.atom.nlocal() as u64;
     lmp.console.println(&format!(
         "  read_data CPU = {:.3} seconds",
@@ -1086,9 +1101,6 @@ pub fn write_data(lmp: &mut Lammps, w: &[String]) -> Result<()> {
     if !lmp.domain.box_exist {
         bail!("Write_data command before simulation box is defined");
     }
-    if !lmp.atom.has_attr("radius") {
-        bail!("write_data for atom_style atomic is not yet implemented in lmp-rs");
-    }
     if w.is_empty() {
         bail!("Illegal write_data command: missing argument(s)");
     }
@@ -1229,6 +1241,10 @@ pub fn data_text(
         write_shortest(&mut s, d.yz);
         s.push_str(" xy xz yz\n");
     }
+    let is_atomic = a.style == Some(crate::atom::AtomStyle::Atomic);
+    if is_atomic {
+        atomic::write_masses(lmp, &mut s);
+    }
     if coeff {
         if let Some(p) = &lmp.pair {
             if p.style == crate::force::pair::Style::Zero {
@@ -1260,7 +1276,9 @@ pub fn data_text(
             }
         }
     }
-    if nlocal > 0 {
+    if nlocal > 0 && is_atomic {
+        atomic::write_atoms(lmp, &mut s);
+    } else if nlocal > 0 {
         s.push_str("\nAtoms # sphere\n\n");
         for i in 0..nlocal {
             let r = a.radius[i];

@@ -7,6 +7,7 @@ pub mod freeze;
 pub mod gravity;
 pub mod halt;
 pub mod langevin;
+pub mod nve;
 pub mod nve_sphere;
 pub mod print;
 pub mod viscous;
@@ -43,6 +44,11 @@ macro_rules! ctor {
 }
 
 pub static FIX_STYLES: &[FixStyle] = &[
+    FixStyle {
+        name: "nve",
+        summary: "velocity-Verlet for point particles (v and x)",
+        create: ctor!(nve::Nve),
+    },
     FixStyle {
         name: "nve/sphere",
         summary: "velocity-Verlet for finite-size spheres",
