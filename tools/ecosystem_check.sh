@@ -13,8 +13,8 @@
 # Needs: lammps[mpi] (for the LAMMPS checks), MDAnalysis, ase; ovito and lammps-logfile
 # optional. Takes about 40 s on 2 cores.
 #
-# Not written (lmp-rs has no such output yet): data.atomic (atom_style atomic has no data
-# files in lmp-rs yet). The triclinic samples (dump.triclinic.lammpstrj,
+# data.atomic comes from make_samples.py's atomic_data script (atom_style atomic, no run).
+# The triclinic samples (dump.triclinic.lammpstrj,
 # dump.triclinic_scaled.lammpstrj, data.triclinic, log.triclinic.lammps) come from
 # make_samples.py's triclinic_run script; dump.lammps.yaml and dump.extxyz from the main run.
 set -u
@@ -153,6 +153,22 @@ write_data      data.triclinic
 EOF
 }
 
+# make_samples.py atomic_data: a plain atom_style atomic data file
+atomic_input() {
+  cat <<'EOF'
+units lj
+atom_style atomic
+region box block 0 4 0 4 0 4
+create_box 2 box
+create_atoms 1 single 0.5 0.5 0.5
+create_atoms 2 single 1.5 1.5 1.5
+create_atoms 1 single 3.9 2.0 2.0
+mass * 1.0
+velocity all set 0.1 0.2 0.3
+write_data data.atomic
+EOF
+}
+
 multi_input() { gran; printf 'thermo_style multi\nthermo_modify norm no\nrun 1000\nrun 500\n'; }
 yaml_input() { gran; printf 'thermo_style custom step atoms ke c_rke\nthermo_modify line yaml\nthermo_modify norm no\nrun 1000\nrun 500\n'; }
 
@@ -207,7 +223,8 @@ run_or_report varn log.varN.lammps
 run_or_report multi log.multi.lammps
 run_or_report yaml log.yaml.lammps
 run_or_report triclinic log.triclinic.lammps
-rm -f "$OUT"/err.* "$OUT"/log.lammps
+run_or_report atomic log.atomic.lammps
+rm -f "$OUT"/err.* "$OUT"/log.lammps "$OUT"/log.atomic.lammps
 echo "ecosystem_check: lmp-rs outputs in $OUT"
 if [ ${#NOTES[@]} -gt 0 ]; then echo "notes:"; printf '  %s\n' "${NOTES[@]}" | sort -u; fi
 "$PYTHON" "$ECO/run_all.py" --samples "$OUT" --python "$PYTHON"

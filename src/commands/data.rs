@@ -370,7 +370,11 @@ fn parse_opts(lmp: &mut Lammps, w: &[String]) -> Result<Opts> {
             | "extra/improper/types" => {
                 need(1)?;
                 let what = w[i].trim_start_matches("extra/").trim_end_matches("/types");
-                bail!("No {}s allowed with atom style sphere", what);
+                bail!(
+                    "No {}s allowed with atom style {}",
+                    what,
+                    lmp.atom.style_name()
+                );
             }
             "extra/bond/per/atom"
             | "extra/angle/per/atom"
@@ -380,11 +384,18 @@ fn parse_opts(lmp: &mut Lammps, w: &[String]) -> Result<Opts> {
                 let what = w[i]
                     .trim_start_matches("extra/")
                     .trim_end_matches("/per/atom");
-                bail!("No {}s allowed with atom style sphere", what);
+                bail!(
+                    "No {}s allowed with atom style {}",
+                    what,
+                    lmp.atom.style_name()
+                );
             }
             "extra/special/per/atom" => {
                 need(1)?;
-                bail!("No bonded interactions allowed with atom style sphere");
+                bail!(
+                    "No bonded interactions allowed with atom style {}",
+                    lmp.atom.style_name()
+                );
             }
             "group" => {
                 need(1)?;
