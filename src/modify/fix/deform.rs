@@ -217,27 +217,12 @@ impl Deform {
                     "volume" => (Style::Volume, 2),
                     "wiggle" => {
                         need(iarg, 4, st)?;
-                        let amplitude = args::numeric(&a[iarg + 2])?;
-                        let period = args::numeric(&a[iarg + 3])?;
-                        if period <= 0.0 {
-                            bail!("Illegal fix {} wiggle period, must be positive", base.style);
-                        }
+                        let (amplitude, period) = wiggle_args(&a[iarg + 2..iarg + 4], &base)?;
                         (Style::Wiggle { amplitude, period }, 4)
                     }
                     "variable" => {
                         need(iarg, 4, st)?;
-                        let mut names = vec![];
-                        for k in 2..4 {
-                            match a[iarg + k].strip_prefix("v_") {
-                                Some(n) => names.push(n.to_string()),
-                                None => bail!(
-                                    "Illegal fix {} variable name {}",
-                                    base.style,
-                                    a[iarg + k]
-                                ),
-                            }
-                        }
-                        dims[i].vars = Some((names[0].clone(), names[1].clone()));
+                        dims[i].vars = Some(variable_args(&a[iarg + 2..iarg + 4], &base)?);
                         (Style::Variable, 4)
                     }
                     _ => bail!("Illegal fix {} command argument: {}", base.style, st),
@@ -270,27 +255,12 @@ impl Deform {
                     }
                     "wiggle" => {
                         need(iarg, 4, st)?;
-                        let amplitude = args::numeric(&a[iarg + 2])?;
-                        let period = args::numeric(&a[iarg + 3])?;
-                        if period <= 0.0 {
-                            bail!("Illegal fix {} wiggle period, must be positive", base.style);
-                        }
+                        let (amplitude, period) = wiggle_args(&a[iarg + 2..iarg + 4], &base)?;
                         (TiltStyle::Wiggle { amplitude, period }, 4)
                     }
                     "variable" => {
                         need(iarg, 4, st)?;
-                        let mut names = vec![];
-                        for k in 2..4 {
-                            match a[iarg + k].strip_prefix("v_") {
-                                Some(n) => names.push(n.to_string()),
-                                None => bail!(
-                                    "Illegal fix {} variable name {}",
-                                    base.style,
-                                    a[iarg + k]
-                                ),
-                            }
-                        }
-                        tilts[t].vars = Some((names[0].clone(), names[1].clone()));
+                        tilts[t].vars = Some(variable_args(&a[iarg + 2..iarg + 4], &base)?);
                         (TiltStyle::Variable, 4)
                     }
                     _ => bail!("Illegal fix {} command argument: {}", base.style, st),
@@ -1002,6 +972,27 @@ impl Fix for Deform {
     fn as_any(&self) -> &dyn std::any::Any {
         self
     }
+}
+
+/// `wiggle A Tp` of a dimension or tilt: amplitude and a positive period.
+fn wiggle_args(w: &[String], base: &FixBase) -> Result<(f64, f64)> {
+    let amplitude = args::numeric(&w[0])?;
+    let period = args::numeric(&w[1])?;
+    if period <= 0.0 {
+        bail!("Illegal fix {} wiggle period, must be positive", base.style);
+    }
+    Ok((amplitude, period))
+}
+
+/// `variable v_lo v_hi` (dimension) or `variable v_tilt v_rate` (tilt): the variable names.
+fn variable_args(w: &[String], base: &FixBase) -> Result<(String, String)> {
+    let name = |k: usize| -> Result<String> {
+        match w[k].strip_prefix("v_") {
+            Some(n) => Ok(n.to_string()),
+            None => bail!("Illegal fix {} variable name {}", base.style, w[k]),
+        }
+    };
+    Ok((name(0)?, name(1)?))
 }
 
 #[cfg(test)]
