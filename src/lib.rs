@@ -4,6 +4,7 @@
 //! registry, `atom`/`domain`/`region`/`group`/`lattice` the system, `force` the pair styles,
 //! `neighbor` the lists, `modify` fixes and computes, `output` thermo and dumps, `run` the
 //! Verlet loop.
+pub mod arginfo;
 pub mod args;
 pub mod atom;
 pub mod commands;

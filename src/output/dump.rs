@@ -158,8 +158,8 @@ pub fn dump_command(lmp: &mut Lammps, words: &[String]) -> Result<()> {
                 inputs.push(AtomInput::Attr("index".into()));
                 continue;
             }
-            match crate::output::thermo::parse_ref(c) {
-                Some(('c', id, col)) => {
+            match crate::arginfo::parse(c) {
+                Some((crate::arginfo::Kind::Compute, id, col)) => {
                     let k = lmp
                         .modify
                         .find_compute(&id)

@@ -1,5 +1,6 @@
 //! `thermo`, `thermo_style`, `thermo_modify`: the per-run table, laid out byte for byte as
 //! LAMMPS does (spec formats.md §5.4–5.6).
+use crate::arginfo::{self, Kind};
 use crate::error::Result;
 use crate::fmt::{self, CFormat};
 use crate::lammps::Lammps;
@@ -220,29 +221,6 @@ impl Default for Thermo {
     }
 }
 
-/// Parse `c_ID`, `c_ID[2]`, `f_..`, `v_..`.
-pub fn parse_ref(word: &str) -> Option<(char, String, Option<usize>)> {
-    let kind = if let Some(r) = word.strip_prefix("c_") {
-        ('c', r)
-    } else if let Some(r) = word.strip_prefix("f_") {
-        ('f', r)
-    } else if let Some(r) = word.strip_prefix("v_") {
-        ('v', r)
-    } else {
-        return None;
-    };
-    let (k, rest) = kind;
-    if let Some(p) = rest.find('[') {
-        if !rest.ends_with(']') {
-            return None;
-        }
-        let idx: usize = rest[p + 1..rest.len() - 1].parse().ok()?;
-        Some((k, rest[..p].to_string(), Some(idx)))
-    } else {
-        Some((k, rest.to_string(), None))
-    }
-}
-
 impl Thermo {
     pub fn set_style(&mut self, words: &[String]) -> Result<()> {
         let style = words.first().map(|s| s.as_str()).unwrap_or("");
@@ -321,10 +299,10 @@ impl Thermo {
                 names.push(kw.clone());
                 continue;
             }
-            if let Some((k, id, idx)) = parse_ref(kw) {
+            if let Some((k, id, idx)) = arginfo::parse(kw) {
                 items.push(match k {
-                    'c' => Item::Compute(slot(&id, idx.is_some()), idx),
-                    'f' => Item::Fix(id, idx),
+                    Kind::Compute => Item::Compute(slot(&id, idx.is_some()), idx),
+                    Kind::Fix => Item::Fix(id, idx),
                     _ => Item::Var(id, idx),
                 });
                 names.push(kw.clone());
@@ -738,8 +716,8 @@ pub fn check_refs(lmp: &Lammps, words: &[String]) -> Result<()> {
             }
             continue;
         }
-        match parse_ref(w) {
-            Some(('c', id, idx)) => {
+        match arginfo::parse(w) {
+            Some((Kind::Compute, id, idx)) => {
                 let Some(c) = lmp.modify.find_compute(&id) else {
                     return Err(err!("Could not find thermo custom compute ID: {}", id).at_arg(k));
                 };
@@ -755,7 +733,7 @@ pub fn check_refs(lmp: &Lammps, words: &[String]) -> Result<()> {
                     );
                 }
             }
-            Some(('f', id, idx)) => {
+            Some((Kind::Fix, id, idx)) => {
                 let Some(f) = lmp.modify.find_fix(&id) else {
                     return Err(err!("Could not find thermo custom fix ID: {}", id).at_arg(k));
                 };

@@ -413,9 +413,10 @@ pub enum AtomInput {
 }
 
 pub fn parse_atom_input(w: &str) -> AtomInput {
-    match crate::output::thermo::parse_ref(w) {
-        Some(('c', id, i)) => AtomInput::Compute(id, i),
-        Some(('f', id, i)) => AtomInput::Fix(id, i),
+    use crate::arginfo::Kind;
+    match crate::arginfo::parse(w) {
+        Some((Kind::Compute, id, i)) => AtomInput::Compute(id, i),
+        Some((Kind::Fix, id, i)) => AtomInput::Fix(id, i),
         Some((_, id, _)) => AtomInput::Var(id),
         None => AtomInput::Attr(w.to_string()),
     }

@@ -6,16 +6,20 @@
 //! `cdof`, `file`, `overwrite`, `format`, `title1/2/3` (LAMMPS has no `start` here). The
 //! file format is formats.md §6; the global array `f_ID[i][j]` has the columns chunk
 //! (OrigID with compress), Coord1..ncoord, Ncount, then one per value.
+use crate::arginfo::Kind;
 use crate::error::Result;
 use crate::lammps::Lammps;
 use crate::modify::compute::chunk_atom::ChunkAtom;
 use crate::modify::compute::{atom_input_values, AtomInput};
-use crate::modify::fix::{open_output, var_kind, VarKind};
+use crate::modify::fix::ave_common::{
+    self, Ave, AveArg, Averager, OutputArgs, OutputFile, Schedule,
+};
+use crate::modify::fix::{var_kind, VarKind};
 use crate::modify::{Compute, Fix, FixBase, END_OF_STEP};
 use crate::{args, bail, err};
-use std::fs::File;
-use std::io::{Seek, SeekFrom, Write};
 use std::rc::Rc;
+
+const STYLE: &str = "fix ave/chunk";
 
 #[derive(Clone, Copy, PartialEq, Debug)]
 enum Which {
@@ -39,13 +43,6 @@ struct Value {
 }
 
 #[derive(Clone, Copy, PartialEq)]
-enum Ave {
-    One,
-    Running,
-    Window(usize),
-}
-
-#[derive(Clone, Copy, PartialEq)]
 enum Norm {
     All,
     Sample,
@@ -53,20 +50,15 @@ enum Norm {
 
 pub struct AveChunk {
     base: FixBase,
-    nevery: i64,
-    nrepeat: i64,
-    nfreq: i64,
+    sched: Schedule,
     idchunk: String,
     values: Vec<Value>,
     normflag: Norm,
     /// `norm none`: no division by the atom count (LAMMPS `scaleflag = NOSCALE`).
     noscale: bool,
-    ave: Ave,
     adof: f64,
     cdof: f64,
-    fp: Option<File>,
-    overwrite: bool,
-    filepos: u64,
+    out: OutputFile,
     format: String,
     densityflag: bool,
     colextra: usize,
@@ -74,9 +66,7 @@ pub struct AveChunk {
     cchunk: Option<Rc<dyn Compute>>,
     lockforever: bool,
     // averaging state
-    irepeat: i64,
-    nvalid: i64,
-    nvalid_last: i64,
+    avg: Averager,
     nchunk: usize,
     maxchunk: usize,
     count_one: Vec<f64>,
@@ -89,9 +79,6 @@ pub struct AveChunk {
     values_sum: Vec<Vec<f64>>,
     values_total: Vec<Vec<f64>>,
     values_list: Vec<Vec<Vec<f64>>>,
-    iwindow: usize,
-    window_limit: bool,
-    normcount: usize,
 }
 
 /// `si`, `cgs`, `lj`: mass/volume to density is the identity (LAMMPS `force->mv2d`).
@@ -120,41 +107,20 @@ fn parse_value(w: &str) -> Result<Option<Value>> {
         "temp" => return simple(Which::Temperature),
         _ => {}
     }
-    let which = if w.starts_with("c_") {
-        Which::Compute
-    } else if w.starts_with("f_") {
-        Which::Fix
-    } else if w.starts_with("v_") {
-        Which::Variable
-    } else {
+    let Some((kind, id, argindex)) = ave_common::parse_value(w, STYLE)? else {
         return Ok(None);
     };
-    let rest = &w[2..];
-    let (id, argindex) = match rest.find('[') {
-        Some(p) => {
-            let Some(inner) = rest[p + 1..].strip_suffix(']') else {
-                bail!("Illegal fix ave/chunk command: invalid value {}", w);
-            };
-            if inner.contains('*') {
-                bail!(
-                    "fix ave/chunk wildcard {} is not yet implemented in lmp-rs",
-                    w
-                );
-            }
-            let k = args::inumeric(inner)?;
-            if k <= 0 {
-                bail!("Illegal fix ave/chunk command: invalid index in {}", w);
-            }
-            (&rest[..p], k as usize)
-        }
-        None => (rest, 0),
+    let which = match kind {
+        Kind::Compute => Which::Compute,
+        Kind::Fix => Which::Fix,
+        Kind::Variable => Which::Variable,
     };
     if which == Which::Variable && argindex > 0 {
         bail!("Fix ave/chunk variable {} is not atom-style variable", id);
     }
     Ok(Some(Value {
         which,
-        id: id.to_string(),
+        id,
         argindex,
     }))
 }
@@ -180,12 +146,7 @@ fn as_chunk(c: &Rc<dyn Compute>) -> Option<&ChunkAtom> {
 
 impl AveChunk {
     pub fn new(lmp: &mut Lammps, base: FixBase, a: &[String]) -> Result<Self> {
-        if a.len() < 4 {
-            bail!("Illegal fix ave/chunk command: missing argument(s)");
-        }
-        let nevery = args::inumeric(&a[0])?;
-        let nrepeat = args::inumeric(&a[1])?;
-        let nfreq = args::inumeric(&a[2])?;
+        let (nevery, nrepeat, nfreq) = ave_common::frequencies(a, STYLE)?;
         let idchunk = a[3].clone();
         let mut values = vec![];
         let mut words = vec![];
@@ -212,17 +173,10 @@ impl AveChunk {
         let mut bias: Option<String> = None;
         let mut adof = lmp.domain.dimension as f64;
         let mut cdof = 0.0;
-        let mut fp = None;
-        let mut overwrite = false;
-        let mut format = " %g".to_string();
-        let mut title: [Option<String>; 3] = [None, None, None];
+        let mut output = OutputArgs::default();
         while i < a.len() {
             let key = a[i].as_str();
-            let need = |k: usize| -> Result<&String> {
-                a.get(i + k).ok_or_else(|| {
-                    err!("Illegal fix ave/chunk {} command: missing argument(s)", key)
-                })
-            };
+            let need = |k: usize| ave_common::need(a, i, k, STYLE);
             match key {
                 "norm" => {
                     (normflag, noscale) = match need(1)?.as_str() {
@@ -234,20 +188,15 @@ impl AveChunk {
                     i += 2;
                 }
                 "ave" => {
-                    ave = match need(1)?.as_str() {
-                        "one" => Ave::One,
-                        "running" => Ave::Running,
-                        "window" => {
-                            let m = args::inumeric(need(2)?)?;
-                            if m <= 0 {
-                                bail!("Illegal fix ave/chunk number of windows: {}", m);
-                            }
-                            i += 1;
-                            Ave::Window(m as usize)
+                    let (arg, n) = ave_common::parse_ave(a, i, STYLE)?;
+                    ave = match arg {
+                        AveArg::Mode(m) => m,
+                        AveArg::BadWindow(m) => {
+                            bail!("Illegal fix ave/chunk number of windows: {}", m)
                         }
-                        w => bail!("Unknown fix ave/chunk ave mode: {}", w),
+                        AveArg::Unknown(w) => bail!("Unknown fix ave/chunk ave mode: {}", w),
                     };
-                    i += 2;
+                    i += n;
                 }
                 "bias" => {
                     bias = Some(need(1)?.clone());
@@ -261,31 +210,16 @@ impl AveChunk {
                     cdof = args::numeric(need(1)?)?;
                     i += 2;
                 }
-                "file" | "append" => {
-                    if key == "append" {
-                        bail!("fix ave/chunk append is not yet implemented in lmp-rs");
+                w => match output.keyword(a, i, STYLE, false)? {
+                    Some(n) => {
+                        // ave/chunk checks its format at once, ave/time after all keywords
+                        if let (Some(f), "format") = (&output.format, w) {
+                            ave_common::check_format(f, STYLE)?;
+                        }
+                        i += n;
                     }
-                    fp = Some(open_output(need(1)?, false, "fix ave/chunk")?);
-                    i += 2;
-                }
-                "overwrite" => {
-                    overwrite = true;
-                    i += 1;
-                }
-                "format" => {
-                    // LAMMPS uses the user's format as given: no blank is put before it
-                    let f = need(1)?.clone();
-                    crate::fmt::CFormat::parse(&f)
-                        .map_err(|e| err!("Invalid fix ave/chunk format: {}", e))?;
-                    format = f;
-                    i += 2;
-                }
-                "title1" | "title2" | "title3" => {
-                    let k = (key.as_bytes()[5] - b'1') as usize;
-                    title[k] = Some(need(1)?.clone());
-                    i += 2;
-                }
-                w => bail!("Unknown fix ave/chunk keyword: {}", w),
+                    None => bail!("Unknown fix ave/chunk keyword: {}", w),
+                },
             }
         }
         if nevery <= 0 {
@@ -300,7 +234,7 @@ impl AveChunk {
         if nfreq % nevery != 0 || nrepeat * nevery > nfreq {
             bail!("Inconsistent fix ave/chunk nevery/nrepeat/nfreq values");
         }
-        if ave != Ave::Running && overwrite {
+        if ave != Ave::Running && output.overwrite {
             bail!("Fix ave/chunk overwrite keyword requires ave running setting");
         }
         if let Some(b) = &bias {
@@ -313,7 +247,9 @@ impl AveChunk {
             ch.add_lock_user();
         }
         let (compress, ncoord) = (ch.compress, ch.ncoord);
-        if let Some(f) = fp.as_mut() {
+        let mut out = OutputFile::new(output.fp, output.overwrite);
+        if out.is_open() {
+            let title = &output.title;
             let mut head = String::new();
             match &title[0] {
                 Some(t) => head.push_str(&format!("{}\n", t)),
@@ -344,36 +280,24 @@ impl AveChunk {
                     head.push('\n');
                 }
             }
-            let _ = f.write_all(head.as_bytes());
-            let _ = f.flush();
+            out.header(&head);
         }
-        let filepos = fp
-            .as_mut()
-            .and_then(|f| f.stream_position().ok())
-            .unwrap_or(0);
         let mut f = AveChunk {
             base,
-            nevery,
-            nrepeat,
-            nfreq,
+            sched: Schedule::new(nevery, nrepeat, nfreq, 0),
             idchunk,
             values,
             normflag,
             noscale,
-            ave,
             adof,
             cdof,
-            fp,
-            overwrite,
-            filepos,
-            format,
+            out,
+            format: output.format.unwrap_or_else(|| " %g".to_string()),
             densityflag,
             colextra: compress as usize + ncoord,
             cchunk: Some(cchunk),
             lockforever: false,
-            irepeat: 0,
-            nvalid: 0,
-            nvalid_last: -1,
+            avg: Averager::new(ave),
             nchunk: 1,
             maxchunk: 0,
             count_one: vec![],
@@ -386,12 +310,9 @@ impl AveChunk {
             values_sum: vec![],
             values_total: vec![],
             values_list: vec![],
-            iwindow: 0,
-            window_limit: false,
-            normcount: 0,
         };
         f.allocate();
-        f.nvalid = f.nextvalid(lmp.update.ntimestep);
+        f.sched.nvalid = f.sched.nextvalid(lmp.update.ntimestep);
         Ok(f)
     }
 
@@ -413,7 +334,7 @@ impl AveChunk {
             ] {
                 arr.resize(n, vec![0.0; nv]);
             }
-            if let Ave::Window(m) = self.ave {
+            if let Ave::Window(m) = self.avg.ave {
                 self.count_list = vec![vec![0.0; n]; m];
                 self.values_list = vec![vec![vec![0.0; nv]; n]; m];
             }
@@ -422,19 +343,6 @@ impl AveChunk {
                 self.count_total[m] = 0.0;
             }
         }
-    }
-
-    fn nextvalid(&self, ntimestep: i64) -> i64 {
-        let mut nvalid = (ntimestep / self.nfreq) * self.nfreq + self.nfreq;
-        if nvalid - self.nfreq == ntimestep && self.nrepeat == 1 {
-            nvalid = ntimestep;
-        } else {
-            nvalid -= (self.nrepeat - 1) * self.nevery;
-        }
-        if nvalid < ntimestep {
-            nvalid += self.nfreq;
-        }
-        nvalid
     }
 
     /// One value's per-atom contributions (local order).
@@ -449,16 +357,16 @@ impl AveChunk {
     }
 
     fn write_output(&mut self, ntimestep: i64, ch: &ChunkAtom) {
-        let Some(fp) = self.fp.as_mut() else {
+        if !self.out.is_open() {
             return;
-        };
+        }
         let fmt = crate::fmt::CFormat::parse(&self.format).expect("validated at definition");
         let g = |buf: &mut String, x: f64| {
             buf.push(' ');
             crate::fmt::write_g(buf, x, 6);
         };
         let nchunk = self.nchunk;
-        let norm = self.normcount as f64;
+        let norm = self.avg.norm as f64;
         let mut count = 0.0;
         for m in 0..nchunk {
             count += self.count_total[m];
@@ -485,16 +393,7 @@ impl AveChunk {
             }
             out.push('\n');
         }
-        if self.overwrite {
-            let _ = fp.seek(SeekFrom::Start(self.filepos));
-        }
-        let _ = fp.write_all(out.as_bytes());
-        let _ = fp.flush();
-        if self.overwrite {
-            if let Ok(end) = fp.stream_position() {
-                let _ = fp.set_len(end);
-            }
-        }
+        self.out.block(&out);
     }
 }
 
@@ -571,10 +470,10 @@ fn check_values(lmp: &Lammps, values: &[Value]) -> Result<()> {
 impl Drop for AveChunk {
     /// LAMMPS's destructor: a fix that locked the chunk compute releases it.
     fn drop(&mut self) {
-        if self.nrepeat > 1 || self.ave != Ave::One {
+        if self.sched.nrepeat > 1 || self.avg.ave != Ave::One {
             if let Some(c) = self.cchunk.as_ref() {
                 if let Some(ch) = as_chunk(c) {
-                    if self.ave != Ave::One {
+                    if self.avg.ave != Ave::One {
                         ch.unlock(&self.base.id);
                     }
                     ch.remove_lock_user();
@@ -592,10 +491,10 @@ impl Fix for AveChunk {
         END_OF_STEP
     }
     fn nevery(&self) -> i64 {
-        self.nevery
+        self.sched.nevery
     }
     fn global_freq(&self) -> i64 {
-        self.nfreq
+        self.sched.nfreq
     }
     fn time_depend(&self) -> bool {
         true
@@ -608,11 +507,7 @@ impl Fix for AveChunk {
         let c = find_chunk(lmp, &self.idchunk)?;
         self.cchunk = Some(c);
         check_values(lmp, &self.values)?;
-        let ts = lmp.update.ntimestep;
-        if self.nvalid < ts {
-            self.irepeat = 0;
-            self.nvalid = self.nextvalid(ts);
-        }
+        self.sched.init(lmp.update.ntimestep);
         Ok(())
     }
 
@@ -622,27 +517,20 @@ impl Fix for AveChunk {
 
     fn end_of_step(&mut self, lmp: &mut Lammps) -> Result<()> {
         let ntimestep = lmp.update.ntimestep;
-        if ntimestep < self.nvalid_last || ntimestep > self.nvalid {
-            bail!("Invalid timestep reset for fix ave/chunk");
-        }
-        if ntimestep != self.nvalid {
+        if !self.sched.due(ntimestep, STYLE)? {
             return Ok(());
         }
-        self.nvalid_last = self.nvalid;
         let crc = find_chunk(lmp, &self.idchunk)?;
         let ch = as_chunk(&crc).expect("checked by find_chunk");
         let lmp: &Lammps = lmp;
 
-        if self.irepeat == 0 {
+        if self.sched.irepeat == 0 {
             self.nchunk = ch.setup_chunks(lmp)?;
             self.allocate();
-            if self.nrepeat > 1 && self.ave == Ave::One {
-                ch.lock(
-                    &self.base.id,
-                    ntimestep,
-                    ntimestep + (self.nrepeat - 1) * self.nevery,
-                )?;
-            } else if self.ave != Ave::One && !self.lockforever {
+            let (nrepeat, nevery) = (self.sched.nrepeat, self.sched.nevery);
+            if nrepeat > 1 && self.avg.ave == Ave::One {
+                ch.lock(&self.base.id, ntimestep, ntimestep + (nrepeat - 1) * nevery)?;
+            } else if self.avg.ave != Ave::One && !self.lockforever {
                 ch.lock(&self.base.id, ntimestep, -1)?;
                 self.lockforever = true;
             }
@@ -770,18 +658,14 @@ impl Fix for AveChunk {
             }
         }
 
-        self.irepeat += 1;
-        if self.irepeat < self.nrepeat {
-            self.nvalid += self.nevery;
+        if !self.sched.sampled(ntimestep) {
             return Ok(());
         }
-        self.irepeat = 0;
-        self.nvalid = ntimestep + self.nfreq - (self.nrepeat - 1) * self.nevery;
-        if self.nrepeat > 1 && self.ave == Ave::One {
+        if self.sched.nrepeat > 1 && self.avg.ave == Ave::One {
             ch.unlock(&self.base.id);
         }
 
-        let repeat = self.nrepeat as f64;
+        let repeat = self.sched.nrepeat as f64;
         match self.normflag {
             Norm::All => {
                 for m in 0..nchunk {
@@ -824,51 +708,20 @@ impl Fix for AveChunk {
             }
         }
 
-        match self.ave {
-            Ave::One => {
-                for m in 0..nchunk {
-                    self.values_total[m].copy_from_slice(&self.values_sum[m]);
-                    self.count_total[m] = self.count_sum[m];
-                }
-                self.normcount = 1;
-            }
-            Ave::Running => {
-                for m in 0..nchunk {
-                    for j in 0..nv {
-                        self.values_total[m][j] += self.values_sum[m][j];
-                    }
-                    self.count_total[m] += self.count_sum[m];
-                }
-                self.normcount += 1;
-            }
-            Ave::Window(nwindow) => {
-                let iw = self.iwindow;
-                for m in 0..nchunk {
-                    for j in 0..nv {
-                        self.values_total[m][j] += self.values_sum[m][j];
-                        if self.window_limit {
-                            self.values_total[m][j] -= self.values_list[iw][m][j];
-                        }
-                        self.values_list[iw][m][j] = self.values_sum[m][j];
-                    }
-                    self.count_total[m] += self.count_sum[m];
-                    if self.window_limit {
-                        self.count_total[m] -= self.count_list[iw][m];
-                    }
-                    self.count_list[iw][m] = self.count_sum[m];
-                }
-                self.iwindow += 1;
-                if self.iwindow == nwindow {
-                    self.iwindow = 0;
-                    self.window_limit = true;
-                }
-                self.normcount = if self.window_limit {
-                    nwindow
-                } else {
-                    self.iwindow
-                };
-            }
+        let slot = self.avg.slot();
+        for m in 0..nchunk {
+            self.avg.fold(
+                &mut self.values_total[m],
+                &self.values_sum[m],
+                self.values_list.get_mut(slot).map(|l| &mut l[m]),
+            );
         }
+        self.avg.fold(
+            &mut self.count_total[..nchunk],
+            &self.count_sum[..nchunk],
+            self.count_list.get_mut(slot),
+        );
+        self.avg.advance();
         self.write_output(ntimestep, ch);
         Ok(())
     }
@@ -893,10 +746,10 @@ impl Fix for AveChunk {
                 ch.coord(i)[j]
             }));
         }
-        if self.normcount == 0 {
+        if self.avg.norm == 0 {
             return Some(Ok(0.0));
         }
-        let norm = self.normcount as f64;
+        let norm = self.avg.norm as f64;
         let k = j - self.colextra;
         Some(Ok(if k == 0 {
             self.count_total[i] / norm

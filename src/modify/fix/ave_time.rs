@@ -2,20 +2,17 @@
 //! [start S] [off M] [file F | append F] [overwrite] [format F] [title1 T] [title2 T]
 //! [title3 T]`: averages of global scalars (`c_ID`, `c_ID[i]`, `f_ID`, `f_ID[i]`,
 //! `v_name`, `v_name[i]`), LAMMPS `FixAveTime` in scalar mode. File format: formats.md §6.
+use crate::arginfo::Kind as Which;
 use crate::error::Result;
 use crate::lammps::Lammps;
-use crate::modify::fix::{open_output, var_kind, VarKind};
+use crate::modify::fix::ave_common::{
+    self, Ave, AveArg, Averager, OutputArgs, OutputFile, Schedule,
+};
+use crate::modify::fix::{var_kind, VarKind};
 use crate::modify::{Fix, FixBase, END_OF_STEP};
 use crate::{args, bail, err};
-use std::fs::File;
-use std::io::{Seek, SeekFrom, Write};
 
-#[derive(Clone, Copy, PartialEq)]
-enum Which {
-    Compute,
-    Fix,
-    Variable,
-}
+const STYLE: &str = "fix ave/time";
 
 #[derive(Clone)]
 struct Value {
@@ -27,75 +24,31 @@ struct Value {
     word: String,
 }
 
-#[derive(Clone, Copy, PartialEq)]
-enum Ave {
-    One,
-    Running,
-    Window(usize),
-}
-
 pub struct AveTime {
     base: FixBase,
-    nevery: i64,
-    nrepeat: i64,
-    nfreq: i64,
+    sched: Schedule,
     values: Vec<Value>,
-    ave: Ave,
-    startstep: i64,
     offcol: Vec<bool>,
-    fp: Option<File>,
-    overwrite: bool,
-    filepos: u64,
+    out: OutputFile,
     format: String,
     // averaging state
-    irepeat: i64,
-    nvalid: i64,
-    nvalid_last: i64,
+    avg: Averager,
     vector: Vec<f64>,
     vector_total: Vec<f64>,
     vector_list: Vec<Vec<f64>>,
-    iwindow: usize,
-    window_limit: bool,
-    norm: usize,
 }
 
 /// `c_ID`, `c_ID[i]`, `f_ID[i]`, `v_name` … → Value; None for a word that is not a value.
 fn parse_value(w: &str) -> Result<Option<Value>> {
-    let which = if w.starts_with("c_") {
-        Which::Compute
-    } else if w.starts_with("f_") {
-        Which::Fix
-    } else if w.starts_with("v_") {
-        Which::Variable
-    } else {
+    let Some((which, id, argindex)) = ave_common::parse_value(w, STYLE)? else {
         return Ok(None);
-    };
-    let rest = &w[2..];
-    let (id, argindex) = match rest.find('[') {
-        Some(p) => {
-            let Some(inner) = rest[p + 1..].strip_suffix(']') else {
-                bail!("Illegal fix ave/time command: invalid value {}", w);
-            };
-            if inner.contains('*') {
-                bail!(
-                    "fix ave/time wildcard {} is not yet implemented in lmp-rs",
-                    w
-                );
-            }
-            let k = args::inumeric(inner)?;
-            if k <= 0 {
-                bail!("Illegal fix ave/time command: invalid index in {}", w);
-            }
-            (&rest[..p], k as usize)
-        }
-        None => (rest, 0),
     };
     if id.is_empty() {
         bail!("Illegal fix ave/time command: invalid value {}", w);
     }
     Ok(Some(Value {
         which,
-        id: id.to_string(),
+        id,
         argindex,
         word: w.to_string(),
     }))
@@ -103,12 +56,7 @@ fn parse_value(w: &str) -> Result<Option<Value>> {
 
 impl AveTime {
     pub fn new(lmp: &mut Lammps, base: FixBase, a: &[String]) -> Result<Self> {
-        if a.len() < 4 {
-            bail!("Illegal fix ave/time command: missing argument(s)");
-        }
-        let nevery = args::inumeric(&a[0])?;
-        let nrepeat = args::inumeric(&a[1])?;
-        let nfreq = args::inumeric(&a[2])?;
+        let (nevery, nrepeat, nfreq) = ave_common::frequencies(a, STYLE)?;
         let mut values = vec![];
         let mut i = 3;
         while i < a.len() {
@@ -124,40 +72,24 @@ impl AveTime {
         let mut ave = Ave::One;
         let mut startstep = 0;
         let mut offcol = vec![false; values.len()];
-        let mut fp = None;
-        let mut overwrite = false;
-        let mut format_user: Option<String> = None;
-        let mut title = [None, None, None];
+        let mut output = OutputArgs::default();
         while i < a.len() {
             let key = a[i].as_str();
-            let need = |k: usize| -> Result<&String> {
-                a.get(i + k).ok_or_else(|| {
-                    err!("Illegal fix ave/time {} command: missing argument(s)", key)
-                })
-            };
+            let need = |k: usize| ave_common::need(a, i, k, STYLE);
             match key {
-                "file" | "append" => {
-                    fp = Some(open_output(need(1)?, key == "append", "fix ave/time")?);
-                    i += 2;
-                }
                 "ave" => {
-                    ave = match need(1)?.as_str() {
-                        "one" => Ave::One,
-                        "running" => Ave::Running,
-                        "window" => {
-                            let m = args::inumeric(need(2)?)?;
-                            if m <= 0 {
-                                bail!(
-                                    "Illegal fix ave/time ave window argument {}; must be > 0",
-                                    m
-                                );
-                            }
-                            i += 1;
-                            Ave::Window(m as usize)
+                    let (arg, n) = ave_common::parse_ave(a, i, STYLE)?;
+                    ave = match arg {
+                        AveArg::Mode(m) => m,
+                        AveArg::BadWindow(m) => {
+                            bail!(
+                                "Illegal fix ave/time ave window argument {}; must be > 0",
+                                m
+                            )
                         }
-                        w => bail!("Unknown fix ave/time ave keyword {}", w),
+                        AveArg::Unknown(w) => bail!("Unknown fix ave/time ave keyword {}", w),
                     };
-                    i += 2;
+                    i += n;
                 }
                 "start" => {
                     startstep = args::inumeric(need(1)?)?;
@@ -181,21 +113,11 @@ impl AveTime {
                     offcol[m as usize - 1] = true;
                     i += 2;
                 }
-                "overwrite" => {
-                    overwrite = true;
-                    i += 1;
-                }
-                "format" => {
-                    format_user = Some(need(1)?.clone());
-                    i += 2;
-                }
-                "title1" | "title2" | "title3" => {
-                    let k = (key.as_bytes()[5] - b'1') as usize;
-                    title[k] = Some(need(1)?.clone());
-                    i += 2;
-                }
                 "colname" => bail!("fix ave/time colname is not yet implemented in lmp-rs"),
-                w => bail!("Unknown fix ave/time keyword {}", w),
+                w => match output.keyword(a, i, STYLE, true)? {
+                    Some(n) => i += n,
+                    None => bail!("Unknown fix ave/time keyword {}", w),
+                },
             }
         }
         if nevery <= 0
@@ -206,22 +128,19 @@ impl AveTime {
         {
             bail!("Inconsistent fix ave/time nevery/nrepeat/nfreq values");
         }
-        if overwrite && ave != Ave::Running {
+        if output.overwrite && ave != Ave::Running {
             bail!("Fix ave/time overwrite keyword requires ave running setting");
         }
-        let format = match format_user {
+        let format = match output.format {
             Some(f) => {
-                crate::fmt::CFormat::parse(&f)
-                    .map_err(|e| err!("Invalid fix ave/time format: {}", e))?;
+                ave_common::check_format(&f, STYLE)?;
                 f
             }
             None => " %g".to_string(),
         };
         let f = AveTime {
             base,
-            nevery,
-            nrepeat,
-            nfreq,
+            sched: Schedule::new(nevery, nrepeat, nfreq, startstep),
             vector: vec![0.0; values.len()],
             vector_total: vec![0.0; values.len()],
             vector_list: match ave {
@@ -229,23 +148,15 @@ impl AveTime {
                 _ => vec![],
             },
             values,
-            ave,
-            startstep,
             offcol,
-            fp,
-            overwrite,
-            filepos: 0,
+            out: OutputFile::new(output.fp, output.overwrite),
             format,
-            irepeat: 0,
-            nvalid: 0,
-            nvalid_last: -1,
-            iwindow: 0,
-            window_limit: false,
-            norm: 0,
+            avg: Averager::new(ave),
         };
         f.check_values(lmp, true)?;
         let mut f = f;
-        if let Some(fp) = f.fp.as_mut() {
+        if f.out.is_open() {
+            let title = &output.title;
             let mut head = String::new();
             match &title[0] {
                 Some(t) => head.push_str(&format!("{}\n", t)),
@@ -262,11 +173,9 @@ impl AveTime {
                     head.push('\n');
                 }
             }
-            let _ = fp.write_all(head.as_bytes());
-            let _ = fp.flush();
-            f.filepos = fp.stream_position().unwrap_or(0);
+            f.out.header(&head);
         }
-        f.nvalid = f.nextvalid(lmp.update.ntimestep);
+        f.sched.nvalid = f.sched.nextvalid(lmp.update.ntimestep);
         Ok(f)
     }
 
@@ -285,7 +194,7 @@ impl AveTime {
                     };
                     if at_definition {
                         let fx = lmp.modify.fixes[k].borrow();
-                        if self.nevery % fx.global_freq().max(1) != 0 {
+                        if self.sched.nevery % fx.global_freq().max(1) != 0 {
                             bail!(
                                 "Fix {} for fix ave/time not computed at compatible time",
                                 v.id
@@ -308,23 +217,6 @@ impl AveTime {
             }
         }
         Ok(())
-    }
-
-    /// First step at or after the current one that starts work toward an Nfreq output.
-    fn nextvalid(&self, ntimestep: i64) -> i64 {
-        let mut nvalid = (ntimestep / self.nfreq) * self.nfreq + self.nfreq;
-        while nvalid < self.startstep {
-            nvalid += self.nfreq;
-        }
-        if nvalid - self.nfreq == ntimestep && self.nrepeat == 1 {
-            nvalid = ntimestep;
-        } else {
-            nvalid -= (self.nrepeat - 1) * self.nevery;
-        }
-        if nvalid < ntimestep {
-            nvalid += self.nfreq;
-        }
-        nvalid
     }
 
     fn sample(&self, lmp: &Lammps, v: &Value) -> Result<f64> {
@@ -385,26 +277,17 @@ impl AveTime {
     }
 
     fn write_line(&mut self, ntimestep: i64) {
-        let Some(fp) = self.fp.as_mut() else {
+        if !self.out.is_open() {
             return;
-        };
+        }
         let fmt = crate::fmt::CFormat::parse(&self.format).expect("validated at definition");
         let mut line = format!("{}", ntimestep);
-        let norm = self.norm as f64;
+        let norm = self.avg.norm as f64;
         for t in &self.vector_total {
             fmt.write_f64(&mut line, t / norm);
         }
         line.push('\n');
-        if self.overwrite {
-            let _ = fp.seek(SeekFrom::Start(self.filepos));
-        }
-        let _ = fp.write_all(line.as_bytes());
-        let _ = fp.flush();
-        if self.overwrite {
-            if let Ok(end) = fp.stream_position() {
-                let _ = fp.set_len(end);
-            }
-        }
+        self.out.block(&line);
     }
 }
 
@@ -416,10 +299,10 @@ impl Fix for AveTime {
         END_OF_STEP
     }
     fn nevery(&self) -> i64 {
-        self.nevery
+        self.sched.nevery
     }
     fn global_freq(&self) -> i64 {
-        self.nfreq
+        self.sched.nfreq
     }
     fn time_depend(&self) -> bool {
         true
@@ -430,11 +313,7 @@ impl Fix for AveTime {
 
     fn init(&mut self, lmp: &mut Lammps) -> Result<()> {
         self.check_values(lmp, false)?;
-        let ts = lmp.update.ntimestep;
-        if self.nvalid < ts {
-            self.irepeat = 0;
-            self.nvalid = self.nextvalid(ts);
-        }
+        self.sched.init(lmp.update.ntimestep);
         Ok(())
     }
 
@@ -444,14 +323,10 @@ impl Fix for AveTime {
 
     fn end_of_step(&mut self, lmp: &mut Lammps) -> Result<()> {
         let ntimestep = lmp.update.ntimestep;
-        if ntimestep < self.nvalid_last || ntimestep > self.nvalid {
-            bail!("Invalid timestep reset for fix ave/time");
-        }
-        if ntimestep != self.nvalid {
+        if !self.sched.due(ntimestep, STYLE)? {
             return Ok(());
         }
-        self.nvalid_last = self.nvalid;
-        if self.irepeat == 0 {
+        if self.sched.irepeat == 0 {
             self.vector.iter_mut().for_each(|x| *x = 0.0);
         }
         for k in 0..self.values.len() {
@@ -462,53 +337,25 @@ impl Fix for AveTime {
                 self.vector[k] += s;
             }
         }
-        self.irepeat += 1;
-        if self.irepeat < self.nrepeat {
-            self.nvalid += self.nevery;
+        if !self.sched.sampled(ntimestep) {
             return Ok(());
         }
-        self.irepeat = 0;
-        self.nvalid = ntimestep + self.nfreq - (self.nrepeat - 1) * self.nevery;
 
-        let repeat = self.nrepeat as f64;
+        let repeat = self.sched.nrepeat as f64;
         let n = self.values.len();
         for k in 0..n {
             if !self.offcol[k] {
                 self.vector[k] /= repeat;
             }
         }
-        match self.ave {
-            Ave::One => {
-                self.vector_total.copy_from_slice(&self.vector);
-                self.norm = 1;
-            }
-            Ave::Running => {
-                for k in 0..n {
-                    self.vector_total[k] += self.vector[k];
-                }
-                self.norm += 1;
-            }
-            Ave::Window(nwindow) => {
-                for k in 0..n {
-                    self.vector_total[k] += self.vector[k];
-                    if self.window_limit {
-                        self.vector_total[k] -= self.vector_list[self.iwindow][k];
-                    }
-                    self.vector_list[self.iwindow][k] = self.vector[k];
-                }
-                self.iwindow += 1;
-                if self.iwindow == nwindow {
-                    self.iwindow = 0;
-                    self.window_limit = true;
-                }
-                self.norm = if self.window_limit {
-                    nwindow
-                } else {
-                    self.iwindow
-                };
-            }
-        }
-        let norm = self.norm as f64;
+        let slot = self.avg.slot();
+        self.avg.fold(
+            &mut self.vector_total,
+            &self.vector,
+            self.vector_list.get_mut(slot),
+        );
+        self.avg.advance();
+        let norm = self.avg.norm as f64;
         for k in 0..n {
             if self.offcol[k] {
                 self.vector_total[k] = norm * self.vector[k];
@@ -522,8 +369,8 @@ impl Fix for AveTime {
         if self.values.len() != 1 {
             return None;
         }
-        Some(Ok(if self.norm > 0 {
-            self.vector_total[0] / self.norm as f64
+        Some(Ok(if self.avg.norm > 0 {
+            self.vector_total[0] / self.avg.norm as f64
         } else {
             0.0
         }))
@@ -533,8 +380,8 @@ impl Fix for AveTime {
         if self.values.len() < 2 || i == 0 || i > self.values.len() {
             return None;
         }
-        Some(Ok(if self.norm > 0 {
-            self.vector_total[i - 1] / self.norm as f64
+        Some(Ok(if self.avg.norm > 0 {
+            self.vector_total[i - 1] / self.avg.norm as f64
         } else {
             0.0
         }))

@@ -1,6 +1,7 @@
 //! Fix styles and their registry (name → constructor).
 pub mod adapt;
 pub mod ave_chunk;
+pub mod ave_common;
 pub mod ave_time;
 pub mod deform;
 pub mod freeze;
