@@ -561,6 +561,11 @@ fn plain_spec(conv: u8, prec: usize) -> Spec {
     }
 }
 
+/// Appends one floating conversion `sp` (`e E f F g G`) of `x`, flags and field included.
+pub fn write_spec(buf: &mut String, sp: &Spec, x: f64) {
+    write_float(buf, sp, x);
+}
+
 /// Appends C `%.{prec}g` of `x` (`%g` is `prec = 6`).
 pub fn write_g(buf: &mut String, x: f64, prec: usize) {
     write_float(buf, &plain_spec(b'g', prec), x);

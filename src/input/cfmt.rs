@@ -1,37 +1,15 @@
-//! Minimal C `printf` for one double (`%[flags][width].prec[efgEFG]`), used by `$(expr:fmt)`,
-//! `${eqvar}` (`%.15g`), `$(expr)` (`%.20g`) and format-style variables.
+//! The C `printf` of one double as LAMMPS uses it for `$(expr:fmt)` and format-style
+//! variables (`sprintf(buf, fmt, value)` after a check of the format), plus `${eqvar}`
+//! (`%.15g`) and `$(expr)` (`%.20g`).
 //!
-//! Private stand-in until `src/fmt.rs` (full C printf, written elsewhere) lands; the lead dedupes.
-//! Digits come from Rust's `{:.Ne}` / `{:.N}` formatting, which is exactly (correctly) rounded
-//! like glibc, so `%.20g` shows the true decimal expansion LAMMPS prints.
-
-/// A parsed conversion: flags, width, precision, conversion letter.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Spec {
-    pub left: bool,
-    pub plus: bool,
-    pub space: bool,
-    pub zero: bool,
-    pub alt: bool,
-    pub width: usize,
-    pub prec: Option<usize>,
-    pub conv: char,
-}
-
-impl Spec {
-    pub fn g(prec: usize) -> Spec {
-        Spec {
-            left: false,
-            plus: false,
-            space: false,
-            zero: false,
-            alt: false,
-            width: 0,
-            prec: Some(prec),
-            conv: 'g',
-        }
-    }
-}
+//! The digits and layout of a conversion are `crate::fmt`'s (the crate's C printf); what
+//! stays here is how LAMMPS hands a user format one value: only the first floating
+//! conversion (`%[flags][width][.prec][efgEFG]`, no length modifier) receives it, anything else
+//! after a `%` (another conversion, `%d`, `%lf`) is printed as written, where C would read a
+//! missing argument; `%%` is a literal percent. `crate::fmt::CFormat` instead gives every
+//! conversion the value and rejects an unknown one, which is right for dump and thermo
+//! formats but not for these.
+use crate::fmt::Spec;
 
 /// `%.15g` (the crate's C printf, `crate::fmt`).
 pub fn g15(x: f64) -> String {
@@ -43,124 +21,11 @@ pub fn g20(x: f64) -> String {
     crate::fmt::fmt_g(x, 20)
 }
 
-fn nonfinite(x: f64, upper: bool) -> String {
-    let s = if x.is_nan() {
-        if x.is_sign_negative() {
-            "-nan"
-        } else {
-            "nan"
-        }
-    } else if x < 0.0 {
-        "-inf"
-    } else {
-        "inf"
-    };
-    if upper {
-        s.to_uppercase()
-    } else {
-        s.to_string()
-    }
-}
-
-/// `%.{p}e` body without sign handling beyond '-': mantissa digits and C exponent (>= 2 digits).
-fn fmt_e(x: f64, p: usize, upper: bool) -> String {
-    let s = format!("{:.*e}", p, x);
-    let (mant, exp) = s.split_once('e').expect("invariant: {:e} has an exponent");
-    let e: i32 = exp.parse().expect("invariant: exponent is an integer");
-    let sign = if e < 0 { '-' } else { '+' };
-    let ec = if upper { 'E' } else { 'e' };
-    format!("{}{}{}{:02}", mant, ec, sign, e.abs())
-}
-
-fn strip_zeros(s: &str) -> String {
-    if !s.contains('.') {
-        return s.to_string();
-    }
-    let t = s.trim_end_matches('0');
-    t.trim_end_matches('.').to_string()
-}
-
-fn fmt_g(x: f64, p: usize, upper: bool, alt: bool) -> String {
-    let p = if p == 0 { 1 } else { p };
-    if x == 0.0 {
-        let z = if alt {
-            format!("{:.*}", p - 1, 0.0)
-        } else {
-            "0".to_string()
-        };
-        return if x.is_sign_negative() {
-            format!("-{}", z)
-        } else {
-            z
-        };
-    }
-    // Exponent after rounding to p significant digits decides the style.
-    let es = format!("{:.*e}", p - 1, x);
-    let e: i64 = es.split_once('e').unwrap().1.parse().unwrap();
-    if e < -4 || e >= p as i64 {
-        let s = fmt_e(x, p - 1, upper);
-        if alt {
-            return s;
-        }
-        let (m, ex) = s.split_at(s.find(['e', 'E']).unwrap());
-        format!("{}{}", strip_zeros(m), ex)
-    } else {
-        let fp = (p as i64 - 1 - e) as usize;
-        let s = format!("{:.*}", fp, x);
-        if alt {
-            s
-        } else {
-            strip_zeros(&s)
-        }
-    }
-}
-
-/// Format `x` with one conversion spec, applying sign flags and width padding like C.
-pub fn format_one(spec: &Spec, x: f64) -> String {
-    let upper = spec.conv.is_ascii_uppercase();
-    let p = spec.prec.unwrap_or(6);
-    let mut body = if !x.is_finite() {
-        nonfinite(x, upper)
-    } else {
-        match spec.conv.to_ascii_lowercase() {
-            'e' => fmt_e(x, p, upper),
-            'f' => format!("{:.*}", p, x),
-            _ => fmt_g(x, p, upper, spec.alt),
-        }
-    };
-    if !body.starts_with('-') {
-        if spec.plus {
-            body.insert(0, '+');
-        } else if spec.space {
-            body.insert(0, ' ');
-        }
-    }
-    let n = body.chars().count();
-    if n >= spec.width {
-        return body;
-    }
-    let pad = spec.width - n;
-    if spec.left {
-        body + &" ".repeat(pad)
-    } else if spec.zero && x.is_finite() {
-        let signlen = if body.starts_with(['-', '+', ' ']) {
-            1
-        } else {
-            0
-        };
-        let (s, d) = body.split_at(signlen);
-        format!("{}{}{}", s, "0".repeat(pad), d)
-    } else {
-        " ".repeat(pad) + &body
-    }
-}
-
 /// Parse a conversion starting right after a `%`; returns the spec and the bytes consumed.
 pub fn parse_spec(s: &str) -> Option<(Spec, usize)> {
     let b = s.as_bytes();
     let mut i = 0;
-    let mut sp = Spec::g(6);
-    sp.prec = None;
+    let mut sp = Spec::default();
     while i < b.len() {
         match b[i] {
             b'-' => sp.left = true,
@@ -185,8 +50,8 @@ pub fn parse_spec(s: &str) -> Option<(Spec, usize)> {
         }
         sp.prec = Some(s[st..i].parse().unwrap_or(0));
     }
-    let c = *b.get(i)? as char;
-    if !"eEfFgG".contains(c) {
+    let c = *b.get(i)?;
+    if !b"eEfFgG".contains(&c) {
         return None;
     }
     sp.conv = c;
@@ -232,7 +97,7 @@ pub fn sprintf1(fmt: &str, x: f64) -> String {
         }
         match parse_spec(after) {
             Some((sp, n)) if !used => {
-                out.push_str(&format_one(&sp, x));
+                crate::fmt::write_spec(&mut out, &sp, x);
                 used = true;
                 rest = &after[n..];
             }
