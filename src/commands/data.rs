@@ -827,6 +827,48 @@ fn fit_pair_to_ntypes(lmp: &mut Lammps) -> Result<()> {
     }
 }
 
+/// The `n` lines of a per-atom section (LAMMPS `Atom::data_atoms` / `data_vels`): the word
+/// count is read from the first line of each chunk of CHUNK lines and must be one of
+/// `counts`; blank and comment lines are skipped; every other line must have that many words
+/// before a comment and goes to `each(line, words, nwords, at)`.
+fn section_lines(
+    lines: &mut Lines,
+    n: usize,
+    section: &str,
+    counts: &[usize],
+    mut each: impl FnMut(&str, &[&str], usize, &str) -> Result<()>,
+) -> Result<()> {
+    let bad = |line: &str, at: &str| {
+        err!(
+            "Incorrect format in {} section of data file: {}{}{}",
+            section,
+            line,
+            URL_FORMAT,
+            at
+        )
+    };
+    let mut nwords = 0;
+    for i in 0..n {
+        let line = lines.need()?;
+        let at = lines.at();
+        let w = words(&line);
+        if i % CHUNK == 0 {
+            nwords = nwords_before_comment(&w);
+            if !counts.contains(&nwords) {
+                return Err(bad(&line, &at));
+            }
+        }
+        if w.is_empty() || w[0].starts_with('#') {
+            continue;
+        }
+        if w.len() < nwords || (w.len() > nwords && !w[nwords].starts_with('#')) {
+            return Err(bad(&line, &at));
+        }
+        each(&line, &w, nwords, &at)?;
+    }
+    Ok(())
+}
+
 /// The Atoms section (LAMMPS `ReadData::atoms` + `Atom::data_atoms` + `AtomVecSphere`).
 fn atoms(
     lmp: &mut Lammps,
@@ -849,33 +891,8 @@ fn atoms(
         }
     }
     let natoms = h.natoms.max(0) as usize;
-    let mut nwords = 0;
-    for i in 0..natoms {
-        let line = lines.need()?;
-        let at = lines.at();
-        let w = words(&line);
-        if i % CHUNK == 0 {
-            nwords = nwords_before_comment(&w);
-            if nwords != NWORDS_ATOM && nwords != NWORDS_ATOM + 3 {
-                bail!(
-                    "Incorrect format in Atoms section of data file: {}{}{}",
-                    line,
-                    URL_FORMAT,
-                    at
-                );
-            }
-        }
-        if w.is_empty() || w[0].starts_with('#') {
-            continue;
-        }
-        if w.len() < nwords || (w.len() > nwords && !w[nwords].starts_with('#')) {
-            bail!(
-                "Incorrect format in Atoms section of data file: {}{}{}",
-                line,
-                URL_FORMAT,
-                at
-            );
-        }
+    let counts = [NWORDS_ATOM, NWORDS_ATOM + 3];
+    section_lines(lines, natoms, "Atoms", &counts, |line, w, nwords, at| {
         let oneerr = |e: crate::error::LmpError| one(err!("{}{}", e.msg, at));
         let mut image = [0i32; 3];
         if nwords == NWORDS_ATOM + 3 {
@@ -904,7 +921,7 @@ fn atoms(
         }
         dom.remap(&mut x, &mut image);
         if !(0..3).all(|k| x[k] >= sublo[k] && x[k] < subhi[k]) {
-            continue;
+            return Ok(());
         }
         let tag = args::inumeric(w[0]).map_err(oneerr)?;
         if tag <= 0 {
@@ -950,8 +967,8 @@ fn atoms(
         let n = a.nlocal() - 1;
         a.radius[n] = radius;
         a.rmass[n] = rmass;
-    }
-    Ok(())
+        Ok(())
+    })
 }
 
 /// LAMMPS `Atom::tag_check` for a system with atom IDs.
@@ -982,33 +999,8 @@ fn velocities(lmp: &mut Lammps, lines: &mut Lines, o: &Opts, h: &Header) -> Resu
     lmp.console.println("  reading velocities ...");
     let natoms = h.natoms.max(0) as usize;
     let max_tag = lmp.atom.max_tag();
-    let mut nwords = 0;
-    for i in 0..natoms {
-        let line = lines.need()?;
-        let at = lines.at();
-        let w = words(&line);
-        if i % CHUNK == 0 {
-            nwords = nwords_before_comment(&w);
-            if nwords != NWORDS_VEL {
-                bail!(
-                    "Incorrect format in Velocities section of data file: {}{}{}",
-                    line,
-                    URL_FORMAT,
-                    at
-                );
-            }
-        }
-        if w.is_empty() || w[0].starts_with('#') {
-            continue;
-        }
-        if w.len() < nwords || (w.len() > nwords && !w[nwords].starts_with('#')) {
-            bail!(
-                "Incorrect format in Velocities section of data file: {}{}{}",
-                line,
-                URL_FORMAT,
-                at
-            );
-        }
+    let counts = [NWORDS_VEL];
+    section_lines(lines, natoms, "Velocities", &counts, |line, w, _, at| {
         let oneerr = |e: crate::error::LmpError| one(err!("{}{}", e.msg, at));
         let tag = args::inumeric(w[0]).map_err(oneerr)? + o.id_offset;
         if tag <= 0 || tag > max_tag {
@@ -1027,7 +1019,8 @@ fn velocities(lmp: &mut Lammps, lines: &mut Lines, o: &Opts, h: &Header) -> Resu
             lmp.atom.v[m] = [v[0], v[1], v[2]];
             lmp.atom.omega[m] = [v[3], v[4], v[5]];
         }
-    }
+        Ok(())
+    })?;
     lmp.console.println(&format!("  {} velocities", natoms));
     Ok(())
 }
