@@ -57,6 +57,23 @@ impl Spec {
     }
 }
 
+/// Reads the flags `- + space # 0` of a conversion from `b[i..]` into `sp`; returns the index
+/// after them.
+pub(crate) fn read_flags(b: &[u8], mut i: usize, sp: &mut Spec) -> usize {
+    while i < b.len() {
+        match b[i] {
+            b'-' => sp.left = true,
+            b'+' => sp.plus = true,
+            b' ' => sp.space = true,
+            b'#' => sp.alt = true,
+            b'0' => sp.zero = true,
+            _ => break,
+        }
+        i += 1;
+    }
+    i
+}
+
 /// A piece of a parsed format string.
 #[derive(Clone, Debug, PartialEq)]
 enum Seg {
@@ -98,17 +115,7 @@ impl CFormat {
                 continue;
             }
             let mut sp = Spec::default();
-            while i < b.len() {
-                match b[i] {
-                    b'-' => sp.left = true,
-                    b'+' => sp.plus = true,
-                    b' ' => sp.space = true,
-                    b'#' => sp.alt = true,
-                    b'0' => sp.zero = true,
-                    _ => break,
-                }
-                i += 1;
-            }
+            i = read_flags(b, i, &mut sp);
             let mut w: usize = 0;
             while i < b.len() && b[i].is_ascii_digit() {
                 w = w.saturating_mul(10).saturating_add((b[i] - b'0') as usize);

@@ -24,19 +24,8 @@ pub fn g20(x: f64) -> String {
 /// Parse a conversion starting right after a `%`; returns the spec and the bytes consumed.
 pub fn parse_spec(s: &str) -> Option<(Spec, usize)> {
     let b = s.as_bytes();
-    let mut i = 0;
     let mut sp = Spec::default();
-    while i < b.len() {
-        match b[i] {
-            b'-' => sp.left = true,
-            b'+' => sp.plus = true,
-            b' ' => sp.space = true,
-            b'0' => sp.zero = true,
-            b'#' => sp.alt = true,
-            _ => break,
-        }
-        i += 1;
-    }
+    let mut i = crate::fmt::read_flags(b, 0, &mut sp);
     let st = i;
     while i < b.len() && b[i].is_ascii_digit() {
         i += 1;
