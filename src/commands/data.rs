@@ -928,7 +928,8 @@ fn section_lines(
     Ok(())
 }
 
-/// The Atoms section (LAMMPS `ReadData::atoms` + `Atom::data_atoms` + `AtomVecSphere`).
+/// The Atoms section (LAMMPS `ReadData::atoms` + `Atom::data_atoms` + `AtomVecSphere`):
+/// `id type diameter density x y z [ix iy iz]`.
 fn atoms(
     lmp: &mut Lammps,
     lines: &mut Lines,
@@ -936,9 +937,59 @@ fn atoms(
     h: &Header,
     reset_image: &mut [bool; 3],
 ) -> Result<()> {
+    read_atoms(
+        lmp,
+        lines,
+        o,
+        h,
+        reset_image,
+        NWORDS_ATOM,
+        |w, at, oneerr| {
+            let diameter = args::numeric(w[2]).map_err(oneerr)?;
+            let density = args::numeric(w[3]).map_err(oneerr)?;
+            let radius = 0.5 * diameter;
+            let mut rmass = density;
+            if radius > 0.0 {
+                rmass *= MY_4PI3 * radius * radius * radius;
+            }
+            if rmass <= 0.0 || rmass.is_nan() {
+                return Err(err_one!(
+                    "Invalid density in Atoms section of data file{}",
+                    at
+                ));
+            }
+            Ok((radius, rmass))
+        },
+        |a, n, (radius, rmass)| {
+            a.radius[n] = radius;
+            a.rmass[n] = rmass;
+        },
+    )
+}
+
+/// An Atoms section of `nwords_atom` columns: `id type`, the style's own values, then
+/// `x y z` (and optional image flags). Per line, in LAMMPS's order of checks: image flags,
+/// coordinates (shifted, remapped, kept if this processor owns them), ID, type, then the
+/// style's values (`per_style`, which may reject the line) and the new atom's per-style
+/// attributes (`store`).
+fn read_atoms<E>(
+    lmp: &mut Lammps,
+    lines: &mut Lines,
+    o: &Opts,
+    h: &Header,
+    reset_image: &mut [bool; 3],
+    nwords_atom: usize,
+    per_style: impl Fn(
+        &[&str],
+        &str,
+        &dyn Fn(crate::error::LmpError) -> crate::error::LmpError,
+    ) -> Result<E>,
+    store: impl Fn(&mut crate::atom::Atom, usize, E),
+) -> Result<()> {
     lmp.console.println("  reading atoms ...");
     let dom = lmp.domain.clone();
     let ntypes = lmp.atom.ntypes as i64;
+    let xcol = nwords_atom - 3;
     // ownership bounds of the single processor, with the periodic slack
     // (triclinic boxes: in lamda coordinates, the slack EPSILON itself)
     let tri = dom.triclinic;
@@ -958,13 +1009,13 @@ fn atoms(
         }
     }
     let natoms = h.natoms.max(0) as usize;
-    let counts = [NWORDS_ATOM, NWORDS_ATOM + 3];
+    let counts = [nwords_atom, nwords_atom + 3];
     section_lines(lines, natoms, "Atoms", &counts, |line, w, nwords, at| {
         let oneerr = |e: crate::error::LmpError| one(err!("{}{}", e.msg, at));
         let mut image = [0i32; 3];
-        if nwords == NWORDS_ATOM + 3 {
+        if nwords == nwords_atom + 3 {
             for k in 0..3 {
-                let v = args::inumeric(w[7 + k]).map_err(oneerr)?;
+                let v = args::inumeric(w[nwords_atom + k]).map_err(oneerr)?;
                 image[k] = v as i32;
             }
             if dom.dimension == 2 && image[2] != 0 {
@@ -979,7 +1030,7 @@ fn atoms(
         }
         let mut x = [0.0; 3];
         for k in 0..3 {
-            x[k] = args::numeric(w[4 + k]).map_err(oneerr)?;
+            x[k] = args::numeric(w[xcol + k]).map_err(oneerr)?;
         }
         if let Some(s) = o.shift {
             for k in 0..3 {
@@ -1017,24 +1068,11 @@ fn atoms(
                 at
             ));
         }
-        let diameter = args::numeric(w[2]).map_err(oneerr)?;
-        let density = args::numeric(w[3]).map_err(oneerr)?;
-        let radius = 0.5 * diameter;
-        let mut rmass = density;
-        if radius > 0.0 {
-            rmass *= MY_4PI3 * radius * radius * radius;
-        }
-        if rmass <= 0.0 || rmass.is_nan() {
-            return Err(err_one!(
-                "Invalid density in Atoms section of data file{}",
-                at
-            ));
-        }
+        let values = per_style(w, at, &oneerr)?;
         let a = &mut lmp.atom;
         a.add(tag + o.id_offset, itype as usize, x, image);
         let n = a.nlocal() - 1;
-        a.radius[n] = radius;
-        a.rmass[n] = rmass;
+        store(a, n, values);
         Ok(())
     })
 }
@@ -1062,12 +1100,28 @@ pub(crate) fn tag_check(lmp: &Lammps) -> Result<()> {
     Ok(())
 }
 
-/// The Velocities section (LAMMPS `Atom::data_vels`).
+/// The Velocities section (LAMMPS `Atom::data_vels`): `id vx vy vz wx wy wz` for sphere.
 fn velocities(lmp: &mut Lammps, lines: &mut Lines, o: &Opts, h: &Header) -> Result<()> {
+    read_velocities(lmp, lines, o, h, NWORDS_VEL, |a, m, v| {
+        a.v[m] = [v[0], v[1], v[2]];
+        a.omega[m] = [v[3], v[4], v[5]];
+    })
+}
+
+/// A Velocities section of `nwords` columns: `id` and `nwords - 1` values handed to `store`
+/// for the atom of that ID.
+fn read_velocities(
+    lmp: &mut Lammps,
+    lines: &mut Lines,
+    o: &Opts,
+    h: &Header,
+    nwords: usize,
+    store: impl Fn(&mut crate::atom::Atom, usize, &[f64]),
+) -> Result<()> {
     lmp.console.println("  reading velocities ...");
     let natoms = h.natoms.max(0) as usize;
     let max_tag = lmp.atom.max_tag();
-    let counts = [NWORDS_VEL];
+    let counts = [nwords];
     section_lines(lines, natoms, "Velocities", &counts, |line, w, _, at| {
         let oneerr = |e: crate::error::LmpError| one(err!("{}{}", e.msg, at));
         let tag = args::inumeric(w[0]).map_err(oneerr)? + o.id_offset;
@@ -1080,12 +1134,11 @@ fn velocities(lmp: &mut Lammps, lines: &mut Lines, o: &Opts, h: &Header) -> Resu
             ));
         }
         let mut v = [0.0; 6];
-        for k in 0..6 {
+        for k in 0..nwords - 1 {
             v[k] = args::numeric(w[1 + k]).map_err(oneerr)?;
         }
         if let Some(m) = lmp.atom.map(tag) {
-            lmp.atom.v[m] = [v[0], v[1], v[2]];
-            lmp.atom.omega[m] = [v[3], v[4], v[5]];
+            store(&mut lmp.atom, m, &v[..nwords - 1]);
         }
         Ok(())
     })?;

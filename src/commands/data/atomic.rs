@@ -4,7 +4,7 @@
 //!
 //! Room: only what differs from sphere files; the header, box, section keywords and the
 //! counting around the sections stay in the parent module.
-use super::{is_type, nwords_before_comment, one, words, Header, Lines, Opts, CHUNK, EPSILON};
+use super::{is_type, nwords_before_comment, words, Header, Lines, Opts};
 use crate::error::Result;
 use crate::fmt::write_shortest;
 use crate::lammps::Lammps;
@@ -70,7 +70,8 @@ pub(super) fn masses(lmp: &mut Lammps, lines: &mut Lines, o: &Opts, h: &Header) 
     Ok(())
 }
 
-/// The Atoms section of an atomic system (LAMMPS `Atom::data_atoms` + `AtomVecAtomic`).
+/// The Atoms section of an atomic system (LAMMPS `Atom::data_atoms` + `AtomVecAtomic`):
+/// `id type x y z [ix iy iz]`, no per-style values.
 pub(super) fn atoms(
     lmp: &mut Lammps,
     lines: &mut Lines,
@@ -78,163 +79,24 @@ pub(super) fn atoms(
     h: &Header,
     reset_image: &mut [bool; 3],
 ) -> Result<()> {
-    lmp.console.println("  reading atoms ...");
     fit_mass_arrays(lmp);
-    let dom = lmp.domain.clone();
-    let ntypes = lmp.atom.ntypes as i64;
-    let tri = dom.triclinic;
-    let (mut sublo, mut subhi) = if tri {
-        (
-            crate::domain::Domain::SUBLO_LAMDA,
-            crate::domain::Domain::SUBHI_LAMDA,
-        )
-    } else {
-        (dom.boxlo, dom.boxhi)
-    };
-    for k in 0..3 {
-        if dom.periodic[k] {
-            let eps = if tri { EPSILON } else { dom.prd[k] * EPSILON };
-            sublo[k] -= eps;
-            subhi[k] += 2.0 * eps;
-        }
-    }
-    let natoms = h.natoms.max(0) as usize;
-    let mut nwords = 0;
-    for i in 0..natoms {
-        let line = lines.need()?;
-        let at = lines.at();
-        let w = words(&line);
-        if i % CHUNK == 0 {
-            nwords = nwords_before_comment(&w);
-            if nwords != NWORDS_ATOM && nwords != NWORDS_ATOM + 3 {
-                bail!(
-                    "Incorrect format in Atoms section of data file: {}{}",
-                    line,
-                    at
-                );
-            }
-        }
-        if w.is_empty() || w[0].starts_with('#') {
-            continue;
-        }
-        if w.len() < nwords || (w.len() > nwords && !w[nwords].starts_with('#')) {
-            bail!(
-                "Incorrect format in Atoms section of data file: {}{}",
-                line,
-                at
-            );
-        }
-        let oneerr = |e: crate::error::LmpError| one(err!("{}{}", e.msg, at));
-        let mut image = [0i32; 3];
-        if nwords == NWORDS_ATOM + 3 {
-            for k in 0..3 {
-                image[k] = args::inumeric(w[NWORDS_ATOM + k]).map_err(oneerr)? as i32;
-            }
-            if dom.dimension == 2 && image[2] != 0 {
-                bail!("Z-direction image flag must be 0 for 2d-systems{}", at);
-            }
-            for k in 0..3 {
-                if !dom.periodic[k] && image[k] != 0 {
-                    reset_image[k] = true;
-                    image[k] = 0;
-                }
-            }
-        }
-        let mut x = [0.0; 3];
-        for k in 0..3 {
-            x[k] = args::numeric(w[2 + k]).map_err(oneerr)?;
-        }
-        if let Some(s) = o.shift {
-            for k in 0..3 {
-                x[k] += s[k];
-            }
-        }
-        dom.remap(&mut x, &mut image);
-        let coord = if tri { dom.x2lamda(&x) } else { x };
-        if !(0..3).all(|k| coord[k] >= sublo[k] && coord[k] < subhi[k]) {
-            continue;
-        }
-        let tag = args::inumeric(w[0]).map_err(oneerr)?;
-        if tag <= 0 {
-            return Err(err_one!(
-                "Invalid atom ID {} in line {} of Atoms section of data file{}",
-                tag,
-                lmp.atom.nlocal() + 1,
-                at
-            ));
-        }
-        let tstr = w[1];
-        if is_type(tstr) != 0 {
-            return Err(err_one!(
-                "Invalid line in Atoms section of data file: {}{}",
-                line.trim(),
-                at
-            ));
-        }
-        let itype = args::inumeric(tstr).map_err(oneerr)? + o.toffset;
-        if itype < 1 || itype > ntypes {
-            return Err(err_one!(
-                "Invalid atom type {} in Atoms section of data file: {}{}",
-                itype,
-                line.trim(),
-                at
-            ));
-        }
-        lmp.atom.add(tag + o.id_offset, itype as usize, x, image);
-    }
-    Ok(())
+    super::read_atoms(
+        lmp,
+        lines,
+        o,
+        h,
+        reset_image,
+        NWORDS_ATOM,
+        |_, _, _| Ok(()),
+        |_, _, _| {},
+    )
 }
 
 /// The Velocities section of an atomic system (`id vx vy vz`).
 pub(super) fn velocities(lmp: &mut Lammps, lines: &mut Lines, o: &Opts, h: &Header) -> Result<()> {
-    lmp.console.println("  reading velocities ...");
-    let natoms = h.natoms.max(0) as usize;
-    let max_tag = lmp.atom.max_tag();
-    let mut nwords = 0;
-    for i in 0..natoms {
-        let line = lines.need()?;
-        let at = lines.at();
-        let w = words(&line);
-        if i % CHUNK == 0 {
-            nwords = nwords_before_comment(&w);
-            if nwords != NWORDS_VEL {
-                bail!(
-                    "Incorrect format in Velocities section of data file: {}{}",
-                    line,
-                    at
-                );
-            }
-        }
-        if w.is_empty() || w[0].starts_with('#') {
-            continue;
-        }
-        if w.len() < nwords || (w.len() > nwords && !w[nwords].starts_with('#')) {
-            bail!(
-                "Incorrect format in Velocities section of data file: {}{}",
-                line,
-                at
-            );
-        }
-        let oneerr = |e: crate::error::LmpError| one(err!("{}{}", e.msg, at));
-        let tag = args::inumeric(w[0]).map_err(oneerr)? + o.id_offset;
-        if tag <= 0 || tag > max_tag {
-            return Err(err_one!(
-                "Invalid atom ID {} in Velocities section of data file: {}{}",
-                tag,
-                line,
-                at
-            ));
-        }
-        let mut v = [0.0; 3];
-        for k in 0..3 {
-            v[k] = args::numeric(w[1 + k]).map_err(oneerr)?;
-        }
-        if let Some(m) = lmp.atom.map(tag) {
-            lmp.atom.v[m] = v;
-        }
-    }
-    lmp.console.println(&format!("  {} velocities", natoms));
-    Ok(())
+    super::read_velocities(lmp, lines, o, h, NWORDS_VEL, |a, m, v| {
+        a.v[m] = [v[0], v[1], v[2]];
+    })
 }
 
 /// `Masses` (LAMMPS `WriteData::type_arrays`: every type, `{:.16g}`; unset masses are 0).
