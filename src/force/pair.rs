@@ -636,15 +636,19 @@ impl Phase1<'_> {
         let nlocal = self.nlocal;
         let hs = self.hs;
         let base = self.firstneigh[a0] as usize;
+        let x = &self.x[..nlocal];
         for i in a0..a1 {
-            let xi = self.x[i];
+            let xi = x[i];
             let ri = self.radius[i];
             let ti = self.type_[i];
-            for k in self.firstneigh[i] as usize..self.firstneigh[i + 1] as usize {
-                let kl = k - base;
-                let j = self.pairs[k] as usize;
+            let (k0, k1) = (self.firstneigh[i] as usize, self.firstneigh[i + 1] as usize);
+            // i's slices of the list and its touch flags: no index tests in the loop
+            let touch_i = &mut touch[k0 - base..k1 - base];
+            for (kk, (&j, touched)) in self.pairs[k0..k1].iter().zip(touch_i).enumerate() {
+                let kl = k0 - base + kk;
+                let j = j as usize;
                 let (xj, jo) = if j < nlocal {
-                    (self.x[j], j)
+                    (x[j], j)
                 } else {
                     (self.gx[j - nlocal], self.gowner[j - nlocal] as usize)
                 };
@@ -652,11 +656,12 @@ impl Phase1<'_> {
                 let rj = self.radius[jo];
                 let rsq = dx[0] * dx[0] + dx[1] * dx[1] + dx[2] * dx[2];
                 let radsum = ri + rj;
-                let h = &mut hist[kl * hs..(kl + 1) * hs];
                 if rsq >= radsum * radsum {
-                    if touch[kl] {
-                        h.iter_mut().for_each(|v| *v = 0.0);
-                        touch[kl] = false;
+                    if *touched {
+                        hist[kl * hs..(kl + 1) * hs]
+                            .iter_mut()
+                            .for_each(|v| *v = 0.0);
+                        *touched = false;
                     }
                     continue;
                 }
@@ -689,8 +694,9 @@ impl Phase1<'_> {
                     history_update: self.history_update,
                 };
                 let msize = m.history_size();
-                let o = granular::pair_contact(m, self.classic, &inp, &mut h[..msize]);
-                touch[kl] = true;
+                let h = &mut hist[kl * hs..kl * hs + msize];
+                let o = granular::pair_contact(m, self.classic, &inp, h);
+                *touched = true;
                 if let Some(o) = o {
                     sink(kl, i, j, dx, &o);
                 }

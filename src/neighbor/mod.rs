@@ -261,8 +261,13 @@ impl Neighbor {
             return true;
         }
         // atoms outside the integrators' groups have not moved since the build
+        let xhold = &self.xhold[..x.len()];
         for &i in &self.mobile {
-            let (a, b) = (x[i as usize], self.xhold[i as usize]);
+            let i = i as usize;
+            if i >= x.len() {
+                return true;
+            }
+            let (a, b) = (x[i], xhold[i]);
             let dx = a[0] - b[0];
             let dy = a[1] - b[1];
             let dz = a[2] - b[2];

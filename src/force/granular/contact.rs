@@ -138,6 +138,8 @@ pub fn compute_contact(
 
     let relrot = sub(c.omegai, c.omegaj);
     let mut fr_out = [0.0; 3];
+    // |fr|, 0 without a rolling model (what len of the zero vector gives)
+    let mut fr_mag = 0.0;
     let mut twist_out = 0.0;
     if let RollingLaw::Sds { k, gamma, mu } = m.rolling {
         let vrl = [
@@ -160,6 +162,7 @@ pub fn compute_contact(
             &mut history[ri0..ri0 + 3],
         );
         fr_out = fr;
+        fr_mag = len(fr);
         let troll = scale(reff, cross(n, fr));
         ti = add(ti, troll);
         if !wall {
@@ -196,7 +199,7 @@ pub fn compute_contact(
         delta,
         fn_normal: fnormal,
         fr: fr_out,
-        fr_mag: len(fr_out),
+        fr_mag,
         twist: twist_out,
     })
 }

@@ -133,13 +133,19 @@ impl Fix for Gravity {
         let a = &mut lmp.atom;
         let mut egrav = 0.0;
         let members = a.group_members(self.base.groupbit, &mut self.members);
+        // the per-atom arrays cut to nlocal: one index test covers them all
+        let nl = a.nlocal();
+        let (x, f, rmass) = (&a.x[..nl], &mut a.f[..nl], &a.rmass[..nl]);
         for &i in members {
             let i = i as usize;
-            let m = a.rmass[i];
-            a.f[i][0] += m * acc[0];
-            a.f[i][1] += m * acc[1];
-            a.f[i][2] += m * acc[2];
-            egrav -= m * (acc[0] * a.x[i][0] + acc[1] * a.x[i][1] + acc[2] * a.x[i][2]);
+            if i >= nl {
+                continue;
+            }
+            let m = rmass[i];
+            let fi = f[i];
+            f[i] = [fi[0] + m * acc[0], fi[1] + m * acc[1], fi[2] + m * acc[2]];
+            let xi = x[i];
+            egrav -= m * (acc[0] * xi[0] + acc[1] * xi[1] + acc[2] * xi[2]);
         }
         self.egrav = egrav;
         Ok(())

@@ -24,17 +24,9 @@ struct Factor {
 }
 
 impl NveSphere {
-    /// The cached factors of member k (atom i), refreshed if m, r or dt changed.
+    /// The cached factors of one member, refreshed if m, r or dt changed.
     #[inline]
-    fn factor(
-        factors: &mut [Factor],
-        k: usize,
-        m: f64,
-        r: f64,
-        dtf: f64,
-        dtfrot: f64,
-    ) -> (f64, f64) {
-        let c = &mut factors[k];
+    fn factor(c: &mut Factor, m: f64, r: f64, dtf: f64, dtfrot: f64) -> (f64, f64) {
         if c.m.to_bits() != m.to_bits() || c.r.to_bits() != r.to_bits() {
             *c = Factor {
                 m,
@@ -123,24 +115,39 @@ impl Fix for NveSphere {
         let n = a.group_members(self.base.groupbit, &mut self.members).len();
         self.prepare(n, dtf);
         let members = a.group_members(self.base.groupbit, &mut self.members);
-        for (k, &i) in members.iter().enumerate() {
+        // every per-atom array cut to nlocal, so that one index test covers them all
+        let nl = a.nlocal();
+        let (x, v, f) = (&mut a.x[..nl], &mut a.v[..nl], &a.f[..nl]);
+        let (omega, torque) = (&mut a.omega[..nl], &a.torque[..nl]);
+        let (rmass, radius) = (&a.rmass[..nl], &a.radius[..nl]);
+        let factors = &mut self.factors[..members.len()];
+        for (c, &i) in factors.iter_mut().zip(members) {
             let i = i as usize;
-            let (dtfm, dtirotate) =
-                Self::factor(&mut self.factors, k, a.rmass[i], a.radius[i], dtf, dtfrot);
-            let v = &mut a.v[i];
-            let f = a.f[i];
-            v[0] += dtfm * f[0];
-            v[1] += dtfm * f[1];
-            v[2] += dtfm * f[2];
-            let x = &mut a.x[i];
-            x[0] += dtv * v[0];
-            x[1] += dtv * v[1];
-            x[2] += dtv * v[2];
-            let t = a.torque[i];
-            let w = &mut a.omega[i];
-            w[0] += dtirotate * t[0];
-            w[1] += dtirotate * t[1];
-            w[2] += dtirotate * t[2];
+            if i >= nl {
+                continue;
+            }
+            let (dtfm, dtirotate) = Self::factor(c, rmass[i], radius[i], dtf, dtfrot);
+            let fi = f[i];
+            let vi = v[i];
+            let vi = [
+                vi[0] + dtfm * fi[0],
+                vi[1] + dtfm * fi[1],
+                vi[2] + dtfm * fi[2],
+            ];
+            v[i] = vi;
+            let xi = x[i];
+            x[i] = [
+                xi[0] + dtv * vi[0],
+                xi[1] + dtv * vi[1],
+                xi[2] + dtv * vi[2],
+            ];
+            let t = torque[i];
+            let w = omega[i];
+            omega[i] = [
+                w[0] + dtirotate * t[0],
+                w[1] + dtirotate * t[1],
+                w[2] + dtirotate * t[2],
+            ];
         }
         Ok(())
     }
@@ -152,20 +159,31 @@ impl Fix for NveSphere {
         let n = a.group_members(self.base.groupbit, &mut self.members).len();
         self.prepare(n, dtf);
         let members = a.group_members(self.base.groupbit, &mut self.members);
-        for (k, &i) in members.iter().enumerate() {
+        let nl = a.nlocal();
+        let (v, f) = (&mut a.v[..nl], &a.f[..nl]);
+        let (omega, torque) = (&mut a.omega[..nl], &a.torque[..nl]);
+        let (rmass, radius) = (&a.rmass[..nl], &a.radius[..nl]);
+        let factors = &mut self.factors[..members.len()];
+        for (c, &i) in factors.iter_mut().zip(members) {
             let i = i as usize;
-            let (dtfm, dtirotate) =
-                Self::factor(&mut self.factors, k, a.rmass[i], a.radius[i], dtf, dtfrot);
-            let f = a.f[i];
-            let v = &mut a.v[i];
-            v[0] += dtfm * f[0];
-            v[1] += dtfm * f[1];
-            v[2] += dtfm * f[2];
-            let t = a.torque[i];
-            let w = &mut a.omega[i];
-            w[0] += dtirotate * t[0];
-            w[1] += dtirotate * t[1];
-            w[2] += dtirotate * t[2];
+            if i >= nl {
+                continue;
+            }
+            let (dtfm, dtirotate) = Self::factor(c, rmass[i], radius[i], dtf, dtfrot);
+            let fi = f[i];
+            let vi = v[i];
+            v[i] = [
+                vi[0] + dtfm * fi[0],
+                vi[1] + dtfm * fi[1],
+                vi[2] + dtfm * fi[2],
+            ];
+            let t = torque[i];
+            let w = omega[i];
+            omega[i] = [
+                w[0] + dtirotate * t[0],
+                w[1] + dtirotate * t[1],
+                w[2] + dtirotate * t[2],
+            ];
         }
         Ok(())
     }

@@ -222,6 +222,20 @@ impl WallGran {
         }
     }
 
+    /// The atom with this tag does not touch the wall: its history record, if any, is
+    /// cleared (a record never allocated is zero already).
+    #[inline]
+    fn separate(&mut self, tag: i64) {
+        let tag = tag.max(0) as usize;
+        if tag < self.hist_live.len() && self.hist_live[tag] {
+            let hs = self.hsize;
+            self.history[tag * hs..(tag + 1) * hs]
+                .iter_mut()
+                .for_each(|h| *h = 0.0);
+            self.hist_live[tag] = false;
+        }
+    }
+
     /// One pass over the group: LAMMPS `post_force` (`history_update` false at setup).
     fn compute(&mut self, lmp: &mut Lammps, history_update: bool) {
         let dt = lmp.update.dt;
@@ -267,7 +281,16 @@ impl WallGran {
                 WallStyle::Plane(d) => {
                     let del1 = x[d] - wlo;
                     let del2 = whi - x[d];
-                    dx[d] = if del1 < del2 { del1 } else { -del2 };
+                    let dd = if del1 < del2 { del1 } else { -del2 };
+                    // quick rejection with the kernel's own touch test (rj = 0 for a flat
+                    // wall: radsum = ri; only dx[d] is non-zero, so dd² = dot(dx, dx)); a
+                    // separated contact only needs its history cleared
+                    let ri = atom.radius[i];
+                    if !(dd * dd < ri * ri) {
+                        self.separate(atom.tag[i]);
+                        continue;
+                    }
+                    dx[d] = dd;
                 }
                 WallStyle::ZCylinder(cylradius) => {
                     let delxy = (x[0] * x[0] + x[1] * x[1]).sqrt();
@@ -291,6 +314,15 @@ impl WallGran {
                             vwall[2] = 0.0;
                         }
                     }
+                    // the same quick rejection for a flat (far) cylinder wall
+                    if rwall == 0.0 {
+                        let rsq = dx[0] * dx[0] + dx[1] * dx[1] + dx[2] * dx[2];
+                        let ri = atom.radius[i];
+                        if !(rsq < ri * ri) {
+                            self.separate(atom.tag[i]);
+                            continue;
+                        }
+                    }
                 }
             }
             let tag = atom.tag[i].max(0) as usize;
@@ -299,23 +331,6 @@ impl WallGran {
                 self.hist_live.resize(tag + 1, false);
             }
             let hist = &mut self.history[tag * hs..(tag + 1) * hs];
-            // quick rejection with the kernel's own touch test (rj = 0 for a flat wall:
-            // radsum = ri); a separated contact only needs its history cleared
-            if rwall == 0.0 {
-                // for a plane only one component is non-zero, so this equals dot(dx, dx)
-                let rsq = match self.wallstyle {
-                    WallStyle::Plane(d) => dx[d] * dx[d],
-                    WallStyle::ZCylinder(_) => dx[0] * dx[0] + dx[1] * dx[1] + dx[2] * dx[2],
-                };
-                let ri = atom.radius[i];
-                if !(rsq < ri * ri) {
-                    if self.hist_live[tag] {
-                        hist.iter_mut().for_each(|h| *h = 0.0);
-                        self.hist_live[tag] = false;
-                    }
-                    continue;
-                }
-            }
             self.hist_live[tag] = true;
             let inp = ContactInput {
                 dx,
