@@ -637,11 +637,15 @@ impl Phase1<'_> {
         let hs = self.hs;
         let base = self.firstneigh[a0] as usize;
         let x = &self.x[..nlocal];
-        for i in a0..a1 {
+        for (i, w) in (a0..a1).zip(self.firstneigh[a0..a1 + 1].windows(2)) {
+            let (k0, k1) = (w[0] as usize, w[1] as usize);
+            if k0 >= k1 {
+                // no neighbors (most frozen atoms, and every excluded one)
+                continue;
+            }
             let xi = x[i];
             let ri = self.radius[i];
             let ti = self.type_[i];
-            let (k0, k1) = (self.firstneigh[i] as usize, self.firstneigh[i + 1] as usize);
             // i's slices of the list and its touch flags: no index tests in the loop
             let touch_i = &mut touch[k0 - base..k1 - base];
             for (kk, (&j, touched)) in self.pairs[k0..k1].iter().zip(touch_i).enumerate() {

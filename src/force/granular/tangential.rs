@@ -315,6 +315,7 @@ pub(crate) struct TangentialInput {
 }
 
 /// Returns (fs, damp_t). `h` is the tangential part of the history.
+#[inline]
 pub(crate) fn tangential_force(
     law: TangentialLaw,
     kt: f64,

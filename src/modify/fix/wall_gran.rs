@@ -51,6 +51,8 @@ pub struct WallGran {
     /// Per tag: the history record may be non-zero (a contact since it was last cleared).
     hist_live: Vec<bool>,
     members: crate::atom::GroupCache,
+    /// Scratch: the members within reach of a flat wall this step.
+    near: Vec<u32>,
     /// `contacts`: per local atom [touch, fx, fy, fz, px, py, pz, radius].
     contacts: Option<Vec<[f64; 8]>>,
 }
@@ -184,6 +186,7 @@ impl WallGran {
             history: vec![],
             hist_live: vec![],
             members: Default::default(),
+            near: vec![],
             contacts,
         };
         f.check_periodic(lmp)?;
@@ -272,7 +275,38 @@ impl WallGran {
         }
         let mut cache = std::mem::take(&mut self.members);
         let members = atom.group_members(self.base.groupbit, &mut cache);
-        for &i in members {
+        // A flat wall: one tight pass keeps the members within reach, with the kernel's own
+        // touch test (rj = 0: radsum = ri; only dx[d] is non-zero, so dd² = dot(dx, dx));
+        // the others only get their history cleared. Atoms are independent here, so
+        // evaluating the near ones afterwards, in member order, changes no result.
+        let mut near = std::mem::take(&mut self.near);
+        near.clear();
+        let todo: &[u32] = match self.wallstyle {
+            WallStyle::Plane(d) => {
+                let d = d.min(2);
+                let (xs, rad) = (&atom.x[..nlocal], &atom.radius[..nlocal]);
+                let tags = &atom.tag[..nlocal];
+                for &i in members {
+                    let iu = i as usize;
+                    if iu >= nlocal {
+                        continue;
+                    }
+                    let xd = xs[iu][d];
+                    let del1 = xd - wlo;
+                    let del2 = whi - xd;
+                    let dd = if del1 < del2 { del1 } else { -del2 };
+                    let ri = rad[iu];
+                    if dd * dd < ri * ri {
+                        near.push(i);
+                    } else {
+                        self.separate(tags[iu]);
+                    }
+                }
+                &near
+            }
+            WallStyle::ZCylinder(_) => members,
+        };
+        for &i in todo {
             let i = i as usize;
             let x = atom.x[i];
             let mut dx = [0.0f64; 3];
@@ -364,6 +398,7 @@ impl WallGran {
                 ];
             }
         }
+        self.near = near;
         self.members = cache;
     }
 }
