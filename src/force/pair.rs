@@ -701,8 +701,8 @@ impl Phase1<'_> {
                 let h = &mut hist[kl * hs..kl * hs + msize];
                 let o = granular::pair_contact(m, self.classic, &inp, h);
                 *touched = true;
-                if let Some(o) = o {
-                    sink(kl, i, j, dx, &o);
+                if let Some(o) = &o {
+                    sink(kl, i, j, dx, o);
                 }
             }
         }

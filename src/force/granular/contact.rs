@@ -57,6 +57,7 @@ pub struct ContactOutput {
 
 /// Evaluates one contact. Returns `None` and zeroes `history` when not touching
 /// (`rsq >= radsum²`, spec §7.2). `history.len()` must be `m.history_size()`.
+#[inline]
 pub fn compute_contact(
     m: &GranularModel,
     c: &ContactInput,
