@@ -51,6 +51,8 @@ pub struct WallGran {
     /// Per tag: the history record may be non-zero (a contact since it was last cleared).
     hist_live: Vec<bool>,
     members: crate::atom::GroupCache,
+    /// Scratch: the members within reach of a flat wall this step.
+    near: Vec<u32>,
     /// `contacts`: per local atom [touch, fx, fy, fz, px, py, pz, radius].
     contacts: Option<Vec<[f64; 8]>>,
 }
@@ -184,6 +186,7 @@ impl WallGran {
             history: vec![],
             hist_live: vec![],
             members: Default::default(),
+            near: vec![],
             contacts,
         };
         f.check_periodic(lmp)?;
@@ -219,6 +222,20 @@ impl WallGran {
         match self.wallstyle {
             WallStyle::Plane(d) => vec![d],
             WallStyle::ZCylinder(_) => vec![0, 1],
+        }
+    }
+
+    /// The atom with this tag does not touch the wall: its history record, if any, is
+    /// cleared (a record never allocated is zero already).
+    #[inline]
+    fn separate(&mut self, tag: i64) {
+        let tag = tag.max(0) as usize;
+        if tag < self.hist_live.len() && self.hist_live[tag] {
+            let hs = self.hsize;
+            self.history[tag * hs..(tag + 1) * hs]
+                .iter_mut()
+                .for_each(|h| *h = 0.0);
+            self.hist_live[tag] = false;
         }
     }
 
@@ -258,7 +275,38 @@ impl WallGran {
         }
         let mut cache = std::mem::take(&mut self.members);
         let members = atom.group_members(self.base.groupbit, &mut cache);
-        for &i in members {
+        // A flat wall: one tight pass keeps the members within reach, with the kernel's own
+        // touch test (rj = 0: radsum = ri; only dx[d] is non-zero, so dd² = dot(dx, dx));
+        // the others only get their history cleared. Atoms are independent here, so
+        // evaluating the near ones afterwards, in member order, changes no result.
+        let mut near = std::mem::take(&mut self.near);
+        near.clear();
+        let todo: &[u32] = match self.wallstyle {
+            WallStyle::Plane(d) => {
+                let d = d.min(2);
+                let (xs, rad) = (&atom.x[..nlocal], &atom.radius[..nlocal]);
+                let tags = &atom.tag[..nlocal];
+                for &i in members {
+                    let iu = i as usize;
+                    if iu >= nlocal {
+                        continue;
+                    }
+                    let xd = xs[iu][d];
+                    let del1 = xd - wlo;
+                    let del2 = whi - xd;
+                    let dd = if del1 < del2 { del1 } else { -del2 };
+                    let ri = rad[iu];
+                    if dd * dd < ri * ri {
+                        near.push(i);
+                    } else {
+                        self.separate(tags[iu]);
+                    }
+                }
+                &near
+            }
+            WallStyle::ZCylinder(_) => members,
+        };
+        for &i in todo {
             let i = i as usize;
             let x = atom.x[i];
             let mut dx = [0.0f64; 3];
@@ -267,7 +315,16 @@ impl WallGran {
                 WallStyle::Plane(d) => {
                     let del1 = x[d] - wlo;
                     let del2 = whi - x[d];
-                    dx[d] = if del1 < del2 { del1 } else { -del2 };
+                    let dd = if del1 < del2 { del1 } else { -del2 };
+                    // quick rejection with the kernel's own touch test (rj = 0 for a flat
+                    // wall: radsum = ri; only dx[d] is non-zero, so dd² = dot(dx, dx)); a
+                    // separated contact only needs its history cleared
+                    let ri = atom.radius[i];
+                    if !(dd * dd < ri * ri) {
+                        self.separate(atom.tag[i]);
+                        continue;
+                    }
+                    dx[d] = dd;
                 }
                 WallStyle::ZCylinder(cylradius) => {
                     let delxy = (x[0] * x[0] + x[1] * x[1]).sqrt();
@@ -291,6 +348,15 @@ impl WallGran {
                             vwall[2] = 0.0;
                         }
                     }
+                    // the same quick rejection for a flat (far) cylinder wall
+                    if rwall == 0.0 {
+                        let rsq = dx[0] * dx[0] + dx[1] * dx[1] + dx[2] * dx[2];
+                        let ri = atom.radius[i];
+                        if !(rsq < ri * ri) {
+                            self.separate(atom.tag[i]);
+                            continue;
+                        }
+                    }
                 }
             }
             let tag = atom.tag[i].max(0) as usize;
@@ -299,23 +365,6 @@ impl WallGran {
                 self.hist_live.resize(tag + 1, false);
             }
             let hist = &mut self.history[tag * hs..(tag + 1) * hs];
-            // quick rejection with the kernel's own touch test (rj = 0 for a flat wall:
-            // radsum = ri); a separated contact only needs its history cleared
-            if rwall == 0.0 {
-                // for a plane only one component is non-zero, so this equals dot(dx, dx)
-                let rsq = match self.wallstyle {
-                    WallStyle::Plane(d) => dx[d] * dx[d],
-                    WallStyle::ZCylinder(_) => dx[0] * dx[0] + dx[1] * dx[1] + dx[2] * dx[2],
-                };
-                let ri = atom.radius[i];
-                if !(rsq < ri * ri) {
-                    if self.hist_live[tag] {
-                        hist.iter_mut().for_each(|h| *h = 0.0);
-                        self.hist_live[tag] = false;
-                    }
-                    continue;
-                }
-            }
             self.hist_live[tag] = true;
             let inp = ContactInput {
                 dx,
@@ -349,6 +398,7 @@ impl WallGran {
                 ];
             }
         }
+        self.near = near;
         self.members = cache;
     }
 }
