@@ -195,7 +195,7 @@ def parse_log_text(text):
 TIMING_LINE_RES = [re.compile(r) for r in (
     r"^Loop time of ", r"% CPU use with", r"^(Pair|Bond|Kspace|Neigh|Comm|Output|Modify|Other)\s+\|",
     r"^Section \|", r"^Total wall time", r"CPU = .* seconds", r"^Per MPI rank memory",
-    r"OMP_NUM_THREADS environment is not set", r"^\s*using \d+ OpenMP thread")]
+    r"OMP_NUM_THREADS environment is not set", r"^\s*using \d+ OpenMP thread", r"^Performance: ")]
 
 
 def normalize_log(text):

@@ -82,6 +82,9 @@ def test_normalize_log_drops_timing():
     n = lmpio.normalize_log(t)
     assert "Loop time" not in n and "Total wall time" not in n and "Pair    |" not in n
     assert "Nlocal:" in n
+    # units lj runs print a Performance line whose rates vary from run to run
+    lj = "Performance: 192413903.686 tau/day, 445402.555 timesteps/s, 2.672 Matom-step/s\nNlocal: 1\n"
+    assert lmpio.normalize_log(lj) == "Nlocal: 1\n"
 
 
 def test_parse_log_custom_header_and_loop():
