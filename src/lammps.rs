@@ -37,6 +37,17 @@ pub struct Update {
     pub eflag_global: i64,
     /// `-skiprun`: every run is skipped.
     pub skiprun: bool,
+    /// Whether the pair loop tallies the global virial on the current step (LAMMPS
+    /// `vflag_global`; outside the Verlet loop always true).
+    pub vflag: bool,
+    /// Whether fixes compute their energy (fix gravity's `egrav`) on the current step when
+    /// nothing names them ([`crate::force::vflag::fix_energy_due`]; outside the Verlet loop
+    /// always true).
+    pub eflag_fix: bool,
+    /// The step whose forces last tallied the virial (-1: none yet).
+    pub vflag_global: i64,
+    /// What the commands so far could read during a run ([`crate::force::vflag`]).
+    pub virial_readers: crate::force::vflag::VirialReaders,
 }
 
 impl Default for Update {
@@ -56,6 +67,10 @@ impl Default for Update {
             first_run_done: false,
             eflag_global: -1,
             skiprun: false,
+            vflag: true,
+            eflag_fix: true,
+            vflag_global: -1,
+            virial_readers: Default::default(),
         }
     }
 }
@@ -161,6 +176,8 @@ impl Lammps {
         let vars = std::mem::take(&mut self.vars);
         let reader = std::mem::take(&mut self.reader);
         let skiprun = self.update.skiprun;
+        // variables survive `clear`, and so does what they could read
+        let readers = std::mem::take(&mut self.update.virial_readers);
         let flip = self.compat_twist_flip;
         *self = Lammps::new();
         self.compat_twist_flip = flip;
@@ -168,6 +185,7 @@ impl Lammps {
         self.vars = vars;
         self.reader = reader;
         self.update.skiprun = skiprun;
+        self.update.virial_readers = readers;
     }
 
     pub fn find_region(&self, id: &str) -> Option<&Region> {

@@ -342,6 +342,15 @@ pub fn setup(lmp: &mut Lammps) -> Result<()> {
 /// Up to `n` steps of the Verlet loop; returns the number of steps done (fewer when a fix
 /// forced a timeout, `Modify::timeout`, as LAMMPS's `timer->check_timeout`).
 pub fn verlet(lmp: &mut Lammps, n: i64, timing: &mut Timing) -> Result<i64> {
+    let vir_every = crate::force::vflag::every_step(lmp);
+    let r = verlet_steps(lmp, n, timing, vir_every);
+    // outside the loop (setup, minimize, rerun) every force computation tallies the virial
+    lmp.update.vflag = true;
+    lmp.update.eflag_fix = true;
+    r
+}
+
+fn verlet_steps(lmp: &mut Lammps, n: i64, timing: &mut Timing, vir_every: bool) -> Result<i64> {
     let hooks = Hooks::new(lmp);
     let t_start = Instant::now();
     let mut done = 0;
@@ -352,9 +361,13 @@ pub fn verlet(lmp: &mut Lammps, n: i64, timing: &mut Timing) -> Result<i64> {
         done += 1;
         lmp.update.ntimestep += 1;
         // LAMMPS tallies energy (Integrate::ev_set) on the steps thermo output needs it
-        if lmp.update.ntimestep == lmp.output.next_thermo {
+        let thermo_step = lmp.update.ntimestep == lmp.output.next_thermo;
+        if thermo_step {
             lmp.update.eflag_global = lmp.update.ntimestep;
         }
+        // the virial likewise, and on every step when something else may read a pressure
+        lmp.update.vflag = vir_every || thermo_step;
+        lmp.update.eflag_fix = thermo_step;
         let t0 = Instant::now();
         run_hook(&hooks.initial, lmp, |f, l| f.initial_integrate(l))?;
         let t1 = Instant::now();

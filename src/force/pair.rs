@@ -397,11 +397,17 @@ pub fn init(lmp: &mut Lammps) -> Result<()> {
 /// follows it). Pairs are visited in list order; forces on ghost partners are summed per
 /// ghost and then added to their atoms last swap first, so every atom's force is the same
 /// sequence of additions as in LAMMPS. `history_update` is false during setup (spec §2).
+/// The global virial is tallied when `lmp.update.vflag` is set (else `virial` keeps the
+/// value of the step `lmp.update.vflag_global`).
 pub fn compute(lmp: &mut Lammps, history_update: bool) -> Result<()> {
     let Some(p) = lmp.pair.as_mut() else {
         return Ok(());
     };
-    p.virial = [0.0; 6];
+    let vflag = lmp.update.vflag;
+    if vflag {
+        p.virial = [0.0; 6];
+        lmp.update.vflag_global = lmp.update.ntimestep;
+    }
     if p.style == Style::Zero {
         return Ok(());
     }
@@ -491,6 +497,7 @@ pub fn compute(lmp: &mut Lammps, history_update: bool) -> Result<()> {
         gdirty_list: &mut gh.dirty_list,
         nlocal,
         newton,
+        vflag,
         vir: &mut vir,
     };
     let nthreads = rayon::current_num_threads().max(1);
@@ -563,7 +570,9 @@ pub fn compute(lmp: &mut Lammps, history_update: bool) -> Result<()> {
     if newton && ng > 0 {
         gh.reverse_dirty(&mut atom.f, &mut atom.torque);
     }
-    p.virial = vir;
+    if vflag {
+        p.virial = vir;
+    }
     Ok(())
 }
 
@@ -720,6 +729,8 @@ struct Accumulate<'a> {
     gdirty_list: &'a mut Vec<u32>,
     nlocal: usize,
     newton: bool,
+    /// Tally the virial (LAMMPS `vflag_global`).
+    vflag: bool,
     vir: &'a mut [f64; 6],
 }
 
@@ -745,6 +756,9 @@ impl Accumulate<'_> {
                 self.gdirty[g] = true;
                 self.gdirty_list.push(g as u32);
             }
+        }
+        if !self.vflag {
+            return;
         }
         // LAMMPS ev_tally_xyz: half a ghost pair's virial per side with newton off
         let v = [

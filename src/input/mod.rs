@@ -125,6 +125,7 @@ impl Lammps {
     }
 
     fn execute_words(&mut self, cmd: &str, args: &[String]) -> std::result::Result<(), Stop> {
+        crate::force::vflag::note_command(self, cmd, args);
         match cmd {
             "quit" => {
                 if args.len() > 1 {

@@ -246,11 +246,19 @@ impl Pressure {
         Ok((t, temperature(lmp, group).1, ke))
     }
 
-    fn virial(&self, lmp: &Lammps) -> [f64; 6] {
+    fn virial(&self, lmp: &Lammps) -> Result<[f64; 6]> {
         if !self.pairflag {
-            return [0.0; 6];
+            return Ok([0.0; 6]);
         }
-        lmp.pair.as_ref().map(|p| p.virial).unwrap_or([0.0; 6])
+        let Some(p) = lmp.pair.as_ref() else {
+            return Ok([0.0; 6]);
+        };
+        // the Verlet loop skips the virial on steps nothing should read it
+        // (`crate::force::vflag`); a read there means that rule missed a reader
+        if lmp.update.run_active && lmp.update.vflag_global != lmp.update.ntimestep {
+            bail!("Virial was not tallied on needed timestep");
+        }
+        Ok(p.virial)
     }
 }
 
@@ -262,15 +270,15 @@ impl Compute for Pressure {
         &self.base.style
     }
     fn scalar(&self, lmp: &Lammps) -> Option<Result<f64>> {
-        Some(self.kinetic(lmp).map(|(t, dof, _)| {
-            let vir = self.virial(lmp);
-            pressure_scalar(lmp, t, dof, &vir)
+        Some(self.kinetic(lmp).and_then(|(t, dof, _)| {
+            let vir = self.virial(lmp)?;
+            Ok(pressure_scalar(lmp, t, dof, &vir))
         }))
     }
     fn vector(&self, lmp: &Lammps) -> Option<Result<Vec<f64>>> {
-        Some(self.kinetic(lmp).map(|(_, _, ke)| {
-            let vir = self.virial(lmp);
-            pressure_tensor(lmp, &ke, &vir).to_vec()
+        Some(self.kinetic(lmp).and_then(|(_, _, ke)| {
+            let vir = self.virial(lmp)?;
+            Ok(pressure_tensor(lmp, &ke, &vir).to_vec())
         }))
     }
     fn reset_temperature(&self, id: &str) -> bool {

@@ -24,6 +24,8 @@ pub struct Gravity {
     style: Style,
     p: Vec<Num>,
     egrav: f64,
+    /// The step `egrav` was computed on (-1: never).
+    egrav_step: i64,
     members: crate::atom::GroupCache,
 }
 
@@ -65,6 +67,7 @@ impl Gravity {
             style,
             p,
             egrav: 0.0,
+            egrav_step: -1,
             members: Default::default(),
         })
     }
@@ -130,6 +133,24 @@ impl Fix for Gravity {
     }
     fn post_force(&mut self, lmp: &mut Lammps) -> Result<()> {
         let acc = self.acceleration(lmp)?;
+        // the energy only on steps something may read it (crate::force::vflag)
+        if !crate::force::vflag::fix_energy_due(lmp, &self.base.id) {
+            let a = &mut lmp.atom;
+            let members = a.group_members(self.base.groupbit, &mut self.members);
+            let nl = a.nlocal();
+            let (f, rmass) = (&mut a.f[..nl], &a.rmass[..nl]);
+            for &i in members {
+                let i = i as usize;
+                if i >= nl {
+                    continue;
+                }
+                let m = rmass[i];
+                let fi = f[i];
+                f[i] = [fi[0] + m * acc[0], fi[1] + m * acc[1], fi[2] + m * acc[2]];
+            }
+            return Ok(());
+        }
+        self.egrav_step = lmp.update.ntimestep;
         let a = &mut lmp.atom;
         let mut egrav = 0.0;
         let members = a.group_members(self.base.groupbit, &mut self.members);
@@ -150,7 +171,14 @@ impl Fix for Gravity {
         self.egrav = egrav;
         Ok(())
     }
-    fn scalar(&self, _lmp: &Lammps) -> Option<Result<f64>> {
+    fn scalar(&self, lmp: &Lammps) -> Option<Result<f64>> {
+        // a read on a step the energy was skipped means crate::force::vflag missed a reader
+        if lmp.update.run_active && self.egrav_step != lmp.update.ntimestep {
+            return Some(Err(crate::err!(
+                "Fix gravity {} energy was not computed on needed timestep",
+                self.base.id
+            )));
+        }
         Some(Ok(self.egrav))
     }
 }
