@@ -138,8 +138,14 @@ pub trait Fix {
 }
 
 pub trait Compute {
-    fn id(&self) -> &str;
-    fn style(&self) -> &str;
+    /// ID, style and group of the compute.
+    fn base(&self) -> &crate::modify::compute::Base;
+    fn id(&self) -> &str {
+        &self.base().id
+    }
+    fn style(&self) -> &str {
+        &self.base().style
+    }
     fn scalar(&self, _lmp: &Lammps) -> Option<Result<f64>> {
         None
     }
@@ -263,11 +269,8 @@ impl Cached {
 }
 
 impl Compute for Cached {
-    fn id(&self) -> &str {
-        self.inner.id()
-    }
-    fn style(&self) -> &str {
-        self.inner.style()
+    fn base(&self) -> &crate::modify::compute::Base {
+        self.inner.base()
     }
     fn scalar(&self, lmp: &Lammps) -> Option<Result<f64>> {
         let ts = lmp.update.ntimestep;

@@ -302,7 +302,15 @@ pub fn half_size_multi(
                             if ju <= i {
                                 continue;
                             }
-                            if ju >= a.nlocal && !tri_keep(tag, delta, &xi, &a.x[ju], i, ju) {
+                            if ju >= a.nlocal
+                                && !super::npair::ghost_pair_kept(
+                                    tag(i),
+                                    tag(ju),
+                                    &xi,
+                                    &a.x[ju],
+                                    Some(delta),
+                                )
+                            {
                                 continue;
                             }
                         }
@@ -330,16 +338,8 @@ pub fn half_size_multi(
                         if ic != jc && ju < i {
                             continue;
                         }
-                        if ju >= a.nlocal {
-                            let xj = a.x[ju];
-                            if xj[2] < xi[2] {
-                                continue;
-                            }
-                            if xj[2] == xi[2]
-                                && (xj[1] < xi[1] || (xj[1] == xi[1] && xj[0] < xi[0]))
-                            {
-                                continue;
-                            }
+                        if ju >= a.nlocal && !super::npair::above(&xi, &a.x[ju], None) {
+                            continue;
                         }
                     }
                     if ex.any && ex.excluded(ti, a.type_[ju], mi, a.mask[ju]) {
@@ -352,28 +352,4 @@ pub fn half_size_multi(
         out.close_atom(one)?;
     }
     Ok(())
-}
-
-/// The ghost test of a triclinic half list with newton on: tag parity, and for an image of
-/// atom i itself the "above" rule with coordinates compared beyond `delta`.
-fn tri_keep(
-    tag: &dyn Fn(usize) -> i64,
-    delta: f64,
-    xi: &[f64; 3],
-    xj: &[f64; 3],
-    i: usize,
-    j: usize,
-) -> bool {
-    let (itag, jtag) = (tag(i), tag(j));
-    if itag > jtag {
-        (itag + jtag) % 2 != 0
-    } else if itag < jtag {
-        (itag + jtag) % 2 != 1
-    } else if (xj[2] - xi[2]).abs() > delta {
-        xj[2] >= xi[2]
-    } else if (xj[1] - xi[1]).abs() > delta {
-        xj[1] >= xi[1]
-    } else {
-        xj[0] >= xi[0]
-    }
 }

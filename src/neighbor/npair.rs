@@ -128,14 +128,8 @@ pub fn half_size_bin(
                     if ju <= i {
                         continue;
                     }
-                } else if home && ju >= a.nlocal {
-                    let xj = a.x[ju];
-                    if xj[2] < xi[2] {
-                        continue;
-                    }
-                    if xj[2] == xi[2] && (xj[1] < xi[1] || (xj[1] == xi[1] && xj[0] < xi[0])) {
-                        continue;
-                    }
+                } else if home && ju >= a.nlocal && !above(&xi, &a.x[ju], None) {
+                    continue;
                 }
                 if ex.any && ex.excluded(ti, a.type_[ju], mi, a.mask[ju]) {
                     continue;
@@ -146,6 +140,49 @@ pub fn half_size_bin(
         out.close_atom(one)?;
     }
     Ok(())
+}
+
+/// LAMMPS's "above" rule of half lists with newton on: of a pair of i with an image of an
+/// atom at the same tag (or in i's own bin), the copy j that lies above i is kept — larger
+/// z, then y, then x. Orthogonal boxes compare exactly (`delta` None); triclinic ones
+/// compare a coordinate only when the two differ by more than `delta`.
+#[inline]
+pub fn above(xi: &[f64; 3], xj: &[f64; 3], delta: Option<f64>) -> bool {
+    match delta {
+        None => {
+            !(xj[2] < xi[2]
+                || (xj[2] == xi[2] && (xj[1] < xi[1] || (xj[1] == xi[1] && xj[0] < xi[0]))))
+        }
+        Some(delta) => {
+            if (xj[2] - xi[2]).abs() > delta {
+                xj[2] >= xi[2]
+            } else if (xj[1] - xi[1]).abs() > delta {
+                xj[1] >= xi[1]
+            } else {
+                xj[0] >= xi[0]
+            }
+        }
+    }
+}
+
+/// Whether a half list with newton on keeps the pair of owned atom i with ghost j: by tag
+/// parity (the smaller tag keeps it when the tag sum is odd, the larger when even), and for
+/// an image of i itself by the [`above`] rule.
+#[inline]
+pub fn ghost_pair_kept(
+    itag: i64,
+    jtag: i64,
+    xi: &[f64; 3],
+    xj: &[f64; 3],
+    delta: Option<f64>,
+) -> bool {
+    if itag > jtag {
+        (itag + jtag) % 2 != 0
+    } else if itag < jtag {
+        (itag + jtag) % 2 != 1
+    } else {
+        above(xi, xj, delta)
+    }
 }
 
 /// `NPairBin<HALF=1, NEWTON=1, TRI=1, SIZE=1>`: triclinic half list with newton on. The
@@ -181,30 +218,8 @@ pub fn half_size_bin_tri(
                 if ju <= i {
                     continue;
                 }
-                if ju >= a.nlocal {
-                    let jtag = tag(ju);
-                    if itag > jtag {
-                        if (itag + jtag) % 2 == 0 {
-                            continue;
-                        }
-                    } else if itag < jtag {
-                        if (itag + jtag) % 2 == 1 {
-                            continue;
-                        }
-                    } else {
-                        let xj = a.x[ju];
-                        if (xj[2] - xi[2]).abs() > delta {
-                            if xj[2] < xi[2] {
-                                continue;
-                            }
-                        } else if (xj[1] - xi[1]).abs() > delta {
-                            if xj[1] < xi[1] {
-                                continue;
-                            }
-                        } else if xj[0] < xi[0] {
-                            continue;
-                        }
-                    }
+                if ju >= a.nlocal && !ghost_pair_kept(itag, tag(ju), &xi, &a.x[ju], Some(delta)) {
+                    continue;
                 }
                 if ex.any && ex.excluded(ti, a.type_[ju], mi, a.mask[ju]) {
                     continue;
@@ -240,38 +255,8 @@ pub fn half_size_nsq(
         let itag = tag(i);
         let (ti, mi) = (a.type_[i], a.mask[i]);
         for j in i + 1..nall {
-            if newton && j >= a.nlocal {
-                let jtag = tag(j);
-                if itag > jtag {
-                    if (itag + jtag) % 2 == 0 {
-                        continue;
-                    }
-                } else if itag < jtag {
-                    if (itag + jtag) % 2 == 1 {
-                        continue;
-                    }
-                } else if let Some(delta) = tri_delta {
-                    let xj = a.x[j];
-                    if (xj[2] - xi[2]).abs() > delta {
-                        if xj[2] < xi[2] {
-                            continue;
-                        }
-                    } else if (xj[1] - xi[1]).abs() > delta {
-                        if xj[1] < xi[1] {
-                            continue;
-                        }
-                    } else if xj[0] < xi[0] {
-                        continue;
-                    }
-                } else {
-                    let xj = a.x[j];
-                    if xj[2] < xi[2] {
-                        continue;
-                    }
-                    if xj[2] == xi[2] && (xj[1] < xi[1] || (xj[1] == xi[1] && xj[0] < xi[0])) {
-                        continue;
-                    }
-                }
+            if newton && j >= a.nlocal && !ghost_pair_kept(itag, tag(j), &xi, &a.x[j], tri_delta) {
+                continue;
             }
             if ex.any && ex.excluded(ti, a.type_[j], mi, a.mask[j]) {
                 continue;

@@ -1346,11 +1346,8 @@ fn check_input(lmp: &Lammps, inp: &AtomInput) -> Result<()> {
 }
 
 impl Compute for ChunkAtom {
-    fn id(&self) -> &str {
-        &self.base.id
-    }
-    fn style(&self) -> &str {
-        &self.base.style
+    fn base(&self) -> &Base {
+        &self.base
     }
     /// Number of chunks (LAMMPS evaluates the per-atom IDs first).
     fn scalar(&self, lmp: &Lammps) -> Option<Result<f64>> {

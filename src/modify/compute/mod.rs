@@ -90,11 +90,8 @@ pub struct Com(Base);
 pub struct ContactAtom(Base);
 
 impl Compute for Ke {
-    fn id(&self) -> &str {
-        &self.0.id
-    }
-    fn style(&self) -> &str {
-        &self.0.style
+    fn base(&self) -> &Base {
+        &self.0
     }
     fn extscalar(&self) -> bool {
         true
@@ -113,11 +110,8 @@ impl Compute for Ke {
 }
 
 impl Compute for ERotateSphere {
-    fn id(&self) -> &str {
-        &self.0.id
-    }
-    fn style(&self) -> &str {
-        &self.0.style
+    fn base(&self) -> &Base {
+        &self.0
     }
     fn extscalar(&self) -> bool {
         true
@@ -139,11 +133,8 @@ impl Compute for ERotateSphere {
 }
 
 impl Compute for Temp {
-    fn id(&self) -> &str {
-        &self.0.id
-    }
-    fn style(&self) -> &str {
-        &self.0.style
+    fn base(&self) -> &Base {
+        &self.0
     }
     fn scalar(&self, lmp: &Lammps) -> Option<Result<f64>> {
         Some(Ok(temperature(lmp, self.0.groupbit).0))
@@ -263,11 +254,8 @@ impl Pressure {
 }
 
 impl Compute for Pressure {
-    fn id(&self) -> &str {
-        &self.base.id
-    }
-    fn style(&self) -> &str {
-        &self.base.style
+    fn base(&self) -> &Base {
+        &self.base
     }
     fn scalar(&self, lmp: &Lammps) -> Option<Result<f64>> {
         Some(self.kinetic(lmp).and_then(|(t, dof, _)| {
@@ -293,11 +281,8 @@ impl Compute for Pressure {
 pub struct Pe(Base);
 
 impl Compute for Pe {
-    fn id(&self) -> &str {
-        &self.0.id
-    }
-    fn style(&self) -> &str {
-        &self.0.style
+    fn base(&self) -> &Base {
+        &self.0
     }
     fn extscalar(&self) -> bool {
         true
@@ -337,11 +322,8 @@ pub fn xcm(lmp: &Lammps, groupbit: u32, region: Option<&crate::region::Region>) 
 }
 
 impl Compute for Com {
-    fn id(&self) -> &str {
-        &self.0.id
-    }
-    fn style(&self) -> &str {
-        &self.0.style
+    fn base(&self) -> &Base {
+        &self.0
     }
     fn vector(&self, lmp: &Lammps) -> Option<Result<Vec<f64>>> {
         Some(Ok(xcm(lmp, self.0.groupbit, None).to_vec()))
@@ -349,11 +331,8 @@ impl Compute for Com {
 }
 
 impl Compute for ContactAtom {
-    fn id(&self) -> &str {
-        &self.0.id
-    }
-    fn style(&self) -> &str {
-        &self.0.style
+    fn base(&self) -> &Base {
+        &self.0
     }
     fn peratom_cols(&self) -> usize {
         0
@@ -566,11 +545,8 @@ pub struct Reduce {
 }
 
 impl Compute for Reduce {
-    fn id(&self) -> &str {
-        &self.base.id
-    }
-    fn style(&self) -> &str {
-        &self.base.style
+    fn base(&self) -> &Base {
+        &self.base
     }
     fn extscalar(&self) -> bool {
         matches!(
@@ -671,11 +647,8 @@ pub struct PropertyAtom {
 }
 
 impl Compute for PropertyAtom {
-    fn id(&self) -> &str {
-        &self.base.id
-    }
-    fn style(&self) -> &str {
-        &self.base.style
+    fn base(&self) -> &Base {
+        &self.base
     }
     fn peratom_cols(&self) -> usize {
         if self.inputs.len() == 1 {
@@ -727,11 +700,8 @@ enum PairValue {
 }
 
 impl Compute for PairLocal {
-    fn id(&self) -> &str {
-        &self.base.id
-    }
-    fn style(&self) -> &str {
-        &self.base.style
+    fn base(&self) -> &Base {
+        &self.base
     }
     fn local(&self, lmp: &Lammps) -> Option<Result<Vec<Vec<f64>>>> {
         Some(self.rows(lmp))
@@ -920,11 +890,8 @@ impl Msd {
 }
 
 impl Compute for Msd {
-    fn id(&self) -> &str {
-        &self.base.id
-    }
-    fn style(&self) -> &str {
-        &self.base.style
+    fn base(&self) -> &Base {
+        &self.base
     }
     fn vector(&self, lmp: &Lammps) -> Option<Result<Vec<f64>>> {
         let cm = if self.com {

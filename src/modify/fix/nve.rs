@@ -23,17 +23,10 @@ impl Nve {
     }
 }
 
-impl Fix for Nve {
-    fn base(&self) -> &FixBase {
-        &self.base
-    }
-    fn mask(&self) -> u32 {
-        INITIAL_INTEGRATE | FINAL_INTEGRATE
-    }
-    fn as_any(&self) -> &dyn std::any::Any {
-        self
-    }
-    fn initial_integrate(&mut self, lmp: &mut Lammps) -> Result<()> {
+impl Nve {
+    /// One half step of velocity Verlet for the group: v by half a step of force; in the
+    /// initial half (`INITIAL`) x by a full step of the new v.
+    fn half_step<const INITIAL: bool>(&mut self, lmp: &mut Lammps) {
         let dtv = lmp.update.dt;
         let dtf = 0.5 * lmp.update.dt * lmp.units.ftm2v;
         let a = &mut lmp.atom;
@@ -46,27 +39,33 @@ impl Fix for Nve {
             v[0] += dtfm * f[0];
             v[1] += dtfm * f[1];
             v[2] += dtfm * f[2];
-            let v = *v;
-            let x = &mut a.x[i];
-            x[0] += dtv * v[0];
-            x[1] += dtv * v[1];
-            x[2] += dtv * v[2];
+            if INITIAL {
+                let v = *v;
+                let x = &mut a.x[i];
+                x[0] += dtv * v[0];
+                x[1] += dtv * v[1];
+                x[2] += dtv * v[2];
+            }
         }
+    }
+}
+
+impl Fix for Nve {
+    fn base(&self) -> &FixBase {
+        &self.base
+    }
+    fn mask(&self) -> u32 {
+        INITIAL_INTEGRATE | FINAL_INTEGRATE
+    }
+    fn as_any(&self) -> &dyn std::any::Any {
+        self
+    }
+    fn initial_integrate(&mut self, lmp: &mut Lammps) -> Result<()> {
+        self.half_step::<true>(lmp);
         Ok(())
     }
     fn final_integrate(&mut self, lmp: &mut Lammps) -> Result<()> {
-        let dtf = 0.5 * lmp.update.dt * lmp.units.ftm2v;
-        let a = &mut lmp.atom;
-        let members = a.group_members(self.base.groupbit, &mut self.members);
-        for &i in members {
-            let i = i as usize;
-            let dtfm = dtf / a.rmass[i];
-            let f = a.f[i];
-            let v = &mut a.v[i];
-            v[0] += dtfm * f[0];
-            v[1] += dtfm * f[1];
-            v[2] += dtfm * f[2];
-        }
+        self.half_step::<false>(lmp);
         Ok(())
     }
 }

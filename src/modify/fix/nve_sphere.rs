@@ -38,6 +38,56 @@ impl NveSphere {
         (c.dtfm, c.dtirotate)
     }
 
+    /// One half step of velocity Verlet for the group (LAMMPS `FixNVESphere`): v and omega
+    /// by half a step of force and torque; in the initial half (`INITIAL`) x by a full step
+    /// of the new v.
+    fn half_step<const INITIAL: bool>(&mut self, lmp: &mut Lammps) {
+        let dt = lmp.update.dt;
+        let dtv = dt;
+        let dtf = 0.5 * dt * lmp.units.ftm2v;
+        let dtfrot = dtf / self.inertia;
+        let a = &mut lmp.atom;
+        let n = a.group_members(self.base.groupbit, &mut self.members).len();
+        self.prepare(n, dtf);
+        let members = a.group_members(self.base.groupbit, &mut self.members);
+        // every per-atom array cut to nlocal, so that one index test covers them all
+        let nl = a.nlocal();
+        let (x, v, f) = (&mut a.x[..nl], &mut a.v[..nl], &a.f[..nl]);
+        let (omega, torque) = (&mut a.omega[..nl], &a.torque[..nl]);
+        let (rmass, radius) = (&a.rmass[..nl], &a.radius[..nl]);
+        let factors = &mut self.factors[..members.len()];
+        for (c, &i) in factors.iter_mut().zip(members) {
+            let i = i as usize;
+            if i >= nl {
+                continue;
+            }
+            let (dtfm, dtirotate) = Self::factor(c, rmass[i], radius[i], dtf, dtfrot);
+            let fi = f[i];
+            let vi = v[i];
+            let vi = [
+                vi[0] + dtfm * fi[0],
+                vi[1] + dtfm * fi[1],
+                vi[2] + dtfm * fi[2],
+            ];
+            v[i] = vi;
+            if INITIAL {
+                let xi = x[i];
+                x[i] = [
+                    xi[0] + dtv * vi[0],
+                    xi[1] + dtv * vi[1],
+                    xi[2] + dtv * vi[2],
+                ];
+            }
+            let t = torque[i];
+            let w = omega[i];
+            omega[i] = [
+                w[0] + dtirotate * t[0],
+                w[1] + dtirotate * t[1],
+                w[2] + dtirotate * t[2],
+            ];
+        }
+    }
+
     fn prepare(&mut self, n: usize, dtf: f64) {
         if self.factors.len() != n || self.factors_dtf.to_bits() != dtf.to_bits() {
             self.factors.clear();
@@ -107,84 +157,11 @@ impl Fix for NveSphere {
         Ok(())
     }
     fn initial_integrate(&mut self, lmp: &mut Lammps) -> Result<()> {
-        let dt = lmp.update.dt;
-        let dtv = dt;
-        let dtf = 0.5 * dt * lmp.units.ftm2v;
-        let dtfrot = dtf / self.inertia;
-        let a = &mut lmp.atom;
-        let n = a.group_members(self.base.groupbit, &mut self.members).len();
-        self.prepare(n, dtf);
-        let members = a.group_members(self.base.groupbit, &mut self.members);
-        // every per-atom array cut to nlocal, so that one index test covers them all
-        let nl = a.nlocal();
-        let (x, v, f) = (&mut a.x[..nl], &mut a.v[..nl], &a.f[..nl]);
-        let (omega, torque) = (&mut a.omega[..nl], &a.torque[..nl]);
-        let (rmass, radius) = (&a.rmass[..nl], &a.radius[..nl]);
-        let factors = &mut self.factors[..members.len()];
-        for (c, &i) in factors.iter_mut().zip(members) {
-            let i = i as usize;
-            if i >= nl {
-                continue;
-            }
-            let (dtfm, dtirotate) = Self::factor(c, rmass[i], radius[i], dtf, dtfrot);
-            let fi = f[i];
-            let vi = v[i];
-            let vi = [
-                vi[0] + dtfm * fi[0],
-                vi[1] + dtfm * fi[1],
-                vi[2] + dtfm * fi[2],
-            ];
-            v[i] = vi;
-            let xi = x[i];
-            x[i] = [
-                xi[0] + dtv * vi[0],
-                xi[1] + dtv * vi[1],
-                xi[2] + dtv * vi[2],
-            ];
-            let t = torque[i];
-            let w = omega[i];
-            omega[i] = [
-                w[0] + dtirotate * t[0],
-                w[1] + dtirotate * t[1],
-                w[2] + dtirotate * t[2],
-            ];
-        }
+        self.half_step::<true>(lmp);
         Ok(())
     }
     fn final_integrate(&mut self, lmp: &mut Lammps) -> Result<()> {
-        let dt = lmp.update.dt;
-        let dtf = 0.5 * dt * lmp.units.ftm2v;
-        let dtfrot = dtf / self.inertia;
-        let a = &mut lmp.atom;
-        let n = a.group_members(self.base.groupbit, &mut self.members).len();
-        self.prepare(n, dtf);
-        let members = a.group_members(self.base.groupbit, &mut self.members);
-        let nl = a.nlocal();
-        let (v, f) = (&mut a.v[..nl], &a.f[..nl]);
-        let (omega, torque) = (&mut a.omega[..nl], &a.torque[..nl]);
-        let (rmass, radius) = (&a.rmass[..nl], &a.radius[..nl]);
-        let factors = &mut self.factors[..members.len()];
-        for (c, &i) in factors.iter_mut().zip(members) {
-            let i = i as usize;
-            if i >= nl {
-                continue;
-            }
-            let (dtfm, dtirotate) = Self::factor(c, rmass[i], radius[i], dtf, dtfrot);
-            let fi = f[i];
-            let vi = v[i];
-            v[i] = [
-                vi[0] + dtfm * fi[0],
-                vi[1] + dtfm * fi[1],
-                vi[2] + dtfm * fi[2],
-            ];
-            let t = torque[i];
-            let w = omega[i];
-            omega[i] = [
-                w[0] + dtirotate * t[0],
-                w[1] + dtirotate * t[1],
-                w[2] + dtirotate * t[2],
-            ];
-        }
+        self.half_step::<false>(lmp);
         Ok(())
     }
 }
