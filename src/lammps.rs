@@ -114,6 +114,8 @@ pub struct Lammps {
     pub vars: crate::input::variable::Variables,
     /// The script reader (file stack, label search); survives `clear`.
     pub reader: crate::input::reader::ScriptReader,
+    /// Which engine runs a `run` (`-engine`, the `engine` command).
+    pub engine: crate::engine::Choice,
     /// `-twist-flip`: reproduce LAMMPS's Marshall twist-history sign flip (a defect).
     pub compat_twist_flip: bool,
     /// The command being executed, for `Last input line:` in error messages.
@@ -150,6 +152,7 @@ impl Lammps {
             output: Output::default(),
             vars: crate::input::variable::Variables::new(),
             reader: crate::input::reader::ScriptReader::new(),
+            engine: Default::default(),
             compat_twist_flip: false,
             last_line: String::new(),
             restart: Default::default(),
@@ -179,8 +182,10 @@ impl Lammps {
         // variables survive `clear`, and so does what they could read
         let readers = std::mem::take(&mut self.update.virial_readers);
         let flip = self.compat_twist_flip;
+        let engine = self.engine;
         *self = Lammps::new();
         self.compat_twist_flip = flip;
+        self.engine = engine;
         self.console = console;
         self.vars = vars;
         self.reader = reader;

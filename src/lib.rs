@@ -11,6 +11,7 @@ pub mod commands;
 pub mod console;
 pub mod domain;
 pub mod dump;
+pub mod engine;
 pub mod env;
 pub mod error;
 pub mod fmt;
@@ -24,11 +25,11 @@ pub mod min;
 pub mod modify;
 pub mod neighbor;
 pub mod output;
+pub mod physics;
 pub mod random;
 pub mod region;
 pub mod restart;
 pub mod run;
-#[doc(hidden)]
 #[doc(hidden)]
 pub mod testutil;
 pub mod units;

@@ -73,6 +73,10 @@ fn help_text() -> String {
             "-twist-flip",
             "lmp-rs: reproduce LAMMPS's marshall twist-history flip (a defect)",
         ),
+        (
+            "-engine auto/exact/frozen_bed",
+            "lmp-rs: which engine runs (default auto)",
+        ),
     ] {
         s.push_str(&format!("{:<28}: {}\n", flag, what));
     }
@@ -240,6 +244,7 @@ fn run_world(cl: &CmdLine, start: Instant, spec: Option<WorldSpec>) -> i32 {
     lmp.console.nonbuf = cl.nonbuf;
     lmp.update.skiprun = cl.skiprun;
     lmp.compat_twist_flip = cl.twist_flip;
+    lmp.engine = cl.engine;
     lmp.output.nocite = cl.nocite || cl.cite.as_deref() == Some("none");
     lmp.console.println(BANNER);
     if let Some(p) = partition {

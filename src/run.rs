@@ -243,34 +243,14 @@ pub fn reneighbor(lmp: &mut Lammps, setup: bool) -> Result<()> {
         None => (0, vec![]),
     };
     let atom = &lmp.atom;
-    let inp = BuildInput {
-        x: &atom.x,
-        radius: &atom.radius,
-        type_: &atom.type_,
-        mask: &atom.mask,
-        tag: &atom.tag,
-        ntypes: atom.ntypes,
-        boxlo: lmp.domain.boxlo,
-        boxhi: lmp.domain.boxhi,
-        prd: lmp.domain.prd,
-        periodic: lmp.domain.periodic,
-        dimension: lmp.domain.dimension,
-        triclinic: lmp.domain.triclinic,
-        tri_domain: if tri { Some(&lmp.domain) } else { None },
-        angstrom: match lmp.units.style {
-            "si" => 1.0e-10,
-            "cgs" => 1.0e-8,
-            "micro" => 1.0e-4,
-            "nano" => 0.1,
-            _ => 1.0,
-        },
-        newton: lmp.newton_pair,
-        cutghostuser: lmp.comm.cutghostuser,
-        comm_multi: lmp.comm.mode_multi,
-        multi_reduce: lmp.comm.reduce_multi,
-        cutusermulti: lmp.comm.cutusermulti.as_deref(),
-        beyond_contact: false,
-    };
+    let inp = build_input(
+        &atom.x,
+        atom,
+        &lmp.domain,
+        &lmp.units,
+        lmp.newton_pair,
+        &lmp.comm,
+    );
     if lmp.pair.is_some() {
         lmp.neighbor.build(&inp, hsize, &transfer)?;
     } else {
@@ -284,6 +264,47 @@ pub fn reneighbor(lmp: &mut Lammps, setup: bool) -> Result<()> {
         lmp.neighbor.xhold = lmp.atom.x.clone();
     }
     Ok(())
+}
+
+/// The neighbor build's view of the system, with positions `x` (the atoms' own, or those of
+/// an earlier step for the frozen-bed engine's hand-back).
+pub fn build_input<'a>(
+    x: &'a [[f64; 3]],
+    atom: &'a crate::atom::Atom,
+    domain: &'a crate::domain::Domain,
+    units: &crate::units::Units,
+    newton: bool,
+    comm: &'a crate::lammps::Comm,
+) -> BuildInput<'a> {
+    let tri = domain.triclinic;
+    BuildInput {
+        x,
+        radius: &atom.radius,
+        type_: &atom.type_,
+        mask: &atom.mask,
+        tag: &atom.tag,
+        ntypes: atom.ntypes,
+        boxlo: domain.boxlo,
+        boxhi: domain.boxhi,
+        prd: domain.prd,
+        periodic: domain.periodic,
+        dimension: domain.dimension,
+        triclinic: domain.triclinic,
+        tri_domain: if tri { Some(domain) } else { None },
+        angstrom: match units.style {
+            "si" => 1.0e-10,
+            "cgs" => 1.0e-8,
+            "micro" => 1.0e-4,
+            "nano" => 0.1,
+            _ => 1.0,
+        },
+        newton,
+        cutghostuser: comm.cutghostuser,
+        comm_multi: comm.mode_multi,
+        multi_reduce: comm.reduce_multi,
+        cutusermulti: comm.cutusermulti.as_deref(),
+        beyond_contact: false,
+    }
 }
 
 fn run_hook(
@@ -404,6 +425,42 @@ fn verlet_steps(lmp: &mut Lammps, n: i64, timing: &mut Timing, vir_every: bool) 
     Ok(done)
 }
 
+/// Which engine takes the run about to start: the frozen-bed plan, or `None` for the exact
+/// engine. The log says which in one line whenever the system has a `fix freeze` (the
+/// frozen-bed engine's first condition) or an engine was asked for.
+fn engine_plan(lmp: &mut Lammps) -> Result<Option<crate::engine::frozen_bed::plan::Plan>> {
+    use crate::engine::Choice;
+    let choice = lmp.engine;
+    let has_freeze = lmp.modify.fixes.iter().any(|f| f.borrow().is_freeze());
+    if choice == Choice::Exact {
+        if has_freeze {
+            lmp.console.println("lmp-rs engine: exact (requested)");
+        }
+        return Ok(None);
+    }
+    match crate::engine::frozen_bed::plan(lmp) {
+        Ok(plan) => {
+            lmp.console.println(&format!(
+                "lmp-rs engine: frozen-bed ({} moving atoms, {} frozen; fixes {})",
+                plan.nmobile,
+                plan.nfrozen,
+                plan.described.join(", ")
+            ));
+            Ok(Some(plan))
+        }
+        Err(why) => {
+            if choice == Choice::FrozenBed {
+                bail!("The frozen-bed engine cannot take this run: {}", why);
+            }
+            if has_freeze {
+                lmp.console
+                    .println(&format!("lmp-rs engine: exact (frozen-bed engine not used: {why})"));
+            }
+            Ok(None)
+        }
+    }
+}
+
 /// The whole `run` command (LAMMPS `Run::command`). `every_cb` executes the commands of
 /// `run ... every M cmd ...` through the input parser.
 pub fn run_command(
@@ -451,7 +508,15 @@ pub fn run_command(
             crate::output::setup(lmp)?;
         }
         let mut timing = Timing::default();
-        let r = verlet(lmp, n, &mut timing);
+        let r = match engine_plan(lmp)? {
+            Some(plan) => {
+                let r = crate::engine::frozen_bed::run(lmp, plan, n, &mut timing);
+                lmp.update.vflag = true;
+                lmp.update.eflag_fix = true;
+                r
+            }
+            None => verlet(lmp, n, &mut timing),
+        };
         lmp.update.run_active = false;
         let done = r?;
         lmp.update.nsteps = done;

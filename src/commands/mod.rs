@@ -5,6 +5,7 @@
 pub mod atoms;
 pub mod boxcmd;
 pub mod data;
+pub mod engine;
 pub mod readdump;
 pub mod setup;
 
@@ -58,6 +59,11 @@ pub static COMMANDS: &[Command] = &[
     cmd!("mass", setup::mass, "per-type mass (rejected for sphere)"),
     cmd!("velocity", atoms::velocity, "set velocities"),
     cmd!("timestep", setup::timestep, "timestep size"),
+    cmd!(
+        "engine",
+        engine::engine,
+        "lmp-rs: which engine runs (auto, exact, frozen_bed)"
+    ),
     cmd!(
         "reset_timestep",
         setup::reset_timestep,

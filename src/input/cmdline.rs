@@ -30,6 +30,8 @@ pub struct CmdLine {
     /// when a pair's i/j order flips at a neighbor rebuild — a LAMMPS defect (spec
     /// granular.md §7.3), for bitwise comparisons with LAMMPS.
     pub twist_flip: bool,
+    /// `-engine auto|exact|frozen_bed` (lmp-rs only): which engine runs the runs.
+    pub engine: crate::engine::Choice,
     /// `-cite none|screen|log|both|FILE`.
     pub cite: Option<String>,
     pub help: bool,
@@ -57,6 +59,7 @@ impl Default for CmdLine {
             echo: "log".into(),
             nocite: false,
             twist_flip: false,
+            engine: Default::default(),
             cite: None,
             help: false,
             skiprun: false,
@@ -181,6 +184,12 @@ pub fn parse(args: &[String]) -> Result<CmdLine> {
             "-twist-flip" => {
                 c.twist_flip = true;
                 i += 1;
+            }
+            "-engine" => {
+                let v = one(i)?;
+                c.engine = crate::engine::Choice::parse(v)
+                    .ok_or_else(|| crate::err!("Invalid command-line argument: {} {}", a, v))?;
+                i += 2;
             }
             "-cite" | "-c" => {
                 c.cite = Some(one(i)?.clone());

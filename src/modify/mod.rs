@@ -133,6 +133,19 @@ pub trait Fix {
     }
     /// Restart values of the atom with this tag, when the fix is defined after read_restart.
     fn unpack_restart(&mut self, _tag: i64, _values: &[f64]) {}
+    /// What the fix does to a moving atom as plain data, for the frozen-bed engine
+    /// (`crate::engine::frozen_bed`); the default has no such form, so a run with the fix
+    /// goes to the exact engine with this reason in the log.
+    fn mobile_form(&self, _lmp: &Lammps) -> crate::engine::forms::MobileForm {
+        crate::engine::forms::MobileForm::Unsupported(format!(
+            "fix {} ({}) has no frozen-bed form",
+            self.base().id,
+            self.base().style
+        ))
+    }
+    /// The frozen-bed engine wrote the atoms back at a synchronisation step: bring derived
+    /// per-step values (fix gravity's energy) up to date as the fix's own step would have.
+    fn frozen_bed_sync(&mut self, _lmp: &Lammps) {}
     /// The fix is a wall/gran wall (for `limit_damping` and history bookkeeping only).
     fn as_any(&self) -> &dyn std::any::Any;
 }

@@ -13,6 +13,7 @@
 //! order too.
 pub mod bin;
 pub mod comm;
+pub mod ghost_rule;
 pub mod multi;
 pub mod npair;
 

@@ -226,10 +226,10 @@ impl Collections {
 /// Stencil of each (i collection, j collection), empty when skipped.
 #[derive(Debug, Clone, Default)]
 pub struct Stencils {
-    n: usize,
-    offsets: Vec<Vec<isize>>,
+    pub(super) n: usize,
+    pub(super) offsets: Vec<Vec<isize>>,
     /// Equal-sized collections (half stencil with newton on).
-    same: Vec<bool>,
+    pub(super) same: Vec<bool>,
 }
 
 /// Builds the half size list of style multi. `coll[j]` is the collection of every owned

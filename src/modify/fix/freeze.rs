@@ -49,6 +49,9 @@ impl Fix for Freeze {
     fn is_freeze(&self) -> bool {
         true
     }
+    fn mobile_form(&self, _lmp: &Lammps) -> crate::engine::forms::MobileForm {
+        crate::engine::forms::MobileForm::Freeze
+    }
     fn post_force(&mut self, lmp: &mut Lammps) -> Result<()> {
         let a = &mut lmp.atom;
         let mut fo = [0.0; 3];

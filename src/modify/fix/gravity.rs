@@ -131,6 +131,44 @@ impl Fix for Gravity {
     fn as_any(&self) -> &dyn std::any::Any {
         self
     }
+    fn mobile_form(&self, lmp: &Lammps) -> crate::engine::forms::MobileForm {
+        use crate::engine::forms::MobileForm;
+        let constant = matches!(self.mag, Num::C(_)) && self.p.iter().all(|n| matches!(n, Num::C(_)));
+        if !constant {
+            return MobileForm::Unsupported(format!(
+                "fix {} (gravity) is driven by a variable",
+                self.base.id
+            ));
+        }
+        match self.acceleration(lmp) {
+            Ok(acc) => MobileForm::Gravity { acc },
+            Err(e) => MobileForm::Unsupported(e.to_string()),
+        }
+    }
+    fn frozen_bed_sync(&mut self, lmp: &Lammps) {
+        // the energy as post_force computes it, from the positions of this step
+        if !crate::force::vflag::fix_energy_due(lmp, &self.base.id) {
+            return;
+        }
+        let Ok(acc) = self.acceleration(lmp) else {
+            return;
+        };
+        let a = &lmp.atom;
+        let mut egrav = 0.0;
+        let members = a.group_members(self.base.groupbit, &mut self.members);
+        let nl = a.nlocal();
+        for &i in members {
+            let i = i as usize;
+            if i >= nl {
+                continue;
+            }
+            let m = a.rmass[i];
+            let xi = a.x[i];
+            egrav -= m * (acc[0] * xi[0] + acc[1] * xi[1] + acc[2] * xi[2]);
+        }
+        self.egrav = egrav;
+        self.egrav_step = lmp.update.ntimestep;
+    }
     fn post_force(&mut self, lmp: &mut Lammps) -> Result<()> {
         let acc = self.acceleration(lmp)?;
         // the energy only on steps something may read it (crate::force::vflag)
@@ -144,9 +182,7 @@ impl Fix for Gravity {
                 if i >= nl {
                     continue;
                 }
-                let m = rmass[i];
-                let fi = f[i];
-                f[i] = [fi[0] + m * acc[0], fi[1] + m * acc[1], fi[2] + m * acc[2]];
+                f[i] = crate::physics::gravity_force(f[i], rmass[i], acc);
             }
             return Ok(());
         }
@@ -163,8 +199,7 @@ impl Fix for Gravity {
                 continue;
             }
             let m = rmass[i];
-            let fi = f[i];
-            f[i] = [fi[0] + m * acc[0], fi[1] + m * acc[1], fi[2] + m * acc[2]];
+            f[i] = crate::physics::gravity_force(f[i], m, acc);
             let xi = x[i];
             egrav -= m * (acc[0] * xi[0] + acc[1] * xi[1] + acc[2] * xi[2]);
         }

@@ -3,6 +3,7 @@ use crate::bail;
 use crate::error::Result;
 use crate::lammps::Lammps;
 use crate::modify::{Fix, FixBase, FINAL_INTEGRATE, INITIAL_INTEGRATE};
+use crate::physics::{drift, kick};
 
 pub struct NveSphere {
     base: FixBase,
@@ -28,11 +29,12 @@ impl NveSphere {
     #[inline]
     fn factor(c: &mut Factor, m: f64, r: f64, dtf: f64, dtfrot: f64) -> (f64, f64) {
         if c.m.to_bits() != m.to_bits() || c.r.to_bits() != r.to_bits() {
+            let (dtfm, dtirotate) = crate::physics::sphere_factors_from(dtf, dtfrot, m, r);
             *c = Factor {
                 m,
                 r,
-                dtfm: dtf / m,
-                dtirotate: dtfrot / (r * r * m),
+                dtfm,
+                dtirotate,
             };
         }
         (c.dtfm, c.dtirotate)
@@ -62,29 +64,12 @@ impl NveSphere {
                 continue;
             }
             let (dtfm, dtirotate) = Self::factor(c, rmass[i], radius[i], dtf, dtfrot);
-            let fi = f[i];
-            let vi = v[i];
-            let vi = [
-                vi[0] + dtfm * fi[0],
-                vi[1] + dtfm * fi[1],
-                vi[2] + dtfm * fi[2],
-            ];
+            let vi = kick(v[i], dtfm, f[i]);
             v[i] = vi;
             if INITIAL {
-                let xi = x[i];
-                x[i] = [
-                    xi[0] + dtv * vi[0],
-                    xi[1] + dtv * vi[1],
-                    xi[2] + dtv * vi[2],
-                ];
+                x[i] = drift(x[i], dtv, vi);
             }
-            let t = torque[i];
-            let w = omega[i];
-            omega[i] = [
-                w[0] + dtirotate * t[0],
-                w[1] + dtirotate * t[1],
-                w[2] + dtirotate * t[2],
-            ];
+            omega[i] = kick(omega[i], dtirotate, torque[i]);
         }
     }
 
@@ -146,6 +131,11 @@ impl Fix for NveSphere {
     }
     fn as_any(&self) -> &dyn std::any::Any {
         self
+    }
+    fn mobile_form(&self, _lmp: &Lammps) -> crate::engine::forms::MobileForm {
+        crate::engine::forms::MobileForm::Integrator {
+            inertia: self.inertia,
+        }
     }
     fn init(&mut self, lmp: &mut Lammps) -> Result<()> {
         let a = &lmp.atom;

@@ -93,6 +93,9 @@ impl Fix for Print {
     fn base(&self) -> &FixBase {
         &self.base
     }
+    fn mobile_form(&self, _lmp: &Lammps) -> crate::engine::forms::MobileForm {
+        crate::engine::forms::MobileForm::EndOfStep
+    }
     fn mask(&self) -> u32 {
         END_OF_STEP
     }

@@ -52,6 +52,11 @@ impl Fix for Viscous {
     fn as_any(&self) -> &dyn std::any::Any {
         self
     }
+    fn mobile_form(&self, _lmp: &Lammps) -> crate::engine::forms::MobileForm {
+        crate::engine::forms::MobileForm::Viscous {
+            gamma: self.gamma.clone(),
+        }
+    }
     /// LAMMPS `FixViscous::min_setup`/`min_post_force`: the drag also acts in minimization.
     fn min_setup(&mut self, lmp: &mut Lammps) -> Result<()> {
         self.post_force(lmp)
@@ -65,9 +70,7 @@ impl Fix for Viscous {
         for i in 0..a.nlocal() {
             if a.mask[i] & g != 0 {
                 let drag = self.gamma[a.type_[i]];
-                a.f[i][0] -= drag * a.v[i][0];
-                a.f[i][1] -= drag * a.v[i][1];
-                a.f[i][2] -= drag * a.v[i][2];
+                a.f[i] = crate::physics::viscous_force(a.f[i], drag, a.v[i]);
             }
         }
         Ok(())

@@ -291,10 +291,7 @@ impl WallGran {
                     if iu >= nlocal {
                         continue;
                     }
-                    let xd = xs[iu][d];
-                    let del1 = xd - wlo;
-                    let del2 = whi - xd;
-                    let dd = if del1 < del2 { del1 } else { -del2 };
+                    let dd = crate::physics::flat_wall_gap(xs[iu][d], wlo, whi);
                     let ri = rad[iu];
                     if dd * dd < ri * ri {
                         near.push(i);
@@ -313,9 +310,7 @@ impl WallGran {
             let mut rwall = 0.0;
             match self.wallstyle {
                 WallStyle::Plane(d) => {
-                    let del1 = x[d] - wlo;
-                    let del2 = whi - x[d];
-                    let dd = if del1 < del2 { del1 } else { -del2 };
+                    let dd = crate::physics::flat_wall_gap(x[d], wlo, whi);
                     // quick rejection with the kernel's own touch test (rj = 0 for a flat
                     // wall: radsum = ri; only dx[d] is non-zero, so dd² = dot(dx, dx)); a
                     // separated contact only needs its history cleared
@@ -366,18 +361,17 @@ impl WallGran {
             }
             let hist = &mut self.history[tag * hs..(tag + 1) * hs];
             self.hist_live[tag] = true;
-            let inp = ContactInput {
+            let inp = wall_input(
                 dx,
-                vi: atom.v[i],
-                vj: vwall,
-                omegai: atom.omega[i],
-                omegaj: [0.0; 3],
-                ri: atom.radius[i],
-                rj: rwall,
-                meff: atom.rmass[i],
+                rwall,
+                vwall,
+                atom.v[i],
+                atom.omega[i],
+                atom.radius[i],
+                atom.rmass[i],
                 dt,
                 history_update,
-            };
+            );
             let Some(o) = compute_contact(&self.model, &inp, hist) else {
                 continue;
             };
@@ -403,6 +397,36 @@ impl WallGran {
     }
 }
 
+/// The contact input of a sphere with a wall (LAMMPS `FixWallGran::post_force`): `dx` is
+/// the sphere minus the wall point, `rwall` the wall's curvature radius (0: flat), the wall
+/// velocity `vwall`, no wall spin, the sphere's own mass as the effective mass.
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+pub fn wall_input(
+    dx: [f64; 3],
+    rwall: f64,
+    vwall: [f64; 3],
+    v: [f64; 3],
+    omega: [f64; 3],
+    radius: f64,
+    rmass: f64,
+    dt: f64,
+    history_update: bool,
+) -> ContactInput {
+    ContactInput {
+        dx,
+        vi: v,
+        vj: vwall,
+        omegai: omega,
+        omegaj: [0.0; 3],
+        ri: radius,
+        rj: rwall,
+        meff: rmass,
+        dt,
+        history_update,
+    }
+}
+
 impl Fix for WallGran {
     fn base(&self) -> &FixBase {
         &self.base
@@ -415,6 +439,21 @@ impl Fix for WallGran {
     }
     fn init(&mut self, lmp: &mut Lammps) -> Result<()> {
         self.check_periodic(lmp)
+    }
+    fn mobile_form(&self, _lmp: &Lammps) -> crate::engine::forms::MobileForm {
+        use crate::engine::forms::MobileForm;
+        match (self.wallstyle, self.motion, &self.contacts) {
+            (WallStyle::Plane(dim), Motion::None, None) => MobileForm::FlatWall {
+                model: self.model,
+                dim,
+                lo: self.lo,
+                hi: self.hi,
+            },
+            _ => MobileForm::Unsupported(format!(
+                "fix {} (wall/gran) is not a fixed flat wall without `contacts`",
+                self.base.id
+            )),
+        }
     }
     /// Setup: the same contact pass without history updates (spec granular.md §2).
     fn setup(&mut self, lmp: &mut Lammps) -> Result<()> {

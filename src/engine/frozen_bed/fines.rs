@@ -1,0 +1,500 @@
+//! The moving atoms ("fines") of a frozen-bed run: their state, their candidate frozen
+//! atoms and contact history, and the fused per-atom step.
+//!
+//! One step of one fine is exactly the exact engine's step for that atom, in its order
+//! (spec granular.md §2): nve/sphere's initial half ([`Stepper::first_half`]); then, after
+//! the rebuild decision, forces cleared, every touching frozen atom's contact summed
+//! (ascending frozen-atom tag), the post-force fixes in definition order, and nve/sphere's
+//! final half ([`Stepper::second_half`]). Fines never touch each other, so each one's
+//! arithmetic depends only on itself and the static bed.
+use super::bed::Bed;
+use super::plan::{Action, NWALL};
+use crate::force::granular::{compute_contact, pair_contact, ContactInput, GranularModel, MAX_HISTORY};
+use crate::modify::fix::wall_gran::wall_input;
+use crate::neighbor::ghost_rule::{GhostRule, Site};
+use crate::physics::{drift, flat_wall_gap, gravity_force, kick, viscous_force};
+
+/// Candidate frozen atoms (images) a fine keeps; a crowded neighbourhood shrinks the fine's
+/// own skin instead.
+pub const CAP: usize = 16;
+/// Frozen atoms a fine may touch at once.
+pub const TCAP: usize = 6;
+const H: usize = MAX_HISTORY;
+
+/// The history of one touching contact, keyed by the frozen atom's tag.
+#[derive(Debug, Clone, Copy)]
+pub struct Contact {
+    pub tag: i64,
+    pub hist: [f64; H],
+}
+
+/// Per-fine state that changes during a step (copied per window: see `super::run`). The
+/// fields every step reads come first (`repr(C)`), the contact records after them.
+#[derive(Debug, Clone)]
+#[repr(C)]
+pub struct Fine {
+    pub x: [f64; 3],
+    pub v: [f64; 3],
+    pub omega: [f64; 3],
+    pub f: [f64; 3],
+    pub torque: [f64; 3],
+    /// Position at the last (emulated) neighbor rebuild: the rebuild trigger's reference.
+    pub xhold: [f64; 3],
+    /// Position where the candidates were gathered, and their skin.
+    pub xref: [f64; 3],
+    pub skin: f64,
+    /// Step at which the fine stopped after its initial half (a rebuild trigger), or -1.
+    pub stopped: i64,
+    pub image: [i32; 3],
+    /// Steps (so far in this run) on which the fine touched three or more frozen atoms at
+    /// once: from then on the order of its contact sum may differ from the exact engine's.
+    pub multi: u32,
+    pub ncand: u8,
+    pub ntouch: u8,
+    pub refresh: bool,
+    pub wall_live: [bool; NWALL],
+    /// Bit c: candidate c is an image whose pair the exact engine's list keeps under the
+    /// frozen atom, with the image of the fine (see `crate::neighbor::ghost_rule`).
+    pub rep: u16,
+    pub cand: [u32; CAP],
+    pub touch: [Contact; TCAP],
+    pub wall: [[f64; H]; NWALL],
+}
+
+impl Fine {
+    pub fn new(x: [f64; 3], v: [f64; 3], omega: [f64; 3], f: [f64; 3], torque: [f64; 3]) -> Fine {
+        Fine {
+            x,
+            v,
+            omega,
+            f,
+            torque,
+            image: [0; 3],
+            xhold: x,
+            xref: x,
+            skin: 0.0,
+            refresh: true,
+            ncand: 0,
+            cand: [0; CAP],
+            rep: 0,
+            ntouch: 0,
+            touch: [Contact {
+                tag: 0,
+                hist: [0.0; H],
+            }; TCAP],
+            wall: [[0.0; H]; NWALL],
+            wall_live: [false; NWALL],
+            stopped: -1,
+            multi: 0,
+        }
+    }
+
+    /// The contact record for frozen atom `tag`, if the pair touches.
+    pub fn contact(&self, tag: i64) -> Option<&Contact> {
+        self.touch[..self.ntouch as usize].iter().find(|c| c.tag == tag)
+    }
+
+    /// Adds (or replaces) a touching contact's history; false when full.
+    pub fn set_contact(&mut self, tag: i64, hist: &[f64]) -> bool {
+        let n = self.ntouch as usize;
+        let k = match self.touch[..n].iter().position(|c| c.tag == tag) {
+            Some(k) => k,
+            None if n < TCAP => {
+                self.ntouch += 1;
+                n
+            }
+            None => return false,
+        };
+        self.touch[k].tag = tag;
+        self.touch[k].hist = [0.0; H];
+        self.touch[k].hist[..hist.len()].copy_from_slice(hist);
+        true
+    }
+
+    fn drop_contact(&mut self, tag: i64) {
+        let n = self.ntouch as usize;
+        if let Some(k) = self.touch[..n].iter().position(|c| c.tag == tag) {
+            self.touch[k] = self.touch[n - 1];
+            self.ntouch -= 1;
+        }
+    }
+}
+
+/// Per-fine constants of a run.
+#[derive(Debug, Clone, Default)]
+pub struct FineStatic {
+    pub tag: Vec<i64>,
+    /// Bit of the fine's (type, mask) class, for the exclusions of `Bed::allow`.
+    pub class: Vec<u32>,
+    pub coll: Vec<usize>,
+    pub mask: Vec<u32>,
+    pub type_: Vec<usize>,
+    pub radius: Vec<f64>,
+    pub rmass: Vec<f64>,
+    pub dtfm: Vec<f64>,
+    pub dtirotate: Vec<f64>,
+}
+
+/// A fine had more neighbours than its fixed storage holds.
+#[derive(Debug, Clone, Copy)]
+pub struct Overflow {
+    pub tag: i64,
+    pub touching: bool,
+}
+
+/// The read-only context of a step.
+pub struct Stepper<'a> {
+    pub bed: &'a Bed,
+    pub st: &'a FineStatic,
+    /// Pair models per ordered type pair (`ti * nt1 + tj`).
+    pub models: &'a [Option<GranularModel>],
+    pub nt1: usize,
+    pub actions: &'a [Action],
+    pub dt: f64,
+    pub dtv: f64,
+    /// The neighbor skin: candidates within contact + skin are kept.
+    pub skin: f64,
+    /// Squared displacement that triggers the exact engine's rebuild, (skin/2)².
+    pub triggersq: f64,
+    pub hsize: usize,
+    pub rule: &'a GhostRule,
+    /// History transfer factors (±1) between the two orders of a pair.
+    pub transfer: &'a [f64],
+}
+
+impl Stepper<'_> {
+    /// Which candidates the exact engine evaluates under the frozen atom (bits of
+    /// [`Fine::rep`]), decided from the positions of the last rebuild as the list build does.
+    pub fn reps(&self, k: usize, p: &Fine) -> u16 {
+        let mut m = 0u16;
+        let fine = Site {
+            x: p.xhold,
+            tag: self.st.tag[k],
+            coll: self.st.coll[k],
+        };
+        for c in 0..p.ncand as usize {
+            let img = p.cand[c] as usize;
+            if !self.bed.shifted[img] {
+                continue;
+            }
+            let bed = Site {
+                x: self.bed.x[img],
+                tag: self.bed.tag[img],
+                coll: self.bed.coll[img],
+            };
+            if !self.rule.kept_under(&fine, &bed) {
+                m |= 1 << c;
+            }
+        }
+        m
+    }
+
+    /// nve/sphere's initial integrate.
+    #[inline(always)]
+    pub fn first_half(&self, k: usize, p: &mut Fine) {
+        let (dtfm, dtirot) = (self.st.dtfm[k], self.st.dtirotate[k]);
+        let v = kick(p.v, dtfm, p.f);
+        p.v = v;
+        p.x = drift(p.x, self.dtv, v);
+        p.omega = kick(p.omega, dtirot, p.torque);
+    }
+
+    /// The exact engine's rebuild test for this atom (`Neighbor::check_distance`).
+    #[inline(always)]
+    pub fn triggers(&self, p: &Fine) -> bool {
+        let dx = p.x[0] - p.xhold[0];
+        let dy = p.x[1] - p.xhold[1];
+        let dz = p.x[2] - p.xhold[2];
+        dx * dx + dy * dy + dz * dz > self.triggersq
+    }
+
+    /// Gathers the candidates around the current position, shrinking the skin while there
+    /// are more than [`CAP`].
+    fn refresh(&self, k: usize, p: &mut Fine, buf: &mut Vec<u32>) -> Result<(), Overflow> {
+        let r = self.st.radius[k];
+        let mut skin = self.skin;
+        loop {
+            buf.clear();
+            self.bed.query(&p.x, r, skin * 1.000001, self.st.class[k], buf);
+            if buf.len() <= CAP {
+                break;
+            }
+            if skin < 1e-9 * self.skin.max(r) {
+                return Err(Overflow {
+                    tag: self.st.tag[k],
+                    touching: false,
+                });
+            }
+            skin *= 0.5;
+        }
+        p.ncand = buf.len() as u8;
+        p.cand[..buf.len()].copy_from_slice(buf);
+        p.skin = skin;
+        p.xref = p.x;
+        p.refresh = false;
+        p.rep = self.reps(k, p);
+        Ok(())
+    }
+
+    /// A contact the exact engine evaluates under frozen atom `img`'s owner, with the image
+    /// of the fine (`x_fine - shift`) as j: the same arithmetic, the history seen from the
+    /// frozen atom, the fine receiving −F and the torque on j.
+    #[inline(never)]
+    fn contact_under_bed(
+        &self,
+        k: usize,
+        p: &mut Fine,
+        img: usize,
+        f: &mut [f64; 3],
+        t: &mut [f64; 3],
+        vir: Option<&mut [f64; 6]>,
+    ) -> Result<(), Overflow> {
+        let bed = self.bed;
+        let st = self.st;
+        let sh = bed.shift[img];
+        let g = [p.x[0] + -sh[0], p.x[1] + -sh[1], p.x[2] + -sh[2]];
+        let xb = bed.base[img];
+        let dx = [xb[0] - g[0], xb[1] - g[1], xb[2] - g[2]];
+        let (rb, rf) = (bed.radius[img], st.radius[k]);
+        let rsq = dx[0] * dx[0] + dx[1] * dx[1] + dx[2] * dx[2];
+        let radsum = rb + rf;
+        let tag = bed.tag[img];
+        if rsq >= radsum * radsum {
+            if p.ntouch > 0 {
+                p.drop_contact(tag);
+            }
+            return Ok(());
+        }
+        let m = self.models[bed.type_[img] * self.nt1 + st.type_[k]]
+            .as_ref()
+            .expect("models derived at init");
+        let slot = match p.touch[..p.ntouch as usize].iter().position(|c| c.tag == tag) {
+            Some(s) => s,
+            None => {
+                if p.ntouch as usize == TCAP {
+                    return Err(Overflow {
+                        tag: st.tag[k],
+                        touching: true,
+                    });
+                }
+                let s = p.ntouch as usize;
+                p.touch[s] = Contact {
+                    tag,
+                    hist: [0.0; H],
+                };
+                p.ntouch += 1;
+                s
+            }
+        };
+        let inp = ContactInput {
+            dx,
+            vi: bed.v[img],
+            vj: p.v,
+            omegai: bed.omega[img],
+            omegaj: p.omega,
+            ri: rb,
+            rj: rf,
+            meff: st.rmass[k],
+            dt: self.dt,
+            history_update: true,
+        };
+        let msize = m.history_size();
+        let mut h = [0.0f64; H];
+        let rec = &mut p.touch[slot].hist;
+        for n in 0..msize {
+            h[n] = rec[n] * self.transfer.get(n).copied().unwrap_or(-1.0);
+        }
+        let o = pair_contact(m, None, &inp, &mut h[..msize]);
+        for n in 0..msize {
+            rec[n] = h[n] * self.transfer.get(n).copied().unwrap_or(-1.0);
+        }
+        if let Some(o) = o {
+            let gf = [0.0 - o.f[0], 0.0 - o.f[1], 0.0 - o.f[2]];
+            for n in 0..3 {
+                f[n] += gf[n];
+                t[n] += o.torque_j[n];
+            }
+            if let Some(v) = vir {
+                let fv = o.f;
+                let v6 = [
+                    dx[0] * fv[0],
+                    dx[1] * fv[1],
+                    dx[2] * fv[2],
+                    dx[0] * fv[1],
+                    dx[0] * fv[2],
+                    dx[1] * fv[2],
+                ];
+                for n in 0..6 {
+                    v[n] += v6[n];
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Forces, post-force fixes and nve/sphere's final integrate. `vir`: tally this step's
+    /// pair virial of the fine.
+    #[inline]
+    pub fn second_half(
+        &self,
+        k: usize,
+        p: &mut Fine,
+        buf: &mut Vec<u32>,
+        vir: Option<&mut [f64; 6]>,
+    ) -> Result<(), Overflow> {
+        self.forces(k, p, buf, vir)?;
+        self.final_half(k, p);
+        Ok(())
+    }
+
+    /// nve/sphere's final integrate.
+    #[inline(always)]
+    pub fn final_half(&self, k: usize, p: &mut Fine) {
+        p.v = kick(p.v, self.st.dtfm[k], p.f);
+        p.omega = kick(p.omega, self.st.dtirotate[k], p.torque);
+    }
+
+    /// The forces of a step: contacts with the frozen atoms, then the post-force fixes.
+    #[inline]
+    pub fn forces(
+        &self,
+        k: usize,
+        p: &mut Fine,
+        buf: &mut Vec<u32>,
+        vir: Option<&mut [f64; 6]>,
+    ) -> Result<(), Overflow> {
+        let d = [p.x[0] - p.xref[0], p.x[1] - p.xref[1], p.x[2] - p.xref[2]];
+        if p.refresh || d[0] * d[0] + d[1] * d[1] + d[2] * d[2] > p.skin * p.skin {
+            self.refresh(k, p, buf)?;
+        }
+        let mut f = [0.0f64; 3];
+        let mut t = [0.0f64; 3];
+        let st = self.st;
+        let (ri, mi, ti) = (st.radius[k], st.rmass[k], st.type_[k]);
+        let mut vir_acc = [0.0f64; 6];
+        let tally = vir.is_some();
+        let bed = self.bed;
+        for c in 0..p.ncand as usize {
+            let img = p.cand[c] as usize;
+            if p.rep & (1 << c) != 0 {
+                self.contact_under_bed(k, p, img, &mut f, &mut t, tally.then_some(&mut vir_acc))?;
+                continue;
+            }
+            let q = bed.x[img];
+            let dx = [p.x[0] - q[0], p.x[1] - q[1], p.x[2] - q[2]];
+            let rj = bed.radius[img];
+            let rsq = dx[0] * dx[0] + dx[1] * dx[1] + dx[2] * dx[2];
+            let radsum = ri + rj;
+            let tag = bed.tag[img];
+            if rsq >= radsum * radsum {
+                if p.ntouch > 0 {
+                    p.drop_contact(tag);
+                }
+                continue;
+            }
+            let m = self.models[ti * self.nt1 + bed.type_[img]]
+                .as_ref()
+                .expect("models derived at init");
+            let slot = match p.touch[..p.ntouch as usize].iter().position(|c| c.tag == tag) {
+                Some(s) => s,
+                None => {
+                    if p.ntouch as usize == TCAP {
+                        return Err(Overflow {
+                            tag: st.tag[k],
+                            touching: true,
+                        });
+                    }
+                    let s = p.ntouch as usize;
+                    p.touch[s] = Contact {
+                        tag,
+                        hist: [0.0; H],
+                    };
+                    p.ntouch += 1;
+                    s
+                }
+            };
+            // the frozen partner is infinitely heavy: the effective mass is the fine's
+            let inp = ContactInput {
+                dx,
+                vi: p.v,
+                vj: bed.v[img],
+                omegai: p.omega,
+                omegaj: bed.omega[img],
+                ri,
+                rj,
+                meff: mi,
+                dt: self.dt,
+                history_update: true,
+            };
+            let msize = m.history_size();
+            let h = &mut p.touch[slot].hist[..msize];
+            if let Some(o) = pair_contact(m, None, &inp, h) {
+                for n in 0..3 {
+                    f[n] += o.f[n];
+                    t[n] += o.torque_i[n];
+                }
+                if tally {
+                    let fv = o.f;
+                    let v6 = [
+                        dx[0] * fv[0],
+                        dx[1] * fv[1],
+                        dx[2] * fv[2],
+                        dx[0] * fv[1],
+                        dx[0] * fv[2],
+                        dx[1] * fv[2],
+                    ];
+                    for n in 0..6 {
+                        vir_acc[n] += v6[n];
+                    }
+                }
+            }
+        }
+        if p.ntouch >= 3 {
+            p.multi += 1;
+        }
+        let mask = st.mask[k];
+        for a in self.actions {
+            if mask & a.bit() == 0 {
+                continue;
+            }
+            match a {
+                Action::Gravity { acc, .. } => f = gravity_force(f, mi, *acc),
+                Action::Viscous { gamma, .. } => f = viscous_force(f, gamma[ti], p.v),
+                Action::Wall {
+                    slot,
+                    model,
+                    dim,
+                    lo,
+                    hi,
+                    ..
+                } => {
+                    let dd = flat_wall_gap(p.x[*dim], *lo, *hi);
+                    if !(dd * dd < ri * ri) {
+                        if p.wall_live[*slot] {
+                            p.wall[*slot] = [0.0; H];
+                            p.wall_live[*slot] = false;
+                        }
+                        continue;
+                    }
+                    let mut dxw = [0.0f64; 3];
+                    dxw[*dim] = dd;
+                    p.wall_live[*slot] = true;
+                    let inp = wall_input(dxw, 0.0, [0.0; 3], p.v, p.omega, ri, mi, self.dt, true);
+                    let hs = model.history_size();
+                    if let Some(o) = compute_contact(model, &inp, &mut p.wall[*slot][..hs]) {
+                        for n in 0..3 {
+                            f[n] += o.f[n];
+                            t[n] += o.torque_i[n];
+                        }
+                    }
+                }
+            }
+        }
+        p.f = f;
+        p.torque = t;
+        if let Some(out) = vir {
+            *out = vir_acc;
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,769 @@
+//! The frozen-bed engine: moving atoms that touch only frozen ones, each advanced on its own.
+//!
+//! A run qualifies when [`plan::plan`] accepts it. Setup (the neighbor build, the setup
+//! forces, the fixes' setup, the first output) is the exact engine's. Then:
+//! - the frozen atoms and their periodic images go into a static index ([`bed::Bed`]);
+//! - each moving atom ("fine") keeps its own candidate frozen atoms, gathered again when it
+//!   has moved more than the skin, and the history of the contacts it has, keyed by the
+//!   frozen atom's tag ([`fines`]);
+//! - blocks of fines advance together over a window of many steps, blocks spread over
+//!   rayon's threads, with no barrier per step;
+//! - outputs, `end_of_step` fixes and the end of the run are synchronisation points: the
+//!   fines are written back into the atom arrays and the usual output code runs.
+//!
+//! **Exactness.** Positions are wrapped into the periodic box only on the exact engine's
+//! neighbor-rebuild steps, which depend on all moving atoms (the first step on which any of
+//! them has moved more than half the skin). The engine reproduces that schedule: each
+//! window stops every fine at its own first trigger step; if one triggered, the window is
+//! replayed up to the earliest trigger (the step the exact engine rebuilds), where positions
+//! are wrapped, the atoms sorted when due, and the trigger references reset. A fine's
+//! arithmetic is then the exact engine's for that atom, except for the order in which three
+//! or more simultaneous contacts are summed (here: ascending frozen-atom tag; there: the
+//! neighbor list's order). Fines with at most two contacts at a time are bitwise identical
+//! to the exact engine; the others agree to round-off and then statistically. The global
+//! pair virial (pressure) is summed fine by fine, so it agrees to round-off. Thread count,
+//! block and window size never change a result.
+//!
+//! At the end of a run the exact engine's neighbor state is rebuilt as it would be (the
+//! list of the last rebuild, with every contact's history), so a later run, a restart file
+//! or the run summary see what the exact engine would have left.
+pub mod bed;
+pub mod fines;
+pub mod plan;
+
+use crate::error::Result;
+use crate::lammps::Lammps;
+use crate::modify::{self, FixRef};
+use crate::run::Timing;
+use bed::Bed;
+use fines::{Fine, FineStatic, Overflow, Stepper};
+use plan::{Action, Plan};
+use rayon::prelude::*;
+use std::time::Instant;
+
+pub use plan::plan;
+
+/// Fines per block (advanced in lockstep: their dependency chains overlap).
+const BLOCK: usize = 32;
+
+/// What stays fixed during a run.
+struct Ctx {
+    plan: Plan,
+    bed: Bed,
+    st: FineStatic,
+    models: Vec<Option<crate::force::granular::GranularModel>>,
+    nt1: usize,
+    hsize: usize,
+    dt: f64,
+    skin: f64,
+    triggersq: f64,
+    rule: crate::neighbor::ghost_rule::GhostRule,
+    transfer: Vec<f64>,
+}
+
+impl Ctx {
+    fn stepper(&self) -> Stepper<'_> {
+        Stepper {
+            bed: &self.bed,
+            st: &self.st,
+            models: &self.models,
+            nt1: self.nt1,
+            actions: &self.plan.actions,
+            dt: self.dt,
+            dtv: self.dt,
+            skin: self.skin,
+            triggersq: self.triggersq,
+            hsize: self.hsize,
+            rule: &self.rule,
+            transfer: &self.transfer,
+        }
+    }
+}
+
+/// The engine's state for one run.
+struct Engine {
+    ctx: Ctx,
+    /// Local atom index of each fine (changes with the atom sort).
+    atom_of: Vec<usize>,
+    /// State at the start of the current window, and the window's result.
+    cur: Vec<Fine>,
+    work: Vec<Fine>,
+    /// The exact engine's rebuild bookkeeping (LAMMPS `Neighbor::decide`).
+    ago: i64,
+    delay: i64,
+    every: i64,
+    check: bool,
+    once: bool,
+    window: i64,
+    vir: Vec<[f64; 6]>,
+}
+
+fn overflow_error(o: Overflow) -> crate::error::LmpError {
+    if o.touching {
+        crate::err!(
+            "Frozen-bed engine: atom {} touches more than {} frozen atoms at once; use -engine exact",
+            o.tag,
+            fines::TCAP
+        )
+    } else {
+        crate::err!(
+            "Frozen-bed engine: atom {} has more than {} frozen atoms within contact distance; use -engine exact",
+            o.tag,
+            fines::CAP
+        )
+    }
+}
+
+impl Engine {
+    fn new(lmp: &mut Lammps, plan: Plan) -> Result<Engine> {
+        let pair = lmp.pair.as_ref().expect("plan needs a pair style");
+        let (models, nt1, hsize) = (pair.models.clone(), pair.ntypes + 1, pair.hsize);
+        let transfer = pair.transfer_factors();
+        let skin = lmp.neighbor.skin;
+        let reach = plan.rmax_mobile + plan.rmax_frozen + skin;
+        let a = &lmp.atom;
+        let nlocal = a.nlocal();
+        let kinds: Vec<(usize, f64)> = (0..nlocal).map(|i| (a.type_[i], a.radius[i])).collect();
+        let rule = lmp
+            .neighbor
+            .ghost_rule(lmp.newton_pair, a.ntypes, lmp.domain.dimension, &kinds)?;
+        let mut coll = Vec::with_capacity(nlocal);
+        for i in 0..nlocal {
+            coll.push(rule.collection(a.radius[i], a.type_[i])?);
+        }
+        // classes of moving atoms by (type, mask), for the exclusions
+        let mut classes: Vec<(usize, u32)> = vec![];
+        let mut class_of = vec![0u32; nlocal];
+        for i in 0..nlocal {
+            if a.mask[i] & plan.mobile_bit == 0 {
+                continue;
+            }
+            let key = (a.type_[i], a.mask[i]);
+            let c = match classes.iter().position(|&k| k == key) {
+                Some(c) => c,
+                None => {
+                    if classes.len() == 32 {
+                        crate::bail!("Frozen-bed engine: more than 32 kinds of moving atoms (type and group combinations); use -engine exact");
+                    }
+                    classes.push(key);
+                    classes.len() - 1
+                }
+            };
+            class_of[i] = 1 << c;
+        }
+        let nb = &lmp.neighbor;
+        let allow_of = |i: usize| -> u32 {
+            let mut m = 0u32;
+            for (c, &(t, mk)) in classes.iter().enumerate() {
+                if !nb.excluded(t, a.type_[i], mk, a.mask[i]) {
+                    m |= 1 << c;
+                }
+            }
+            m
+        };
+        let bed = Bed::build(
+            &lmp.atom,
+            &lmp.domain,
+            plan.freeze_bit,
+            reach,
+            2.0 * reach + skin,
+            &|i| coll[i],
+            &allow_of,
+        );
+        let a = &lmp.atom;
+        let nlocal = a.nlocal();
+        let dt = lmp.update.dt;
+        let ftm2v = lmp.units.ftm2v;
+        let mut st = FineStatic::default();
+        let mut atom_of = vec![];
+        let mut cur = vec![];
+        let mut fine_of = vec![u32::MAX; nlocal];
+        let xhold_ok = lmp.neighbor.xhold.len() == nlocal;
+        for i in 0..nlocal {
+            if a.mask[i] & plan.mobile_bit == 0 {
+                continue;
+            }
+            fine_of[i] = cur.len() as u32;
+            atom_of.push(i);
+            st.tag.push(a.tag[i]);
+            st.class.push(class_of[i]);
+            st.coll.push(coll[i]);
+            st.mask.push(a.mask[i]);
+            st.type_.push(a.type_[i]);
+            st.radius.push(a.radius[i]);
+            st.rmass.push(a.rmass[i]);
+            let (dtfm, dtirot) =
+                crate::physics::sphere_factors(dt, ftm2v, plan.inertia, a.rmass[i], a.radius[i]);
+            st.dtfm.push(dtfm);
+            st.dtirotate.push(dtirot);
+            let mut p = Fine::new(a.x[i], a.v[i], a.omega[i], a.f[i], a.torque[i]);
+            p.image = a.image[i];
+            p.skin = skin;
+            if xhold_ok {
+                p.xhold = lmp.neighbor.xhold[i];
+            }
+            cur.push(p);
+        }
+        // contact history from the exact engine's list (after the setup pass)
+        let frozen = |i: usize| a.mask[i] & plan.freeze_bit != 0;
+        let l = &lmp.neighbor.list;
+        let gh = &lmp.neighbor.ghosts;
+        if hsize > 0 && l.hsize == hsize && l.nlocal == nlocal && l.firstneigh.len() == nlocal + 1 {
+            let owner = |j: usize| {
+                if j < nlocal {
+                    j
+                } else {
+                    gh.owner[j - nlocal] as usize
+                }
+            };
+            let mut flipped = vec![0.0; hsize];
+            for i in 0..nlocal {
+                for k in l.range(i) {
+                    if !l.touch[k] {
+                        continue;
+                    }
+                    let jo = owner(l.pairs[k] as usize);
+                    let h = &l.history[k * hsize..(k + 1) * hsize];
+                    let ok = if fine_of[i] != u32::MAX && frozen(jo) {
+                        cur[fine_of[i] as usize].set_contact(a.tag[jo], h)
+                    } else if frozen(i) && fine_of[jo] != u32::MAX {
+                        for m in 0..hsize {
+                            flipped[m] = h[m] * transfer.get(m).copied().unwrap_or(-1.0);
+                        }
+                        cur[fine_of[jo] as usize].set_contact(a.tag[i], &flipped)
+                    } else {
+                        true
+                    };
+                    if !ok {
+                        let t = if fine_of[i] != u32::MAX { a.tag[i] } else { a.tag[jo] };
+                        return Err(overflow_error(Overflow {
+                            tag: t,
+                            touching: true,
+                        }));
+                    }
+                }
+            }
+        }
+        // wall histories from their fixes
+        for (slot, &fx) in plan.walls.iter().enumerate() {
+            let f = lmp.modify.fixes[fx].borrow();
+            for (k, p) in cur.iter_mut().enumerate() {
+                let h = f.pack_restart(st.tag[k]);
+                let n = h.len().min(crate::force::granular::MAX_HISTORY);
+                p.wall[slot][..n].copy_from_slice(&h[..n]);
+                p.wall_live[slot] = h.iter().any(|&v| v != 0.0);
+            }
+        }
+        let nb = &lmp.neighbor;
+        let work = cur.clone();
+        Ok(Engine {
+            ctx: Ctx {
+                plan,
+                bed,
+                st,
+                models,
+                nt1,
+                hsize,
+                dt,
+                skin,
+                triggersq: 0.25 * skin * skin,
+                rule,
+                transfer,
+            },
+            atom_of,
+            work,
+            cur,
+            ago: nb.ago,
+            delay: nb.delay,
+            every: nb.every.max(1),
+            check: nb.check,
+            once: nb.once,
+            window: 64,
+            vir: vec![],
+        })
+    }
+
+    /// Whether the exact engine tests for a rebuild on step `t`, `ago0` steps after the
+    /// last rebuild at step `s` (LAMMPS `Neighbor::decide`).
+    fn eligible(&self, ago_t: i64) -> bool {
+        !self.once && ago_t >= self.delay && ago_t % self.every == 0
+    }
+
+    /// Advances every fine from step `s` to `end` (both after a complete step), reproducing
+    /// the exact engine's rebuild steps. `tally`: the step whose virial is needed.
+    fn advance(&mut self, lmp: &mut Lammps, s0: i64, end: i64, tally: Option<i64>, timing: &mut Timing) -> Result<()> {
+        let mut s = s0;
+        while s < end {
+            // the window: up to `window` steps, cut at a step the exact engine rebuilds on
+            // whatever the atoms do (forced, or `check no`)
+            let mut w_end = end.min(s + self.window);
+            let mut rebuild_at_end = false;
+            for t in s + 1..=w_end {
+                let ago_t = self.ago + (t - s);
+                if lmp.neighbor.forced_at(t) || (!self.check && self.eligible(ago_t)) {
+                    w_end = t;
+                    rebuild_at_end = true;
+                    break;
+                }
+            }
+            let t0 = Instant::now();
+            let trig = self.pass(s, w_end, rebuild_at_end, tally, true)?;
+            timing.pair += t0.elapsed().as_secs_f64();
+            let m = match trig {
+                Some(m) => Some(m),
+                None if rebuild_at_end => Some(w_end),
+                None => None,
+            };
+            let Some(m) = m else {
+                std::mem::swap(&mut self.cur, &mut self.work);
+                self.ago += w_end - s;
+                s = w_end;
+                continue;
+            };
+            // replay the fines that did not stop exactly at m up to m's initial half
+            let t1 = Instant::now();
+            self.replay_to(s, m)?;
+            timing.pair += t1.elapsed().as_secs_f64();
+            let t2 = Instant::now();
+            let forced = lmp.neighbor.forced_at(m);
+            let ago_m = self.ago + (m - s);
+            if !forced && self.check && ago_m == self.delay.max(self.every) {
+                lmp.neighbor.ndanger += 1;
+            }
+            self.rebuild(lmp, m)?;
+            timing.neigh += t2.elapsed().as_secs_f64();
+            let t3 = Instant::now();
+            self.finish_step(m, tally)?;
+            timing.pair += t3.elapsed().as_secs_f64();
+            std::mem::swap(&mut self.cur, &mut self.work);
+            // windows of about a quarter of the steps between rebuilds
+            let epoch = ago_m.max(1);
+            self.window = (epoch / 4).clamp(4, 256);
+            self.ago = 0;
+            s = m;
+        }
+        Ok(())
+    }
+
+    /// Pass over all fines from `cur` (after step `s`) into `work`, up to `end`: each fine
+    /// stops after the initial half of its first rebuild-trigger step (or of `end` when
+    /// `stop_at_end`). Returns the earliest stop.
+    fn pass(&mut self, s: i64, end: i64, stop_at_end: bool, tally: Option<i64>, check: bool) -> Result<Option<i64>> {
+        let stepper = self.ctx.stepper();
+        let ago0 = self.ago;
+        let (once, delay, every, chk) = (self.once, self.delay, self.every, self.check);
+        let eligible: Vec<bool> = (s + 1..=end)
+            .map(|t| {
+                let a = ago0 + (t - s);
+                check && chk && !once && a >= delay && a % every == 0
+            })
+            .collect();
+        if tally.is_some_and(|t| t > s && t <= end) && self.vir.len() != self.cur.len() {
+            self.vir = vec![[0.0; 6]; self.cur.len()];
+        }
+        let vir_step = tally.filter(|&t| t > s && t <= end);
+        let run_block = |b: usize, cur: &[Fine], work: &mut [Fine], vir: &mut [[f64; 6]]| -> std::result::Result<Option<i64>, Overflow> {
+            let k0 = b * BLOCK;
+            work.clone_from_slice(cur);
+            for p in work.iter_mut() {
+                p.stopped = -1;
+            }
+            let mut buf = Vec::with_capacity(64);
+            let mut first: Option<i64> = None;
+            // phase by phase over the block: the fines' chains are independent, so each
+            // loop's iterations overlap (the order of each fine's own operations is the
+            // exact engine's)
+            let mut running = work.len();
+            for t in s + 1..=end {
+                if running == 0 {
+                    break;
+                }
+                let el = eligible[(t - s - 1) as usize];
+                let last = t == end;
+                for (j, p) in work.iter_mut().enumerate() {
+                    if p.stopped < 0 {
+                        stepper.first_half(k0 + j, p);
+                    }
+                }
+                if el || (last && stop_at_end) {
+                    for p in work.iter_mut() {
+                        if p.stopped < 0 && ((last && stop_at_end) || stepper.triggers(p)) {
+                            p.stopped = t;
+                            running -= 1;
+                            if !(last && stop_at_end) {
+                                first = Some(first.map_or(t, |f| f.min(t)));
+                            }
+                        }
+                    }
+                }
+                let tally = vir_step == Some(t);
+                for (j, p) in work.iter_mut().enumerate() {
+                    if p.stopped < 0 {
+                        let v = if tally { vir.get_mut(j) } else { None };
+                        stepper.forces(k0 + j, p, &mut buf, v)?;
+                    }
+                }
+                for (j, p) in work.iter_mut().enumerate() {
+                    if p.stopped < 0 {
+                        stepper.final_half(k0 + j, p);
+                    }
+                }
+            }
+            Ok(first)
+        };
+        let nf = self.cur.len();
+        let vir_all: &mut [[f64; 6]] = if vir_step.is_some() { &mut self.vir } else { &mut [] };
+        let results: Vec<std::result::Result<Option<i64>, Overflow>> = if nf <= BLOCK || rayon::current_num_threads() == 1 {
+            let mut out = vec![];
+            for (b, (w, c)) in self.work.chunks_mut(BLOCK).zip(self.cur.chunks(BLOCK)).enumerate() {
+                let v = if vir_all.is_empty() { &mut [][..] } else { &mut vir_all[b * BLOCK..(b * BLOCK + w.len())] };
+                out.push(run_block(b, c, w, v));
+            }
+            out
+        } else {
+            let mut virs: Vec<&mut [[f64; 6]]> = if vir_all.is_empty() {
+                (0..nf.div_ceil(BLOCK)).map(|_| &mut [][..]).collect()
+            } else {
+                vir_all.chunks_mut(BLOCK).collect()
+            };
+            self.work
+                .par_chunks_mut(BLOCK)
+                .zip(self.cur.par_chunks(BLOCK))
+                .zip(virs.par_iter_mut())
+                .enumerate()
+                .map(|(b, ((w, c), v))| run_block(b, c, w, v))
+                .collect()
+        };
+        let mut first: Option<i64> = None;
+        for r in results {
+            if let Some(t) = r.map_err(overflow_error)? {
+                first = Some(first.map_or(t, |f| f.min(t)));
+            }
+        }
+        Ok(first)
+    }
+
+    /// Brings every fine of `work` to the initial half of step `m` (from `cur` at `s`),
+    /// keeping those that already stopped exactly there.
+    fn replay_to(&mut self, s: i64, m: i64) -> Result<()> {
+        let stepper = self.ctx.stepper();
+        let replay = |k0: usize, cur: &[Fine], work: &mut [Fine]| -> std::result::Result<(), Overflow> {
+            let mut buf = Vec::with_capacity(64);
+            for (j, p) in work.iter_mut().enumerate() {
+                if p.stopped == m {
+                    continue;
+                }
+                *p = cur[j].clone();
+                let k = k0 + j;
+                for _t in s + 1..m {
+                    stepper.first_half(k, p);
+                    stepper.second_half(k, p, &mut buf, None)?;
+                }
+                stepper.first_half(k, p);
+                p.stopped = m;
+            }
+            Ok(())
+        };
+        let results: Vec<std::result::Result<(), Overflow>> = self
+            .work
+            .par_chunks_mut(BLOCK)
+            .zip(self.cur.par_chunks(BLOCK))
+            .enumerate()
+            .map(|(b, (w, c))| replay(b * BLOCK, c, w))
+            .collect();
+        for r in results {
+            r.map_err(overflow_error)?;
+        }
+        Ok(())
+    }
+
+    /// The rest of step `m` for every fine (after the rebuild).
+    fn finish_step(&mut self, m: i64, tally: Option<i64>) -> Result<()> {
+        let stepper = self.ctx.stepper();
+        let want_vir = tally == Some(m);
+        if want_vir && self.vir.len() != self.work.len() {
+            self.vir = vec![[0.0; 6]; self.work.len()];
+        }
+        let vir_all: &mut [[f64; 6]] = if want_vir { &mut self.vir } else { &mut [] };
+        let mut buf = Vec::with_capacity(64);
+        for (k, p) in self.work.iter_mut().enumerate() {
+            let v = if want_vir { vir_all.get_mut(k) } else { None };
+            stepper.second_half(k, p, &mut buf, v).map_err(overflow_error)?;
+            p.stopped = -1;
+        }
+        Ok(())
+    }
+
+    /// The exact engine's reneighboring at step `m`, for what it does to atoms: the
+    /// periodic wrap, the lost-atom check, the spatial sort when due; the trigger
+    /// references reset.
+    fn rebuild(&mut self, lmp: &mut Lammps, m: i64) -> Result<()> {
+        lmp.neighbor.ncalls += 1;
+        let mut xs: Vec<[f64; 3]> = self.work.iter().map(|p| p.x).collect();
+        let mut ims: Vec<[i32; 3]> = self.work.iter().map(|p| p.image).collect();
+        lmp.domain.pbc(&mut xs, &mut ims);
+        if lmp.domain.nonperiodic_any() {
+            let lost = xs.iter().filter(|x| !lmp.domain.inside(x)).count();
+            if lost > 0 {
+                let n = lmp.atom.natoms_total;
+                let _ = m;
+                crate::bail!("Lost atoms: original {} current {}", n, n - lost as u64);
+            }
+        }
+        let stepper = self.ctx.stepper();
+        for (k, (p, (x, im))) in self.work.iter_mut().zip(xs.into_iter().zip(ims)).enumerate() {
+            if x != p.x {
+                p.refresh = true;
+            }
+            p.x = x;
+            p.image = im;
+            p.xhold = x;
+            // the list's copy of each pair with an image follows the new build
+            p.rep = stepper.reps(k, p);
+        }
+        let a = &mut lmp.atom;
+        if a.sortfreq > 0 && m >= a.nextsort {
+            for (k, p) in self.work.iter().enumerate() {
+                a.x[self.atom_of[k]] = p.x;
+                a.image[self.atom_of[k]] = p.image;
+            }
+            let keep = lmp.update.ntimestep;
+            lmp.update.ntimestep = m;
+            crate::commands::atoms::sort(lmp);
+            lmp.update.ntimestep = keep;
+            let a = &lmp.atom;
+            for (k, t) in self.ctx.st.tag.iter().enumerate() {
+                self.atom_of[k] = a
+                    .map(*t)
+                    .ok_or_else(|| crate::err!("invariant: a moving atom's tag is mapped"))?;
+            }
+        }
+        Ok(())
+    }
+
+    /// With `LMP_RS_MULTI_CONTACT=FILE`: appends `tag steps` for every fine that touched
+    /// three or more frozen atoms at once during the run (steps: how many such steps), the
+    /// fines whose results may differ from the exact engine's (see the module doc).
+    fn report_multi(&self, ts: i64) {
+        let Ok(path) = std::env::var("LMP_RS_MULTI_CONTACT") else {
+            return;
+        };
+        let mut s = String::new();
+        for (k, p) in self.cur.iter().enumerate() {
+            if p.multi > 0 {
+                s.push_str(&format!("{} {} {}\n", ts, self.ctx.st.tag[k], p.multi));
+            }
+        }
+        use std::io::Write;
+        if let Ok(mut f) = std::fs::OpenOptions::new().create(true).append(true).open(path) {
+            let _ = f.write_all(s.as_bytes());
+        }
+    }
+
+    /// The fines' state into the atom arrays, the walls' histories into their fixes.
+    fn write_back(&self, lmp: &mut Lammps) {
+        let a = &mut lmp.atom;
+        for (k, p) in self.cur.iter().enumerate() {
+            let i = self.atom_of[k];
+            a.x[i] = p.x;
+            a.v[i] = p.v;
+            a.omega[i] = p.omega;
+            a.f[i] = p.f;
+            a.torque[i] = p.torque;
+            a.image[i] = p.image;
+        }
+        for (slot, &fx) in self.ctx.plan.walls.iter().enumerate() {
+            let mut f = lmp.modify.fixes[fx].borrow_mut();
+            let hs = self.hsize_wall(slot);
+            for (k, p) in self.cur.iter().enumerate() {
+                f.unpack_restart(self.ctx.st.tag[k], &p.wall[slot][..hs]);
+            }
+        }
+    }
+
+    fn hsize_wall(&self, slot: usize) -> usize {
+        for a in &self.ctx.plan.actions {
+            if let Action::Wall { slot: s, model, .. } = a {
+                if *s == slot {
+                    return model.history_size();
+                }
+            }
+        }
+        0
+    }
+
+    /// The exact engine's neighbor state, as it would be now: the list of the last rebuild
+    /// (built again from the positions of that step), every contact's history and touch
+    /// flag, ghosts at the current positions, and the rebuild counters.
+    fn materialize(&self, lmp: &mut Lammps) -> Result<()> {
+        let (ncalls, ndanger) = (lmp.neighbor.ncalls, lmp.neighbor.ndanger);
+        let (hsize, transfer) = match &lmp.pair {
+            Some(p) => (p.history_size(), p.transfer_factors()),
+            None => return Ok(()),
+        };
+        let mut xb = lmp.atom.x.clone();
+        for (k, p) in self.cur.iter().enumerate() {
+            xb[self.atom_of[k]] = p.xhold;
+        }
+        {
+            let inp = crate::run::build_input(
+                &xb,
+                &lmp.atom,
+                &lmp.domain,
+                &lmp.units,
+                lmp.newton_pair,
+                &lmp.comm,
+            );
+            let nb = &mut lmp.neighbor;
+            // the history is filled below: nothing to carry over
+            let hs_keep = nb.list.hsize;
+            nb.list.hsize = usize::MAX;
+            let r = nb.build(&inp, hsize, &transfer);
+            if r.is_err() {
+                nb.list.hsize = hs_keep;
+            }
+            r?;
+        }
+        let nlocal = lmp.atom.nlocal();
+        let mut fine_of = vec![u32::MAX; nlocal];
+        for (k, &i) in self.atom_of.iter().enumerate() {
+            fine_of[i] = k as u32;
+        }
+        let a = &lmp.atom;
+        let fb = self.ctx.plan.freeze_bit;
+        let nb = &mut lmp.neighbor;
+        let gh = &nb.ghosts;
+        let l = &mut nb.list;
+        for i in 0..nlocal {
+            for k in l.range(i) {
+                let j = l.pairs[k] as usize;
+                let jo = if j < nlocal { j } else { gh.owner[j - nlocal] as usize };
+                let rec = &mut l.history[k * hsize..(k + 1) * hsize];
+                let (found, flip) = if fine_of[i] != u32::MAX && a.mask[jo] & fb != 0 {
+                    (self.cur[fine_of[i] as usize].contact(a.tag[jo]), false)
+                } else if a.mask[i] & fb != 0 && fine_of[jo] != u32::MAX {
+                    (self.cur[fine_of[jo] as usize].contact(a.tag[i]), true)
+                } else {
+                    (None, false)
+                };
+                match found {
+                    Some(c) => {
+                        for m in 0..hsize {
+                            rec[m] = if flip {
+                                c.hist[m] * transfer.get(m).copied().unwrap_or(-1.0)
+                            } else {
+                                c.hist[m]
+                            };
+                        }
+                        l.touch[k] = true;
+                    }
+                    None => {
+                        rec.iter_mut().for_each(|v| *v = 0.0);
+                        l.touch[k] = false;
+                    }
+                }
+            }
+        }
+        nb.ghosts.forward(&lmp.atom.x);
+        nb.ncalls = ncalls;
+        nb.ndanger = ndanger;
+        nb.ago = self.ago;
+        Ok(())
+    }
+}
+
+/// The next step on which something outside the fines needs the state: an output, an
+/// `end_of_step` fix, the end of the run.
+fn next_sync(lmp: &Lammps, end_fixes: &[FixRef], ts: i64, end: i64) -> i64 {
+    let mut s = end;
+    if lmp.output.next > ts {
+        s = s.min(lmp.output.next);
+    }
+    for f in end_fixes {
+        let every = f.borrow().nevery();
+        if every > 0 {
+            s = s.min((ts / every) * every + every);
+        }
+    }
+    s.max(ts + 1)
+}
+
+/// Runs up to `n` steps with the frozen-bed engine (after the exact engine's setup);
+/// returns the number of steps done (fewer when a fix halted the run).
+pub fn run(lmp: &mut Lammps, plan: Plan, n: i64, timing: &mut Timing) -> Result<i64> {
+    let t_start = Instant::now();
+    let mut eng = Engine::new(lmp, plan)?;
+    let end_fixes: Vec<FixRef> = lmp
+        .modify
+        .fixes
+        .iter()
+        .filter(|f| f.borrow().mask() & modify::END_OF_STEP != 0)
+        .cloned()
+        .collect();
+    let start = lmp.update.ntimestep;
+    let end = start + n;
+    let mut ts = start;
+    let result = (|| -> Result<()> {
+        while ts < end {
+            if lmp.modify.timeout {
+                break;
+            }
+            let sync = next_sync(lmp, &end_fixes, ts, end);
+            let thermo_step = sync == lmp.output.next_thermo;
+            let vir_due = thermo_step || crate::force::vflag::every_step(lmp);
+            eng.advance(lmp, ts, sync, vir_due.then_some(sync), timing)?;
+            ts = sync;
+            let t0 = Instant::now();
+            lmp.update.ntimestep = sync;
+            if thermo_step {
+                lmp.update.eflag_global = sync;
+            }
+            lmp.update.vflag = vir_due;
+            lmp.update.eflag_fix = thermo_step;
+            eng.write_back(lmp);
+            if vir_due {
+                let mut vir = [0.0; 6];
+                for v in &eng.vir {
+                    for k in 0..6 {
+                        vir[k] += v[k];
+                    }
+                }
+                if let Some(p) = lmp.pair.as_mut() {
+                    p.virial = vir;
+                }
+                lmp.update.vflag_global = sync;
+            }
+            lmp.neighbor.ago = eng.ago;
+            let fixes = lmp.modify.fixes.clone();
+            for f in &fixes {
+                f.borrow_mut().frozen_bed_sync(lmp);
+            }
+            for fx in &end_fixes {
+                let every = fx.borrow().nevery();
+                if every > 0 && sync % every == 0 {
+                    fx.borrow_mut().end_of_step(lmp)?;
+                }
+            }
+            let t1 = Instant::now();
+            timing.modify += (t1 - t0).as_secs_f64();
+            if sync == lmp.output.next {
+                let p = &lmp.restart.periodic;
+                if p.every > 0 && p.next == sync {
+                    eng.materialize(lmp)?;
+                }
+                crate::output::write(lmp)?;
+                timing.output += t1.elapsed().as_secs_f64();
+            }
+        }
+        Ok(())
+    })();
+    let t_end = Instant::now();
+    eng.write_back(lmp);
+    eng.report_multi(ts);
+    let m = eng.materialize(lmp);
+    timing.neigh += t_end.elapsed().as_secs_f64();
+    timing.total += t_start.elapsed().as_secs_f64();
+    result?;
+    m?;
+    Ok(ts - start)
+}
