@@ -160,6 +160,22 @@ pub fn create_atoms(lmp: &mut Lammps, w: &[String]) -> Result<()> {
                 }
             });
             let odistsq = overlap.map(|o| o * o);
+            // the atoms an overlap test compares with, in cells (orthogonal boxes; a
+            // triclinic box keeps the all-pairs loop)
+            let mut grid = match overlap {
+                Some(o) if !lmp.domain.triclinic => {
+                    let d = &lmp.domain;
+                    let mut g = crate::neighbor::cellgrid::CellGrid::new(
+                        d.boxlo, d.boxhi, o, d.periodic,
+                    );
+                    for (i, p) in lmp.atom.x.iter().enumerate() {
+                        g.insert(i as u32, p);
+                    }
+                    Some(g)
+                }
+                _ => None,
+            };
+            let mut near = Vec::new();
             let mut ninsert = 0;
             for _ in 0..n {
                 let mut ok = None;
@@ -184,7 +200,15 @@ pub fn create_atoms(lmp: &mut Lammps, w: &[String]) -> Result<()> {
                     }
                     if let Some(od) = odistsq {
                         let mut reject = false;
-                        for p in &lmp.atom.x {
+                        let xs = &lmp.atom.x;
+                        let cands: Box<dyn Iterator<Item = &[f64; 3]>> = match &grid {
+                            Some(g) => {
+                                g.candidates(&x, &mut near);
+                                Box::new(near.iter().map(|&j| &xs[j as usize]))
+                            }
+                            None => Box::new(xs.iter()),
+                        };
+                        for p in cands {
                             let mut dx = [x[0] - p[0], x[1] - p[1], x[2] - p[2]];
                             lmp.domain.minimum_image(&mut dx);
                             let distsq = dx[0] * dx[0] + dx[1] * dx[1] + dx[2] * dx[2];
@@ -205,6 +229,9 @@ pub fn create_atoms(lmp: &mut Lammps, w: &[String]) -> Result<()> {
                     if lmp.domain.inside(&x) {
                         tag += 1;
                         lmp.atom.add(tag, itype, x, [0; 3]);
+                        if let Some(g) = grid.as_mut() {
+                            g.insert((lmp.atom.nlocal() - 1) as u32, &x);
+                        }
                     }
                 }
             }
@@ -1064,13 +1091,30 @@ fn overlap_deletions(lmp: &mut Lammps, cut: f64, b1: u32, b2: u32) -> Vec<bool> 
     let n = a.nlocal();
     let cutsq = cut * cut;
     let mut del = vec![false; n];
+    // owned and ghost atoms in cells: the candidates of each i (the test below decides)
+    let all = |j: usize| if j < n { a.x[j] } else { g.x[j - n] };
+    let (mut lo, mut hi) = ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]);
+    for j in 0..n + g.nghost() {
+        let p = all(j);
+        for d in 0..3 {
+            lo[d] = lo[d].min(p[d]);
+            hi[d] = hi[d].max(p[d]);
+        }
+    }
+    let mut grid = crate::neighbor::cellgrid::CellGrid::new(lo, hi, cut, [false; 3]);
+    for j in 0..n + g.nghost() {
+        grid.insert(j as u32, &all(j));
+    }
+    let mut near = Vec::new();
     for i in 0..n {
         if a.mask[i] & b1 == 0 {
             continue;
         }
         let xi = a.x[i];
         let ti = a.tag[i];
-        for j in 0..n + g.nghost() {
+        grid.candidates(&xi, &mut near);
+        for &j in &near {
+            let j = j as usize;
             if j == i {
                 continue;
             }

@@ -12,6 +12,7 @@
 //! mode single or multi). `nsq` is LAMMPS's all-pairs build (`NPairNsq`, no bins), in its
 //! order too.
 pub mod bin;
+pub mod cellgrid;
 pub mod comm;
 pub mod ghost_rule;
 pub mod multi;

@@ -12,11 +12,11 @@ use super::plan::{Action, NWALL};
 use crate::force::granular::{compute_contact, pair_contact, ContactInput, GranularModel, MAX_HISTORY};
 use crate::modify::fix::wall_gran::wall_input;
 use crate::neighbor::ghost_rule::{GhostRule, Site};
-use crate::physics::{drift, flat_wall_gap, gravity_force, kick, viscous_force};
+use crate::physics::flat_wall_gap;
 
 /// Candidate frozen atoms (images) a fine keeps; a crowded neighbourhood shrinks the fine's
 /// own skin instead.
-pub const CAP: usize = 16;
+pub const CAP: usize = 8;
 /// Frozen atoms a fine may touch at once.
 pub const TCAP: usize = 6;
 const H: usize = MAX_HISTORY;
@@ -57,6 +57,11 @@ pub struct Fine {
     /// frozen atom, with the image of the fine (see `crate::neighbor::ghost_rule`).
     pub rep: u16,
     pub cand: [u32; CAP],
+    /// Each candidate's position (the image's) and squared contact distance
+    /// `(r_fine + r_frozen)²`, copied at the refresh so that a step reads only the fine's
+    /// own records.
+    pub cx: [[f64; 3]; CAP],
+    pub ccut2: [f64; CAP],
     pub touch: [Contact; TCAP],
     pub wall: [[f64; H]; NWALL],
 }
@@ -76,6 +81,8 @@ impl Fine {
             refresh: true,
             ncand: 0,
             cand: [0; CAP],
+            cx: [[0.0; 3]; CAP],
+            ccut2: [0.0; CAP],
             rep: 0,
             ntouch: 0,
             touch: [Contact {
@@ -109,6 +116,27 @@ impl Fine {
         self.touch[k].hist = [0.0; H];
         self.touch[k].hist[..hist.len()].copy_from_slice(hist);
         true
+    }
+
+    /// The record of touching frozen atom `tag`, made (zeroed) if new.
+    #[inline]
+    fn slot(&mut self, tag: i64, own: i64) -> Result<usize, Overflow> {
+        let n = self.ntouch as usize;
+        if let Some(s) = self.touch[..n].iter().position(|c| c.tag == tag) {
+            return Ok(s);
+        }
+        if n == TCAP {
+            return Err(Overflow {
+                tag: own,
+                touching: true,
+            });
+        }
+        self.touch[n] = Contact {
+            tag,
+            hist: [0.0; H],
+        };
+        self.ntouch += 1;
+        Ok(n)
     }
 
     fn drop_contact(&mut self, tag: i64) {
@@ -189,25 +217,6 @@ impl Stepper<'_> {
         m
     }
 
-    /// nve/sphere's initial integrate.
-    #[inline(always)]
-    pub fn first_half(&self, k: usize, p: &mut Fine) {
-        let (dtfm, dtirot) = (self.st.dtfm[k], self.st.dtirotate[k]);
-        let v = kick(p.v, dtfm, p.f);
-        p.v = v;
-        p.x = drift(p.x, self.dtv, v);
-        p.omega = kick(p.omega, dtirot, p.torque);
-    }
-
-    /// The exact engine's rebuild test for this atom (`Neighbor::check_distance`).
-    #[inline(always)]
-    pub fn triggers(&self, p: &Fine) -> bool {
-        let dx = p.x[0] - p.xhold[0];
-        let dy = p.x[1] - p.xhold[1];
-        let dz = p.x[2] - p.xhold[2];
-        dx * dx + dy * dy + dz * dz > self.triggersq
-    }
-
     /// Gathers the candidates around the current position, shrinking the skin while there
     /// are more than [`CAP`].
     fn refresh(&self, k: usize, p: &mut Fine, buf: &mut Vec<u32>) -> Result<(), Overflow> {
@@ -229,6 +238,11 @@ impl Stepper<'_> {
         }
         p.ncand = buf.len() as u8;
         p.cand[..buf.len()].copy_from_slice(buf);
+        for (c, &img) in buf.iter().enumerate() {
+            let radsum = r + self.bed.radius[img as usize];
+            p.cx[c] = self.bed.x[img as usize];
+            p.ccut2[c] = radsum * radsum;
+        }
         p.skin = skin;
         p.xref = p.x;
         p.refresh = false;
@@ -240,11 +254,15 @@ impl Stepper<'_> {
     /// of the fine (`x_fine - shift`) as j: the same arithmetic, the history seen from the
     /// frozen atom, the fine receiving −F and the torque on j.
     #[inline(never)]
+    #[allow(clippy::too_many_arguments)]
     fn contact_under_bed(
         &self,
         k: usize,
         p: &mut Fine,
         img: usize,
+        x: [f64; 3],
+        v: [f64; 3],
+        w: [f64; 3],
         f: &mut [f64; 3],
         t: &mut [f64; 3],
         vir: Option<&mut [f64; 6]>,
@@ -252,7 +270,7 @@ impl Stepper<'_> {
         let bed = self.bed;
         let st = self.st;
         let sh = bed.shift[img];
-        let g = [p.x[0] + -sh[0], p.x[1] + -sh[1], p.x[2] + -sh[2]];
+        let g = [x[0] + -sh[0], x[1] + -sh[1], x[2] + -sh[2]];
         let xb = bed.base[img];
         let dx = [xb[0] - g[0], xb[1] - g[1], xb[2] - g[2]];
         let (rb, rf) = (bed.radius[img], st.radius[k]);
@@ -268,30 +286,13 @@ impl Stepper<'_> {
         let m = self.models[bed.type_[img] * self.nt1 + st.type_[k]]
             .as_ref()
             .expect("models derived at init");
-        let slot = match p.touch[..p.ntouch as usize].iter().position(|c| c.tag == tag) {
-            Some(s) => s,
-            None => {
-                if p.ntouch as usize == TCAP {
-                    return Err(Overflow {
-                        tag: st.tag[k],
-                        touching: true,
-                    });
-                }
-                let s = p.ntouch as usize;
-                p.touch[s] = Contact {
-                    tag,
-                    hist: [0.0; H],
-                };
-                p.ntouch += 1;
-                s
-            }
-        };
+        let slot = p.slot(tag, st.tag[k])?;
         let inp = ContactInput {
             dx,
             vi: bed.v[img],
-            vj: p.v,
+            vj: v,
             omegai: bed.omega[img],
-            omegaj: p.omega,
+            omegaj: w,
             ri: rb,
             rj: rf,
             meff: st.rmass[k],
@@ -314,7 +315,7 @@ impl Stepper<'_> {
                 f[n] += gf[n];
                 t[n] += o.torque_j[n];
             }
-            if let Some(v) = vir {
+            if let Some(vv) = vir {
                 let fv = o.f;
                 let v6 = [
                     dx[0] * fv[0],
@@ -325,48 +326,38 @@ impl Stepper<'_> {
                     dx[1] * fv[2],
                 ];
                 for n in 0..6 {
-                    v[n] += v6[n];
+                    vv[n] += v6[n];
                 }
             }
         }
         Ok(())
     }
 
-    /// Forces, post-force fixes and nve/sphere's final integrate. `vir`: tally this step's
-    /// pair virial of the fine.
-    #[inline]
-    pub fn second_half(
-        &self,
-        k: usize,
-        p: &mut Fine,
-        buf: &mut Vec<u32>,
-        vir: Option<&mut [f64; 6]>,
-    ) -> Result<(), Overflow> {
-        self.forces(k, p, buf, vir)?;
-        self.final_half(k, p);
+    /// Gathers the candidates again when the fine has moved more than their skin (or a
+    /// wrap asked for it).
+    #[inline(always)]
+    pub fn refresh_if_moved(&self, k: usize, p: &mut Fine, x: [f64; 3], buf: &mut Vec<u32>) -> Result<(), Overflow> {
+        let d = [x[0] - p.xref[0], x[1] - p.xref[1], x[2] - p.xref[2]];
+        if p.refresh || d[0] * d[0] + d[1] * d[1] + d[2] * d[2] > p.skin * p.skin {
+            p.x = x;
+            self.refresh(k, p, buf)?;
+        }
         Ok(())
     }
 
-    /// nve/sphere's final integrate.
-    #[inline(always)]
-    pub fn final_half(&self, k: usize, p: &mut Fine) {
-        p.v = kick(p.v, self.st.dtfm[k], p.f);
-        p.omega = kick(p.omega, self.st.dtirotate[k], p.torque);
-    }
-
-    /// The forces of a step: contacts with the frozen atoms, then the post-force fixes.
+    /// The contact forces and torques of a step on fine `k` at `x` with velocity `v` and
+    /// spin `w` (forces start from zero, contacts summed in candidate order), editing the
+    /// contacts' history; `vir` receives the fine's pair virial.
     #[inline]
-    pub fn forces(
+    pub fn contacts(
         &self,
         k: usize,
         p: &mut Fine,
-        buf: &mut Vec<u32>,
+        x: [f64; 3],
+        v: [f64; 3],
+        w: [f64; 3],
         vir: Option<&mut [f64; 6]>,
-    ) -> Result<(), Overflow> {
-        let d = [p.x[0] - p.xref[0], p.x[1] - p.xref[1], p.x[2] - p.xref[2]];
-        if p.refresh || d[0] * d[0] + d[1] * d[1] + d[2] * d[2] > p.skin * p.skin {
-            self.refresh(k, p, buf)?;
-        }
+    ) -> Result<([f64; 3], [f64; 3]), Overflow> {
         let mut f = [0.0f64; 3];
         let mut t = [0.0f64; 3];
         let st = self.st;
@@ -375,50 +366,33 @@ impl Stepper<'_> {
         let tally = vir.is_some();
         let bed = self.bed;
         for c in 0..p.ncand as usize {
-            let img = p.cand[c] as usize;
             if p.rep & (1 << c) != 0 {
-                self.contact_under_bed(k, p, img, &mut f, &mut t, tally.then_some(&mut vir_acc))?;
+                let img = p.cand[c] as usize;
+                self.contact_under_bed(k, p, img, x, v, w, &mut f, &mut t, tally.then_some(&mut vir_acc))?;
                 continue;
             }
-            let q = bed.x[img];
-            let dx = [p.x[0] - q[0], p.x[1] - q[1], p.x[2] - q[2]];
-            let rj = bed.radius[img];
+            let q = p.cx[c];
+            let dx = [x[0] - q[0], x[1] - q[1], x[2] - q[2]];
             let rsq = dx[0] * dx[0] + dx[1] * dx[1] + dx[2] * dx[2];
-            let radsum = ri + rj;
-            let tag = bed.tag[img];
-            if rsq >= radsum * radsum {
+            if rsq >= p.ccut2[c] {
                 if p.ntouch > 0 {
-                    p.drop_contact(tag);
+                    p.drop_contact(bed.tag[p.cand[c] as usize]);
                 }
                 continue;
             }
+            let img = p.cand[c] as usize;
+            let rj = bed.radius[img];
+            let tag = bed.tag[img];
             let m = self.models[ti * self.nt1 + bed.type_[img]]
                 .as_ref()
                 .expect("models derived at init");
-            let slot = match p.touch[..p.ntouch as usize].iter().position(|c| c.tag == tag) {
-                Some(s) => s,
-                None => {
-                    if p.ntouch as usize == TCAP {
-                        return Err(Overflow {
-                            tag: st.tag[k],
-                            touching: true,
-                        });
-                    }
-                    let s = p.ntouch as usize;
-                    p.touch[s] = Contact {
-                        tag,
-                        hist: [0.0; H],
-                    };
-                    p.ntouch += 1;
-                    s
-                }
-            };
+            let slot = p.slot(tag, st.tag[k])?;
             // the frozen partner is infinitely heavy: the effective mass is the fine's
             let inp = ContactInput {
                 dx,
-                vi: p.v,
+                vi: v,
                 vj: bed.v[img],
-                omegai: p.omega,
+                omegai: w,
                 omegaj: bed.omega[img],
                 ri,
                 rj,
@@ -452,49 +426,49 @@ impl Stepper<'_> {
         if p.ntouch >= 3 {
             p.multi += 1;
         }
-        let mask = st.mask[k];
-        for a in self.actions {
-            if mask & a.bit() == 0 {
-                continue;
-            }
-            match a {
-                Action::Gravity { acc, .. } => f = gravity_force(f, mi, *acc),
-                Action::Viscous { gamma, .. } => f = viscous_force(f, gamma[ti], p.v),
-                Action::Wall {
-                    slot,
-                    model,
-                    dim,
-                    lo,
-                    hi,
-                    ..
-                } => {
-                    let dd = flat_wall_gap(p.x[*dim], *lo, *hi);
-                    if !(dd * dd < ri * ri) {
-                        if p.wall_live[*slot] {
-                            p.wall[*slot] = [0.0; H];
-                            p.wall_live[*slot] = false;
-                        }
-                        continue;
-                    }
-                    let mut dxw = [0.0f64; 3];
-                    dxw[*dim] = dd;
-                    p.wall_live[*slot] = true;
-                    let inp = wall_input(dxw, 0.0, [0.0; 3], p.v, p.omega, ri, mi, self.dt, true);
-                    let hs = model.history_size();
-                    if let Some(o) = compute_contact(model, &inp, &mut p.wall[*slot][..hs]) {
-                        for n in 0..3 {
-                            f[n] += o.f[n];
-                            t[n] += o.torque_i[n];
-                        }
-                    }
-                }
-            }
-        }
-        p.f = f;
-        p.torque = t;
         if let Some(out) = vir {
             *out = vir_acc;
         }
-        Ok(())
+        Ok((f, t))
+    }
+
+    /// Fix wall/gran's flat wall `slot` on fine `k`: adds its force and torque.
+    #[allow(clippy::too_many_arguments)]
+    #[inline]
+    pub fn wall(
+        &self,
+        k: usize,
+        p: &mut Fine,
+        slot: usize,
+        model: &GranularModel,
+        dim: usize,
+        lo: f64,
+        hi: f64,
+        x: [f64; 3],
+        v: [f64; 3],
+        w: [f64; 3],
+        f: &mut [f64; 3],
+        t: &mut [f64; 3],
+    ) {
+        let (ri, mi) = (self.st.radius[k], self.st.rmass[k]);
+        let dd = flat_wall_gap(x[dim], lo, hi);
+        if !(dd * dd < ri * ri) {
+            if p.wall_live[slot] {
+                p.wall[slot] = [0.0; H];
+                p.wall_live[slot] = false;
+            }
+            return;
+        }
+        let mut dxw = [0.0f64; 3];
+        dxw[dim] = dd;
+        p.wall_live[slot] = true;
+        let inp = wall_input(dxw, 0.0, [0.0; 3], v, w, ri, mi, self.dt, true);
+        let hs = model.history_size();
+        if let Some(o) = compute_contact(model, &inp, &mut p.wall[slot][..hs]) {
+            for n in 0..3 {
+                f[n] += o.f[n];
+                t[n] += o.torque_i[n];
+            }
+        }
     }
 }

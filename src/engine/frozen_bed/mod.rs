@@ -29,6 +29,7 @@
 //! or the run summary see what the exact engine would have left.
 pub mod bed;
 pub mod fines;
+pub mod lanes;
 pub mod plan;
 
 use crate::error::Result;
@@ -37,14 +38,27 @@ use crate::modify::{self, FixRef};
 use crate::run::Timing;
 use bed::Bed;
 use fines::{Fine, FineStatic, Overflow, Stepper};
+use lanes::{Span, LANES};
 use plan::{Action, Plan};
 use rayon::prelude::*;
 use std::time::Instant;
 
 pub use plan::plan;
 
-/// Fines per block (advanced in lockstep: their dependency chains overlap).
-const BLOCK: usize = 32;
+/// Longest window of steps (a replay after a rebuild costs up to one window). The window
+/// length never changes a result; `LMP_RS_WINDOW` fixes it (tests).
+const MAX_WINDOW: i64 = 512;
+
+fn fixed_window() -> Option<i64> {
+    static W: std::sync::OnceLock<Option<i64>> = std::sync::OnceLock::new();
+    *W.get_or_init(|| {
+        std::env::var("LMP_RS_WINDOW")
+            .ok()
+            .and_then(|v| v.parse().ok())
+            .filter(|&w: &i64| w > 0)
+    })
+}
+
 
 /// What stays fixed during a run.
 struct Ctx {
@@ -296,7 +310,8 @@ impl Engine {
         while s < end {
             // the window: up to `window` steps, cut at a step the exact engine rebuilds on
             // whatever the atoms do (forced, or `check no`)
-            let mut w_end = end.min(s + self.window);
+            let window = fixed_window().unwrap_or(self.window);
+            let mut w_end = end.min(s + window);
             let mut rebuild_at_end = false;
             for t in s + 1..=w_end {
                 let ago_t = self.ago + (t - s);
@@ -307,7 +322,7 @@ impl Engine {
                 }
             }
             let t0 = Instant::now();
-            let trig = self.pass(s, w_end, rebuild_at_end, tally, true)?;
+            let trig = self.pass(s, w_end, rebuild_at_end, tally)?;
             timing.pair += t0.elapsed().as_secs_f64();
             let m = match trig {
                 Some(m) => Some(m),
@@ -318,6 +333,8 @@ impl Engine {
                 std::mem::swap(&mut self.cur, &mut self.work);
                 self.ago += w_end - s;
                 s = w_end;
+                // no rebuild in the window: longer windows (fewer copies)
+                self.window = (self.window * 2).min(MAX_WINDOW);
                 continue;
             };
             // replay the fines that did not stop exactly at m up to m's initial half
@@ -338,102 +355,48 @@ impl Engine {
             std::mem::swap(&mut self.cur, &mut self.work);
             // windows of about a quarter of the steps between rebuilds
             let epoch = ago_m.max(1);
-            self.window = (epoch / 4).clamp(4, 256);
+            self.window = (epoch / 4).clamp(4, MAX_WINDOW);
             self.ago = 0;
             s = m;
         }
         Ok(())
     }
 
-    /// Pass over all fines from `cur` (after step `s`) into `work`, up to `end`: each fine
-    /// stops after the initial half of its first rebuild-trigger step (or of `end` when
-    /// `stop_at_end`). Returns the earliest stop.
-    fn pass(&mut self, s: i64, end: i64, stop_at_end: bool, tally: Option<i64>, check: bool) -> Result<Option<i64>> {
+    /// Runs every block of `work` over `span` (fines for which `live` is true), in
+    /// parallel; returns the earliest rebuild trigger.
+    fn blocks(&mut self, span: &Span, live: &(dyn Fn(&Fine) -> bool + Sync)) -> Result<Option<i64>> {
         let stepper = self.ctx.stepper();
-        let ago0 = self.ago;
-        let (once, delay, every, chk) = (self.once, self.delay, self.every, self.check);
-        let eligible: Vec<bool> = (s + 1..=end)
-            .map(|t| {
-                let a = ago0 + (t - s);
-                check && chk && !once && a >= delay && a % every == 0
-            })
-            .collect();
-        if tally.is_some_and(|t| t > s && t <= end) && self.vir.len() != self.cur.len() {
-            self.vir = vec![[0.0; 6]; self.cur.len()];
+        let nf = self.work.len();
+        let want_vir = span.tally.is_some_and(|t| t >= span.first && t <= span.last);
+        if want_vir && self.vir.len() != nf {
+            self.vir = vec![[0.0; 6]; nf];
         }
-        let vir_step = tally.filter(|&t| t > s && t <= end);
-        let run_block = |b: usize, cur: &[Fine], work: &mut [Fine], vir: &mut [[f64; 6]]| -> std::result::Result<Option<i64>, Overflow> {
-            let k0 = b * BLOCK;
-            work.clone_from_slice(cur);
-            for p in work.iter_mut() {
-                p.stopped = -1;
-            }
-            let mut buf = Vec::with_capacity(64);
-            let mut first: Option<i64> = None;
-            // phase by phase over the block: the fines' chains are independent, so each
-            // loop's iterations overlap (the order of each fine's own operations is the
-            // exact engine's)
-            let mut running = work.len();
-            for t in s + 1..=end {
-                if running == 0 {
-                    break;
-                }
-                let el = eligible[(t - s - 1) as usize];
-                let last = t == end;
-                for (j, p) in work.iter_mut().enumerate() {
-                    if p.stopped < 0 {
-                        stepper.first_half(k0 + j, p);
-                    }
-                }
-                if el || (last && stop_at_end) {
-                    for p in work.iter_mut() {
-                        if p.stopped < 0 && ((last && stop_at_end) || stepper.triggers(p)) {
-                            p.stopped = t;
-                            running -= 1;
-                            if !(last && stop_at_end) {
-                                first = Some(first.map_or(t, |f| f.min(t)));
-                            }
-                        }
-                    }
-                }
-                let tally = vir_step == Some(t);
-                for (j, p) in work.iter_mut().enumerate() {
-                    if p.stopped < 0 {
-                        let v = if tally { vir.get_mut(j) } else { None };
-                        stepper.forces(k0 + j, p, &mut buf, v)?;
-                    }
-                }
-                for (j, p) in work.iter_mut().enumerate() {
-                    if p.stopped < 0 {
-                        stepper.final_half(k0 + j, p);
-                    }
-                }
-            }
-            Ok(first)
-        };
-        let nf = self.cur.len();
-        let vir_all: &mut [[f64; 6]] = if vir_step.is_some() { &mut self.vir } else { &mut [] };
-        let results: Vec<std::result::Result<Option<i64>, Overflow>> = if nf <= BLOCK || rayon::current_num_threads() == 1 {
-            let mut out = vec![];
-            for (b, (w, c)) in self.work.chunks_mut(BLOCK).zip(self.cur.chunks(BLOCK)).enumerate() {
-                let v = if vir_all.is_empty() { &mut [][..] } else { &mut vir_all[b * BLOCK..(b * BLOCK + w.len())] };
-                out.push(run_block(b, c, w, v));
-            }
-            out
+        let vir_all: &mut [[f64; 6]] = if want_vir { &mut self.vir } else { &mut [] };
+        let nblocks = nf.div_ceil(LANES);
+        let mut virs: Vec<&mut [[f64; 6]]> = if vir_all.is_empty() {
+            (0..nblocks).map(|_| &mut [][..]).collect()
         } else {
-            let mut virs: Vec<&mut [[f64; 6]]> = if vir_all.is_empty() {
-                (0..nf.div_ceil(BLOCK)).map(|_| &mut [][..]).collect()
-            } else {
-                vir_all.chunks_mut(BLOCK).collect()
-            };
-            self.work
-                .par_chunks_mut(BLOCK)
-                .zip(self.cur.par_chunks(BLOCK))
-                .zip(virs.par_iter_mut())
-                .enumerate()
-                .map(|(b, ((w, c), v))| run_block(b, c, w, v))
-                .collect()
+            vir_all.chunks_mut(LANES).collect()
         };
+        let run_one = |b: usize, w: &mut [Fine], v: &mut [[f64; 6]]| {
+            lanes::run(&stepper, w, b * LANES, span, live, v)
+        };
+        let results: Vec<std::result::Result<Option<i64>, Overflow>> =
+            if nblocks <= 1 || rayon::current_num_threads() == 1 {
+                self.work
+                    .chunks_mut(LANES)
+                    .zip(virs.iter_mut())
+                    .enumerate()
+                    .map(|(b, (w, v))| run_one(b, w, v))
+                    .collect()
+            } else {
+                self.work
+                    .par_chunks_mut(LANES)
+                    .zip(virs.par_iter_mut())
+                    .enumerate()
+                    .map(|(b, (w, v))| run_one(b, w, v))
+                    .collect()
+            };
         let mut first: Option<i64> = None;
         for r in results {
             if let Some(t) = r.map_err(overflow_error)? {
@@ -443,52 +406,68 @@ impl Engine {
         Ok(first)
     }
 
+    /// Pass over all fines from `cur` (after step `s`) into `work`, up to `end`: each fine
+    /// stops after the initial half of its first rebuild-trigger step (or of `end` when
+    /// `stop_at_end`). Returns the earliest trigger.
+    fn pass(&mut self, s: i64, end: i64, stop_at_end: bool, tally: Option<i64>) -> Result<Option<i64>> {
+        let ago0 = self.ago;
+        let (once, delay, every, chk) = (self.once, self.delay, self.every, self.check);
+        let eligible: Vec<bool> = (s + 1..=end)
+            .map(|t| {
+                let a = ago0 + (t - s);
+                chk && !once && a >= delay && a % every == 0
+            })
+            .collect();
+        self.work.clone_from_slice(&self.cur);
+        for p in self.work.iter_mut() {
+            p.stopped = -1;
+        }
+        let span = Span {
+            first: s + 1,
+            last: end,
+            eligible: &eligible,
+            stop_at_last: stop_at_end,
+            resume: false,
+            tally,
+        };
+        self.blocks(&span, &|_| true)
+    }
+
     /// Brings every fine of `work` to the initial half of step `m` (from `cur` at `s`),
     /// keeping those that already stopped exactly there.
     fn replay_to(&mut self, s: i64, m: i64) -> Result<()> {
-        let stepper = self.ctx.stepper();
-        let replay = |k0: usize, cur: &[Fine], work: &mut [Fine]| -> std::result::Result<(), Overflow> {
-            let mut buf = Vec::with_capacity(64);
-            for (j, p) in work.iter_mut().enumerate() {
-                if p.stopped == m {
-                    continue;
-                }
-                *p = cur[j].clone();
-                let k = k0 + j;
-                for _t in s + 1..m {
-                    stepper.first_half(k, p);
-                    stepper.second_half(k, p, &mut buf, None)?;
-                }
-                stepper.first_half(k, p);
-                p.stopped = m;
+        for (p, c) in self.work.iter_mut().zip(&self.cur) {
+            if p.stopped != m {
+                *p = c.clone();
+                p.stopped = -1;
             }
-            Ok(())
-        };
-        let results: Vec<std::result::Result<(), Overflow>> = self
-            .work
-            .par_chunks_mut(BLOCK)
-            .zip(self.cur.par_chunks(BLOCK))
-            .enumerate()
-            .map(|(b, (w, c))| replay(b * BLOCK, c, w))
-            .collect();
-        for r in results {
-            r.map_err(overflow_error)?;
         }
+        let eligible = vec![false; (m - s) as usize];
+        let span = Span {
+            first: s + 1,
+            last: m,
+            eligible: &eligible,
+            stop_at_last: true,
+            resume: false,
+            tally: None,
+        };
+        self.blocks(&span, &|p: &Fine| p.stopped != m)?;
         Ok(())
     }
 
     /// The rest of step `m` for every fine (after the rebuild).
     fn finish_step(&mut self, m: i64, tally: Option<i64>) -> Result<()> {
-        let stepper = self.ctx.stepper();
-        let want_vir = tally == Some(m);
-        if want_vir && self.vir.len() != self.work.len() {
-            self.vir = vec![[0.0; 6]; self.work.len()];
-        }
-        let vir_all: &mut [[f64; 6]] = if want_vir { &mut self.vir } else { &mut [] };
-        let mut buf = Vec::with_capacity(64);
-        for (k, p) in self.work.iter_mut().enumerate() {
-            let v = if want_vir { vir_all.get_mut(k) } else { None };
-            stepper.second_half(k, p, &mut buf, v).map_err(overflow_error)?;
+        let eligible = [false];
+        let span = Span {
+            first: m,
+            last: m,
+            eligible: &eligible,
+            stop_at_last: false,
+            resume: true,
+            tally,
+        };
+        self.blocks(&span, &|_| true)?;
+        for p in self.work.iter_mut() {
             p.stopped = -1;
         }
         Ok(())

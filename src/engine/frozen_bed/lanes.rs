@@ -1,0 +1,430 @@
+//! A block of fines advanced together, phase by phase, over a window of steps.
+//!
+//! The block's kinematic state lives in lanes (structure of arrays, one array per
+//! component), so that the integrator halves, the rebuild and refresh tests and the per-atom
+//! fixes are loops over independent lanes that the compiler vectorises. Each lane's
+//! arithmetic is exactly the scalar expression of `crate::physics` (no fused operations), so
+//! the results are the same bits for any block size or instruction set. Contacts,
+//! candidate refreshes and walls run per lane, on the fine's own records.
+use super::fines::{Fine, Overflow, Stepper};
+use super::plan::Action;
+use crate::physics::{drift, gravity_force, kick, viscous_force};
+
+/// Fines per block.
+pub const LANES: usize = 32;
+
+/// Relative margin of the no-contact screen on squared distances.
+const SCREEN: f64 = 1.0 + 1e-9;
+
+type Comp = [[f64; LANES]; 3];
+
+/// The kinematic state of a block, one array per component.
+struct Lanes {
+    n: usize,
+    x: Comp,
+    v: Comp,
+    w: Comp,
+    f: Comp,
+    t: Comp,
+    xhold: Comp,
+    xref: Comp,
+    skin2: [f64; LANES],
+    dtfm: [f64; LANES],
+    dtirot: [f64; LANES],
+    m: [f64; LANES],
+    /// Bit j: lane j has candidates.
+    cand: u32,
+    /// Bit j: lane j still steps (not stopped, not skipped).
+    live: u32,
+}
+
+/// The lanes of a bit mask, lowest first.
+#[inline(always)]
+fn bits(mut m: u32) -> impl Iterator<Item = usize> {
+    std::iter::from_fn(move || {
+        if m == 0 {
+            return None;
+        }
+        let j = m.trailing_zeros() as usize;
+        m &= m - 1;
+        Some(j)
+    })
+}
+
+#[inline(always)]
+fn get(a: &Comp, l: usize) -> [f64; 3] {
+    [a[0][l], a[1][l], a[2][l]]
+}
+
+#[inline(always)]
+fn put(a: &mut Comp, l: usize, v: [f64; 3]) {
+    a[0][l] = v[0];
+    a[1][l] = v[1];
+    a[2][l] = v[2];
+}
+
+/// `a = a + c·b` lane by lane: [`kick`] (and [`drift`] with a constant `c`) on components.
+#[inline(always)]
+fn kick_lanes(a: &mut [f64; LANES], c: &[f64; LANES], b: &[f64; LANES]) {
+    for j in 0..LANES {
+        a[j] = a[j] + c[j] * b[j];
+    }
+}
+
+impl Lanes {
+    #[inline(always)]
+    fn load(work: &[Fine], k0: usize, st: &Stepper, live: &dyn Fn(&Fine) -> bool) -> Box<Lanes> {
+        let z = [[0.0; LANES]; 3];
+        let mut l = Box::new(Lanes {
+            n: work.len(),
+            x: z,
+            v: z,
+            w: z,
+            f: z,
+            t: z,
+            xhold: z,
+            xref: z,
+            skin2: [0.0; LANES],
+            dtfm: [0.0; LANES],
+            dtirot: [0.0; LANES],
+            m: [0.0; LANES],
+            cand: 0,
+            live: 0,
+        });
+        for (j, p) in work.iter().enumerate() {
+            put(&mut l.x, j, p.x);
+            put(&mut l.v, j, p.v);
+            put(&mut l.w, j, p.omega);
+            put(&mut l.f, j, p.f);
+            put(&mut l.t, j, p.torque);
+            put(&mut l.xhold, j, p.xhold);
+            l.sync_refs(j, p);
+            l.dtfm[j] = st.st.dtfm[k0 + j];
+            l.dtirot[j] = st.st.dtirotate[k0 + j];
+            l.m[j] = st.st.rmass[k0 + j];
+            if live(p) {
+                l.live |= 1 << j;
+            }
+        }
+        l
+    }
+
+    /// The candidate reference of fine `p` (after a refresh); a pending refresh makes the
+    /// skin negative so that the next test asks for it.
+    fn sync_refs(&mut self, j: usize, p: &Fine) {
+        put(&mut self.xref, j, p.xref);
+        self.skin2[j] = if p.refresh { -1.0 } else { p.skin * p.skin };
+        if p.ncand > 0 {
+            self.cand |= 1 << j;
+        } else {
+            self.cand &= !(1 << j);
+        }
+    }
+
+    fn store(&self, j: usize, p: &mut Fine) {
+        p.x = get(&self.x, j);
+        p.v = get(&self.v, j);
+        p.omega = get(&self.w, j);
+        p.f = get(&self.f, j);
+        p.torque = get(&self.t, j);
+    }
+
+    /// nve/sphere's initial integrate on every lane ([`kick`], [`drift`], [`kick`]).
+    #[inline(always)]
+    fn first_half(&mut self, dtv: f64) {
+        let dtv = [dtv; LANES];
+        for d in 0..3 {
+            kick_lanes(&mut self.v[d], &self.dtfm, &self.f[d]);
+            kick_lanes(&mut self.x[d], &dtv, &self.v[d]);
+            kick_lanes(&mut self.w[d], &self.dtirot, &self.t[d]);
+        }
+        let _ = (kick as fn(_, _, _) -> _, drift as fn(_, _, _) -> _);
+    }
+
+    /// nve/sphere's final integrate on every lane.
+    #[inline(always)]
+    fn final_half(&mut self) {
+        for d in 0..3 {
+            kick_lanes(&mut self.v[d], &self.dtfm, &self.f[d]);
+            kick_lanes(&mut self.w[d], &self.dtirot, &self.t[d]);
+        }
+    }
+
+    /// Squared distance of every lane from a reference (`Neighbor::check_distance`'s
+    /// expression).
+    #[inline(always)]
+    fn dist2(&self, r: &Comp, out: &mut [f64; LANES]) {
+        for j in 0..LANES {
+            let dx = self.x[0][j] - r[0][j];
+            let dy = self.x[1][j] - r[1][j];
+            let dz = self.x[2][j] - r[2][j];
+            out[j] = dx * dx + dy * dy + dz * dz;
+        }
+    }
+}
+
+/// How a block run starts and stops.
+pub struct Span<'a> {
+    /// The steps run: `first..=last`.
+    pub first: i64,
+    pub last: i64,
+    /// Per step of the span: the exact engine tests for a rebuild on it.
+    pub eligible: &'a [bool],
+    /// Stop every fine after the initial half of `last` (the rebuild happens there).
+    pub stop_at_last: bool,
+    /// The first step starts after its initial half (the fines stopped there).
+    pub resume: bool,
+    /// The step whose virial is tallied.
+    pub tally: Option<i64>,
+}
+
+/// Advances the fines of `work` (block starting at fine `k0`) over `span`; fines for which
+/// `live` is false are left as they are. A fine that triggers the exact engine's rebuild
+/// stops after that step's initial half (`Fine::stopped`); returns the earliest such step.
+///
+/// The lane loops are compiled three times (AVX-512, AVX2, the baseline) and the widest the
+/// processor has is used: only the vector width differs, never the arithmetic (no fused
+/// multiply-add is ever formed), so every variant gives the same bits.
+pub fn run(
+    st: &Stepper,
+    work: &mut [Fine],
+    k0: usize,
+    span: &Span,
+    live: &dyn Fn(&Fine) -> bool,
+    vir: &mut [[f64; 6]],
+) -> Result<Option<i64>, Overflow> {
+    #[cfg(target_arch = "x86_64")]
+    {
+        if simd_level() >= 2 {
+            // SAFETY: the processor has AVX-512F (checked at run time by simd_level)
+            return unsafe { run_avx512(st, work, k0, span, live, vir) };
+        }
+        if simd_level() == 1 {
+            // SAFETY: the processor has AVX2 (checked at run time by simd_level)
+            return unsafe { run_avx2(st, work, k0, span, live, vir) };
+        }
+    }
+    run_lanes(st, work, k0, span, live, vir)
+}
+
+/// 2: AVX-512F, 1: AVX2, 0: baseline; `LMP_RS_SIMD=0|1|2` caps it (for tests).
+#[cfg(target_arch = "x86_64")]
+fn simd_level() -> u8 {
+    static L: std::sync::OnceLock<u8> = std::sync::OnceLock::new();
+    *L.get_or_init(|| {
+        let have = if std::arch::is_x86_feature_detected!("avx512f") {
+            2
+        } else if std::arch::is_x86_feature_detected!("avx2") {
+            1
+        } else {
+            0
+        };
+        let cap = std::env::var("LMP_RS_SIMD")
+            .ok()
+            .and_then(|v| v.parse::<u8>().ok())
+            .unwrap_or(2);
+        have.min(cap)
+    })
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f")]
+unsafe fn run_avx512(
+    st: &Stepper,
+    work: &mut [Fine],
+    k0: usize,
+    span: &Span,
+    live: &dyn Fn(&Fine) -> bool,
+    vir: &mut [[f64; 6]],
+) -> Result<Option<i64>, Overflow> {
+    run_lanes(st, work, k0, span, live, vir)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn run_avx2(
+    st: &Stepper,
+    work: &mut [Fine],
+    k0: usize,
+    span: &Span,
+    live: &dyn Fn(&Fine) -> bool,
+    vir: &mut [[f64; 6]],
+) -> Result<Option<i64>, Overflow> {
+    run_lanes(st, work, k0, span, live, vir)
+}
+
+#[inline(always)]
+fn run_lanes(
+    st: &Stepper,
+    work: &mut [Fine],
+    k0: usize,
+    span: &Span,
+    live: &dyn Fn(&Fine) -> bool,
+    vir: &mut [[f64; 6]],
+) -> Result<Option<i64>, Overflow> {
+    debug_assert!(work.len() <= LANES);
+    let mut ln = Lanes::load(work, k0, st, live);
+    let n = ln.n;
+    let _ = n;
+    let mut first: Option<i64> = None;
+    let mut buf = Vec::with_capacity(64);
+    let mut d2 = [0.0f64; LANES];
+    // per action: the lanes in its group (all of them, usually)
+    let groups: Vec<Option<[bool; LANES]>> = st
+        .actions
+        .iter()
+        .map(|a| {
+            let bit = a.bit();
+            let mut g = [false; LANES];
+            for (j, gj) in g.iter_mut().enumerate().take(n) {
+                *gj = st.st.mask[k0 + j] & bit != 0;
+            }
+            if g[..n].iter().all(|&b| b) {
+                None
+            } else {
+                Some(g)
+            }
+        })
+        .collect();
+    for t in span.first..=span.last {
+        if ln.live == 0 {
+            break;
+        }
+        let last = t == span.last;
+        if !(span.resume && t == span.first) {
+            ln.first_half(st.dtv);
+            let el = span.eligible[(t - span.first) as usize];
+            if last && span.stop_at_last {
+                for j in bits(ln.live) {
+                    ln.store(j, &mut work[j]);
+                    work[j].stopped = t;
+                }
+                ln.live = 0;
+                continue;
+            }
+            if el {
+                let xh = ln.xhold;
+                ln.dist2(&xh, &mut d2);
+                let mut hit = 0u32;
+                for (j, &r) in d2.iter().enumerate() {
+                    hit |= ((r > st.triggersq) as u32) << j;
+                }
+                hit &= ln.live;
+                if hit != 0 {
+                    first = Some(first.map_or(t, |f| f.min(t)));
+                    for j in bits(hit) {
+                        ln.store(j, &mut work[j]);
+                        work[j].stopped = t;
+                    }
+                    ln.live &= !hit;
+                }
+            }
+        }
+        // candidates of the fines that moved beyond their skin
+        let xr = ln.xref;
+        ln.dist2(&xr, &mut d2);
+        let mut moved = 0u32;
+        for j in 0..LANES {
+            moved |= ((d2[j] > ln.skin2[j] || ln.skin2[j] < 0.0) as u32) << j;
+        }
+        for j in bits(moved & ln.live) {
+            let p = &mut work[j];
+            st.refresh_if_moved(k0 + j, p, get(&ln.x, j), &mut buf)?;
+            ln.sync_refs(j, p);
+        }
+        // forces: contacts (per fine), then the post-force fixes in definition order
+        ln.f = [[0.0; LANES]; 3];
+        ln.t = [[0.0; LANES]; 3];
+        let tally = span.tally == Some(t);
+        for j in bits(ln.live & ln.cand) {
+            // most fines touch nothing: a screen with a margin far above the round-off
+            // between the two copies of a pair across a boundary (the exact test follows)
+            let p = &work[j];
+            if p.ntouch == 0 {
+                let x = get(&ln.x, j);
+                let near = (0..p.ncand as usize).any(|c| {
+                    let q = p.cx[c];
+                    let dx = x[0] - q[0];
+                    let dy = x[1] - q[1];
+                    let dz = x[2] - q[2];
+                    dx * dx + dy * dy + dz * dz < p.ccut2[c] * SCREEN
+                });
+                if !near {
+                    continue;
+                }
+            }
+            let vj = if tally { vir.get_mut(j) } else { None };
+            let (f, tq) = st.contacts(k0 + j, &mut work[j], get(&ln.x, j), get(&ln.v, j), get(&ln.w, j), vj)?;
+            put(&mut ln.f, j, f);
+            put(&mut ln.t, j, tq);
+        }
+        for (a, g) in st.actions.iter().zip(&groups) {
+            match a {
+                Action::Gravity { acc, .. } => match g {
+                    // gravity_force's expression, component by component
+                    None => {
+                        for d in 0..3 {
+                            let c = acc[d];
+                            for j in 0..LANES {
+                                ln.f[d][j] = ln.f[d][j] + ln.m[j] * c;
+                            }
+                        }
+                    }
+                    Some(g) => {
+                        for j in 0..n {
+                            if g[j] {
+                                let f = gravity_force(get(&ln.f, j), ln.m[j], *acc);
+                                put(&mut ln.f, j, f);
+                            }
+                        }
+                    }
+                },
+                Action::Viscous { gamma, .. } => {
+                    for j in 0..n {
+                        if g.as_ref().is_none_or(|g| g[j]) {
+                            let gm = gamma[st.st.type_[k0 + j]];
+                            let f = viscous_force(get(&ln.f, j), gm, get(&ln.v, j));
+                            put(&mut ln.f, j, f);
+                        }
+                    }
+                }
+                Action::Wall {
+                    slot,
+                    model,
+                    dim,
+                    lo,
+                    hi,
+                    ..
+                } => {
+                    for j in bits(ln.live) {
+                        if !g.as_ref().is_none_or(|g| g[j]) {
+                            continue;
+                        }
+                        let (mut f, mut tq) = (get(&ln.f, j), get(&ln.t, j));
+                        st.wall(
+                            k0 + j,
+                            &mut work[j],
+                            *slot,
+                            model,
+                            *dim,
+                            *lo,
+                            *hi,
+                            get(&ln.x, j),
+                            get(&ln.v, j),
+                            get(&ln.w, j),
+                            &mut f,
+                            &mut tq,
+                        );
+                        put(&mut ln.f, j, f);
+                        put(&mut ln.t, j, tq);
+                    }
+                }
+            }
+        }
+        ln.final_half();
+    }
+    for j in bits(ln.live) {
+        ln.store(j, &mut work[j]);
+    }
+    Ok(first)
+}
