@@ -453,8 +453,9 @@ fn engine_plan(lmp: &mut Lammps) -> Result<Option<crate::engine::frozen_bed::pla
                 bail!("The frozen-bed engine cannot take this run: {}", why);
             }
             if has_freeze {
-                lmp.console
-                    .println(&format!("lmp-rs engine: exact (frozen-bed engine not used: {why})"));
+                lmp.console.println(&format!(
+                    "lmp-rs engine: exact (frozen-bed engine not used: {why})"
+                ));
             }
             Ok(None)
         }

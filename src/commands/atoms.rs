@@ -165,9 +165,8 @@ pub fn create_atoms(lmp: &mut Lammps, w: &[String]) -> Result<()> {
             let mut grid = match overlap {
                 Some(o) if !lmp.domain.triclinic => {
                     let d = &lmp.domain;
-                    let mut g = crate::neighbor::cellgrid::CellGrid::new(
-                        d.boxlo, d.boxhi, o, d.periodic,
-                    );
+                    let mut g =
+                        crate::neighbor::cellgrid::CellGrid::new(d.boxlo, d.boxhi, o, d.periodic);
                     for (i, p) in lmp.atom.x.iter().enumerate() {
                         g.insert(i as u32, p);
                     }

@@ -1,10 +1,11 @@
-//! Which copy of a pair across a periodic boundary the list keeps (newton on).
+//! Under which atom a half list keeps a pair.
 //!
-//! With newton on a half list holds a pair of an owned atom and a periodic image once: under
-//! the owned atom i with the image of j, or under j with the image of i. The two give the
-//! contact different bits (`x_i - (x_j + L)` against `(x_i - L) - x_j`), so an engine that
-//! evaluates such a pair itself must use the copy the list would have. [`GhostRule`]
-//! answers that from the same bins, stencils and filters the build uses (`npair`, `multi`).
+//! A half list holds each pair once: under i with j, or under j with i. Across a periodic
+//! boundary the two copies give the contact different bits (`x_i - (x_j + L)` against
+//! `(x_i - L) - x_j`); inside the box they differ only in the order of the history record
+//! (and so in the signs of its zeros). An engine that evaluates such pairs itself must use
+//! the copy the list would have: [`GhostRule`] answers that from the same bins, stencils and
+//! filters the build uses (`npair`, `multi`).
 use super::bin::BinGrid;
 use super::multi::{Collections, Stencils};
 use super::npair::{above, ghost_pair_kept};
@@ -34,12 +35,15 @@ pub struct GhostRule {
     kind: Kind,
 }
 
-/// An atom as the rule sees it: position, tag, and its collection (style multi).
+/// An atom as the rule sees it: position, tag, its collection (style multi), its local
+/// index, and whether it is a ghost (an image) in the pair asked about.
 #[derive(Debug, Clone, Copy)]
 pub struct Site {
     pub x: [f64; 3],
     pub tag: i64,
     pub coll: usize,
+    pub index: usize,
+    pub ghost: bool,
 }
 
 impl GhostRule {
@@ -51,16 +55,26 @@ impl GhostRule {
         }
     }
 
-    /// Whether the list keeps the pair under owned atom `i` with the image `j`.
+    /// Whether the list keeps the pair under owned atom `i` with `j` (an owned atom, or an
+    /// image when `j.ghost`).
     pub fn kept_under(&self, i: &Site, j: &Site) -> bool {
+        // owned pairs of the same bin (and every owned pair of nsq / newton off): the list
+        // walks j after i, by index
+        let later = j.ghost || j.index > i.index;
         match &self.kind {
-            Kind::All => true,
-            Kind::Nsq => ghost_pair_kept(i.tag, j.tag, &i.x, &j.x, None),
+            Kind::All => later,
+            Kind::Nsq => {
+                if j.ghost {
+                    ghost_pair_kept(i.tag, j.tag, &i.x, &j.x, None)
+                } else {
+                    later
+                }
+            }
             Kind::Bin { grid, stencil } => {
                 let off = grid.coord2bin(&j.x) as isize - grid.coord2bin(&i.x) as isize;
                 match stencil.iter().position(|&s| s == off) {
                     None => false,
-                    Some(0) => above(&i.x, &j.x, None),
+                    Some(0) => later && (!j.ghost || above(&i.x, &j.x, None)),
                     Some(_) => true,
                 }
             }
@@ -80,7 +94,9 @@ impl GhostRule {
                 let bj = grids[jc].coord2bin(&j.x) as isize;
                 match stencil.iter().position(|&s| s == bj - jbin) {
                     None => false,
-                    Some(0) if st.same[ic * n + jc] => above(&i.x, &j.x, None),
+                    Some(0) if st.same[ic * n + jc] => {
+                        later && (!j.ghost || above(&i.x, &j.x, None))
+                    }
                     Some(_) => true,
                 }
             }
@@ -100,6 +116,7 @@ impl Neighbor {
         atoms: &[(usize, f64)],
     ) -> Result<GhostRule> {
         if !newton {
+            // full stencils: every owned atom keeps its images; owned pairs by index
             return Ok(GhostRule { kind: Kind::All });
         }
         let kind = match self.style {

@@ -24,7 +24,11 @@ pub fn gravity_force(f: [f64; 3], m: f64, acc: [f64; 3]) -> [f64; 3] {
 /// `f − γ·v` (fix viscous's post_force).
 #[inline(always)]
 pub fn viscous_force(f: [f64; 3], gamma: f64, v: [f64; 3]) -> [f64; 3] {
-    [f[0] - gamma * v[0], f[1] - gamma * v[1], f[2] - gamma * v[2]]
+    [
+        f[0] - gamma * v[0],
+        f[1] - gamma * v[1],
+        f[2] - gamma * v[2],
+    ]
 }
 
 #[cfg(test)]
@@ -40,7 +44,13 @@ mod tests {
 
     #[test]
     fn gravity_and_drag() {
-        assert_eq!(gravity_force([1.0, 0.0, 0.0], 2.0, [0.0, 0.0, -9.81]), [1.0, 0.0, -19.62]);
-        assert_eq!(viscous_force([1.0, 1.0, 1.0], 0.5, [2.0, -2.0, 0.0]), [0.0, 2.0, 1.0]);
+        assert_eq!(
+            gravity_force([1.0, 0.0, 0.0], 2.0, [0.0, 0.0, -9.81]),
+            [1.0, 0.0, -19.62]
+        );
+        assert_eq!(
+            viscous_force([1.0, 1.0, 1.0], 0.5, [2.0, -2.0, 0.0]),
+            [0.0, 2.0, 1.0]
+        );
     }
 }

@@ -176,7 +176,9 @@ impl Bed {
             for y in (c[1] - 1).max(0)..=(c[1] + 1).min(self.n[1] - 1) {
                 for x in (c[0] - 1).max(0)..=(c[0] + 1).min(self.n[0] - 1) {
                     let cell = ((z * self.n[1] + y) * self.n[0] + x) as usize;
-                    for &img in &self.items[self.start[cell] as usize..self.start[cell + 1] as usize] {
+                    for &img in
+                        &self.items[self.start[cell] as usize..self.start[cell + 1] as usize]
+                    {
                         if self.allow[img as usize] & class == 0 {
                             continue;
                         }

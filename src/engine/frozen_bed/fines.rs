@@ -9,7 +9,9 @@
 //! arithmetic depends only on itself and the static bed.
 use super::bed::Bed;
 use super::plan::{Action, NWALL};
-use crate::force::granular::{compute_contact, pair_contact, ContactInput, GranularModel, MAX_HISTORY};
+use crate::force::granular::{
+    compute_contact, pair_contact, ContactInput, GranularModel, MAX_HISTORY,
+};
 use crate::modify::fix::wall_gran::wall_input;
 use crate::neighbor::ghost_rule::{GhostRule, Site};
 use crate::physics::flat_wall_gap;
@@ -25,6 +27,10 @@ const H: usize = MAX_HISTORY;
 #[derive(Debug, Clone, Copy)]
 pub struct Contact {
     pub tag: i64,
+    /// Stored as the exact engine's list holds it: seen from the fine, or (`under_bed`)
+    /// seen from the frozen atom. A change of order multiplies by the transfer factors, as
+    /// the exact engine's rebuild does, so even the signs of zeros agree.
+    pub under_bed: bool,
     pub hist: [f64; H],
 }
 
@@ -87,6 +93,7 @@ impl Fine {
             ntouch: 0,
             touch: [Contact {
                 tag: 0,
+                under_bed: false,
                 hist: [0.0; H],
             }; TCAP],
             wall: [[0.0; H]; NWALL],
@@ -98,11 +105,14 @@ impl Fine {
 
     /// The contact record for frozen atom `tag`, if the pair touches.
     pub fn contact(&self, tag: i64) -> Option<&Contact> {
-        self.touch[..self.ntouch as usize].iter().find(|c| c.tag == tag)
+        self.touch[..self.ntouch as usize]
+            .iter()
+            .find(|c| c.tag == tag)
     }
 
-    /// Adds (or replaces) a touching contact's history; false when full.
-    pub fn set_contact(&mut self, tag: i64, hist: &[f64]) -> bool {
+    /// Adds (or replaces) a touching contact's history (seen from the fine, or from the
+    /// frozen atom when `under_bed`); false when full.
+    pub fn set_contact(&mut self, tag: i64, under_bed: bool, hist: &[f64]) -> bool {
         let n = self.ntouch as usize;
         let k = match self.touch[..n].iter().position(|c| c.tag == tag) {
             Some(k) => k,
@@ -113,16 +123,31 @@ impl Fine {
             None => return false,
         };
         self.touch[k].tag = tag;
+        self.touch[k].under_bed = under_bed;
         self.touch[k].hist = [0.0; H];
         self.touch[k].hist[..hist.len()].copy_from_slice(hist);
         true
     }
 
-    /// The record of touching frozen atom `tag`, made (zeroed) if new.
+    /// The record of touching frozen atom `tag` in the order `under_bed`, made (zeroed)
+    /// if new, turned to that order (× `transfer`) if it was held the other way.
     #[inline]
-    fn slot(&mut self, tag: i64, own: i64) -> Result<usize, Overflow> {
+    fn slot(
+        &mut self,
+        tag: i64,
+        own: i64,
+        under_bed: bool,
+        transfer: &[f64],
+    ) -> Result<usize, Overflow> {
         let n = self.ntouch as usize;
         if let Some(s) = self.touch[..n].iter().position(|c| c.tag == tag) {
+            let c = &mut self.touch[s];
+            if c.under_bed != under_bed {
+                for (m, h) in c.hist.iter_mut().enumerate().take(transfer.len()) {
+                    *h *= transfer[m];
+                }
+                c.under_bed = under_bed;
+            }
             return Ok(s);
         }
         if n == TCAP {
@@ -133,6 +158,7 @@ impl Fine {
         }
         self.touch[n] = Contact {
             tag,
+            under_bed,
             hist: [0.0; H],
         };
         self.ntouch += 1;
@@ -188,6 +214,8 @@ pub struct Stepper<'a> {
     pub rule: &'a GhostRule,
     /// History transfer factors (±1) between the two orders of a pair.
     pub transfer: &'a [f64],
+    /// Local atom index of each fine.
+    pub atom_of: &'a [usize],
 }
 
 impl Stepper<'_> {
@@ -199,16 +227,17 @@ impl Stepper<'_> {
             x: p.xhold,
             tag: self.st.tag[k],
             coll: self.st.coll[k],
+            index: self.atom_of[k],
+            ghost: false,
         };
         for c in 0..p.ncand as usize {
             let img = p.cand[c] as usize;
-            if !self.bed.shifted[img] {
-                continue;
-            }
             let bed = Site {
                 x: self.bed.x[img],
                 tag: self.bed.tag[img],
                 coll: self.bed.coll[img],
+                index: self.bed.owner[img] as usize,
+                ghost: self.bed.shifted[img],
             };
             if !self.rule.kept_under(&fine, &bed) {
                 m |= 1 << c;
@@ -224,7 +253,8 @@ impl Stepper<'_> {
         let mut skin = self.skin;
         loop {
             buf.clear();
-            self.bed.query(&p.x, r, skin * 1.000001, self.st.class[k], buf);
+            self.bed
+                .query(&p.x, r, skin * 1.000001, self.st.class[k], buf);
             if buf.len() <= CAP {
                 break;
             }
@@ -286,7 +316,7 @@ impl Stepper<'_> {
         let m = self.models[bed.type_[img] * self.nt1 + st.type_[k]]
             .as_ref()
             .expect("models derived at init");
-        let slot = p.slot(tag, st.tag[k])?;
+        let slot = p.slot(tag, st.tag[k], true, self.transfer)?;
         let inp = ContactInput {
             dx,
             vi: bed.v[img],
@@ -300,15 +330,7 @@ impl Stepper<'_> {
             history_update: true,
         };
         let msize = m.history_size();
-        let mut h = [0.0f64; H];
-        let rec = &mut p.touch[slot].hist;
-        for n in 0..msize {
-            h[n] = rec[n] * self.transfer.get(n).copied().unwrap_or(-1.0);
-        }
-        let o = pair_contact(m, None, &inp, &mut h[..msize]);
-        for n in 0..msize {
-            rec[n] = h[n] * self.transfer.get(n).copied().unwrap_or(-1.0);
-        }
+        let o = pair_contact(m, None, &inp, &mut p.touch[slot].hist[..msize]);
         if let Some(o) = o {
             let gf = [0.0 - o.f[0], 0.0 - o.f[1], 0.0 - o.f[2]];
             for n in 0..3 {
@@ -336,7 +358,13 @@ impl Stepper<'_> {
     /// Gathers the candidates again when the fine has moved more than their skin (or a
     /// wrap asked for it).
     #[inline(always)]
-    pub fn refresh_if_moved(&self, k: usize, p: &mut Fine, x: [f64; 3], buf: &mut Vec<u32>) -> Result<(), Overflow> {
+    pub fn refresh_if_moved(
+        &self,
+        k: usize,
+        p: &mut Fine,
+        x: [f64; 3],
+        buf: &mut Vec<u32>,
+    ) -> Result<(), Overflow> {
         let d = [x[0] - p.xref[0], x[1] - p.xref[1], x[2] - p.xref[2]];
         if p.refresh || d[0] * d[0] + d[1] * d[1] + d[2] * d[2] > p.skin * p.skin {
             p.x = x;
@@ -368,7 +396,17 @@ impl Stepper<'_> {
         for c in 0..p.ncand as usize {
             if p.rep & (1 << c) != 0 {
                 let img = p.cand[c] as usize;
-                self.contact_under_bed(k, p, img, x, v, w, &mut f, &mut t, tally.then_some(&mut vir_acc))?;
+                self.contact_under_bed(
+                    k,
+                    p,
+                    img,
+                    x,
+                    v,
+                    w,
+                    &mut f,
+                    &mut t,
+                    tally.then_some(&mut vir_acc),
+                )?;
                 continue;
             }
             let q = p.cx[c];
@@ -386,7 +424,7 @@ impl Stepper<'_> {
             let m = self.models[ti * self.nt1 + bed.type_[img]]
                 .as_ref()
                 .expect("models derived at init");
-            let slot = p.slot(tag, st.tag[k])?;
+            let slot = p.slot(tag, st.tag[k], false, self.transfer)?;
             // the frozen partner is infinitely heavy: the effective mass is the fine's
             let inp = ContactInput {
                 dx,

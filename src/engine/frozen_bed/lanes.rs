@@ -336,6 +336,13 @@ fn run_lanes(
         ln.f = [[0.0; LANES]; 3];
         ln.t = [[0.0; LANES]; 3];
         let tally = span.tally == Some(t);
+        if tally {
+            for j in bits(ln.live) {
+                if let Some(v) = vir.get_mut(j) {
+                    *v = [0.0; 6];
+                }
+            }
+        }
         for j in bits(ln.live & ln.cand) {
             // most fines touch nothing: a screen with a margin far above the round-off
             // between the two copies of a pair across a boundary (the exact test follows)
@@ -354,7 +361,14 @@ fn run_lanes(
                 }
             }
             let vj = if tally { vir.get_mut(j) } else { None };
-            let (f, tq) = st.contacts(k0 + j, &mut work[j], get(&ln.x, j), get(&ln.v, j), get(&ln.w, j), vj)?;
+            let (f, tq) = st.contacts(
+                k0 + j,
+                &mut work[j],
+                get(&ln.x, j),
+                get(&ln.v, j),
+                get(&ln.w, j),
+                vj,
+            )?;
             put(&mut ln.f, j, f);
             put(&mut ln.t, j, tq);
         }

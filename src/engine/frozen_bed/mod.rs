@@ -59,7 +59,6 @@ fn fixed_window() -> Option<i64> {
     })
 }
 
-
 /// What stays fixed during a run.
 struct Ctx {
     plan: Plan,
@@ -73,6 +72,8 @@ struct Ctx {
     triggersq: f64,
     rule: crate::neighbor::ghost_rule::GhostRule,
     transfer: Vec<f64>,
+    /// Local atom index of each fine (changes with the atom sort).
+    atom_of: Vec<usize>,
 }
 
 impl Ctx {
@@ -90,6 +91,7 @@ impl Ctx {
             hsize: self.hsize,
             rule: &self.rule,
             transfer: &self.transfer,
+            atom_of: &self.atom_of,
         }
     }
 }
@@ -97,8 +99,6 @@ impl Ctx {
 /// The engine's state for one run.
 struct Engine {
     ctx: Ctx,
-    /// Local atom index of each fine (changes with the atom sort).
-    atom_of: Vec<usize>,
     /// State at the start of the current window, and the window's result.
     cur: Vec<Fine>,
     work: Vec<Fine>,
@@ -138,9 +138,9 @@ impl Engine {
         let a = &lmp.atom;
         let nlocal = a.nlocal();
         let kinds: Vec<(usize, f64)> = (0..nlocal).map(|i| (a.type_[i], a.radius[i])).collect();
-        let rule = lmp
-            .neighbor
-            .ghost_rule(lmp.newton_pair, a.ntypes, lmp.domain.dimension, &kinds)?;
+        let rule =
+            lmp.neighbor
+                .ghost_rule(lmp.newton_pair, a.ntypes, lmp.domain.dimension, &kinds)?;
         let mut coll = Vec::with_capacity(nlocal);
         for i in 0..nlocal {
             coll.push(rule.collection(a.radius[i], a.type_[i])?);
@@ -230,7 +230,6 @@ impl Engine {
                     gh.owner[j - nlocal] as usize
                 }
             };
-            let mut flipped = vec![0.0; hsize];
             for i in 0..nlocal {
                 for k in l.range(i) {
                     if !l.touch[k] {
@@ -239,17 +238,18 @@ impl Engine {
                     let jo = owner(l.pairs[k] as usize);
                     let h = &l.history[k * hsize..(k + 1) * hsize];
                     let ok = if fine_of[i] != u32::MAX && frozen(jo) {
-                        cur[fine_of[i] as usize].set_contact(a.tag[jo], h)
+                        cur[fine_of[i] as usize].set_contact(a.tag[jo], false, h)
                     } else if frozen(i) && fine_of[jo] != u32::MAX {
-                        for m in 0..hsize {
-                            flipped[m] = h[m] * transfer.get(m).copied().unwrap_or(-1.0);
-                        }
-                        cur[fine_of[jo] as usize].set_contact(a.tag[i], &flipped)
+                        cur[fine_of[jo] as usize].set_contact(a.tag[i], true, h)
                     } else {
                         true
                     };
                     if !ok {
-                        let t = if fine_of[i] != u32::MAX { a.tag[i] } else { a.tag[jo] };
+                        let t = if fine_of[i] != u32::MAX {
+                            a.tag[i]
+                        } else {
+                            a.tag[jo]
+                        };
                         return Err(overflow_error(Overflow {
                             tag: t,
                             touching: true,
@@ -283,8 +283,8 @@ impl Engine {
                 triggersq: 0.25 * skin * skin,
                 rule,
                 transfer,
+                atom_of,
             },
-            atom_of,
             work,
             cur,
             ago: nb.ago,
@@ -305,7 +305,14 @@ impl Engine {
 
     /// Advances every fine from step `s` to `end` (both after a complete step), reproducing
     /// the exact engine's rebuild steps. `tally`: the step whose virial is needed.
-    fn advance(&mut self, lmp: &mut Lammps, s0: i64, end: i64, tally: Option<i64>, timing: &mut Timing) -> Result<()> {
+    fn advance(
+        &mut self,
+        lmp: &mut Lammps,
+        s0: i64,
+        end: i64,
+        tally: Option<i64>,
+        timing: &mut Timing,
+    ) -> Result<()> {
         let mut s = s0;
         while s < end {
             // the window: up to `window` steps, cut at a step the exact engine rebuilds on
@@ -364,10 +371,16 @@ impl Engine {
 
     /// Runs every block of `work` over `span` (fines for which `live` is true), in
     /// parallel; returns the earliest rebuild trigger.
-    fn blocks(&mut self, span: &Span, live: &(dyn Fn(&Fine) -> bool + Sync)) -> Result<Option<i64>> {
+    fn blocks(
+        &mut self,
+        span: &Span,
+        live: &(dyn Fn(&Fine) -> bool + Sync),
+    ) -> Result<Option<i64>> {
         let stepper = self.ctx.stepper();
         let nf = self.work.len();
-        let want_vir = span.tally.is_some_and(|t| t >= span.first && t <= span.last);
+        let want_vir = span
+            .tally
+            .is_some_and(|t| t >= span.first && t <= span.last);
         if want_vir && self.vir.len() != nf {
             self.vir = vec![[0.0; 6]; nf];
         }
@@ -409,7 +422,13 @@ impl Engine {
     /// Pass over all fines from `cur` (after step `s`) into `work`, up to `end`: each fine
     /// stops after the initial half of its first rebuild-trigger step (or of `end` when
     /// `stop_at_end`). Returns the earliest trigger.
-    fn pass(&mut self, s: i64, end: i64, stop_at_end: bool, tally: Option<i64>) -> Result<Option<i64>> {
+    fn pass(
+        &mut self,
+        s: i64,
+        end: i64,
+        stop_at_end: bool,
+        tally: Option<i64>,
+    ) -> Result<Option<i64>> {
         let ago0 = self.ago;
         let (once, delay, every, chk) = (self.once, self.delay, self.every, self.check);
         let eligible: Vec<bool> = (s + 1..=end)
@@ -489,22 +508,19 @@ impl Engine {
                 crate::bail!("Lost atoms: original {} current {}", n, n - lost as u64);
             }
         }
-        let stepper = self.ctx.stepper();
-        for (k, (p, (x, im))) in self.work.iter_mut().zip(xs.into_iter().zip(ims)).enumerate() {
+        for (p, (x, im)) in self.work.iter_mut().zip(xs.into_iter().zip(ims)) {
             if x != p.x {
                 p.refresh = true;
             }
             p.x = x;
             p.image = im;
             p.xhold = x;
-            // the list's copy of each pair with an image follows the new build
-            p.rep = stepper.reps(k, p);
         }
         let a = &mut lmp.atom;
         if a.sortfreq > 0 && m >= a.nextsort {
             for (k, p) in self.work.iter().enumerate() {
-                a.x[self.atom_of[k]] = p.x;
-                a.image[self.atom_of[k]] = p.image;
+                a.x[self.ctx.atom_of[k]] = p.x;
+                a.image[self.ctx.atom_of[k]] = p.image;
             }
             let keep = lmp.update.ntimestep;
             lmp.update.ntimestep = m;
@@ -512,10 +528,21 @@ impl Engine {
             lmp.update.ntimestep = keep;
             let a = &lmp.atom;
             for (k, t) in self.ctx.st.tag.iter().enumerate() {
-                self.atom_of[k] = a
+                self.ctx.atom_of[k] = a
                     .map(*t)
                     .ok_or_else(|| crate::err!("invariant: a moving atom's tag is mapped"))?;
             }
+            for (img, t) in self.ctx.bed.tag.iter().enumerate() {
+                self.ctx.bed.owner[img] = a
+                    .map(*t)
+                    .ok_or_else(|| crate::err!("invariant: a frozen atom's tag is mapped"))?
+                    as u32;
+            }
+        }
+        // the list's order of each pair follows the new build (positions, local order)
+        let stepper = self.ctx.stepper();
+        for (k, p) in self.work.iter_mut().enumerate() {
+            p.rep = stepper.reps(k, p);
         }
         Ok(())
     }
@@ -534,7 +561,11 @@ impl Engine {
             }
         }
         use std::io::Write;
-        if let Ok(mut f) = std::fs::OpenOptions::new().create(true).append(true).open(path) {
+        if let Ok(mut f) = std::fs::OpenOptions::new()
+            .create(true)
+            .append(true)
+            .open(path)
+        {
             let _ = f.write_all(s.as_bytes());
         }
     }
@@ -543,7 +574,7 @@ impl Engine {
     fn write_back(&self, lmp: &mut Lammps) {
         let a = &mut lmp.atom;
         for (k, p) in self.cur.iter().enumerate() {
-            let i = self.atom_of[k];
+            let i = self.ctx.atom_of[k];
             a.x[i] = p.x;
             a.v[i] = p.v;
             a.omega[i] = p.omega;
@@ -582,7 +613,7 @@ impl Engine {
         };
         let mut xb = lmp.atom.x.clone();
         for (k, p) in self.cur.iter().enumerate() {
-            xb[self.atom_of[k]] = p.xhold;
+            xb[self.ctx.atom_of[k]] = p.xhold;
         }
         {
             let inp = crate::run::build_input(
@@ -605,7 +636,7 @@ impl Engine {
         }
         let nlocal = lmp.atom.nlocal();
         let mut fine_of = vec![u32::MAX; nlocal];
-        for (k, &i) in self.atom_of.iter().enumerate() {
+        for (k, &i) in self.ctx.atom_of.iter().enumerate() {
             fine_of[i] = k as u32;
         }
         let a = &lmp.atom;
@@ -616,7 +647,11 @@ impl Engine {
         for i in 0..nlocal {
             for k in l.range(i) {
                 let j = l.pairs[k] as usize;
-                let jo = if j < nlocal { j } else { gh.owner[j - nlocal] as usize };
+                let jo = if j < nlocal {
+                    j
+                } else {
+                    gh.owner[j - nlocal] as usize
+                };
                 let rec = &mut l.history[k * hsize..(k + 1) * hsize];
                 let (found, flip) = if fine_of[i] != u32::MAX && a.mask[jo] & fb != 0 {
                     (self.cur[fine_of[i] as usize].contact(a.tag[jo]), false)
@@ -627,8 +662,10 @@ impl Engine {
                 };
                 match found {
                     Some(c) => {
+                        // the list's order of the pair: turn the record if held the other way
+                        let turn = c.under_bed != flip;
                         for m in 0..hsize {
-                            rec[m] = if flip {
+                            rec[m] = if turn {
                                 c.hist[m] * transfer.get(m).copied().unwrap_or(-1.0)
                             } else {
                                 c.hist[m]

@@ -41,9 +41,9 @@ pub enum Action {
 impl Action {
     pub fn bit(&self) -> u32 {
         match self {
-            Action::Gravity { bit, .. } | Action::Viscous { bit, .. } | Action::Wall { bit, .. } => {
-                *bit
-            }
+            Action::Gravity { bit, .. }
+            | Action::Viscous { bit, .. }
+            | Action::Wall { bit, .. } => *bit,
         }
     }
 }
@@ -73,16 +73,22 @@ pub struct Plan {
 /// such models give the same bits in both.
 fn symmetric(m: &GranularModel, twist_flip: bool) -> Result<(), String> {
     if !matches!(m.rolling, RollingLaw::None) {
-        return Err("a rolling model (its history does not change sign with the pair order)".into());
+        return Err(
+            "a rolling model (its history does not change sign with the pair order)".into(),
+        );
     }
     match m.twisting {
         TwistingLaw::None => {}
         TwistingLaw::Marshall { .. } if !twist_flip => {}
         TwistingLaw::Marshall { .. } => {
-            return Err("-twist-flip (LAMMPS's twist-history sign flip depends on the pair order)".into())
+            return Err(
+                "-twist-flip (LAMMPS's twist-history sign flip depends on the pair order)".into(),
+            )
         }
         TwistingLaw::Sds { .. } => {
-            return Err("twisting sds (its history does not change sign with the pair order)".into())
+            return Err(
+                "twisting sds (its history does not change sign with the pair order)".into(),
+            )
         }
     }
     Ok(())
@@ -184,7 +190,11 @@ pub fn plan(lmp: &Lammps) -> Result<Plan, String> {
     }
     for c in &lmp.modify.computes {
         if matches!(c.style(), "pair/local" | "contact/atom") {
-            return Err(format!("compute {} ({}) reads the neighbor list", c.id(), c.style()));
+            return Err(format!(
+                "compute {} ({}) reads the neighbor list",
+                c.id(),
+                c.style()
+            ));
         }
     }
     // the atoms: moving (integrated), frozen, and the others
@@ -283,7 +293,10 @@ mod tests {
 
     fn model(words: &str) -> GranularModel {
         let w: Vec<&str> = words.split_whitespace().collect();
-        parse_pair_coeff(&w).unwrap().derive(ContactKind::Pair).unwrap()
+        parse_pair_coeff(&w)
+            .unwrap()
+            .derive(ContactKind::Pair)
+            .unwrap()
     }
 
     fn check(m: &GranularModel) {
@@ -291,7 +304,9 @@ mod tests {
         let transfer = m.history_transfer_factors();
         let mut seed = 12345u64;
         let mut rnd = || {
-            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
             ((seed >> 11) as f64 / (1u64 << 53) as f64) - 0.5
         };
         for _ in 0..200 {
@@ -334,8 +349,16 @@ mod tests {
                 let ob = compute_contact(m, &b, &mut hj).unwrap();
                 for k in 0..3 {
                     assert_eq!(oa.f[k].to_bits(), (-ob.f[k]).to_bits(), "force");
-                    assert_eq!(oa.torque_i[k].to_bits(), ob.torque_j[k].to_bits(), "torque i");
-                    assert_eq!(oa.torque_j[k].to_bits(), ob.torque_i[k].to_bits(), "torque j");
+                    assert_eq!(
+                        oa.torque_i[k].to_bits(),
+                        ob.torque_j[k].to_bits(),
+                        "torque i"
+                    );
+                    assert_eq!(
+                        oa.torque_j[k].to_bits(),
+                        ob.torque_i[k].to_bits(),
+                        "torque j"
+                    );
                 }
                 for k in 0..hs {
                     assert_eq!(

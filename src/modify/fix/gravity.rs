@@ -133,7 +133,8 @@ impl Fix for Gravity {
     }
     fn mobile_form(&self, lmp: &Lammps) -> crate::engine::forms::MobileForm {
         use crate::engine::forms::MobileForm;
-        let constant = matches!(self.mag, Num::C(_)) && self.p.iter().all(|n| matches!(n, Num::C(_)));
+        let constant =
+            matches!(self.mag, Num::C(_)) && self.p.iter().all(|n| matches!(n, Num::C(_)));
         if !constant {
             return MobileForm::Unsupported(format!(
                 "fix {} (gravity) is driven by a variable",
