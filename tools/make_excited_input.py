@@ -33,7 +33,8 @@ HEADER = """# in.excited -- fines percolating under gravity through a Langevin-e
 # (type 3) stay frozen and are excluded from everything after the switch.
 #
 # Every parameter is a -var override. Defaults / paper:
-#   bed      bed data file (from in.bed)              inputs/data/bed_small.data / 20D box, 9167 spheres
+#   home     the lmp-rs folder (data and tools)       . (run from it, or -var home DIR from anywhere)
+#   bed      bed data file (from in.bed)              ${home}/inputs/data/bed_small.data / 20D box, 9167 spheres
 #   D        bed diameter [m] (must match the bed)    0.004   / 0.004
 #   R        size ratio D/d of the fines              10      / 7..50
 #   nfine    number of fines                          200     / 10000
@@ -48,7 +49,7 @@ HEADER = """# in.excited -- fines percolating under gravity through a Langevin-e
 #   dt       time step [s]; 0 = auto = 1e-5/R         0       / 2e-7
 #   tend     simulated time after release [s]         0.5     / 5
 #   tdump    dump interval [s]                        0.004   / 0.01
-#   tthermo  thermo interval [s]                      0.005   / 0.01
+#   tthermo  thermo interval [s]                      0.01    / 0.01
 #   tcheck   entry-check interval [s]                 0.002   / 0.002
 #   tentry   give up waiting for entry after [s]      1.0     / 1.0 (a WARNING is printed)
 #   gap      release height above the bed top [m]     0.001   / 0.001
@@ -58,6 +59,8 @@ HEADER = """# in.excited -- fines percolating under gravity through a Langevin-e
 #   seed     create_atoms seed of the fines           4242
 #   dump     dump file of the fines                   dump.fines (id type x y z xu yu zu vx vy vz)
 #   dumpfmt  float format of the dump                 %g (LAMMPS's default; %.17g for exact comparisons)
+#   analyze  run tools/percolation.py at the end      yes / no (its observables end the screen)
+#   python   the Python that runs it                  ${home}/.venv/bin/python if present, else python3
 #
 # Thermo columns as in.percolate plus v_vbz = vcm(bed,z), v_vrmsb = sqrt(2 ke(bed)/mass(bed))
 # (3D RMS velocity of the bed spheres) and c_keb = KE(bed).
@@ -89,7 +92,7 @@ def sub(s, old, new):
 
 def excited_text():
     s = (REPO / "inputs" / "in.percolate").read_text()
-    body = s[s.index("variable        bed "):]
+    body = s[s.index("variable        home "):]
     body = sub(body, "variable        mu       index 0.3\n",
                "variable        mu       index 0\nvariable        vexc     index 1.0\n"
                "variable        damp     index 1.0\nvariable        seedv    index 8675309\n")
@@ -100,11 +103,11 @@ def excited_text():
     body = sub(body, "compute         kef fine ke\n",
                "compute         kef fine ke\ncompute         keb bed ke\n"
                "variable        vbz      equal vcm(bed,z)\nvariable        vrmsb    equal sqrt(2*c_keb/mass(bed))\n")
-    body = sub(body, "c_vzf c_vz2f c_kef\n", "c_vzf c_vz2f c_kef v_vbz v_vrmsb c_keb\n")
+    body = sub(body, "c_vzf c_vz2f c_kef cpuremain\n", "c_vzf c_vz2f c_kef v_vbz v_vrmsb c_keb cpuremain\n")
     anchor = "neigh_modify    exclude type 2 3\n"
     body = sub(body, anchor, anchor + EXCITE)
-    body = sub(body, 'mean vz of the others = $(c_vzf) m/s"',
-               'mean vz of the others = $(c_vzf) m/s, bed vcm z = $(v_vbz) m/s, bed vrms = $(v_vrmsb) m/s"')
+    body = sub(body, '${npark} parked"\n',
+               '${npark} parked, bed vcm z = $(v_vbz) m/s, bed vrms = $(v_vrmsb) m/s"\n')
     return HEADER + body
 
 

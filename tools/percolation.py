@@ -34,8 +34,16 @@ Definitions (also in tools/README.md, section "Percolation study"):
 * collapse CV: for each (e_n, mu), the coefficient of variation std/mean over R of the scaled
   velocity; reported per e_n and averaged.
 
-CLI: python tools/percolation.py RUNDIR [--dump dump.fines] [--log log.lammps] [--R 10] [--D 0.004]
-     [--tss 1] [--json out.json]
+Run parameters: R, D, g, e_n, mu, dt and the bed file are read from the run itself: the
+`PARAMS:` line that inputs/in.percolate and inputs/in.excited print into log.lammps (dt also from
+the log's Step/Time columns). Nothing is guessed: a parameter that is neither in the log nor
+given on the command line (--R, --D, --g, --dt) is an error, reported as one line, as are a
+missing or unreadable dump/log and a run too short to analyse.
+
+CLI: python tools/percolation.py RUNDIR [--dump FILE] [--log log.lammps] [--R R] [--D D] [--g G]
+     [--dt DT] [--tss 1] [--summary] [--json out.json]
+     --summary prints the observables in words and units (the default job's last lines);
+     without it the result is printed as JSON.
 """
 import argparse
 import json
@@ -43,7 +51,11 @@ import math
 import sys
 from pathlib import Path
 
-import numpy as np
+try:
+    import numpy as np
+except ImportError:                                            # pragma: no cover
+    sys.exit("percolation.py: ERROR: numpy is not installed for this Python "
+             f"({sys.executable}); use the project's .venv/bin/python (bash tools/setup_env.sh)")
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 import lmpio  # noqa: E402
@@ -298,16 +310,68 @@ def analyze_arrays(d, dt, R=10.0, D=D_BED, g=G, Rp=RP, tss=1.0, frac=0.3, delta_
     return res
 
 
-def analyze_run(rundir, dump="dump.fines", log="log.lammps", R=10.0, D=D_BED, g=G, Rp=RP, tss=1.0,
+class RunInputError(Exception):
+    """A run folder that cannot be analysed (missing file, missing parameter, too short)."""
+
+
+def params_from_log_text(text):
+    """The last `PARAMS: key value key value ...` line of a log as a dict of strings ({} if none)."""
+    out = {}
+    for line in text.splitlines():
+        if line.startswith("PARAMS:"):
+            t = line.split()[1:]
+            out = dict(zip(t[0::2], t[1::2]))
+    return out
+
+
+def _param(name, given, params, src, conv=float):
+    if given is not None:
+        return conv(given)
+    if name in params:
+        try:
+            return conv(params[name])
+        except ValueError:
+            raise RunInputError(f"{src}: PARAMS value of {name} is not a number: {params[name]!r}")
+    where = "has no PARAMS line" if not params else f"has no {name} in its PARAMS line"
+    raise RunInputError(f"{src} {where} (inputs/in.percolate and in.excited print one): "
+                        f"give --{name} explicitly")
+
+
+def analyze_run(rundir, dump=None, log="log.lammps", R=None, D=None, g=None, Rp=RP, tss=1.0,
                 dt=None, **kw):
-    """Analyse one run folder (its fines dump and log). Returns the result dict."""
+    """Analyse one run folder (its fines dump and log). Returns the result dict.
+    R, D, g, dt: None = from the run's log (PARAMS line, Time column); RunInputError when a
+    needed value is nowhere, a file is missing or the run is too short."""
     rundir = Path(rundir)
-    d = lmpio.read_dump_arrays(rundir / dump)
-    lg = lmpio.read_log(rundir / log) if (rundir / log).exists() else {"thermo": []}
+    logp = rundir / log
+    text = logp.read_text(errors="replace") if logp.exists() else ""
+    params = params_from_log_text(text)
+    src = str(logp) if logp.exists() else f"{logp} (missing)"
+    R = _param("R", R, params, src)
+    D = _param("D", D, params, src)
+    g = _param("g", g, params, src)
+    if dump is None:
+        dump = params.get("dump", "dump.fines")
+    dpath = rundir / dump
+    if not dpath.exists():
+        raise RunInputError(f"{dpath}: no such dump (the fines' dump of the run; give --dump FILE)")
+    try:
+        d = lmpio.read_dump_arrays(dpath)
+    except Exception as e:
+        raise RunInputError(f"{dpath}: cannot be read as a dump of the fines: {e}")
+    if d.data.shape[0] < 2:
+        raise RunInputError(f"{dpath}: {d.data.shape[0]} frame(s); a run needs at least 2 (and a "
+                            "steady window after the entry) to be analysed")
+    for c in ("xu", "yu", "zu", "vx", "vy", "vz"):
+        if c not in d.cols:
+            raise RunInputError(f"{dpath}: no column {c} (the dump needs id type xu yu zu vx vy vz)")
+    lg = lmpio.parse_log_text(text) if text else {"thermo": []}
     if dt is None:
         dt = dt_from_log(lg)
+    if dt is None and "dt" in params:
+        dt = float(params["dt"])
     if dt is None:
-        raise ValueError(f"{rundir}: no Time column in {log}; give dt")
+        raise RunInputError(f"{src}: no Step/Time thermo columns and no dt in PARAMS: give --dt")
     ser = thermo_series(lg, "v_vbz")          # excited bed: bed centre-of-mass z-velocity
     res = analyze_arrays(d, dt, R=R, D=D, g=g, Rp=Rp, tss=tss, **kw)
     if ser is not None:
@@ -322,24 +386,81 @@ def analyze_run(rundir, dump="dump.fines", log="log.lammps", R=10.0, D=D_BED, g=
                 mm = vr[0] * dt >= res["tss"]
                 res["vrms_bed"] = float(vr[1][mm].mean()) if mm.any() else math.nan
     res["dt"] = dt
+    for k in ("en", "mu", "bed", "nfine", "tend", "seed", "E", "nu", "rho", "vexc"):
+        if k in params:
+            try:
+                res.setdefault(k, float(params[k]) if k != "bed" else params[k])
+            except ValueError:
+                res.setdefault(k, params[k])
+    res["dump"] = str(dump)
     return res
+
+
+def _pm(v, e, fmt="{:.4g}"):
+    if not math.isfinite(v):
+        return "n/a"
+    return fmt.format(v) + (" ± " + "{:.2g}".format(e) if math.isfinite(e) else " (no error: < 2 blocks)")
+
+
+def summary_text(res):
+    """The observables of one run in words and units."""
+    mm = 1e3
+    L = []
+    head = f"R = D/d = {res['R']:g}"
+    for k, name in (("en", "e_n"), ("mu", "mu")):
+        if k in res:
+            head += f", {name} = {res[k]:g}"
+    L.append("Percolation observables (tools/percolation.py on " + res.get("dump", "the dump") + "): " + head +
+             f", D = {res['D']*mm:g} mm, d = {res['D']/res['R']*mm:.4g} mm, dt = {res['dt']:.4g} s")
+    L.append(f"  run: {res['nfines']} fines, {res['nframes']} frames to t = {res['t_end']:.4g} s; all inside "
+             f"the bed at t = {res['t_entry']:.4g} s; steady window from t = {res['tss']:.4g} s "
+             f"({res['nwin']} frames, {res.get('nblocks', 0)} blocks for the errors)")
+    if math.isfinite(res.get("vp", math.nan)):
+        L.append(f"  mean fall velocity of the untrapped fines   v_p   = {_pm(res['vp'], res['vp_err'])} m/s"
+                 f"   v_p/sqrt(gD) = {_pm(res['vp_s1'], res['vp_err_s1'], '{:.4g}')}"
+                 f"   v_p/sqrt(gD(1-Rp/R)) = {_pm(res['vp_s2'], res['vp_err_s2'], '{:.4g}')}")
+        L.append(f"  RMS velocity fluctuation (3 components)     v_rms = {_pm(res['vrms'], res['vrms_err'])} m/s"
+                 f"   v_rms/sqrt(gD) = {_pm(res['vrms_s1'], res['vrms_err_s1'], '{:.4g}')}"
+                 f"   v_rms/sqrt(gD(1-Rp/R)) = {_pm(res['vrms_s2'], res['vrms_err_s2'], '{:.4g}')}")
+    else:
+        L.append("  v_p, v_rms: no frames in the steady window (run longer: -var tend)")
+    L.append(f"  trapped fraction: {res['frac_trapped']:.4g} ({res['n_trapped']} of {res['nfines']} fines "
+             "stay within half a diameter until the end)")
+    if math.isfinite(res["alpha"]):
+        L.append(f"  trapping depth alpha (P_p = exp(-dz/alpha)): {_pm(res['alpha']*mm, res['alpha_err']*mm)} mm"
+                 f" = {_pm(res['alpha']/res['D'], res['alpha_err']/res['D'], '{:.4g}')} D"
+                 f"  (least-squares fit of ln P_p: {res['alpha_fit']*mm:.4g} mm)")
+    else:
+        L.append("  trapping depth alpha: infinite (no fine trapped in this run)")
+    for n in res.get("notes", []):
+        L.append("  note: " + n)
+    return "\n".join(L)
 
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("rundir")
-    ap.add_argument("--dump", default="dump.fines")
+    ap.add_argument("--dump", default=None, help="the fines' dump (default: from the log's PARAMS, else dump.fines)")
     ap.add_argument("--log", default="log.lammps")
-    ap.add_argument("--R", type=float, default=10.0)
-    ap.add_argument("--D", type=float, default=D_BED)
+    ap.add_argument("--R", type=float, default=None, help="size ratio D/d (default: from the log)")
+    ap.add_argument("--D", type=float, default=None, help="bed sphere diameter [m] (default: from the log)")
+    ap.add_argument("--g", type=float, default=None, help="gravity [m/s^2] (default: from the log)")
     ap.add_argument("--Rp", type=float, default=RP)
     ap.add_argument("--tss", type=float, default=1.0, help="steady state from this time [s] (default 1)")
-    ap.add_argument("--dt", type=float, default=None)
+    ap.add_argument("--dt", type=float, default=None, help="time step [s] (default: from the log)")
+    ap.add_argument("--summary", action="store_true", help="print the observables in words and units")
     ap.add_argument("--json", default=None)
     a = ap.parse_args(argv)
-    res = analyze_run(a.rundir, a.dump, a.log, R=a.R, D=a.D, Rp=a.Rp, tss=a.tss, dt=a.dt)
-    brief = {k: v for k, v in res.items() if k not in ("Pp", "Pp_dz")}
-    print(json.dumps(brief, indent=1, default=float))
+    try:
+        res = analyze_run(a.rundir, a.dump, a.log, R=a.R, D=a.D, g=a.g, Rp=a.Rp, tss=a.tss, dt=a.dt)
+    except RunInputError as e:
+        print(f"percolation.py: ERROR: {e}", file=sys.stderr)
+        return 2
+    if a.summary:
+        print(summary_text(res))
+    else:
+        brief = {k: v for k, v in res.items() if k not in ("Pp", "Pp_dz")}
+        print(json.dumps(brief, indent=1, default=float))
     if a.json:
         Path(a.json).write_text(json.dumps(res, indent=1, default=float))
     return 0

@@ -124,6 +124,94 @@ impl Lammps {
         }
     }
 
+    /// `shell cmd args`: LAMMPS's built-in `cd`, `mkdir`, `mv`, `rm`, `rmdir`, `putenv`; any
+    /// other command is joined with spaces and run by the system shell (`sh -c`, as C's
+    /// `system()`), its output going straight to the terminal. A failure is a WARNING, as in
+    /// LAMMPS; the screen and log are flushed first so the output keeps its place.
+    fn shell(&mut self, args: &[String]) -> crate::error::Result<()> {
+        if args.is_empty() {
+            crate::bail!("Illegal shell command: missing argument(s)");
+        }
+        let warn = |con: &mut crate::console::Console, cmd: String, e: String| {
+            crate::warning!(con, "Shell command '{}' failed with error '{}'", cmd, e);
+        };
+        match args[0].as_str() {
+            "cd" => {
+                if args.len() != 2 {
+                    crate::bail!("Illegal shell cd command: expected 1 argument");
+                }
+                if let Err(e) = std::env::set_current_dir(&args[1]) {
+                    warn(&mut self.console, format!("cd {}", args[1]), e.to_string());
+                }
+            }
+            "mkdir" | "rm" | "rmdir" => {
+                if args.len() < 2 {
+                    crate::bail!("Illegal shell {} command: missing argument(s)", args[0]);
+                }
+                for a in &args[1..] {
+                    let r = match args[0].as_str() {
+                        "mkdir" => {
+                            if std::path::Path::new(a).is_dir() {
+                                Ok(())
+                            } else {
+                                std::fs::create_dir_all(a)
+                            }
+                        }
+                        "rm" => std::fs::remove_file(a),
+                        _ => std::fs::remove_dir(a),
+                    };
+                    if let Err(e) = r {
+                        warn(
+                            &mut self.console,
+                            format!("{} {}", args[0], a),
+                            e.to_string(),
+                        );
+                    }
+                }
+            }
+            "mv" => {
+                if args.len() != 3 {
+                    crate::bail!("Illegal shell mv command: expected 2 arguments");
+                }
+                if let Err(e) = std::fs::rename(&args[1], &args[2]) {
+                    warn(
+                        &mut self.console,
+                        format!("mv {} {}", args[1], args[2]),
+                        e.to_string(),
+                    );
+                }
+            }
+            "putenv" => {
+                if args.len() < 2 {
+                    crate::bail!("Illegal shell putenv command: missing argument(s)");
+                }
+                for a in &args[1..] {
+                    match a.split_once('=') {
+                        Some((k, v)) => std::env::set_var(k, v),
+                        None => std::env::set_var(a, ""),
+                    }
+                }
+            }
+            _ => {
+                let cmd = args.join(" ");
+                self.console.flush();
+                match std::process::Command::new("sh")
+                    .arg("-c")
+                    .arg(&cmd)
+                    .status()
+                {
+                    Ok(st) if st.success() => {}
+                    Ok(st) => {
+                        let code = st.code().map(|c| c.to_string()).unwrap_or("signal".into());
+                        warn(&mut self.console, cmd, format!("exit status {}", code));
+                    }
+                    Err(e) => warn(&mut self.console, cmd, e.to_string()),
+                }
+            }
+        }
+        Ok(())
+    }
+
     fn execute_words(&mut self, cmd: &str, args: &[String]) -> std::result::Result<(), Stop> {
         crate::force::vflag::note_command(self, cmd, args);
         match cmd {
@@ -274,7 +362,7 @@ impl Lammps {
                 self.clear();
             }
             "shell" => {
-                return Err(err!("shell command is not supported by lmp-rs").into());
+                self.shell(args)?;
             }
             "partition" => {
                 // `partition yes|no N command...`: run the command on partitions N (1-based,

@@ -43,12 +43,14 @@ def write_dump(path, steps, pos, vel, L, periodic_from=0, zhi_open=None, ids=Non
                 fh.write(f"{ids[i]} 2 " + " ".join(f"{float(x):.17g}" for x in vals) + "\n")
 
 
-def write_log(path, dt, steps):
+def write_log(path, dt, steps, params="R 10 D 0.004 g 9.81 en 0.5 mu 0.3 dump dump.fines"):
     with open(path, "w") as fh:
         fh.write("LAMMPS (22 Jul 2025 - Update 4)\n   Step          Time    \n")
         for s in steps:
             fh.write(f"{int(s)} {float(s * dt):.17g}\n")
         fh.write("Loop time of 1 on 1 procs for 10 steps with 1 atoms\n")
+        if params is not None:
+            fh.write(f"PARAMS: {params}\n")
 
 
 # ----------------------------------------------------------------------------------- models
@@ -116,6 +118,46 @@ def test_constant_velocity_fall(tmp_path):
     assert r["n_trapped"] == 0 and math.isinf(r["alpha"])
     assert r["vp_s1"] == pytest.approx(0.08 / math.sqrt(9.81 * D))
     assert r["vp_s2"] == pytest.approx(0.08 / math.sqrt(9.81 * D * 0.6))
+
+
+def test_parameters_come_from_the_log(tmp_path):
+    _fall(tmp_path)
+    r = PA.analyze_run(tmp_path, tss=0.08)
+    assert (r["R"], r["D"], r["g"], r["en"], r["mu"]) == (10, 0.004, 9.81, 0.5, 0.3)
+    t = np.array(lmpio.read_dump_arrays(tmp_path / "dump.fines").steps) * 1e-6
+    write_log(tmp_path / "log.lammps", 1e-6, (t[::10] / 1e-6).round(), params="R 15 D 0.004 g 9.81")
+    r15 = PA.analyze_run(tmp_path, tss=0.08)
+    assert r15["R"] == 15
+    assert r15["vp_s2"] == pytest.approx(0.08 / math.sqrt(9.81 * D * (1 - 4 / 15)))
+    text = PA.summary_text(r15)
+    assert "R = D/d = 15" in text and "m/s" in text and "trapped fraction" in text and "alpha" in text
+
+
+def test_refuses_to_guess(tmp_path, capsys):
+    _fall(tmp_path)
+    t = np.array(lmpio.read_dump_arrays(tmp_path / "dump.fines").steps)
+    write_log(tmp_path / "log.lammps", 1e-6, t[::10], params=None)
+    with pytest.raises(PA.RunInputError, match="no PARAMS line.*--R"):
+        PA.analyze_run(tmp_path)
+    assert PA.main([str(tmp_path)]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith("percolation.py: ERROR:") and "--R" in err[0]
+    r = PA.analyze_run(tmp_path, R=10, D=0.004, g=9.81, tss=0.08)       # explicit values are used
+    assert r["vp"] == pytest.approx(0.08, rel=1e-12)
+    (tmp_path / "dump.fines").unlink()
+    assert PA.main([str(tmp_path), "--R", "10", "--D", "0.004", "--g", "9.81"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "no such dump" in err[0]
+
+
+def test_short_dump_is_one_clear_error(tmp_path, capsys):
+    _fall(tmp_path)
+    lines = (tmp_path / "dump.fines").read_text().splitlines(keepends=True)
+    second = [i for i, l in enumerate(lines) if l.startswith("ITEM: TIMESTEP")][1]
+    (tmp_path / "dump.fines").write_text("".join(lines[:second]))
+    assert PA.main([str(tmp_path)]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "1 frame(s)" in err[0]
 
 
 def test_short_run_window_is_scaled(tmp_path):
