@@ -4,6 +4,8 @@
 use lmp_rs::dump::{cli, resolve_formats, DumpKind, DumpReader, DumpWriter, Frame};
 use std::path::{Path, PathBuf};
 
+mod common;
+
 /// The shared folder: `$LMP_SHARED`, else `<crate>/../shared`, else `/work/shared`.
 fn shared_dir() -> PathBuf {
     if let Ok(p) = std::env::var("LMP_SHARED") {
@@ -72,8 +74,7 @@ const DEFAULT_FORMAT_DUMPS: &[&str] = &[
 #[test]
 fn golden_dumps_reprint_identically_from_values() {
     let dir = formats();
-    if !dir.is_dir() {
-        eprintln!("skipping: no shared golden files at {}", dir.display());
+    if common::skip_without(&dir) {
         return;
     }
     for name in DEFAULT_FORMAT_DUMPS {
@@ -107,8 +108,7 @@ fn every_golden_dump_round_trips_with_raw_text() {
             }
         }
     }
-    if files.is_empty() {
-        eprintln!("skipping: no shared golden files");
+    if files.is_empty() && common::skip_without(&formats().join("dump.atom")) {
         return;
     }
     let mut checked = 0;
@@ -142,7 +142,7 @@ fn every_golden_dump_round_trips_with_raw_text() {
 #[allow(clippy::type_complexity)]
 fn user_formats_reproduce_lammps() {
     let dir = formats();
-    if !dir.is_dir() {
+    if common::skip_without(&dir) {
         return;
     }
     let cases: &[(
@@ -190,7 +190,7 @@ fn user_formats_reproduce_lammps() {
 #[test]
 fn frame_contents() {
     let dir = formats();
-    if !dir.is_dir() {
+    if common::skip_without(&dir) {
         return;
     }
     let f = &read_all(&dir.join("dump.tri"), false).unwrap()[0];
@@ -228,7 +228,7 @@ fn frame_contents() {
 #[test]
 fn badspacing_is_rejected_like_lammps() {
     let p = formats().join("readdump_variants/dump.badspacing");
-    if !p.is_file() {
+    if common::skip_without(&p) {
         return;
     }
     let e = read_all(&p, false).unwrap_err();
@@ -243,7 +243,7 @@ fn badspacing_is_rejected_like_lammps() {
 #[test]
 fn truncated_last_frame_is_an_error() {
     let p = formats().join("dump.custom");
-    if !p.is_file() {
+    if common::skip_without(&p) {
         return;
     }
     let text = std::fs::read_to_string(&p).unwrap();
@@ -278,7 +278,7 @@ fn truncated_last_frame_is_an_error() {
 #[test]
 fn gz_round_trip_and_seek() {
     let p = formats().join("dump.custom");
-    if !p.is_file() {
+    if common::skip_without(&p) {
         return;
     }
     let frames = read_all(&p, true).unwrap();
@@ -363,7 +363,7 @@ fn cli_run(args: &[&str]) -> (i32, String) {
 #[test]
 fn dump_tool() {
     let p = formats().join("dump.custom");
-    if !p.is_file() {
+    if common::skip_without(&p) {
         return;
     }
     let ps = p.to_str().unwrap();
@@ -446,7 +446,7 @@ fn dump_tool() {
         samples().join("dump.unscaled.lammpstrj"),
         samples().join("dump.unscaled.lammpstrj.gz"),
     );
-    if ugz.is_file() {
+    if !common::skip_without(&ugz) {
         let (rc, s) = cli_run(&["compare", u.to_str().unwrap(), ugz.to_str().unwrap()]);
         assert_eq!(rc, 0, "{s}");
         let (rc, s) = cli_run(&[
@@ -582,4 +582,95 @@ fn mutated_dumps_never_panic() {
         errors > total / 4,
         "only {errors} of {total} mutations rejected"
     );
+}
+
+/// A dump written here (no shared files): `summary` lists every frame whose box or boundary
+/// changes, and `convert --xyz --elements` names the species by type.
+#[test]
+fn dump_tool_box_changes_and_elements() {
+    let frame = |step: i64, bd: &str, zhi: &str| {
+        format!(
+            "ITEM: TIMESTEP\n{step}\nITEM: NUMBER OF ATOMS\n3\nITEM: BOX BOUNDS {bd}\n0 0.02\n0 0.02\n-0.024 {zhi}\n\
+             ITEM: ATOMS id type x y z\n1 1 0.001 0.002 0.003\n2 2 0.004 0.005 0.006\n3 4 0.007 0.008 0.009\n"
+        )
+    };
+    let text = [
+        frame(0, "pp pp ff", "0.0328"),
+        frame(100, "pp pp ff", "0.0328"),
+        frame(200, "pp pp pp", "0.02"),
+        frame(300, "pp pp pp", "0.02"),
+    ]
+    .concat();
+    let p = tmp("boxchange.dump");
+    std::fs::write(&p, text).unwrap();
+    let ps = p.to_str().unwrap();
+    let (rc, s) = cli_run(&["summary", ps]);
+    assert_eq!(rc, 0, "{s}");
+    assert!(
+        s.contains("box: (0 0 -0.024) to (0.02 0.02 0.0328) boundary pp pp ff"),
+        "{s}"
+    );
+    assert!(s.contains("box changes: 1 "), "{s}");
+    assert!(
+        s.contains("  frame 2 step 200: (0 0 -0.024) to (0.02 0.02 0.02) boundary pp pp pp"),
+        "{s}"
+    );
+    let one = tmp("onebox.dump");
+    std::fs::write(
+        &one,
+        [
+            frame(0, "pp pp ff", "0.0328"),
+            frame(5, "pp pp ff", "0.0328"),
+        ]
+        .concat(),
+    )
+    .unwrap();
+    let (_, s) = cli_run(&["summary", one.to_str().unwrap()]);
+    assert!(
+        s.contains("box changes: none (all 2 frames have this box)"),
+        "{s}"
+    );
+
+    let xyz = tmp("elements.xyz");
+    let xs = xyz.to_str().unwrap();
+    let (rc, s) = cli_run(&[
+        "convert",
+        ps,
+        "-o",
+        xs,
+        "--xyz",
+        "--elements",
+        "1:Si,2:O,4:Fe",
+    ]);
+    assert_eq!(rc, 0, "{s}");
+    let t = std::fs::read_to_string(&xyz).unwrap();
+    let rows: Vec<&str> = t.lines().skip(2).take(3).collect();
+    assert!(
+        rows[0].starts_with("Si 0.001 ") && rows[1].starts_with("O ") && rows[2].starts_with("Fe "),
+        "{t}"
+    );
+    // positional form: the element of type 1, 2, 3, 4 (LAMMPS's dump_modify element order)
+    let (rc, _) = cli_run(&["convert", ps, "-o", xs, "--xyz", "--elements", "C,N,O,Cu"]);
+    assert_eq!(rc, 0);
+    let t = std::fs::read_to_string(&xyz).unwrap();
+    assert_eq!(
+        t.lines()
+            .skip(2)
+            .take(3)
+            .map(|l| l.split(' ').next().unwrap())
+            .collect::<Vec<_>>(),
+        ["C", "N", "Cu"]
+    );
+    let (rc, s) = cli_run(&["convert", ps, "-o", xs, "--xyz", "--elements", "Si,O"]);
+    assert_eq!(rc, 2);
+    assert!(
+        s.contains("Atom type 4 (step 0) has no element in --elements"),
+        "{s}"
+    );
+    let (rc, s) = cli_run(&["convert", ps, "-o", xs, "--elements", "Si"]);
+    assert_eq!(rc, 2);
+    assert!(s.contains("needs --xyz"), "{s}");
+    let (rc, s) = cli_run(&["convert", ps, "-o", xs, "--xyz", "--elements", "1:Si,1:O"]);
+    assert_eq!(rc, 2);
+    assert!(s.contains("Atom type 1 given twice"), "{s}");
 }

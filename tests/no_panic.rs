@@ -38,7 +38,7 @@ fn corpus() -> &'static Corpus {
         let mut scripts = vec![];
         let mut dirs = vec![];
         for (k, src) in sources.iter().enumerate() {
-            if !src.exists() {
+            if common::skip_without(src) {
                 continue;
             }
             let dir = base.join(format!("d{}", k));

@@ -1,13 +1,14 @@
 //! The golden triclinic script (`/work/shared/golden/formats/in.triclinic`) run by lmp-rs:
 //! its dump and data files must equal LAMMPS's byte for byte.
 use std::path::Path;
+
+mod common;
 use std::process::Command;
 
 #[test]
 fn triclinic_dump_and_data_files_match_lammps() {
     let golden = Path::new("/work/shared/golden/formats");
-    if !golden.join("in.triclinic").exists() {
-        eprintln!("golden files not available; skipped");
+    if common::skip_without(&golden.join("in.triclinic")) {
         return;
     }
     let dir = std::env::temp_dir().join(format!("lmprs_tri_{}", std::process::id()));
@@ -69,8 +70,7 @@ fn run_script(tag: &str, script: &str, files: &[&Path]) -> std::path::PathBuf {
 fn triclinic_read_data_write_data_round_trip() {
     let tri = Path::new("/work/shared/golden/formats/data.tri");
     let eco = Path::new("/work/shared/golden/ecosystem/samples/data.triclinic");
-    if !tri.exists() || !eco.exists() {
-        eprintln!("golden files not available; skipped");
+    if common::skip_without(tri) || common::skip_without(eco) {
         return;
     }
     let dir = run_script(
@@ -102,8 +102,7 @@ fn triclinic_read_data_add_checks() {
     let eco = Path::new("/work/shared/golden/ecosystem/samples/data.triclinic");
     let sph = Path::new("/work/shared/golden/formats/data.sphere");
     let tri = Path::new("/work/shared/golden/formats/data.tri");
-    if !eco.exists() || !sph.exists() || !tri.exists() {
-        eprintln!("golden files not available; skipped");
+    if common::skip_without(eco) || common::skip_without(sph) || common::skip_without(tri) {
         return;
     }
     let fails = |tag: &str, script: &str, want: &str| {

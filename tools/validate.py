@@ -17,6 +17,7 @@ The case description is read from `# validate:` comment lines of INPUT (see tool
 """
 import argparse
 import json
+import re
 import os
 import shutil
 import sys
@@ -70,6 +71,35 @@ def collect(folder, files, case):
     return groups, log, prints, cand
 
 
+def script_index_vars(input_file):
+    """Names of the `variable NAME index` lines of a script and of the files it includes
+    (relative to its folder)."""
+    names, seen, todo = set(), set(), [Path(input_file)]
+    while todo:
+        f = todo.pop()
+        if f in seen or not f.is_file():
+            continue
+        seen.add(f)
+        text = f.read_text(errors="replace")
+        names.update(re.findall(r"^\s*variable\s+(\S+)\s+index\b", text, re.M))
+        todo += [Path(input_file).parent / m for m in re.findall(r"^\s*include\s+(\S+)", text, re.M)]
+    return names
+
+
+def located_vars(input_file, given):
+    """The study inputs find their data and tools under `-var home DIR` (default: the current
+    folder); both programs run in scratch folders, so home = this repository unless given, and
+    the end-of-run analysis (`analyze`) is off unless asked for."""
+    names = script_index_vars(input_file)
+    have = {k for k, _ in given}
+    extra = []
+    if "home" in names and "home" not in have:
+        extra.append(("home", str(H.REPO)))
+    if "analyze" in names and "analyze" not in have:
+        extra.append(("analyze", "no"))
+    return extra
+
+
 def validate(input_file, variables=(), steps=None, mode=None, keep=None, reference=None, timeout=600,
              quiet=False, out=print):
     """Returns (exit code, Report, info dict)."""
@@ -85,6 +115,7 @@ def validate(input_file, variables=(), steps=None, mode=None, keep=None, referen
     vs = list(case["vars"]) + list(variables)
     if steps is not None:
         vs.append(("steps", str(steps)))
+    vs += located_vars(input_file, vs)
     tmp = None
     if keep:
         root = Path(keep)

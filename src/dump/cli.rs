@@ -13,7 +13,7 @@ const USAGE: &str = "\
 usage: lmp-rs dump summary FILE
        lmp-rs dump select FILE [--frames a:b:s | --steps s1,s2,...] [--columns c1,c2,...] [-o OUT]
        lmp-rs dump convert FILE -o OUT[.gz]
-       lmp-rs dump convert FILE -o OUT.xyz --xyz
+       lmp-rs dump convert FILE -o OUT.xyz --xyz [--elements E1,E2,... | --elements 1:E1,3:E3,...]
        lmp-rs dump compare A B [--atol X] [--rtol Y] [--columns c1,c2,...]
 exit status: 0 success (compare: equal), 1 compare: different, 2 error";
 
@@ -58,7 +58,7 @@ fn parse_opts(args: &[String]) -> Result<Opts, String> {
         let a = &args[i];
         match a.as_str() {
             "--xyz" => o.xyz = true,
-            "-o" | "--frames" | "--steps" | "--columns" | "--atol" | "--rtol" => {
+            "-o" | "--frames" | "--steps" | "--columns" | "--atol" | "--rtol" | "--elements" => {
                 let v = args
                     .get(i + 1)
                     .ok_or_else(|| format!("Missing value after {a}"))?;
@@ -122,9 +122,18 @@ fn summary(path: &str, out: &mut dyn Write) -> Result<(), String> {
     let mut first: Option<Frame> = None;
     let mut last_cols: Vec<String> = Vec::new();
     let mut cols_vary = false;
+    // (frame index, timestep, box text) of every frame whose box or boundary differs from the
+    // previous frame's
+    let mut changes: Vec<(usize, i64, String)> = Vec::new();
+    let mut last_box = String::new();
     for f in &mut r {
         let f = f.map_err(io)?;
         n += 1;
+        let bt = box_text(&f);
+        if n > 1 && bt != last_box {
+            changes.push((n - 1, f.timestep, bt.clone()));
+        }
+        last_box = bt;
         amin = amin.min(f.natoms);
         amax = amax.max(f.natoms);
         smin = smin.min(f.timestep);
@@ -169,36 +178,88 @@ fn summary(path: &str, out: &mut dyn Write) -> Result<(), String> {
         }
     )
     .map_err(io)?;
+    writeln!(out, "box: {}", box_text(&f)).map_err(io)?;
+    if changes.is_empty() {
+        if n > 1 {
+            writeln!(out, "box changes: none (all {n} frames have this box)").map_err(io)?;
+        }
+    } else {
+        writeln!(
+            out,
+            "box changes: {} (frames whose box or boundary differs from the frame before)",
+            changes.len()
+        )
+        .map_err(io)?;
+        const SHOW: usize = 20;
+        for (k, step, bt) in changes.iter().take(SHOW) {
+            writeln!(out, "  frame {k} step {step}: {bt}").map_err(io)?;
+        }
+        if changes.len() > SHOW {
+            let (k, step, bt) = changes.last().unwrap();
+            writeln!(
+                out,
+                "  ... {} more; the last: frame {k} step {step}: {bt}",
+                changes.len() - SHOW
+            )
+            .map_err(io)?;
+        }
+    }
+    if let Some(u) = &f.units {
+        writeln!(out, "units: {u}").map_err(io)?;
+    }
+    Ok(())
+}
+
+/// A frame's box in words: `(xlo ylo zlo) to (xhi yhi zhi) [tilt xy xz yz = ...] [boundary ...]`.
+fn box_text(f: &Frame) -> String {
     let b = f.box_lo_hi();
-    write!(
-        out,
-        "box: ({} {} {}) to ({} {} {})",
+    let mut s = format!(
+        "({} {} {}) to ({} {} {})",
         fmt_g(b[0][0], 6),
         fmt_g(b[1][0], 6),
         fmt_g(b[2][0], 6),
         fmt_g(b[0][1], 6),
         fmt_g(b[1][1], 6),
         fmt_g(b[2][1], 6)
-    )
-    .map_err(io)?;
+    );
     if let Some(t) = f.triclinic {
-        write!(
-            out,
+        s.push_str(&format!(
             " tilt xy xz yz = {} {} {}",
             fmt_g(t[0], 6),
             fmt_g(t[1], 6),
             fmt_g(t[2], 6)
-        )
-        .map_err(io)?;
+        ));
     }
     if let Some(bd) = &f.boundary {
-        write!(out, " boundary {}", bd.join(" ")).map_err(io)?;
+        s.push_str(&format!(" boundary {}", bd.join(" ")));
     }
-    writeln!(out).map_err(io)?;
-    if let Some(u) = &f.units {
-        writeln!(out, "units: {u}").map_err(io)?;
+    s
+}
+
+/// `--elements`: `E1,E2,...` (element of type 1, 2, ..., as LAMMPS's `dump_modify element`)
+/// or `T:E,T:E,...` (explicit types). Returns type -> element.
+fn parse_elements(s: &str) -> Result<HashMap<i64, String>, String> {
+    let mut m = HashMap::new();
+    for (k, item) in list(s).iter().enumerate() {
+        let (t, e) = match item.split_once(':') {
+            Some((t, e)) => (
+                t.parse::<i64>()
+                    .map_err(|_| format!("Invalid atom type '{t}' in --elements"))?,
+                e,
+            ),
+            None => (k as i64 + 1, item.as_str()),
+        };
+        if e.is_empty() || e.contains(char::is_whitespace) {
+            return Err(format!("Invalid element name '{e}' in --elements"));
+        }
+        if m.insert(t, e.to_string()).is_some() {
+            return Err(format!("Atom type {t} given twice in --elements"));
+        }
     }
-    Ok(())
+    if m.is_empty() {
+        return Err("--elements needs at least one element".to_string());
+    }
+    Ok(m)
 }
 
 /// `a:b:s` over 0-based frame indices, Python-slice style (b exclusive, parts optional).
@@ -259,6 +320,11 @@ fn select(o: &Opts, convert: bool, out: &mut dyn Write) -> Result<(), String> {
         })
         .transpose()?;
     let cols = o.flags.get("--columns").map(|s| list(s));
+    let elements = match o.flags.get("--elements") {
+        Some(e) if !o.xyz => return Err(format!("--elements {e} needs --xyz\n{USAGE}")),
+        Some(e) => Some(parse_elements(e)?),
+        None => None,
+    };
     let mut r = DumpReader::open(path).map_err(io)?.keep_text(!o.xyz);
     let mut w = match outp {
         Some(p) => DumpWriter::create(p).map_err(|e| format!("Cannot open {p}: {e}"))?,
@@ -282,7 +348,7 @@ fn select(o: &Opts, convert: bool, out: &mut dyn Write) -> Result<(), String> {
             f.select_columns(c)?;
         }
         if o.xyz {
-            write_extxyz(&mut w, &f)?;
+            write_extxyz(&mut w, &f, elements.as_ref())?;
         } else {
             w.write_frame(&f).map_err(io)?;
         }
@@ -301,7 +367,11 @@ fn select(o: &Opts, convert: bool, out: &mut dyn Write) -> Result<(), String> {
 }
 
 /// Extended XYZ (readable by ase): Lattice, Origin, pbc, Timestep, Properties.
-fn write_extxyz(w: &mut DumpWriter, f: &Frame) -> Result<(), String> {
+fn write_extxyz(
+    w: &mut DumpWriter,
+    f: &Frame,
+    elements: Option<&HashMap<i64, String>>,
+) -> Result<(), String> {
     let b = f.box_lo_hi();
     let l = [b[0][1] - b[0][0], b[1][1] - b[1][0], b[2][1] - b[2][0]];
     let [xy, xz, yz] = f.triclinic.unwrap_or([0.0; 3]);
@@ -323,9 +393,18 @@ fn write_extxyz(w: &mut DumpWriter, f: &Frame) -> Result<(), String> {
     } else {
         return Err("Dump has no x y z (or xu/xs/xsu) columns to convert to XYZ".to_string());
     };
-    // Species: the element column when there is one, else the dummy symbol X (types stay
-    // available as the `type` property).
+    // Species: the element column when there is one, else the --elements map of the type
+    // column, else the dummy symbol X (types stay available as the `type` property).
     let species = f.col("element");
+    let by_type: Option<(usize, &HashMap<i64, String>)> = match (species, elements) {
+        (None, Some(m)) => Some((
+            f.col("type").ok_or_else(|| {
+                "--elements needs a type column in the dump (or an element column)".to_string()
+            })?,
+            m,
+        )),
+        _ => None,
+    };
     let extra: Vec<usize> = (0..f.ncols())
         .filter(|c| !pc.contains(c) && Some(*c) != species && f.str_column(*c).is_none())
         .collect();
@@ -370,12 +449,24 @@ fn write_extxyz(w: &mut DumpWriter, f: &Frame) -> Result<(), String> {
     }
     s.push('\n');
     for i in 0..f.natoms as usize {
-        match species {
-            Some(c) => match f.str_column(c).and_then(|sc| sc.values.get(i)) {
+        match (species, by_type) {
+            (Some(c), _) => match f.str_column(c).and_then(|sc| sc.values.get(i)) {
                 Some(e) => s.push_str(e),
                 None => s.push('X'),
             },
-            None => s.push('X'),
+            (None, Some((tc, m))) => {
+                let t = f.get(i, tc) as i64;
+                match m.get(&t) {
+                    Some(e) => s.push_str(e),
+                    None => {
+                        return Err(format!(
+                            "Atom type {t} (step {}) has no element in --elements",
+                            f.timestep
+                        ))
+                    }
+                }
+            }
+            (None, None) => s.push('X'),
         }
         let mut p = [f.get(i, pc[0]), f.get(i, pc[1]), f.get(i, pc[2])];
         if scaled {

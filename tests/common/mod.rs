@@ -207,3 +207,26 @@ pub fn is_unimplemented(error_line: &str) -> bool {
         || (error_line.starts_with("ERROR: Unrecognized ") && error_line.contains(" style '"))
         || error_line.starts_with("ERROR: Unknown command: ")
 }
+
+/// `true` (skip the test) when a shared golden file or folder is missing on a developer's
+/// machine, with a note on stderr; under CI (env `CI` = `true`/`1`) a missing file fails the
+/// test loudly instead, so a checkout without `../shared` cannot pass by skipping.
+pub fn skip_without(path: &Path) -> bool {
+    if path.exists() {
+        return false;
+    }
+    let ci = std::env::var("CI")
+        .map(|v| matches!(v.to_ascii_lowercase().as_str(), "true" | "1" | "yes"))
+        .unwrap_or(false);
+    if ci {
+        panic!(
+            "shared golden data missing: {} (CI=true: the golden tests need ../shared or LMP_SHARED)",
+            path.display()
+        );
+    }
+    eprintln!(
+        "skipping: shared golden data missing: {} (under CI=true this fails)",
+        path.display()
+    );
+    true
+}
