@@ -77,7 +77,7 @@ variable        Tb       equal $(v_mb*v_vexc^2/1.380649e-23)
 variable        gsup     equal $(v_g*mass(fine)/mass(bed))
 unfix           frz
 fix             frzh halo freeze
-velocity        bed create ${Tb} ${seedv} dist gaussian mom yes rot no
+velocity        bed create ${Tb} ${seedv} dist gaussian mom yes rot no loop geom
 fix             integb bed nve/sphere
 fix             lang bed langevin ${Tb} ${Tb} ${damp} ${seedv} zero yes
 fix             sup bed gravity ${gsup} vector 0 0 1
@@ -108,6 +108,7 @@ def excited_text():
     body = sub(body, anchor, anchor + EXCITE)
     body = sub(body, '${npark} parked"\n',
                '${npark} parked, bed vcm z = $(v_vbz) m/s, bed vrms = $(v_vrmsb) m/s"\n')
+    body = sub(body, " dump ${dump} bed ${bed}\"", " vexc ${vexc} damp ${damp} dump ${dump} bed ${bed}\"")
     return HEADER + body
 
 

@@ -1,12 +1,21 @@
 """Sweep runner of the percolation study.
 
     python tools/sweep.py PRESET [--engine lammps|lmp-rs|both] [--jobs N] [--out DIR]
-                                 [--list] [--analyze-only] [--timeout S] [--no-figures]
+                                 [--list] [--analyze-only] [--timeout S] [--no-figures] [--file F]
+    python tools/sweep.py --grid en=0.3,0.5,0.7 --grid mu=0,0.3 [--set nfine=200 --set tend=0.5]
+                          [--seeds 1,2,3] [--input in.percolate] [--tss 0.25] [--name NAME] ...
+
+Presets live in tools/sweeps.toml (or `--file F`, TOML or YAML): per preset the input, the bed,
+the common -var values, the grid axes (every combination is one job) and optional seeds; the
+same can be given on the command line (--grid/--set/--seeds).
 
 Runs every job of a preset (inputs/in.percolate or inputs/in.excited with -var overrides) in
 its own folder OUT/ENGINE/TAG (default OUT = scratch/sweeps/PRESET), `--jobs` at a time, with a
 progress line per finished job (done/total, wall time, elapsed, ETA). A job that finished writes
-OUT/ENGINE/TAG/done.json (return code 0, wall time, the variables); a later call skips jobs whose
+OUT/ENGINE/TAG/done.json (return code 0, wall time, the variables, and what produced it: the
+program's log banner with the lmp-rs version, the git commit of this checkout (-dirty when it
+has uncommitted changes), the lmp-rs binary and the exact command line with its folder; the
+results CSV repeats program, commit and command per run); a later call skips jobs whose
 done.json matches (same input and variables), so an interrupted sweep resumes where it stopped;
 failed jobs write failed.json and are retried. Afterwards each run is analysed
 (tools/percolation.py; cached in analysis.json), and the sweep writes OUT/results_ENGINE.csv,
@@ -53,47 +62,99 @@ def grid(input_name, common, axes, tss, relax=0.05):
     return out
 
 
-PRESETS = {
-    "smoke": {
-        "doc": "2 tiny static runs (50 fines, 0.3 s) for tests: about a minute",
-        "bed": "shipped",
-        "jobs": grid("in.percolate", {"nfine": 50, "tend": 0.3, "tdump": 0.004, "tthermo": 0.004},
-                     [("R", [10]), ("en", [0.5]), ("mu", [0, 0.3])], tss=0.15),
-    },
-    "reduced": {
-        "doc": "R = 10, e_n in {0.3,0.5,0.7,0.9}, mu in {0,0.3}; 400 fines, 0.8 s, shipped 5D bed",
-        "bed": "shipped",
-        "jobs": grid("in.percolate", {"nfine": 400, "tend": 0.8, "tdump": 0.004, "tthermo": 0.005},
-                     [("R", [10]), ("en", [0.3, 0.5, 0.7, 0.9]), ("mu", [0, 0.3])], tss=0.25),
-    },
-    "rscan": {
-        "doc": "R in {7,8,10,15,20}, e_n in {0.3,0.5,0.7,0.9}, mu = 0.3; 300 fines, 0.6 s (R collapse, trapping)",
-        "bed": "shipped",
-        "jobs": grid("in.percolate", {"nfine": 300, "tend": 0.6, "tdump": 0.004, "tthermo": 0.005},
-                     [("R", [7, 8, 10, 15, 20]), ("en", [0.3, 0.5, 0.7, 0.9]), ("mu", [0.3])], tss=0.25),
-    },
-    "excited": {
-        "doc": "Langevin-excited bed: R = 10, e_n in {0.5,0.9}, mu = 0, vexc in {0.5,1,2,4,9} m/s; 200 fines, 0.6 s",
-        "bed": "shipped",
-        "jobs": grid("in.excited", {"nfine": 200, "tend": 0.6, "tdump": 0.004, "tthermo": 0.005},
-                     [("R", [10]), ("en", [0.5, 0.9]), ("mu", [0]), ("vexc", [0.5, 1, 2, 4, 9])], tss=0.25,
-                     relax=0.1),
-    },
-    "dtcheck": {
-        "doc": "time-step check: the reduced preset's R = 10, e_n = 0.5, mu = 0.3 run at dt = 2e-7 and 5e-7 (auto: 1e-6)",
-        "bed": "shipped",
-        "jobs": grid("in.percolate", {"nfine": 400, "tend": 0.8, "tdump": 0.004, "tthermo": 0.005},
-                     [("R", [10]), ("en", [0.5]), ("mu", [0.3]), ("dt", [2e-7, 5e-7])], tss=0.25),
-    },
-    "paper": {
-        "doc": "paper scale (NOT feasible on 2 cores): 20D bed (9167 spheres), 10^4 fines, 5 s, dt 2e-7, "
-               "R in {7,8,9,10,15,20,30,40,50}, e_n 0.1..0.99, mu in {0,0.1,0.3}",
-        "bed": {"LD": 20, "dt": 2e-7, "tanneal": 2.0, "tgrow": 0.5},
-        "jobs": grid("in.percolate", {"nfine": 10000, "tend": 5.0, "tdump": 0.01, "tthermo": 0.01, "dt": 2e-7},
-                     [("R", [7, 8, 9, 10, 15, 20, 30, 40, 50]),
-                      ("en", [0.1, 0.3, 0.5, 0.7, 0.8, 0.9, 0.95, 0.99]), ("mu", [0, 0.1, 0.3])], tss=1.0),
-    },
-}
+PRESET_FILE = Path(__file__).resolve().parent / "sweeps.toml"
+
+
+def _num(v):
+    """A command-line value as int, float or string (tags then read as in the TOML file)."""
+    for t in (int, float):
+        try:
+            return t(v)
+        except ValueError:
+            pass
+    return v
+
+
+def preset_from_table(name, t, src):
+    """A preset dict (doc, bed, jobs) from one TOML/YAML table (see tools/sweeps.toml)."""
+    unknown = set(t) - {"doc", "input", "bed", "tss", "relax", "vars", "grid", "seeds"}
+    if unknown:
+        raise SystemExit(f"sweep: {src} [{name}]: unknown key(s) {', '.join(sorted(unknown))}")
+    for k in ("input", "tss", "grid"):
+        if k not in t:
+            raise SystemExit(f"sweep: {src} [{name}]: missing key {k}")
+    axes = [(k, list(v) if isinstance(v, list) else [v]) for k, v in t["grid"].items()]
+    if "seeds" in t:
+        axes.append(("seed", list(t["seeds"])))
+    if not (INPUTS / t["input"]).is_file():
+        raise SystemExit(f"sweep: {src} [{name}]: no input inputs/{t['input']}")
+    return {"doc": t.get("doc", ""), "bed": t.get("bed", "shipped"),
+            "jobs": grid(t["input"], dict(t.get("vars", {})), axes, tss=float(t["tss"]),
+                         relax=float(t.get("relax", 0.05)))}
+
+
+def load_presets(path=PRESET_FILE):
+    """The presets of a TOML (or, with PyYAML installed, YAML) file."""
+    path = Path(path)
+    if not path.is_file():
+        raise SystemExit(f"sweep: no preset file {path}")
+    if path.suffix in (".yaml", ".yml"):
+        try:
+            import yaml
+        except ImportError:
+            raise SystemExit(f"sweep: {path} is YAML but PyYAML is not installed (pip install pyyaml, or use TOML)")
+        data = yaml.safe_load(path.read_text())
+    else:
+        import tomllib
+        try:
+            data = tomllib.loads(path.read_text())
+        except tomllib.TOMLDecodeError as e:
+            raise SystemExit(f"sweep: {path}: {e}")
+    return {name: preset_from_table(name, t, path) for name, t in data.items()}
+
+
+def preset_from_cli(grid_args, set_args, input_name, tss, relax, seeds, name="cli"):
+    """A preset from --grid NAME=v1,v2 ... --set NAME=V ... (the same fields as a table)."""
+    t = {"doc": "from the command line", "input": input_name, "tss": tss, "relax": relax,
+         "vars": {}, "grid": {}}
+    for g in grid_args:
+        k, _, vals = g.partition("=")
+        if not k or not vals:
+            raise SystemExit(f"sweep: --grid {g}: expected NAME=v1,v2,...")
+        t["grid"][k] = [_num(v) for v in vals.split(",")]
+    for g in set_args:
+        k, _, v = g.partition("=")
+        if not k or not v:
+            raise SystemExit(f"sweep: --set {g}: expected NAME=VALUE")
+        t["vars"][k] = _num(v)
+    if seeds:
+        t["seeds"] = [_num(v) for v in seeds.split(",")]
+    return preset_from_table(name, t, "command line")
+
+
+PRESETS = load_presets()
+
+
+def provenance(engine, argv, cwd):
+    """What produced a run: the program (its log banner is added by the caller), the binary,
+    the git commit of this repository (with -dirty for uncommitted changes) and the exact
+    command line with its folder."""
+    import shlex
+    import subprocess
+    rec = {"command": " ".join(shlex.quote(str(a)) for a in argv), "cwd": str(cwd)}
+    try:
+        c = subprocess.run(["git", "-C", str(REPO), "rev-parse", "HEAD"], capture_output=True, text=True,
+                           timeout=10)
+        d = subprocess.run(["git", "-C", str(REPO), "status", "--porcelain", "--untracked-files=no"],
+                           capture_output=True, text=True, timeout=10)
+        if c.returncode == 0:
+            rec["commit"] = c.stdout.strip() + ("-dirty" if d.stdout.strip() else "")
+    except (OSError, subprocess.SubprocessError):
+        pass
+    rec.setdefault("commit", "unknown (not a git checkout)")
+    if engine == "lmp-rs":
+        rec["binary"] = str(H.find_lmp_rs())
+    return rec
 
 
 # ----------------------------------------------------------------------------------- running
@@ -133,6 +194,7 @@ def make_bed(preset, out, log=print):
 def job_vars(job, bed):
     v = {k: str(x) for k, x in job["vars"].items()}
     v["bed"] = str(Path(bed).resolve())
+    v.setdefault("analyze", "no")          # the sweep analyses every run itself
     return v
 
 
@@ -155,6 +217,11 @@ def run_job(engine, job, rundir, variables, timeout):
     r = H.run_program(engine, INPUTS / job["input"], rundir, variables, timeout=timeout)
     rec = {"engine": engine, "input": job["input"], "vars": variables, "rc": r.rc, "wall": r.wall,
            "argv": r.argv, "finished": time.strftime("%Y-%m-%d %H:%M:%S")}
+    rec.update(provenance(engine, r.argv, rundir))
+    logf = rundir / "log.lammps"
+    if logf.exists():
+        first = logf.read_text(errors="replace").split("\n", 1)[0]
+        rec["program"] = first if first.startswith("LAMMPS (") else "unknown (no banner in log.lammps)"
     if r.ok:
         (rundir / "done.json").write_text(json.dumps(rec, indent=1))
     else:
@@ -220,7 +287,7 @@ FIELDS = ["preset", "engine", "tag", "input", "R", "en", "mu", "vexc", "nfine", 
           "t_entry", "tss", "nwin", "vp", "vp_err", "vp_s1", "vp_err_s1", "vp_s2", "vp_err_s2",
           "vrms", "vrms_err", "vrms_s1", "vrms_err_s1", "vrms_s2", "vrms_err_s2", "vrms_z", "vp_disp",
           "vrms_bed", "n_trapped", "frac_trapped", "alpha", "alpha_err", "alpha_D", "alpha_fit",
-          "staircase_vp_s2", "drude_vrms_s2", "rundir"]
+          "staircase_vp_s2", "drude_vrms_s2", "rundir", "program", "commit", "command"]
 
 
 def analyze_job(rundir, job, refresh=False):
@@ -230,8 +297,9 @@ def analyze_job(rundir, job, refresh=False):
     if cache.exists() and not refresh and dump.exists() and cache.stat().st_mtime >= dump.stat().st_mtime:
         return json.loads(cache.read_text())
     v = job["vars"]
-    res = PA.analyze_run(rundir, R=float(v.get("R", 10)), D=float(v.get("D", PA.D_BED)), tss=job["tss"],
-                         t_relax=job.get("relax", 0.05))
+    # R, D, g, dt from the run's own log (its PARAMS line); a -var given to the job wins
+    opt = {k: float(v[k]) for k in ("R", "D", "g") if k in v}
+    res = PA.analyze_run(rundir, tss=job["tss"], t_relax=job.get("relax", 0.05), **opt)
     cache.write_text(json.dumps(res, default=float))
     return res
 
@@ -250,11 +318,14 @@ def result_rows(preset, out, engines, status, log=print):
                 log(f"analysis of {rundir} failed: {ex}")
                 continue
             v = job["vars"]
-            en = float(v.get("en", 0.5))
+            # parameters as the run reports them (PARAMS line of its log)
+            en = float(a.get("en", v.get("en", math.nan)))
             row = {"preset": preset, "engine": engine, "tag": job["tag"], "input": job["input"],
-                   "R": float(v.get("R", 10)), "en": en, "mu": float(v.get("mu", 0.3 if job["input"] == "in.percolate" else 0)),
-                   "vexc": float(v["vexc"]) if "vexc" in v else 0.0, "nfine": int(v.get("nfine", 0)),
-                   "tend": float(v.get("tend", 0)), "dt": a.get("dt"), "wall_s": rec["wall"],
+                   "R": float(a["R"]), "en": en, "mu": float(a.get("mu", v.get("mu", math.nan))),
+                   "vexc": float(a.get("vexc", v.get("vexc", 0.0))), "nfine": int(a.get("nfine", v.get("nfine", 0))),
+                   "tend": float(a.get("tend", v.get("tend", 0))), "dt": a.get("dt"), "wall_s": rec["wall"],
+                   "program": rec.get("program", ""), "commit": rec.get("commit", ""),
+                   "command": rec.get("command", ""),
                    "staircase_vp_s2": float(PA.staircase_vp(en)), "drude_vrms_s2": float(PA.drude_vrms(en))}
             for k in FIELDS:
                 if k not in row:
@@ -345,7 +416,25 @@ def main(argv=None):
     ap.add_argument("--analyze-only", action="store_true", help="do not run, analyse what is done")
     ap.add_argument("--timeout", type=float, default=6 * 3600, help="per-run limit [s]")
     ap.add_argument("--no-figures", action="store_true")
+    ap.add_argument("--file", default=None, help="preset file, TOML or YAML (default tools/sweeps.toml)")
+    ap.add_argument("--grid", action="append", default=[], metavar="NAME=v1,v2",
+                    help="a sweep axis (repeatable): a preset from the command line")
+    ap.add_argument("--set", action="append", default=[], metavar="NAME=V", help="a -var common to every job")
+    ap.add_argument("--seeds", default=None, metavar="s1,s2", help="repeat every job with these seeds")
+    ap.add_argument("--input", default="in.percolate", help="with --grid: the script under inputs/")
+    ap.add_argument("--tss", type=float, default=1.0, help="with --grid: start of the steady window [s]")
+    ap.add_argument("--relax", type=float, default=0.05, help="with --grid: relaxation after entry [s]")
+    ap.add_argument("--name", default="cli", help="with --grid: the preset's name (output folder)")
     a = ap.parse_args(argv)
+    if a.file:
+        PRESETS.clear()
+        PRESETS.update(load_presets(a.file))
+    if a.grid:
+        PRESETS[a.name] = preset_from_cli(a.grid, a.set, a.input, a.tss, a.relax, a.seeds, a.name)
+        a.preset = a.preset or a.name
+    elif a.set or a.seeds:
+        print("sweep: --set/--seeds need --grid (or put them in a preset file)", file=sys.stderr)
+        return 2
     if a.list or not a.preset:
         for k, p in PRESETS.items():
             print(f"{k:9s} {len(p['jobs']):4d} jobs  {p['doc']}")

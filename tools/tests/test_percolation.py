@@ -324,7 +324,30 @@ def test_sweep_resume(tmp_path, monkeypatch):
     fail.clear()
     SW.run_sweep("t", "lammps", out, jobs=1, log=lambda m: None)
     assert [c[1] for c in calls] == ["en0.7"]                     # failed jobs are retried
-    assert json.loads((out / "lammps" / "en0.7" / "done.json").read_text())["vars"]["nfine"] == "6"
+    rec = json.loads((out / "lammps" / "en0.7" / "done.json").read_text())
+    assert rec["vars"]["nfine"] == "6"
+    # provenance: the exact command, its folder and the commit of this checkout
+    assert rec["command"] == "fake" and rec["cwd"] == str(out / "lammps" / "en0.7")
+    assert len(rec["commit"].split("-")[0]) == 40 or rec["commit"].startswith("unknown")
+
+
+def test_presets_from_file_and_command_line(tmp_path):
+    # the shipped file holds the presets the study uses, with the same job tags as before
+    assert [j["tag"] for j in SW.PRESETS["smoke"]["jobs"]] == ["R10_en0.5_mu0", "R10_en0.5_mu0.3"]
+    assert SW.PRESETS["paper"]["bed"] == {"LD": 20, "dt": 2e-7, "tanneal": 2.0, "tgrow": 0.5}
+    assert len(SW.PRESETS["paper"]["jobs"]) == 9 * 8 * 3
+    f = tmp_path / "mine.toml"
+    f.write_text('[grid2]\ninput = "in.percolate"\ntss = 0.1\nvars = { nfine = 5, tend = 0.2 }\n'
+                 'grid = { en = [0.3, 0.7], mu = [0] }\nseeds = [1, 2]\n')
+    P = SW.load_presets(f)
+    jobs = P["grid2"]["jobs"]
+    assert [j["tag"] for j in jobs] == ["en0.3_mu0_seed1", "en0.3_mu0_seed2", "en0.7_mu0_seed1", "en0.7_mu0_seed2"]
+    assert jobs[3]["vars"] == {"nfine": 5, "tend": 0.2, "en": 0.7, "mu": 0, "seed": 2} and jobs[0]["tss"] == 0.1
+    c = SW.preset_from_cli(["en=0.3,0.7", "mu=0"], ["nfine=5", "tend=0.2"], "in.percolate", 0.1, 0.05, "1,2")
+    assert [(j["tag"], j["vars"]) for j in c["jobs"]] == [(j["tag"], j["vars"]) for j in jobs]
+    f.write_text('[bad]\ninput = "in.percolate"\ntss = 0.1\ngird = { en = [0.3] }\n')
+    with pytest.raises(SystemExit, match="unknown key.*gird"):
+        SW.load_presets(f)
 
 
 # ----------------------------------------------------------------------------------- end to end
@@ -360,7 +383,7 @@ def _check_percolation_run(tmp_path, nfine):
     ninside, npark = int(m.group(1)), int(m.group(2))
     assert ninside + npark == nfine and npark <= nfine // 10
     nbed = len(lmpio.read_data_atoms(INPUTS / "data" / "bed_small.data")["x"])
-    nhalo = int(re.search(r"^(\d+) atoms in group halo", text, re.M).group(1))
+    nhalo = int(re.search(r"^(\d+) atoms in group halo$", text, re.M).group(1))
     assert nbed <= nhalo < 2 * nbed                              # full lower halo + a few on top
     atoms = [a for blk in lg["thermo"] for a in blk.column("Atoms")]
     assert set(atoms) == {nbed + nhalo + nfine}                   # no lost atoms
