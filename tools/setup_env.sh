@@ -11,10 +11,12 @@ if ! .venv/bin/python -c "import lammps, numpy, scipy, matplotlib, pytest" >/dev
   .venv/bin/python -m pip install -q --upgrade pip
   .venv/bin/python -m pip install -q "lammps[mpi]==2025.7.22.4.0" numpy pytest scipy matplotlib
 fi
-# Optional readers for tools/ecosystem_check.sh (not part of the test command): CI_OPTIONAL_READERS=1
-# installs MDAnalysis, ase, lammps-logfile and PyYAML (~100 MB); CI_OVITO=1 also OVITO (~0.5 GB).
-if [ "${CI_OPTIONAL_READERS:-0}" = 1 ]; then
-  .venv/bin/python -m pip install -q MDAnalysis ase lammps-logfile pyyaml
+# The reader matrix of tools/test_all.sh (tools/ecosystem_check.sh: other programs reading
+# lmp-rs's files): MDAnalysis, ase, lammps-logfile and PyYAML, ~100 MB, about a minute from PyPI.
+# CI_NO_READERS=1 skips them (test_all.sh then reports the matrix as skipped, or fails under
+# CI=true); CI_OVITO=1 also installs OVITO (~0.5 GB; its column is skipped without it).
+if [ "${CI_NO_READERS:-0}" != 1 ] && ! .venv/bin/python -c "import MDAnalysis, ase, lammps_logfile, yaml" >/dev/null 2>&1; then
+  .venv/bin/python -m pip install -q "MDAnalysis==2.11.0" "ase==3.30.0" lammps-logfile pyyaml
 fi
 if [ "${CI_OVITO:-0}" = 1 ]; then
   .venv/bin/python -m pip install -q ovito

@@ -6,7 +6,11 @@
 # or, if that is unset, in inputs/validation/PASSING (one name per line, # comments); other
 # cases are run and reported but do not fail the suite. Set LMP_RS_VALIDATE_ONLY=all to
 # require every case. Python: $PYTHON, else .venv/bin/python, else python3.
-# Skips: SKIP_CARGO=1, SKIP_REFCHECK=1, SKIP_VALIDATE=1.
+# The reader matrix (tools/ecosystem_check.sh + ecosystem_compare.py: MDAnalysis, ase, LAMMPS's
+# read_dump/read_data, lammps.formats.LogFile, lammps-logfile, OVITO when installed, on lmp-rs's
+# files) runs last when MDAnalysis and ase import (setup_env.sh installs them); without them it
+# is reported as skipped, and under CI=true it fails.
+# Skips: SKIP_CARGO=1, SKIP_PYTEST=1, SKIP_REFCHECK=1, SKIP_VALIDATE=1, SKIP_READERS=1.
 set -uo pipefail
 cd "$(dirname "$0")/.."
 ROOT=$(pwd)
@@ -32,8 +36,10 @@ if [ "${SKIP_CARGO:-0}" != 1 ]; then
   if cargo check --manifest-path fuzz/Cargo.toml; then ok "fuzz target builds"; else bad "fuzz target builds"; fi
 fi
 
-echo "== pytest -q tools/tests"
-if "$PY" -m pytest -q tools/tests; then ok "pytest tools/tests"; else bad "pytest tools/tests"; fi
+if [ "${SKIP_PYTEST:-0}" != 1 ]; then
+  echo "== pytest -q tools/tests"
+  if "$PY" -m pytest -q tools/tests; then ok "pytest tools/tests"; else bad "pytest tools/tests"; fi
+fi
 
 if [ "${SKIP_REFCHECK:-0}" != 1 ]; then
   echo "== make_reference.py --check"
@@ -60,6 +66,26 @@ if [ "${SKIP_VALIDATE:-0}" != 1 ]; then
   done
   echo "validation summary: ${summary[*]}"
   echo "$soft validation case(s) outside PASSING did not agree (reported only)"
+fi
+if [ "${SKIP_READERS:-0}" != 1 ]; then
+  echo "== reader matrix: tools/ecosystem_check.sh + tools/ecosystem_compare.py"
+  if "$PY" -c "import MDAnalysis, ase" >/dev/null 2>&1; then
+    t0=$(date +%s)
+    eco=$(mktemp -d "${TMPDIR:-/tmp}/lmprs_readers.XXXXXX")
+    case $PY in /*) apy=$PY;; */*) apy=$ROOT/$PY;; *) apy=$PY;; esac
+    PYTHON="$apy" bash tools/ecosystem_check.sh "$eco/out" > "$eco/matrix.log" 2>&1; rc1=$?
+    summary=$("$PY" tools/ecosystem_compare.py "$eco/matrix.log"); rc2=$?
+    echo "$summary"
+    # a matrix that checked nothing is a failure, not a pass
+    if [[ "$summary" =~ ^ecosystem:\ 0\ reader ]]; then rc2=1; fi
+    if [ $rc1 = 0 ] && [ $rc2 = 0 ]; then ok "reader matrix ($(( $(date +%s) - t0 )) s)"
+    else bad "reader matrix (check rc=$rc1, compare rc=$rc2)"; grep -E "REGRESSION|FAIL|ERROR" "$eco/matrix.log" | head -20; fi
+    rm -rf "$eco"
+  elif [[ "${CI:-}" =~ ^(true|1|yes)$ ]]; then
+    bad "reader matrix (MDAnalysis/ase not installed: bash tools/setup_env.sh installs them)"
+  else
+    echo "info  reader matrix skipped: MDAnalysis/ase not installed (bash tools/setup_env.sh installs them)"
+  fi
 fi
 echo "$pass passed, $fail failed"
 [ $fail = 0 ]
