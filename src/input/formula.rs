@@ -1003,9 +1003,8 @@ impl Ctx<'_> {
             }
             "is_file" => {
                 narg(1)?;
-                Ok(b(std::fs::File::open(&args[0])
-                    .map(|f| f.metadata().map(|m| m.is_file()).unwrap_or(false))
-                    .unwrap_or(false)))
+                // LAMMPS: the file opens for reading (fopen, so a directory counts too)
+                Ok(b(std::fs::File::open(&args[0]).is_ok()))
             }
             "is_timeout" => Ok(b(false)),
             "extract_setting" => {

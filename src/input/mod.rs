@@ -124,88 +124,145 @@ impl Lammps {
         }
     }
 
-    /// `shell cmd args`: LAMMPS's built-in `cd`, `mkdir`, `mv`, `rm`, `rmdir`, `putenv`; any
-    /// other command is joined with spaces and run by the system shell (`sh -c`, as C's
-    /// `system()`), its output going straight to the terminal. A failure is a WARNING, as in
-    /// LAMMPS; the screen and log are flushed first so the output keeps its place.
+    /// `shell cmd args`: LAMMPS's built-in `cd`, `mkdir`, `mv`, `rm [-f]`, `rmdir`, `putenv`;
+    /// any other command is joined with spaces and run by the system shell (`sh -c`, as C's
+    /// `system()`), its output going straight to the terminal. Failures are WARNINGs worded as
+    /// LAMMPS words them; the screen and log are flushed first so the output keeps its place.
     fn shell(&mut self, args: &[String]) -> crate::error::Result<()> {
         if args.is_empty() {
             crate::bail!("Illegal shell command: missing argument(s)");
         }
-        let warn = |con: &mut crate::console::Console, cmd: String, e: String| {
-            crate::warning!(con, "Shell command '{}' failed with error '{}'", cmd, e);
-        };
+        // the C library's message for an errno (io::Error adds " (os error N)")
+        fn syserr(e: &std::io::Error) -> String {
+            let s = e.to_string();
+            match s.rfind(" (os error ") {
+                Some(p) => s[..p].to_string(),
+                None => s,
+            }
+        }
+        let narg = args.len();
+        let con = &mut self.console;
         match args[0].as_str() {
             "cd" => {
-                if args.len() != 2 {
-                    crate::bail!("Illegal shell cd command: expected 1 argument");
+                if narg != 2 {
+                    crate::bail!(
+                        "Illegal shell command: expected 2 argument but found {}",
+                        narg
+                    );
                 }
                 if let Err(e) = std::env::set_current_dir(&args[1]) {
-                    warn(&mut self.console, format!("cd {}", args[1]), e.to_string());
+                    crate::warning!(
+                        con,
+                        "Shell command 'cd {}' failed with error '{}'",
+                        args[1],
+                        syserr(&e)
+                    );
                 }
             }
-            "mkdir" | "rm" | "rmdir" => {
-                if args.len() < 2 {
-                    crate::bail!("Illegal shell {} command: missing argument(s)", args[0]);
-                }
+            "mkdir" | "rmdir" | "putenv" | "rm" if narg < 2 => {
+                crate::bail!("Illegal shell {} command: missing argument(s)", args[0]);
+            }
+            "mkdir" => {
                 for a in &args[1..] {
-                    let r = match args[0].as_str() {
-                        "mkdir" => {
-                            if std::path::Path::new(a).is_dir() {
-                                Ok(())
-                            } else {
-                                std::fs::create_dir_all(a)
-                            }
-                        }
-                        "rm" => std::fs::remove_file(a),
-                        _ => std::fs::remove_dir(a),
-                    };
-                    if let Err(e) = r {
-                        warn(
-                            &mut self.console,
-                            format!("{} {}", args[0], a),
-                            e.to_string(),
+                    if std::path::Path::new(a).is_dir() {
+                        continue;
+                    }
+                    if let Err(e) = std::fs::create_dir_all(a) {
+                        crate::warning!(
+                            con,
+                            "Shell command 'mkdir {}' failed with error '{}'",
+                            a,
+                            syserr(&e)
                         );
                     }
                 }
             }
-            "mv" => {
-                if args.len() != 3 {
-                    crate::bail!("Illegal shell mv command: expected 2 arguments");
+            "rmdir" => {
+                for a in &args[1..] {
+                    if let Err(e) = std::fs::remove_dir(a) {
+                        crate::warning!(
+                            con,
+                            "Shell command 'rmdir {}' failed with error '{}'",
+                            a,
+                            syserr(&e)
+                        );
+                    }
                 }
-                if let Err(e) = std::fs::rename(&args[1], &args[2]) {
-                    warn(
-                        &mut self.console,
-                        format!("mv {} {}", args[1], args[2]),
-                        e.to_string(),
-                    );
+            }
+            "rm" => {
+                let quiet = args[1] == "-f";
+                for a in &args[if quiet { 2 } else { 1 }..] {
+                    if let Err(e) = std::fs::remove_file(a) {
+                        if !quiet {
+                            crate::warning!(
+                                con,
+                                "Shell command 'rm {}' failed with error '{}'",
+                                a,
+                                syserr(&e)
+                            );
+                        }
+                    }
                 }
             }
             "putenv" => {
-                if args.len() < 2 {
-                    crate::bail!("Illegal shell putenv command: missing argument(s)");
-                }
                 for a in &args[1..] {
                     match a.split_once('=') {
-                        Some((k, v)) => std::env::set_var(k, v),
+                        Some((k, v)) if !k.is_empty() => std::env::set_var(k, v),
+                        Some(_) => {
+                            crate::warning!(
+                                con,
+                                "Shell command 'putenv {}' failed with error 'Invalid argument'",
+                                a
+                            )
+                        }
                         None => std::env::set_var(a, ""),
                     }
                 }
             }
+            "mv" => {
+                if narg != 3 {
+                    crate::bail!(
+                        "Illegal shell command: expected 3 argument but found {}",
+                        narg
+                    );
+                }
+                if std::path::Path::new(&args[2]).is_dir() {
+                    con.flush();
+                    let ok = std::process::Command::new("sh")
+                        .arg("-c")
+                        .arg(format!("mv {} {}", args[1], args[2]))
+                        .status()
+                        .map(|s| s.success())
+                        .unwrap_or(false);
+                    if !ok {
+                        crate::warning!(
+                            con,
+                            "Shell command 'mv {} {}' returned with non-zero status",
+                            args[1],
+                            args[2]
+                        );
+                    }
+                } else if let Err(e) = std::fs::rename(&args[1], &args[2]) {
+                    crate::warning!(
+                        con,
+                        "Shell command 'mv {} {}' failed with error '{}'",
+                        args[1],
+                        args[2],
+                        syserr(&e)
+                    );
+                }
+            }
             _ => {
                 let cmd = args.join(" ");
-                self.console.flush();
-                match std::process::Command::new("sh")
+                con.flush();
+                let ok = std::process::Command::new("sh")
                     .arg("-c")
                     .arg(&cmd)
                     .status()
-                {
-                    Ok(st) if st.success() => {}
-                    Ok(st) => {
-                        let code = st.code().map(|c| c.to_string()).unwrap_or("signal".into());
-                        warn(&mut self.console, cmd, format!("exit status {}", code));
-                    }
-                    Err(e) => warn(&mut self.console, cmd, e.to_string()),
+                    .map(|s| s.success())
+                    .unwrap_or(false);
+                if !ok {
+                    crate::warning!(con, "Shell command {} returned with non-zero status", cmd);
                 }
             }
         }
