@@ -95,6 +95,9 @@ def main(argv=None):
     if a.steps is not None:
         variables.append(("steps", str(a.steps)))
     inp = Path(a.input).resolve()
+    # the study inputs: data under -var home (this repository), no end-of-run analysis in the timing
+    import validate
+    variables += validate.located_vars(inp, variables)
     have_rs = H.find_lmp_rs() is not None
     progs = ["lammps"] + (["lmp-rs"] if have_rs else [])
     if not have_rs:
