@@ -198,12 +198,29 @@ TIMING_LINE_RES = [re.compile(r) for r in (
     r"OMP_NUM_THREADS environment is not set", r"^\s*using \d+ OpenMP thread", r"^Performance: ")]
 
 
+TIMING_THERMO_COLS = ("CPU", "T/CPU", "S/CPU", "CPULeft", "TimeoutLeft")
+
+
 def normalize_log(text):
-    """Log text with run-to-run varying timing lines removed (for reference checks)."""
+    """Log text with run-to-run varying timing lines removed and the values of timing thermo
+    columns (CPU, T/CPU, S/CPU, CPULeft = cpuremain, TimeoutLeft) masked as `*` (for reference
+    checks)."""
     keep = []
+    mask = None                        # column indices to mask in the current thermo block
     for line in text.splitlines():
         if any(r.search(line) for r in TIMING_LINE_RES):
             continue
+        s = line.split()
+        if s and s[0] == "Step":
+            idx = [k for k, c in enumerate(s) if c in TIMING_THERMO_COLS]
+            mask = (len(s), idx) if idx else None
+        elif mask is not None:
+            if len(s) == mask[0] and all(_num(t) is not None for t in s):
+                for k in mask[1]:
+                    s[k] = "*"
+                line = " ".join(s)
+            else:
+                mask = None
         keep.append(line)
     return "\n".join(keep) + "\n"
 

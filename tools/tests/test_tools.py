@@ -361,3 +361,13 @@ def test_bench_record_goes_into_the_first_table():
     assert lines[lines.index("| 1 | 2 |") + 1] == "| 3 | 4 |"
     assert out.endswith("| 9 | 9 |\n")
     assert bench.insert_row("# B\n", "| 1 |") == "# B\n\n| 1 |\n"
+
+
+def test_normalize_log_masks_timing_columns():
+    """cpuremain (CPULeft) and the other timing thermo columns vary from run to run: the
+    reference check masks their values, and only theirs."""
+    a = "x\n   Step Time CPULeft c_v\n 0 0 1.5 3\n 10 0.1 2.5 4\nLoop time of 1 on 1 procs\nafter 1 2 3 4\n"
+    b = a.replace("1.5", "9.75").replace("2.5", "0")
+    assert lmpio.normalize_log(a) == lmpio.normalize_log(b)
+    assert lmpio.normalize_log(a) != lmpio.normalize_log(a.replace(" 3\n", " 5\n"))
+    assert "after 1 2 3 4" in lmpio.normalize_log(a)          # rows after the block untouched
