@@ -429,7 +429,8 @@ def summary_text(res):
     if math.isfinite(res["alpha"]):
         L.append(f"  trapping depth alpha (P_p = exp(-dz/alpha)): {_pm(res['alpha']*mm, res['alpha_err']*mm)} mm"
                  f" = {_pm(res['alpha']/res['D'], res['alpha_err']/res['D'], '{:.4g}')} D"
-                 f"  (least-squares fit of ln P_p: {res['alpha_fit']*mm:.4g} mm)")
+                 + (f"  (least-squares fit of ln P_p: {res['alpha_fit']*mm:.4g} mm)"
+                    if math.isfinite(res["alpha_fit"]) else "  (too few trapped fines for the least-squares fit)"))
     else:
         L.append("  trapping depth alpha: infinite (no fine trapped in this run)")
     for n in res.get("notes", []):
