@@ -3,7 +3,8 @@
 error against LAMMPS.
 
 usage: validation_table.py [--live] [-o VALIDATION.md]
-       validation_table.py --check [VALIDATION.md]   # the file lists every case, counts true
+       validation_table.py --readme                  # the case table of tools/README.md
+       validation_table.py --check [VALIDATION.md]   # the files list every case, counts true
 
 The header states how many cases agree and how many of them inputs/validation/PASSING requires
 (the cases tools/test_all.sh fails on); the table marks those. `--check` (run by the tests)
@@ -34,6 +35,40 @@ def passing(repo=REPO):
     return [w for w in (l.split("#")[0].strip() for l in f.read_text().splitlines()) if w]
 
 
+def case_description(inp):
+    """The comment paragraph of a case header (after its `# validate:` lines), as one line."""
+    words = []
+    for line in Path(inp).read_text().splitlines():
+        if line.startswith("# validate:"):
+            continue
+        if not line.startswith("#"):
+            break
+        words.append(line[1:].strip())
+    return " ".join(w for w in words if w).replace("|", "\\|")
+
+
+def cases_table(repo=REPO):
+    """The markdown table of every case for tools/README.md (from the case headers and the
+    LAMMPS wall time in reference/<case>/meta.json)."""
+    rows = ["| case | exercises | mode | LAMMPS s |", "|---|---|---|---|"]
+    for inp in sorted((repo / "inputs" / "validation").glob("*.in")):
+        meta = repo / "reference" / inp.stem / "meta.json"
+        wall = json.loads(meta.read_text()).get("wall_s") if meta.exists() else None
+        mode = lmpio.parse_case(inp)["mode"]
+        rows.append(f"| `{inp.stem}` | {case_description(inp)} | {mode} | "
+                    + ("—" if wall is None else f"{wall:.2f}") + " |")
+    return "\n".join(rows) + "\n"
+
+
+README_BEGIN = "<!-- BEGIN validation cases (tools/validation_table.py --readme) -->\n"
+README_END = "<!-- END validation cases -->"
+
+
+def readme_with_table(text, repo=REPO):
+    a, b = text.index(README_BEGIN) + len(README_BEGIN), text.index(README_END)
+    return text[:a] + cases_table(repo) + text[b:]
+
+
 def check(path, repo=REPO):
     """Problems of VALIDATION.md against the case files (empty list: it is true)."""
     cases = sorted(p.stem for p in (repo / "inputs" / "validation").glob("*.in"))
@@ -54,6 +89,10 @@ def check(path, repo=REPO):
     bad = sorted(set(req) - set(cases))
     if bad:
         out.append(f"PASSING names cases that do not exist: {bad}")
+    rd = repo / "tools" / "README.md"
+    text = rd.read_text()
+    if README_BEGIN not in text or readme_with_table(text, repo) != text:
+        out.append(f"{rd}: the validation-case table is stale: run python tools/validation_table.py --readme")
     return out
 
 
@@ -62,7 +101,13 @@ def main():
     ap.add_argument("--live", action="store_true")
     ap.add_argument("-o", "--output", default=str(REPO / "VALIDATION.md"))
     ap.add_argument("--check", nargs="?", const=str(REPO / "VALIDATION.md"), default=None)
+    ap.add_argument("--readme", action="store_true", help="only rewrite the case table of tools/README.md")
     a = ap.parse_args()
+    if a.readme:
+        rd = REPO / "tools" / "README.md"
+        rd.write_text(readme_with_table(rd.read_text()))
+        print(f"wrote the case table of {rd}")
+        return 0
     if a.check:
         probs = check(a.check)
         for p in probs:
