@@ -124,6 +124,151 @@ impl Lammps {
         }
     }
 
+    /// `shell cmd args`: LAMMPS's built-in `cd`, `mkdir`, `mv`, `rm [-f]`, `rmdir`, `putenv`;
+    /// any other command is joined with spaces and run by the system shell (`sh -c`, as C's
+    /// `system()`), its output going straight to the terminal. Failures are WARNINGs worded as
+    /// LAMMPS words them; the screen and log are flushed first so the output keeps its place.
+    fn shell(&mut self, args: &[String]) -> crate::error::Result<()> {
+        if args.is_empty() {
+            crate::bail!("Illegal shell command: missing argument(s)");
+        }
+        // the C library's message for an errno (io::Error adds " (os error N)")
+        fn syserr(e: &std::io::Error) -> String {
+            let s = e.to_string();
+            match s.rfind(" (os error ") {
+                Some(p) => s[..p].to_string(),
+                None => s,
+            }
+        }
+        let narg = args.len();
+        let con = &mut self.console;
+        match args[0].as_str() {
+            "cd" => {
+                if narg != 2 {
+                    crate::bail!(
+                        "Illegal shell command: expected 2 argument but found {}",
+                        narg
+                    );
+                }
+                if let Err(e) = std::env::set_current_dir(&args[1]) {
+                    crate::warning!(
+                        con,
+                        "Shell command 'cd {}' failed with error '{}'",
+                        args[1],
+                        syserr(&e)
+                    );
+                }
+            }
+            "mkdir" | "rmdir" | "putenv" | "rm" if narg < 2 => {
+                crate::bail!("Illegal shell {} command: missing argument(s)", args[0]);
+            }
+            "mkdir" => {
+                for a in &args[1..] {
+                    if std::path::Path::new(a).is_dir() {
+                        continue;
+                    }
+                    if let Err(e) = std::fs::create_dir_all(a) {
+                        crate::warning!(
+                            con,
+                            "Shell command 'mkdir {}' failed with error '{}'",
+                            a,
+                            syserr(&e)
+                        );
+                    }
+                }
+            }
+            "rmdir" => {
+                for a in &args[1..] {
+                    if let Err(e) = std::fs::remove_dir(a) {
+                        crate::warning!(
+                            con,
+                            "Shell command 'rmdir {}' failed with error '{}'",
+                            a,
+                            syserr(&e)
+                        );
+                    }
+                }
+            }
+            "rm" => {
+                let quiet = args[1] == "-f";
+                for a in &args[if quiet { 2 } else { 1 }..] {
+                    if let Err(e) = std::fs::remove_file(a) {
+                        if !quiet {
+                            crate::warning!(
+                                con,
+                                "Shell command 'rm {}' failed with error '{}'",
+                                a,
+                                syserr(&e)
+                            );
+                        }
+                    }
+                }
+            }
+            "putenv" => {
+                for a in &args[1..] {
+                    match a.split_once('=') {
+                        Some((k, v)) if !k.is_empty() => std::env::set_var(k, v),
+                        Some(_) => {
+                            crate::warning!(
+                                con,
+                                "Shell command 'putenv {}' failed with error 'Invalid argument'",
+                                a
+                            )
+                        }
+                        None => std::env::set_var(a, ""),
+                    }
+                }
+            }
+            "mv" => {
+                if narg != 3 {
+                    crate::bail!(
+                        "Illegal shell command: expected 3 argument but found {}",
+                        narg
+                    );
+                }
+                if std::path::Path::new(&args[2]).is_dir() {
+                    con.flush();
+                    let ok = std::process::Command::new("sh")
+                        .arg("-c")
+                        .arg(format!("mv {} {}", args[1], args[2]))
+                        .status()
+                        .map(|s| s.success())
+                        .unwrap_or(false);
+                    if !ok {
+                        crate::warning!(
+                            con,
+                            "Shell command 'mv {} {}' returned with non-zero status",
+                            args[1],
+                            args[2]
+                        );
+                    }
+                } else if let Err(e) = std::fs::rename(&args[1], &args[2]) {
+                    crate::warning!(
+                        con,
+                        "Shell command 'mv {} {}' failed with error '{}'",
+                        args[1],
+                        args[2],
+                        syserr(&e)
+                    );
+                }
+            }
+            _ => {
+                let cmd = args.join(" ");
+                con.flush();
+                let ok = std::process::Command::new("sh")
+                    .arg("-c")
+                    .arg(&cmd)
+                    .status()
+                    .map(|s| s.success())
+                    .unwrap_or(false);
+                if !ok {
+                    crate::warning!(con, "Shell command {} returned with non-zero status", cmd);
+                }
+            }
+        }
+        Ok(())
+    }
+
     fn execute_words(&mut self, cmd: &str, args: &[String]) -> std::result::Result<(), Stop> {
         crate::force::vflag::note_command(self, cmd, args);
         match cmd {
@@ -274,7 +419,7 @@ impl Lammps {
                 self.clear();
             }
             "shell" => {
-                return Err(err!("shell command is not supported by lmp-rs").into());
+                self.shell(args)?;
             }
             "partition" => {
                 // `partition yes|no N command...`: run the command on partitions N (1-based,

@@ -43,12 +43,14 @@ def write_dump(path, steps, pos, vel, L, periodic_from=0, zhi_open=None, ids=Non
                 fh.write(f"{ids[i]} 2 " + " ".join(f"{float(x):.17g}" for x in vals) + "\n")
 
 
-def write_log(path, dt, steps):
+def write_log(path, dt, steps, params="R 10 D 0.004 g 9.81 en 0.5 mu 0.3 dump dump.fines"):
     with open(path, "w") as fh:
         fh.write("LAMMPS (22 Jul 2025 - Update 4)\n   Step          Time    \n")
         for s in steps:
             fh.write(f"{int(s)} {float(s * dt):.17g}\n")
         fh.write("Loop time of 1 on 1 procs for 10 steps with 1 atoms\n")
+        if params is not None:
+            fh.write(f"PARAMS: {params}\n")
 
 
 # ----------------------------------------------------------------------------------- models
@@ -116,6 +118,46 @@ def test_constant_velocity_fall(tmp_path):
     assert r["n_trapped"] == 0 and math.isinf(r["alpha"])
     assert r["vp_s1"] == pytest.approx(0.08 / math.sqrt(9.81 * D))
     assert r["vp_s2"] == pytest.approx(0.08 / math.sqrt(9.81 * D * 0.6))
+
+
+def test_parameters_come_from_the_log(tmp_path):
+    _fall(tmp_path)
+    r = PA.analyze_run(tmp_path, tss=0.08)
+    assert (r["R"], r["D"], r["g"], r["en"], r["mu"]) == (10, 0.004, 9.81, 0.5, 0.3)
+    t = np.array(lmpio.read_dump_arrays(tmp_path / "dump.fines").steps) * 1e-6
+    write_log(tmp_path / "log.lammps", 1e-6, (t[::10] / 1e-6).round(), params="R 15 D 0.004 g 9.81")
+    r15 = PA.analyze_run(tmp_path, tss=0.08)
+    assert r15["R"] == 15
+    assert r15["vp_s2"] == pytest.approx(0.08 / math.sqrt(9.81 * D * (1 - 4 / 15)))
+    text = PA.summary_text(r15)
+    assert "R = D/d = 15" in text and "m/s" in text and "trapped fraction" in text and "alpha" in text
+
+
+def test_refuses_to_guess(tmp_path, capsys):
+    _fall(tmp_path)
+    t = np.array(lmpio.read_dump_arrays(tmp_path / "dump.fines").steps)
+    write_log(tmp_path / "log.lammps", 1e-6, t[::10], params=None)
+    with pytest.raises(PA.RunInputError, match="no PARAMS line.*--R"):
+        PA.analyze_run(tmp_path)
+    assert PA.main([str(tmp_path)]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith("percolation.py: ERROR:") and "--R" in err[0]
+    r = PA.analyze_run(tmp_path, R=10, D=0.004, g=9.81, tss=0.08)       # explicit values are used
+    assert r["vp"] == pytest.approx(0.08, rel=1e-12)
+    (tmp_path / "dump.fines").unlink()
+    assert PA.main([str(tmp_path), "--R", "10", "--D", "0.004", "--g", "9.81"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "no such dump" in err[0]
+
+
+def test_short_dump_is_one_clear_error(tmp_path, capsys):
+    _fall(tmp_path)
+    lines = (tmp_path / "dump.fines").read_text().splitlines(keepends=True)
+    second = [i for i, l in enumerate(lines) if l.startswith("ITEM: TIMESTEP")][1]
+    (tmp_path / "dump.fines").write_text("".join(lines[:second]))
+    assert PA.main([str(tmp_path)]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "1 frame(s)" in err[0]
 
 
 def test_short_run_window_is_scaled(tmp_path):
@@ -282,7 +324,30 @@ def test_sweep_resume(tmp_path, monkeypatch):
     fail.clear()
     SW.run_sweep("t", "lammps", out, jobs=1, log=lambda m: None)
     assert [c[1] for c in calls] == ["en0.7"]                     # failed jobs are retried
-    assert json.loads((out / "lammps" / "en0.7" / "done.json").read_text())["vars"]["nfine"] == "6"
+    rec = json.loads((out / "lammps" / "en0.7" / "done.json").read_text())
+    assert rec["vars"]["nfine"] == "6"
+    # provenance: the exact command, its folder and the commit of this checkout
+    assert rec["command"] == "fake" and rec["cwd"] == str(out / "lammps" / "en0.7")
+    assert len(rec["commit"].split("-")[0]) == 40 or rec["commit"].startswith("unknown")
+
+
+def test_presets_from_file_and_command_line(tmp_path):
+    # the shipped file holds the presets the study uses, with the same job tags as before
+    assert [j["tag"] for j in SW.PRESETS["smoke"]["jobs"]] == ["R10_en0.5_mu0", "R10_en0.5_mu0.3"]
+    assert SW.PRESETS["paper"]["bed"] == {"LD": 20, "dt": 2e-7, "tanneal": 2.0, "tgrow": 0.5}
+    assert len(SW.PRESETS["paper"]["jobs"]) == 9 * 8 * 3
+    f = tmp_path / "mine.toml"
+    f.write_text('[grid2]\ninput = "in.percolate"\ntss = 0.1\nvars = { nfine = 5, tend = 0.2 }\n'
+                 'grid = { en = [0.3, 0.7], mu = [0] }\nseeds = [1, 2]\n')
+    P = SW.load_presets(f)
+    jobs = P["grid2"]["jobs"]
+    assert [j["tag"] for j in jobs] == ["en0.3_mu0_seed1", "en0.3_mu0_seed2", "en0.7_mu0_seed1", "en0.7_mu0_seed2"]
+    assert jobs[3]["vars"] == {"nfine": 5, "tend": 0.2, "en": 0.7, "mu": 0, "seed": 2} and jobs[0]["tss"] == 0.1
+    c = SW.preset_from_cli(["en=0.3,0.7", "mu=0"], ["nfine=5", "tend=0.2"], "in.percolate", 0.1, 0.05, "1,2")
+    assert [(j["tag"], j["vars"]) for j in c["jobs"]] == [(j["tag"], j["vars"]) for j in jobs]
+    f.write_text('[bad]\ninput = "in.percolate"\ntss = 0.1\ngird = { en = [0.3] }\n')
+    with pytest.raises(SystemExit, match="unknown key.*gird"):
+        SW.load_presets(f)
 
 
 # ----------------------------------------------------------------------------------- end to end
@@ -318,7 +383,7 @@ def _check_percolation_run(tmp_path, nfine):
     ninside, npark = int(m.group(1)), int(m.group(2))
     assert ninside + npark == nfine and npark <= nfine // 10
     nbed = len(lmpio.read_data_atoms(INPUTS / "data" / "bed_small.data")["x"])
-    nhalo = int(re.search(r"^(\d+) atoms in group halo", text, re.M).group(1))
+    nhalo = int(re.search(r"^(\d+) atoms in group halo$", text, re.M).group(1))
     assert nbed <= nhalo < 2 * nbed                              # full lower halo + a few on top
     atoms = [a for blk in lg["thermo"] for a in blk.column("Atoms")]
     assert set(atoms) == {nbed + nhalo + nfine}                   # no lost atoms
