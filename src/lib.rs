@@ -28,6 +28,7 @@ pub mod random;
 pub mod region;
 pub mod restart;
 pub mod run;
+pub mod session;
 #[doc(hidden)]
 #[doc(hidden)]
 pub mod testutil;

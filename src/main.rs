@@ -8,7 +8,7 @@ use lmp_rs::universe::WorldSpec;
 use std::io::Write;
 use std::time::Instant;
 
-const BANNER: &str = "LAMMPS (22 Jul 2025 - Update 4) [lmp-rs 0.1.0]";
+use lmp_rs::session::BANNER;
 
 /// Styles dispatched by name outside the command and fix registries, as `-help` lists them.
 /// `tests/golden_logs.rs` (`help_lists_the_styles`) checks that each one is accepted.
@@ -43,8 +43,13 @@ fn style_block(title: &str, names: &[&str]) -> String {
 
 fn help_text() -> String {
     let mut s = String::new();
-    s.push_str("\nlmp-rs: the granular (DEM) part of LAMMPS in Rust, following ");
-    s.push_str("LAMMPS 22 Jul 2025 - Update 4\n\n");
+    // LAMMPS's banner line, then which lmp-rs this is (in place of LAMMPS's git info)
+    s.push_str("\nLarge-scale Atomic/Molecular Massively Parallel Simulator - ");
+    s.push_str("22 Jul 2025 - Update 4\n");
+    s.push_str(&format!(
+        "lmp-rs {}: the granular (DEM) part of LAMMPS in Rust\n\n",
+        env!("CARGO_PKG_VERSION")
+    ));
     s.push_str("Usage example: lmp-rs -var t 300 -echo screen -in in.alloy\n\n");
     s.push_str("List of command-line options supported by this executable:\n\n");
     for (flag, what) in [
@@ -69,6 +74,7 @@ fn help_text() -> String {
             "style suffix to apply (-sf)",
         ),
         ("-var varname value", "set index style variable (-v)"),
+        ("-version", "lmp-rs: print the version and exit (--version)"),
         (
             "-twist-flip",
             "lmp-rs: reproduce LAMMPS's marshall twist-history flip (a defect)",
@@ -90,7 +96,12 @@ fn help_text() -> String {
     s.push_str(&style_block("Region styles", REGION_STYLES));
     s.push_str(&style_block("Dump styles", DUMP_STYLES));
     let mut cmds: Vec<&str> = lmp_rs::commands::COMMANDS.iter().map(|c| c.name).collect();
-    cmds.extend(lmp_rs::input::INPUT_COMMANDS.iter());
+    // `python` and `shell` are recognised only to say that lmp-rs does not support them
+    cmds.extend(
+        lmp_rs::input::INPUT_COMMANDS
+            .iter()
+            .filter(|c| !matches!(**c, "python" | "shell")),
+    );
     s.push_str(&style_block("Command styles", &cmds));
     s
 }
@@ -120,6 +131,13 @@ fn main() {
         Ok(c) => c,
         Err(e) => early_exit(&e),
     };
+    if cl.version {
+        println!(
+            "lmp-rs {} (LAMMPS 22 Jul 2025 - Update 4, granular subset)",
+            env!("CARGO_PKG_VERSION")
+        );
+        std::process::exit(0);
+    }
     if cl.help {
         print!("{}", help_text());
         std::process::exit(0);

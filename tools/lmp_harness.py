@@ -11,7 +11,8 @@ How LAMMPS is found, in order:
   1. env LMP_LAMMPS = a LAMMPS executable (e.g. a self-built `lmp`);
   2. the `lmp` executable of the PyPI package next to the running Python (`<venv>/bin/lmp`);
   3. `python tools/run_lammps.py` = the `lammps` Python module in a subprocess.
-How lmp-rs is found: env LMP_RS, else `<repo>/target/release/lmp-rs`.
+How lmp-rs is found: env LMP_RS, else `<repo>/target/release/lmp-rs`, else `lmp-rs` on PATH
+(`cargo install --path .`; the installed package `lmp_rs.tools` has no repository).
 
 The PyPI wheel's liblammps.so needs libmpi.so.12, which the `mpich` wheel puts into <venv>/lib;
 it must be preloaded with ctypes before `import lammps` (see `preload_mpi`).
@@ -87,11 +88,14 @@ def lammps_command():
 
 
 def find_lmp_rs(required=False):
-    """Path of the lmp-rs binary (env LMP_RS, else target/release/lmp-rs), or None."""
+    """Path of the lmp-rs binary (env LMP_RS, else target/release/lmp-rs, else lmp-rs on
+    PATH), or None."""
     env = os.environ.get("LMP_RS")
     p = Path(env) if env else REPO / "target" / "release" / "lmp-rs"
     if p.exists() and os.access(p, os.X_OK):
         return p
+    if not env and shutil.which("lmp-rs"):
+        return Path(shutil.which("lmp-rs"))
     if required:
         raise FileNotFoundError(f"lmp-rs binary not found at {p} (build with cargo build --release or set LMP_RS)")
     return None

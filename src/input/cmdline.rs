@@ -33,6 +33,8 @@ pub struct CmdLine {
     /// `-cite none|screen|log|both|FILE`.
     pub cite: Option<String>,
     pub help: bool,
+    /// `-version` / `--version` (lmp-rs only): print the version and exit.
+    pub version: bool,
     pub skiprun: bool,
     pub nonbuf: bool,
     /// `-suffix` style(s): accepted and recorded; lmp-rs has no accelerated variants, so the
@@ -59,6 +61,7 @@ impl Default for CmdLine {
             twist_flip: false,
             cite: None,
             help: false,
+            version: false,
             skiprun: false,
             nonbuf: false,
             suffix: Vec::new(),
@@ -190,6 +193,10 @@ pub fn parse(args: &[String]) -> Result<CmdLine> {
                 c.help = true;
                 i += 1;
             }
+            "-version" | "--version" => {
+                c.version = true;
+                i += 1;
+            }
             "-skiprun" | "-sr" => {
                 c.skiprun = true;
                 i += 1;
@@ -262,6 +269,7 @@ mod tests {
             "Invalid command-line argument: -bogus"
         );
         assert!(p("-in").is_err());
+        assert!(p("--version").unwrap().version && p("-version").unwrap().version);
     }
 
     #[test]

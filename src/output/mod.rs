@@ -35,6 +35,9 @@ pub struct Output {
     pub memflag: bool,
     /// The `Minimization stats:` block of the summary of a `minimize` (set by `crate::min`).
     pub min_stats: Option<String>,
+    /// The values of the last thermo row, by column (LAMMPS `Thermo::last_thermo`, for the
+    /// library's `last_thermo`); None before the first row.
+    pub last_row: Option<Vec<Val>>,
 }
 
 pub fn init(lmp: &mut Lammps) -> Result<()> {
@@ -408,6 +411,7 @@ pub fn thermo_compute(lmp: &mut Lammps) -> Result<()> {
     }
     let cpu = thermo::elapsed(lmp);
     thermo::row(lmp, &vals, cpu);
+    lmp.output.last_row = Some(vals);
     lmp.output.last_thermo = lmp.update.ntimestep;
     lmp.output.thermo_step = Some(lmp.update.ntimestep);
     lmp.output.thermo.firstflag.set(false);

@@ -1,0 +1,1 @@
+../../../tools/ecosystem_compare.py

@@ -1,0 +1,1 @@
+../../../tools/lmp_harness.py

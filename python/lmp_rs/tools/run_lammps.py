@@ -1,0 +1,1 @@
+../../../tools/run_lammps.py

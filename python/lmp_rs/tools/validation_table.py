@@ -1,0 +1,1 @@
+../../../tools/validation_table.py
