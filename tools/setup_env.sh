@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
 # Set a machine up for the test suite: a Python venv (.venv) with the real LAMMPS 22 Jul 2025
 # (PyPI lammps[mpi], whose mpich wheel provides libmpi.so.12), numpy, pytest and the study
-# tools' scipy + matplotlib; then the release build of lmp-rs. Idempotent: an existing
-# .venv with LAMMPS is kept (a fresh machine installs in about a minute).
+# tools' scipy + matplotlib; maturin and nbclient/ipykernel for the Python module and its
+# notebook; then the release build of lmp-rs and the Python module `lmp_rs` (pip install
+# ./python, into .venv). Idempotent: an existing .venv with LAMMPS is kept (a fresh machine
+# installs in about a minute).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 t0=$(date +%s)
@@ -19,6 +21,16 @@ fi
 if [ "${CI_OVITO:-0}" = 1 ]; then
   .venv/bin/python -m pip install -q ovito
 fi
+if ! .venv/bin/python -c "import maturin, nbclient, nbformat, ipykernel" >/dev/null 2>&1; then
+  .venv/bin/python -m pip install -q maturin nbclient nbformat ipykernel
+fi
 echo "venv ready after $(( $(date +%s) - t0 )) s"
 cargo build --release
 echo "build done after $(( $(date +%s) - t0 )) s"
+# the Python module (python/, PyO3 + maturin), built in the release target folder so that
+# the dependencies already built are reused; maturin from .venv/bin
+# (a failed build does not stop the setup: python/tests then fail, naming it)
+PATH="$(pwd)/.venv/bin:$PATH" CARGO_TARGET_DIR="$(pwd)/target" \
+  .venv/bin/python -m pip install -q --no-build-isolation ./python ||
+  echo "setup_env: building the Python module (pip install ./python) FAILED"
+echo "python module installed after $(( $(date +%s) - t0 )) s"

@@ -6,7 +6,8 @@
 # or, if that is unset, in inputs/validation/PASSING (one name per line, # comments); other
 # cases are run and reported but do not fail the suite. Set LMP_RS_VALIDATE_ONLY=all to
 # require every case. Python: $PYTHON, else .venv/bin/python, else python3.
-# Skips: SKIP_CARGO=1, SKIP_REFCHECK=1, SKIP_VALIDATE=1.
+# Skips: SKIP_CARGO=1, SKIP_REFCHECK=1, SKIP_VALIDATE=1, SKIP_PYTHON=1 (the Python module's
+# tests and the notebook).
 set -uo pipefail
 cd "$(dirname "$0")/.."
 ROOT=$(pwd)
@@ -34,6 +35,15 @@ fi
 
 echo "== pytest -q tools/tests"
 if "$PY" -m pytest -q tools/tests; then ok "pytest tools/tests"; else bad "pytest tools/tests"; fi
+
+if [ "${SKIP_PYTHON:-0}" != 1 ]; then
+  # the Python module (installed by tools/setup_env.sh): the same script under LAMMPS's
+  # module and lmp-rs's, and the notebook executed end to end
+  echo "== pytest -q python/tests"
+  t=$(date +%s)
+  if "$PY" -m pytest -q python/tests; then ok "pytest python/tests"; else bad "pytest python/tests"; fi
+  echo "python module tests took $(( $(date +%s) - t )) s"
+fi
 
 if [ "${SKIP_REFCHECK:-0}" != 1 ]; then
   echo "== make_reference.py --check"
