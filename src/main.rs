@@ -134,7 +134,7 @@ fn main() {
     if cl.version {
         println!(
             "lmp-rs {} (LAMMPS 22 Jul 2025 - Update 4, granular subset)",
-            env!("CARGO_PKG_VERSION")
+            lmp_rs::session::VERSION
         );
         std::process::exit(0);
     }

@@ -22,6 +22,9 @@ pub const BANNER: &str = concat!(
     "]"
 );
 
+/// lmp-rs's version (Cargo.toml), as `lmp-rs --version` prints it.
+pub const VERSION: &str = env!("CARGO_PKG_VERSION");
+
 /// The LAMMPS version lmp-rs follows, as LAMMPS's `lammps_version()` gives it.
 pub const LAMMPS_VERSION: i32 = 20250722;
 

@@ -620,7 +620,7 @@ fn _lmp_rs(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("LammpsQuit", m.py().get_type::<LammpsQuit>())?;
     m.add("BANNER", lmp_rs::session::BANNER)?;
     m.add("LAMMPS_VERSION", lmp_rs::session::LAMMPS_VERSION)?;
-    m.add("VERSION", env!("CARGO_PKG_VERSION"))?;
+    m.add("VERSION", lmp_rs::session::VERSION)?;
     let _ = (LAMMPS_INT_2D, LAMMPS_DOUBLE_2D);
     Ok(())
 }

@@ -2,7 +2,6 @@
 `from lmp_rs import lammps` prints the same lines: a granular bed set up, run, extracted
 through ctypes pointers, numpy views, computes, fixes, variables, thermo and gather/scatter,
 changed from Python, errors raised and survived, and run again."""
-import os
 import subprocess
 import sys
 from pathlib import Path
@@ -29,6 +28,22 @@ def test_lmp_rs_is_importable_with_lammps_names():
     assert lmp_rs.lammps.__name__ == "lammps"
     assert (lmp_rs.LMP_STYLE_GLOBAL, lmp_rs.LMP_STYLE_ATOM, lmp_rs.LMP_TYPE_VECTOR,
             lmp_rs.LMP_SIZE_COLS, lmp_rs.LMP_VAR_ATOM, lmp_rs.LAMMPS_DOUBLE_2D) == (0, 1, 1, 5, 1, 3)
+
+
+def test_versions_follow_cargo_toml():
+    import re
+    from importlib import metadata
+
+    import lmp_rs
+
+    root = (HERE.parent.parent / "Cargo.toml").read_text()
+    version = re.search(r'^version = "([^"]+)"', root, re.M).group(1)
+    assert lmp_rs.__version__ == version, "lmp_rs was built from another lmp-rs version"
+    assert metadata.version("lmp-rs") == version, "python/Cargo.toml's version must be lmp-rs's"
+    assert lmp_rs.BANNER == f"LAMMPS (22 Jul 2025 - Update 4) [lmp-rs {version}]"
+    r = subprocess.run([str(HERE.parent.parent / "target" / "release" / "lmp-rs"), "--version"],
+                       capture_output=True, text=True, timeout=60)
+    assert r.returncode == 0 and r.stdout.startswith(f"lmp-rs {version} ")
 
 
 def test_same_script_prints_the_same(tmp_path):
