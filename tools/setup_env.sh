@@ -27,10 +27,9 @@ fi
 echo "venv ready after $(( $(date +%s) - t0 )) s"
 cargo build --release
 echo "build done after $(( $(date +%s) - t0 )) s"
-# the Python module (python/, PyO3 + maturin), built in the release target folder so that
-# the dependencies already built are reused; maturin from .venv/bin
-# (a failed build does not stop the setup: python/tests then fail, naming it)
-PATH="$(pwd)/.venv/bin:$PATH" CARGO_TARGET_DIR="$(pwd)/target" \
-  .venv/bin/python -m pip install -q --no-build-isolation ./python ||
+# the Python module (python/, PyO3 + maturin; a workspace member, so the library just built
+# is reused), with maturin from .venv/bin; a failed build does not stop the setup
+# (python/tests then fail, naming it)
+PATH="$(pwd)/.venv/bin:$PATH" .venv/bin/python -m pip install -q --no-build-isolation ./python ||
   echo "setup_env: building the Python module (pip install ./python) FAILED"
 echo "python module installed after $(( $(date +%s) - t0 )) s"
