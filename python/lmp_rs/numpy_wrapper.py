@@ -13,6 +13,7 @@ from .constants import (
     LMP_STYLE_ATOM,
     LMP_STYLE_GLOBAL,
     LMP_STYLE_LOCAL,
+    LMP_SIZE_COLS,
     LMP_TYPE_ARRAY,
     LMP_TYPE_VECTOR,
     LMP_VAR_ATOM,
@@ -58,7 +59,11 @@ class numpy_wrapper:
         """Compute data as numpy arrays (vectors 1-d, arrays 2-d); scalars and sizes as
         `lmp.extract_compute` gives them."""
         if cstyle in (LMP_STYLE_GLOBAL, LMP_STYLE_ATOM, LMP_STYLE_LOCAL) and ctype in (LMP_TYPE_VECTOR, LMP_TYPE_ARRAY):
-            return self._data(self.lmp._i().extract_compute(cid, cstyle, ctype))
+            a = self._data(self.lmp._i().extract_compute(cid, cstyle, ctype))
+            if ctype == LMP_TYPE_ARRAY and a is not None and a.size == 0:
+                # no rows: still (0, columns), as LAMMPS's
+                a = a.reshape(0, self.lmp._i().extract_compute(cid, cstyle, LMP_SIZE_COLS))
+            return a
         return self.lmp.extract_compute(cid, cstyle, ctype)
 
     def extract_fix(self, fid, fstyle, ftype, nrow=0, ncol=0):

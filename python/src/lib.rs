@@ -387,11 +387,17 @@ impl Instance {
                     Some(r) => r.map_err(run)?,
                     None => return Err(no("local data")),
                 };
-                let ncols = rows.first().map_or(0, |r| r.len());
+                // a local compute's columns (pair/local: its values) when it has no rows
+                let ncols = rows.first().map_or(c.peratom_cols(), |r| r.len());
                 match kind {
                     TYPE_SCALAR | SIZE_VECTOR | SIZE_ROWS => rows.len().into_py_any(py),
                     SIZE_COLS => (if ncols == 1 { 0 } else { ncols }).into_py_any(py),
-                    TYPE_VECTOR if ncols <= 1 => floats(py, rows.iter().map(|r| r[0]).collect()),
+                    TYPE_VECTOR if ncols <= 1 => floats(
+                        py,
+                        rows.iter()
+                            .map(|r| r.first().copied().unwrap_or(0.0))
+                            .collect(),
+                    ),
                     TYPE_ARRAY if ncols > 1 => rows.into_py_any(py),
                     _ => Err(no("local data of this type")),
                 }

@@ -60,6 +60,7 @@ create_atoms    1 single 0.006 0.006 0.002 units box
 create_atoms    2 single 0.0021 0.0022 0.0048 units box
 create_atoms    2 single 0.0041 0.0039 0.0042 units box
 create_atoms    2 single 0.0059 0.0061 0.0052 units box
+create_atoms    2 single 0.0062 0.0059 0.00449 units box
 set             type 1 diameter 0.004 density 2500
 set             type 2 diameter 0.001 density 2500
 group           bed type 1
@@ -77,6 +78,9 @@ compute         pxyz all property/atom x y z
 variable        zf atom z*1000
 variable        ketot equal ke+c_rke
 variable        label string before
+variable        vv vector c_thermo_press*2
+fix             ave all ave/time 100 5 500 c_rke c_thermo_temp
+compute         pl all pair/local dist force
 thermo_style    custom step atoms ke c_rke v_ketot
 thermo          200
 """
@@ -85,6 +89,10 @@ with lammps(cmdargs=["-log", "none", "-screen", "none", "-nocite"]) as lmp:
     show("version", lmp.version())
     show("natoms before", lmp.get_natoms())
     lmp.commands_string(SETUP)
+    lmp.command("run 0 post no")
+    # one fine starts in contact with a bed sphere: pair/local has its row
+    show("pair/local at 0", lmp.numpy.extract_compute("pl", M.LMP_STYLE_LOCAL, M.LMP_TYPE_ARRAY))
+    show("pair/local ptr", lmp.extract_compute("pl", M.LMP_STYLE_LOCAL, M.LMP_TYPE_ARRAY)[0][1])
     lmp.command("run 1000")
     show("natoms", lmp.get_natoms())
     for name in ["ntimestep", "dt", "nlocal", "natoms", "boxlo", "boxhi", "units", "atom_style", "ntypes"]:
@@ -119,6 +127,15 @@ with lammps(cmdargs=["-log", "none", "-screen", "none", "-nocite"]) as lmp:
     show("set string", lmp.set_string_variable("label", "after"))
     show("v_label now", lmp.extract_variable("label"))
     show("set equal", lmp.set_string_variable("ketot", "1"))
+    show("ave/time size", lmp.extract_fix("ave", M.LMP_STYLE_GLOBAL, M.LMP_SIZE_VECTOR))
+    show("ave/time [1]", lmp.extract_fix("ave", M.LMP_STYLE_GLOBAL, M.LMP_TYPE_VECTOR, 1))
+    show("pair/local rows", lmp.extract_compute("pl", M.LMP_STYLE_LOCAL, M.LMP_SIZE_ROWS))
+    show("pair/local cols", lmp.extract_compute("pl", M.LMP_STYLE_LOCAL, M.LMP_SIZE_COLS))
+    show("pair/local", lmp.numpy.extract_compute("pl", M.LMP_STYLE_LOCAL, M.LMP_TYPE_ARRAY))
+    show("v_vv", list(lmp.extract_variable("vv")))
+    show("eval", lmp.eval("ke*2+step"))
+    show("expand", lmp.expand("step $(step) ke ${ketot}"))
+    lmp.cmd.thermo(100)
     show("gather x", list(lmp.gather_atoms("x", 1, 3)))
     show("gather type", list(lmp.gather_atoms("type", 0, 1)))
     # change the simulation from Python: slow the fines through the numpy view, then run on
@@ -140,4 +157,7 @@ with lammps(cmdargs=["-log", "none", "-screen", "none", "-nocite"]) as lmp:
     show("x end", lmp.numpy.extract_atom("x")[:nlocal])
     show("omega end", lmp.numpy.extract_atom("omega")[:nlocal])
     show("last thermo end", lmp.last_thermo())
+    show("pair/local rows end", lmp.extract_compute("pl", M.LMP_STYLE_LOCAL, M.LMP_SIZE_ROWS))
+    show("pair/local end", lmp.numpy.extract_compute("pl", M.LMP_STYLE_LOCAL, M.LMP_TYPE_ARRAY))
+    show("ave/time end", [lmp.extract_fix("ave", M.LMP_STYLE_GLOBAL, M.LMP_TYPE_VECTOR, i) for i in range(2)])
 print("done")
