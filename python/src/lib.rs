@@ -170,7 +170,9 @@ impl Instance {
     }
 
     fn natoms(&self) -> PyResult<f64> {
-        Ok(self.lmp()?.atom.natoms() as f64)
+        // LAMMPS's atom->natoms: updated when atoms are created or deleted, or when thermo
+        // output notices lost ones
+        Ok(self.lmp()?.atom.natoms_total as f64)
     }
 
     /// (data type, value) of a global property (LAMMPS `lammps_extract_global`), None when
@@ -223,7 +225,7 @@ impl Instance {
             "xlattice" => f(l.lattice.spacing[0]),
             "ylattice" => f(l.lattice.spacing[1]),
             "zlattice" => f(l.lattice.spacing[2]),
-            "natoms" => i64_(l.atom.natoms() as i64),
+            "natoms" => i64_(l.atom.natoms_total as i64),
             "ntypes" => i(l.atom.ntypes as i64),
             "nlocal" => i(l.atom.nlocal() as i64),
             "nghost" => i(0),

@@ -160,4 +160,29 @@ with lammps(cmdargs=["-log", "none", "-screen", "none", "-nocite"]) as lmp:
     show("pair/local rows end", lmp.extract_compute("pl", M.LMP_STYLE_LOCAL, M.LMP_SIZE_ROWS))
     show("pair/local end", lmp.numpy.extract_compute("pl", M.LMP_STYLE_LOCAL, M.LMP_TYPE_ARRAY))
     show("ave/time end", [lmp.extract_fix("ave", M.LMP_STYLE_GLOBAL, M.LMP_TYPE_VECTOR, i) for i in range(2)])
+
+# an error in the middle of a run (lost atoms) ends that run; the instance takes the next one
+with lammps(cmdargs=["-log", "none", "-screen", "none", "-nocite"]) as lmp:
+    lmp.commands_string("""
+units si
+atom_style sphere
+boundary f f f
+comm_modify vel yes
+region box block 0 1 0 1 0 1
+create_box 1 box
+create_atoms 1 single 0.5 0.5 0.5
+create_atoms 1 single 0.95 0.5 0.5
+set type 1 diameter 0.1 density 1
+pair_style granular
+pair_coeff * * hooke 1000 0.5 tangential linear_nohistory 1.0 0.4
+velocity all set 1 0 0
+fix 1 all nve/sphere
+timestep 1e-3
+thermo 10
+""")
+    err("lost atoms", lmp.command, "run 200")
+    show("after lost", (lmp.extract_global("ntimestep"), lmp.get_natoms(), lmp.extract_global("nlocal")))
+    lmp.command("thermo_modify lost ignore")
+    lmp.command("run 10")
+    show("next run", (lmp.extract_global("ntimestep"), lmp.get_natoms(), lmp.numpy.extract_atom("x")[:1]))
 print("done")
