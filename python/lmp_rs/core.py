@@ -8,6 +8,8 @@ ctypes pointer, so does this class:
   lmp-rs's own storage, as LAMMPS's point into its own: writes go to the simulation, and the
   pointer (like LAMMPS's) is valid until atoms are added, deleted or sorted, or the instance
   is closed. `lmp.numpy.extract_atom` wraps the same storage as numpy views.
+- per-atom arrays have one row per local atom: lmp-rs keeps no ghost atoms there (LAMMPS's
+  numpy arrays also have rows for ghost atoms after them; `nghost` is 0 here);
 - per-atom integer properties (id, type, mask, image) and compute/fix/variable data are copies
   made at the call (lmp-rs stores them in other layouts); the pointer stays valid until the
   next call for the same data. Use `scatter_atoms` to change per-atom integers.
@@ -15,6 +17,11 @@ ctypes pointer, so does this class:
 Errors raise `LammpsError` (an `Exception`) whose text is LAMMPS's: `ERROR: message (where)`
 and `Last input line: ...`; the instance stays usable. A `quit` command raises `LammpsQuit`
 (with the exit status as `args[1]`) instead of ending the process.
+
+Not offered (AttributeError): create_atoms, create_molecule, reset_box, extract_pair,
+neighbor-list access, fix external callbacks, has_style/available_styles/has_id, plugins,
+the `ipython` helpers and PyLammps. A command holds the GIL while it runs, and an instance
+belongs to the thread that made it.
 """
 from ctypes import POINTER, addressof, c_double, c_int, cast
 
@@ -47,23 +54,22 @@ _ATOM_INT = ("id", "type", "mask", "image")
 
 class command_wrapper:
     """`lmp.cmd.units("si")` runs `units si` (LAMMPS's `lammps.cmd`): positional arguments
-    joined by blanks, keyword arguments as `key value` (booleans as yes/no)."""
+    joined by blanks, keyword arguments as `key value` (booleans as true/false), as LAMMPS's
+    wrapper does (Python callbacks, which no lmp-rs command takes, are not wrapped)."""
 
     def __init__(self, lmp):
         self.lmp = lmp
-
-    @staticmethod
-    def _word(x):
-        if isinstance(x, bool):
-            return "yes" if x else "no"
-        return str(x)
+        self.auto_flush = False
 
     def __getattr__(self, name):
         def handler(*args, **kwargs):
-            words = [name] + [self._word(a) for a in args]
+            words = [name] + [str(a) for a in args]
             for k, v in kwargs.items():
-                words += [k, self._word(v)]
+                words.append(k)
+                words.append(("true" if v else "false") if isinstance(v, bool) else str(v))
             self.lmp.command(" ".join(words))
+            if self.auto_flush:
+                self.lmp.flush_buffers()
 
         return handler
 
