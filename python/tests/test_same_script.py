@@ -97,3 +97,15 @@ def test_tools_are_installed_with_the_package():
     r = subprocess.run([sys.executable, "-m", "lmp_rs.tools.validate", "--help"],
                        capture_output=True, text=True, timeout=60)
     assert r.returncode == 0 and "usage: validate.py" in r.stdout
+
+
+def test_installed_harness_finds_lmp_rs_on_path(tmp_path, monkeypatch):
+    """Installed, the harness has no repository: it takes lmp-rs from PATH (cargo install)."""
+    from lmp_rs.tools import lmp_harness
+
+    assert not (lmp_harness.REPO / "target" / "release" / "lmp-rs").exists()
+    monkeypatch.delenv("LMP_RS", raising=False)
+    monkeypatch.setenv("PATH", str(tmp_path))
+    assert lmp_harness.find_lmp_rs() is None
+    (tmp_path / "lmp-rs").symlink_to(HERE.parent.parent / "target" / "release" / "lmp-rs")
+    assert lmp_harness.find_lmp_rs() == tmp_path / "lmp-rs"
