@@ -30,6 +30,7 @@ pub mod random;
 pub mod region;
 pub mod restart;
 pub mod run;
+pub mod session;
 #[doc(hidden)]
 pub mod testutil;
 pub mod units;

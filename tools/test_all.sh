@@ -10,7 +10,8 @@
 # read_dump/read_data, lammps.formats.LogFile, lammps-logfile, OVITO when installed, on lmp-rs's
 # files) runs last when MDAnalysis and ase import (setup_env.sh installs them); without them it
 # is reported as skipped, and under CI=true it fails.
-# Skips: SKIP_CARGO=1, SKIP_PYTEST=1, SKIP_REFCHECK=1, SKIP_VALIDATE=1, SKIP_READERS=1.
+# Skips: SKIP_CARGO=1, SKIP_PYTEST=1, SKIP_REFCHECK=1, SKIP_VALIDATE=1, SKIP_READERS=1, SKIP_PYTHON=1 (the Python
+# module's tests and the notebook).
 set -uo pipefail
 cd "$(dirname "$0")/.."
 ROOT=$(pwd)
@@ -39,6 +40,15 @@ fi
 if [ "${SKIP_PYTEST:-0}" != 1 ]; then
   echo "== pytest -q tools/tests"
   if "$PY" -m pytest -q tools/tests; then ok "pytest tools/tests"; else bad "pytest tools/tests"; fi
+fi
+
+if [ "${SKIP_PYTHON:-0}" != 1 ]; then
+  # the Python module (installed by tools/setup_env.sh): the same script under LAMMPS's
+  # module and lmp-rs's, and the notebook executed end to end
+  echo "== pytest -q python/tests"
+  t=$(date +%s)
+  if "$PY" -m pytest -q python/tests; then ok "pytest python/tests"; else bad "pytest python/tests"; fi
+  echo "python module tests took $(( $(date +%s) - t )) s"
 fi
 
 if [ "${SKIP_REFCHECK:-0}" != 1 ]; then

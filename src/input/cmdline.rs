@@ -35,6 +35,8 @@ pub struct CmdLine {
     /// `-cite none|screen|log|both|FILE`.
     pub cite: Option<String>,
     pub help: bool,
+    /// `-version` / `--version` (lmp-rs only): print the version and exit.
+    pub version: bool,
     pub skiprun: bool,
     pub nonbuf: bool,
     /// `-suffix` style(s): accepted and recorded; lmp-rs has no accelerated variants, so the
@@ -62,6 +64,7 @@ impl Default for CmdLine {
             engine: Default::default(),
             cite: None,
             help: false,
+            version: false,
             skiprun: false,
             nonbuf: false,
             suffix: Vec::new(),
@@ -199,6 +202,10 @@ pub fn parse(args: &[String]) -> Result<CmdLine> {
                 c.help = true;
                 i += 1;
             }
+            "-version" | "--version" => {
+                c.version = true;
+                i += 1;
+            }
             "-skiprun" | "-sr" => {
                 c.skiprun = true;
                 i += 1;
@@ -271,6 +278,7 @@ mod tests {
             "Invalid command-line argument: -bogus"
         );
         assert!(p("-in").is_err());
+        assert!(p("--version").unwrap().version && p("-version").unwrap().version);
     }
 
     #[test]
