@@ -122,6 +122,8 @@ pub struct Lammps {
     pub restart: crate::restart::RestartState,
     /// `min_style` / `min_modify` settings.
     pub min: crate::min::MinParams,
+    /// `suffix` / `-suffix` state (survives `clear`, as in LAMMPS).
+    pub accel: crate::input::accel::Accel,
 }
 
 impl Default for Lammps {
@@ -154,6 +156,7 @@ impl Lammps {
             last_line: String::new(),
             restart: Default::default(),
             min: crate::min::MinParams::default(),
+            accel: Default::default(),
         };
         lmp.vars.set_rng_factory(|seed| {
             Box::new(MarsRng(
@@ -179,7 +182,9 @@ impl Lammps {
         // variables survive `clear`, and so does what they could read
         let readers = std::mem::take(&mut self.update.virial_readers);
         let flip = self.compat_twist_flip;
+        let accel = std::mem::take(&mut self.accel);
         *self = Lammps::new();
+        self.accel = accel;
         self.compat_twist_flip = flip;
         self.console = console;
         self.vars = vars;

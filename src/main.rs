@@ -99,15 +99,26 @@ fn wall_time(secs: u64) -> String {
     format!("{}:{:02}:{:02}", secs / 3600, (secs / 60) % 60, secs % 60)
 }
 
+/// Universe rank of this process (0 but in the MPI build under a launcher): errors before the
+/// worlds exist are reported by rank 0 only, as LAMMPS's `error->universe_all`.
+static UNIVERSE_RANK: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+
 /// An error before the console exists: stdout only, exit 1 (with MPICH's abort line for the
 /// `error->one` kind).
 fn early_exit(e: &LmpError) -> ! {
-    println!("{}", e);
-    let _ = std::io::stdout().flush();
-    if e.kind == ErrorKind::One {
-        eprintln!("{}", MPI_ABORT_LINE);
+    if UNIVERSE_RANK.load(std::sync::atomic::Ordering::Relaxed) == 0 {
+        println!("{}", e);
+        let _ = std::io::stdout().flush();
+        if e.kind == ErrorKind::One {
+            eprintln!("{}", MPI_ABORT_LINE);
+        }
     }
-    std::process::exit(1);
+    exit(1)
+}
+
+/// End the process (MPI finalised first in the MPI build).
+fn exit(code: i32) -> ! {
+    lmp_rs::universe::finalize_and_exit(code)
 }
 
 fn main() {
@@ -116,18 +127,40 @@ fn main() {
         std::process::exit(lmp_rs::dump::cli::run(&argv[1..]));
     }
     let start = Instant::now();
+    // several ranks of an MPI launcher and no MPI in this build: stop here
+    lmp_rs::universe::refuse_launcher_without_mpi();
+    #[cfg(feature = "mpi")]
+    let mpi_universe = {
+        use lmp_rs::universe::Comm;
+        let u = lmp_rs::universe::mpi::init();
+        if let Some(u) = &u {
+            UNIVERSE_RANK.store(u.rank(), std::sync::atomic::Ordering::Relaxed);
+        }
+        u.filter(|u| u.size() > 1)
+    };
     let cl = match cmdline::parse(&argv) {
         Ok(c) => c,
         Err(e) => early_exit(&e),
     };
     if cl.help {
-        print!("{}", help_text());
-        std::process::exit(0);
+        if UNIVERSE_RANK.load(std::sync::atomic::Ordering::Relaxed) == 0 {
+            print!("{}", help_text());
+        }
+        exit(0);
     }
     let procs = match cl.worlds() {
         Ok(p) => p,
         Err(e) => early_exit(&e),
     };
+    #[cfg(feature = "mpi")]
+    if let Some(u) = mpi_universe {
+        // LAMMPS's universe over MPI ranks: one world per partition
+        let world = |spec: WorldSpec| run_world(&cl, start, Some(spec));
+        match lmp_rs::universe::run_mpi(&cl, &procs, u, BANNER, &world) {
+            Ok(code) => exit(code),
+            Err(e) => early_exit(&e),
+        }
+    }
     if procs.is_empty() {
         if cl.pscreen != Dest::Default {
             early_exit(&lmp_rs::err!(
@@ -137,7 +170,7 @@ fn main() {
         if cl.plog != Dest::Default {
             early_exit(&lmp_rs::err!("Can only use -plog with multiple partitions"));
         }
-        std::process::exit(run_world(&cl, start, None));
+        exit(run_world(&cl, start, None));
     }
     if cl.input.is_none() {
         early_exit(&lmp_rs::err!(
@@ -146,7 +179,7 @@ fn main() {
     }
     let world = |spec: WorldSpec| run_world(&cl, start, Some(spec));
     match lmp_rs::universe::run_partitions(&cl, &procs, BANNER, &world) {
-        Ok(code) => std::process::exit(code),
+        Ok(code) => exit(code),
         Err(e) => early_exit(&e),
     }
 }
@@ -168,6 +201,11 @@ fn open_for(what: &str, path: &str) -> Result<std::fs::File, LmpError> {
 fn run_world(cl: &CmdLine, start: Instant, spec: Option<WorldSpec>) -> i32 {
     let mut lmp = Lammps::new();
     let partition = spec.as_ref().map(|s| s.place.iworld);
+    // an error of one world before its script runs: error->one, the universe aborts
+    let world_fail = |e: &LmpError, place: &lmp_rs::universe::Place| -> ! {
+        println!("{}", e);
+        place.abort_universe()
+    };
     if let Some(spec) = &spec {
         // a partition's screen and log come first, then its input (LAMMPS's order)
         lmp.vars.set_place(spec.place.clone());
@@ -175,16 +213,19 @@ fn run_world(cl: &CmdLine, start: Instant, spec: Option<WorldSpec>) -> i32 {
         if let Some(f) = &spec.screen {
             match open_for("screen file", f) {
                 Ok(h) => lmp.console.screen = Some(Box::new(std::io::BufWriter::new(h))),
-                Err(e) => early_exit(&e),
+                Err(e) => world_fail(&e, &spec.place),
             }
         }
         if let Some(f) = &spec.log {
             if let Err(e) = lmp.console.open_log(f, false) {
-                early_exit(&lmp_rs::err_one!(
-                    "Cannot open logfile {}: {}",
-                    f,
-                    lmp_rs::input::reader::io_reason(&e)
-                ));
+                world_fail(
+                    &lmp_rs::err_one!(
+                        "Cannot open logfile {}: {}",
+                        f,
+                        lmp_rs::input::reader::io_reason(&e)
+                    ),
+                    &spec.place,
+                );
             }
         }
     }
@@ -198,10 +239,11 @@ fn run_world(cl: &CmdLine, start: Instant, spec: Option<WorldSpec>) -> i32 {
         }
     };
     if let Err(e) = opened {
-        if spec.is_some() {
+        if let Some(spec) = &spec {
             // LAMMPS's error->one: the world reports it, then the whole universe aborts
             lmp.console.print(&e.report(""));
             lmp.console.flush();
+            world_fail(&e, &spec.place);
         }
         early_exit(&e);
     }
@@ -259,6 +301,12 @@ fn run_world(cl: &CmdLine, start: Instant, spec: Option<WorldSpec>) -> i32 {
         }
     }
     if result.is_ok() {
+        // -suffix and -package, checked as LAMMPS's post_create does
+        if let Err(e) = lmp_rs::input::accel::post_create(&mut lmp, &cl.suffix, &cl.packages) {
+            result = Err(Stop::Error(e));
+        }
+    }
+    if result.is_ok() {
         result = lmp.file();
     }
     lmp_rs::output::dump::close_all(&mut lmp);
@@ -286,9 +334,7 @@ fn run_world(cl: &CmdLine, start: Instant, spec: Option<WorldSpec>) -> i32 {
                     lmp.console.print(&e.report(&lmp.last_line));
                 }
                 lmp.console.flush();
-                let _ = std::io::stdout().flush();
-                eprintln!("{}", lmp_rs::universe::abort_line(rank));
-                std::process::exit(1);
+                spec.place.abort_universe();
             }
             let report = e.report(&lmp.last_line);
             lmp.console.print(&report);

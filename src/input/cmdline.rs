@@ -35,8 +35,9 @@ pub struct CmdLine {
     pub help: bool,
     pub skiprun: bool,
     pub nonbuf: bool,
-    /// `-suffix` style(s): accepted and recorded; lmp-rs has no accelerated variants, so the
-    /// base styles run (what LAMMPS does for styles lacking the suffixed variant).
+    /// `-suffix` style(s) (`hybrid S1 S2` as three words): checked before the script as LAMMPS
+    /// does (`input::accel::post_create`: the accelerator packages are missing); other
+    /// suffixes are accepted and the base styles run.
     pub suffix: Vec<String>,
     /// `-package style args...`, each run as a `package` command before the script.
     pub packages: Vec<Vec<String>>,
@@ -122,6 +123,7 @@ impl CmdLine {
 pub fn parse(args: &[String]) -> Result<CmdLine> {
     let mut c = CmdLine::default();
     let mut i = 0;
+    let mut kokkos_on = false;
     let bad =
         |a: &str| -> crate::error::LmpError { crate::err!("Invalid command-line argument: {}", a) };
     // Words after `i` up to the next one starting with '-'.
@@ -198,13 +200,22 @@ pub fn parse(args: &[String]) -> Result<CmdLine> {
                 c.nonbuf = true;
                 i += 1;
             }
+            "-kokkos" | "-k" => {
+                // `-k on|off [kokkos args ...]`; lmp-rs has no KOKKOS (checked after the loop)
+                match args.get(i + 1).map(|s| s.as_str()) {
+                    Some("on") => kokkos_on = true,
+                    Some("off") => kokkos_on = false,
+                    _ => bail!("Invalid command-line argument"),
+                }
+                i = until_dash(i + 2);
+            }
             "-suffix" | "-sf" => {
                 let s = one(i)?.clone();
                 if s == "hybrid" {
                     if i + 3 >= args.len() {
                         return Err(bad(a));
                     }
-                    c.suffix = args[i + 2..i + 4].to_vec();
+                    c.suffix = args[i + 1..i + 4].to_vec();
                     i += 4;
                 } else {
                     c.suffix = vec![s];
@@ -230,6 +241,9 @@ pub fn parse(args: &[String]) -> Result<CmdLine> {
             }
             _ => return Err(bad(a)),
         }
+    }
+    if kokkos_on {
+        bail!("Cannot use -kokkos on without KOKKOS installed");
     }
     Ok(c)
 }
@@ -262,6 +276,33 @@ mod tests {
             "Invalid command-line argument: -bogus"
         );
         assert!(p("-in").is_err());
+    }
+
+    #[test]
+    fn accelerator_switches() {
+        assert_eq!(
+            p("-k on -in x").unwrap_err().msg,
+            "Cannot use -kokkos on without KOKKOS installed"
+        );
+        assert_eq!(
+            p("-k on t 4 -in x").unwrap_err().msg,
+            "Cannot use -kokkos on without KOKKOS installed"
+        );
+        assert_eq!(p("-k off -in x").unwrap().input.as_deref(), Some("x"));
+        assert_eq!(p("-k").unwrap_err().msg, "Invalid command-line argument");
+        assert_eq!(
+            p("-k yes").unwrap_err().msg,
+            "Invalid command-line argument"
+        );
+        assert_eq!(p("-sf gpu").unwrap().suffix, vec!["gpu".to_string()]);
+        assert_eq!(p("-sf hybrid opt omp").unwrap().suffix.len(), 3);
+        assert_eq!(
+            p("-pk omp 4 -pk gpu 1 -in x").unwrap().packages,
+            vec![
+                vec!["omp".to_string(), "4".to_string()],
+                vec!["gpu".to_string(), "1".to_string()]
+            ]
+        );
     }
 
     #[test]

@@ -4,6 +4,7 @@
 //! Room: this file owns the per-command pipeline (echo → comment strip → `$` substitution →
 //! words → dispatch) and the flow-control commands; every other command is looked up in
 //! `crate::commands::COMMANDS`.
+pub mod accel;
 pub(crate) mod cfmt;
 pub mod cmdline;
 pub mod env;
@@ -30,11 +31,13 @@ pub const INPUT_COMMANDS: &[&str] = &[
     "label",
     "log",
     "next",
+    "package",
     "partition",
     "print",
     "python",
     "quit",
     "shell",
+    "suffix",
     "variable",
     "run",
 ];
@@ -301,6 +304,8 @@ impl Lammps {
                 }
             }
             "python" => return Err(err!("python command is not supported by lmp-rs").into()),
+            "suffix" => accel::suffix(self, args)?,
+            "package" => accel::package(self, args)?,
             "run" => {
                 let mut cb = |lmp: &mut Lammps, cmds: &[String]| -> Result<()> {
                     for c in cmds {

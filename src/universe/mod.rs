@@ -7,9 +7,20 @@
 //! `tmp.lammps.variable` and its lock, as LAMMPS), and the driver that starts one thread per
 //! world ([`run_partitions`]). What one world does is the caller's (`main.rs`).
 //!
-//! lmp-rs has no MPI: every world is one thread of this process with its own `Lammps`, so a
-//! partition asking for several processes (`-partition 2x4`) runs on one, with a warning on the
-//! universe screen and log. The contact loop's own threads (rayon) are shared by all worlds.
+//! Two drivers start the worlds:
+//! - [`run_partitions`] (every build; the MPI build started on one rank): every world is one
+//!   thread of this process with its own `Lammps`, so a partition asking for several
+//!   processes (`-partition 2x4`) runs on one, with a warning on the universe screen and log.
+//!   The contact loop's own threads (rayon) are shared by all worlds.
+//! - [`run_mpi`] (feature `mpi`, started by an MPI launcher on several ranks): LAMMPS's
+//!   universe — `-partition` sizes must add up to the ranks, rank `r` runs the world its
+//!   place in the list gives, every world on its own communicator ([`Place::world`]). The
+//!   exact engine runs a world on one rank, so a world of several ranks is an ERROR (a future
+//!   engine that spreads a run over a world's ranks will take them: see [`comm`]).
+//!
+//! [`comm`] holds the [`Comm`] trait both go through; [`mpi`] (feature `mpi`) its MPI
+//! implementation. Without the feature, a start under an MPI launcher with several ranks
+//! stops at once ([`refuse_launcher_without_mpi`]).
 //!
 //! Output, as LAMMPS lays it out:
 //! - universe screen (stdout, or `-screen FILE`) and universe log (`log.lammps`, or `-log FILE`):
@@ -31,6 +42,12 @@
 //! variable's current index, as LAMMPS), so for scripts whose runs take much less than that
 //! the assignment is the one LAMMPS makes; otherwise only the set of values handed out is
 //! deterministic.
+pub mod comm;
+#[cfg(feature = "mpi")]
+pub mod mpi;
+
+pub use comm::{Comm, SelfComm};
+
 use crate::error::Result;
 use crate::input::cmdline::Dest;
 use crate::lammps::Lammps;
@@ -56,6 +73,11 @@ pub struct Place {
     pub universe_size: usize,
     /// `None`: a single world without `-partition`, whose universe streams are its console.
     streams: Option<Arc<Streams>>,
+    /// The processes of this world (LAMMPS `world`): [`SelfComm`] but under MPI.
+    pub world: Arc<dyn Comm>,
+    /// All processes (LAMMPS `universe->uworld`): [`SelfComm`] but under MPI (threaded
+    /// partitions are not a communicator: they share this process).
+    pub universe: Arc<dyn Comm>,
 }
 
 impl Default for Place {
@@ -66,6 +88,8 @@ impl Default for Place {
             universe_rank: 0,
             universe_size: 1,
             streams: None,
+            world: Arc::new(SelfComm),
+            universe: Arc::new(SelfComm),
         }
     }
 }
@@ -109,6 +133,52 @@ impl Place {
     pub fn partitioned(&self) -> bool {
         self.streams.is_some()
     }
+
+    /// Abort the whole universe after an error (LAMMPS's `MPI_Abort(universe, 1)` when there
+    /// are partitions): under MPI, `MPI_Abort` (which prints MPICH's abort line); otherwise
+    /// MPICH's line for this rank on stderr and exit status 1 for the process.
+    pub fn abort_universe(&self) -> ! {
+        let _ = std::io::stdout().flush();
+        if self.universe.is_mpi() {
+            self.universe.abort(1)
+        }
+        eprintln!("{}", abort_line(self.universe_rank));
+        std::process::exit(1)
+    }
+}
+
+/// End the process with `code`, finalising MPI first in the MPI build (every rank must call
+/// this, or `abort`, to end).
+pub fn finalize_and_exit(code: i32) -> ! {
+    let _ = std::io::stdout().flush();
+    #[cfg(feature = "mpi")]
+    mpi::finalize();
+    std::process::exit(code)
+}
+
+/// The build without MPI started by an MPI launcher as one of several ranks: the ERROR that
+/// says how to build for MPI (printed by rank 0 only; every rank ends with status 1), instead of
+/// N copies of one simulation writing the same files.
+pub fn refuse_launcher_without_mpi() {
+    if cfg!(feature = "mpi") {
+        return;
+    }
+    let Some((size, rank)) = comm::launcher_ranks(&|k| std::env::var(k).ok()) else {
+        return;
+    };
+    if rank == 0 {
+        println!(
+            "{}",
+            crate::err!(
+                "lmp-rs was started by an MPI launcher as {} ranks, but this build has no MPI: \
+                 build it with `cargo build --release --features mpi` (README, MPI) and start \
+                 that binary with mpiexec",
+                size
+            )
+        );
+    }
+    let _ = std::io::stdout().flush();
+    std::process::exit(1)
 }
 
 /// `print TEXT universe yes`: the text on the universe screen and log, from universe rank 0
@@ -277,43 +347,51 @@ fn world_file(part: &Dest, whole: &Dest, default: &str, iworld: usize) -> Option
     Some(format!("{}.{}", base, iworld))
 }
 
-/// Run the worlds of `-partition` (`procs` = processes each world asks for), one thread
-/// each, with `world` running one of them and returning its exit status. Returns the exit
-/// status of the whole run: the largest of the worlds'. Errors before any world starts
-/// (a universe file that cannot be opened) are returned.
-pub fn run_partitions(
+/// The universe screen and log of a partitioned run, opened by universe rank 0 only
+/// (`rank0 = false`: neither, and universe lines of this rank go to stdout without `-screen`).
+fn open_streams(cl: &crate::input::cmdline::CmdLine, rank0: bool) -> Result<Arc<Streams>> {
+    let mut screen: Option<Box<dyn Write + Send>> = None;
+    let mut log = None;
+    if rank0 {
+        screen = match &cl.screen {
+            Dest::Default => Some(Box::new(std::io::stdout())),
+            Dest::None => None,
+            Dest::File(f) => Some(Box::new(BufWriter::new(File::create(f).map_err(|e| {
+                crate::err_one!(
+                    "Cannot open universe screen file {}: {}",
+                    f,
+                    crate::input::reader::io_reason(&e)
+                )
+            })?))),
+        };
+        log = match &cl.log {
+            Dest::None => None,
+            Dest::Default => File::create("log.lammps").ok().map(BufWriter::new),
+            Dest::File(f) => Some(BufWriter::new(File::create(f).map_err(|e| {
+                crate::err_one!(
+                    "Cannot open universe log file {}: {}",
+                    f,
+                    crate::input::reader::io_reason(&e)
+                )
+            })?)),
+        };
+    }
+    Ok(Arc::new(Streams {
+        inner: Mutex::new(StreamsInner { screen, log }),
+        others_to_stdout: cl.screen == Dest::Default,
+    }))
+}
+
+/// `LAMMPS (...)` and `Running on N partitions of processors` on the universe streams (and,
+/// for the threaded partitions, the warning that worlds of several processes run on one).
+fn universe_header(
+    streams: &Streams,
     cl: &crate::input::cmdline::CmdLine,
     procs: &[usize],
     banner: &str,
-    world: &(dyn Fn(WorldSpec) -> i32 + Sync),
-) -> Result<i32> {
+    threaded: bool,
+) {
     let nworlds = procs.len();
-    let screen: Option<Box<dyn Write + Send>> = match &cl.screen {
-        Dest::Default => Some(Box::new(std::io::stdout())),
-        Dest::None => None,
-        Dest::File(f) => Some(Box::new(BufWriter::new(File::create(f).map_err(|e| {
-            crate::err_one!(
-                "Cannot open universe screen file {}: {}",
-                f,
-                crate::input::reader::io_reason(&e)
-            )
-        })?))),
-    };
-    let log = match &cl.log {
-        Dest::None => None,
-        Dest::Default => File::create("log.lammps").ok().map(BufWriter::new),
-        Dest::File(f) => Some(BufWriter::new(File::create(f).map_err(|e| {
-            crate::err_one!(
-                "Cannot open universe log file {}: {}",
-                f,
-                crate::input::reader::io_reason(&e)
-            )
-        })?)),
-    };
-    let streams = Arc::new(Streams {
-        inner: Mutex::new(StreamsInner { screen, log }),
-        others_to_stdout: cl.screen == Dest::Default,
-    });
     streams.write(
         0,
         &format!(
@@ -321,7 +399,7 @@ pub fn run_partitions(
             banner, nworlds
         ),
     );
-    if procs.iter().any(|&n| n > 1) {
+    if threaded && procs.iter().any(|&n| n > 1) {
         streams.write(
             0,
             &format!(
@@ -334,6 +412,21 @@ pub fn run_partitions(
             ),
         );
     }
+}
+
+/// Run the worlds of `-partition` (`procs` = processes each world asks for), one thread
+/// each, with `world` running one of them and returning its exit status. Returns the exit
+/// status of the whole run: the largest of the worlds'. Errors before any world starts
+/// (a universe file that cannot be opened) are returned.
+pub fn run_partitions(
+    cl: &crate::input::cmdline::CmdLine,
+    procs: &[usize],
+    banner: &str,
+    world: &(dyn Fn(WorldSpec) -> i32 + Sync),
+) -> Result<i32> {
+    let nworlds = procs.len();
+    let streams = open_streams(cl, true)?;
+    universe_header(&streams, cl, procs, banner, true);
     let specs: Vec<WorldSpec> = (0..nworlds)
         .map(|i| WorldSpec {
             place: Place {
@@ -342,6 +435,8 @@ pub fn run_partitions(
                 universe_rank: i,
                 universe_size: nworlds,
                 streams: Some(streams.clone()),
+                world: Arc::new(SelfComm),
+                universe: Arc::new(SelfComm),
             },
             screen: world_file(&cl.pscreen, &cl.screen, "screen", i),
             log: world_file(&cl.plog, &cl.log, "log.lammps", i),
@@ -376,6 +471,102 @@ pub fn run_partitions(
     Ok(codes.into_iter().max().unwrap_or(0))
 }
 
+/// The world of each rank under MPI and the errors LAMMPS gives for `-partition` sizes that do
+/// not fit the ranks: `procs` = ranks each world asks for (empty: no `-partition`, one world
+/// of all ranks). Returns the world of universe rank `rank`. lmp-rs's exact engine runs a
+/// world on one rank, so a world of several ranks is an ERROR here.
+pub fn mpi_world_of(procs: &[usize], size: usize, rank: usize) -> Result<usize> {
+    if procs.is_empty() {
+        if size > 1 {
+            return Err(crate::err!(
+                "lmp-rs runs each simulation on one MPI rank (the exact engine): {} ranks \
+                 without -partition would be one world of {} ranks; use -partition {}x1 to run \
+                 {} partitions (spreading one run over the ranks of a partition is for the \
+                 frozen-bed engine, not yet in lmp-rs)",
+                size,
+                size,
+                size,
+                size
+            ));
+        }
+        return Ok(0);
+    }
+    if procs.iter().sum::<usize>() != size {
+        return Err(crate::err!(
+            "Processor partitions do not match number of allocated processors"
+        ));
+    }
+    if let Some((i, n)) = procs.iter().enumerate().find(|(_, &n)| n > 1) {
+        return Err(crate::err!(
+            "Partition {} has {} MPI ranks, but lmp-rs's exact engine runs each partition on \
+             one rank: use -partition {}x1 (spreading one run over the ranks of a partition is \
+             for the frozen-bed engine, not yet in lmp-rs)",
+            i,
+            n,
+            size
+        ));
+    }
+    let mut end = 0;
+    for (i, &n) in procs.iter().enumerate() {
+        end += n;
+        if rank < end {
+            return Ok(i);
+        }
+    }
+    Err(crate::err!(
+        "Processor partitions do not match number of allocated processors"
+    ))
+}
+
+/// Run this rank's world of an MPI universe of several ranks (`universe`, from
+/// [`mpi::init`]): LAMMPS's `-partition` across processes. Universe rank 0 holds the universe
+/// screen and log; each world has its own communicator (split by world number). `world` runs
+/// the world and returns its exit status, which is returned after the universe barrier
+/// LAMMPS's `main` ends with. Errors that every rank finds alike (sizes that do not fit) are
+/// returned, for rank 0 to report.
+#[cfg(feature = "mpi")]
+pub fn run_mpi(
+    cl: &crate::input::cmdline::CmdLine,
+    procs: &[usize],
+    universe: mpi::MpiComm,
+    banner: &str,
+    world: &dyn Fn(WorldSpec) -> i32,
+) -> Result<i32> {
+    let (rank, size) = (universe.rank(), universe.size());
+    let iworld = mpi_world_of(procs, size, rank)?;
+    if cl.input.is_none() {
+        return Err(crate::err!("Must use -in switch with multiple partitions"));
+    }
+    let nworlds = procs.len();
+    let wcomm = universe.split(iworld);
+    let streams = match open_streams(cl, rank == 0) {
+        Ok(s) => s,
+        Err(e) => {
+            // error->one on universe rank 0: it reports, the universe aborts
+            println!("{}", e);
+            universe.abort(1)
+        }
+    };
+    universe_header(&streams, cl, procs, banner, false);
+    let universe: Arc<dyn Comm> = Arc::new(universe);
+    let spec = WorldSpec {
+        place: Place {
+            nworlds,
+            iworld,
+            universe_rank: rank,
+            universe_size: size,
+            streams: Some(streams),
+            world: Arc::new(wcomm),
+            universe: universe.clone(),
+        },
+        screen: world_file(&cl.pscreen, &cl.screen, "screen", iworld),
+        log: world_file(&cl.plog, &cl.log, "log.lammps", iworld),
+    };
+    let code = world(spec);
+    universe.barrier();
+    Ok(code)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -391,6 +582,25 @@ mod tests {
         );
         assert_eq!(world_file(&f("p"), &n, "screen", 2).as_deref(), Some("p.2"));
         assert_eq!(world_file(&n, &f("out"), "screen", 0), None);
+    }
+
+    #[test]
+    fn mpi_worlds() {
+        assert_eq!(mpi_world_of(&[], 1, 0).unwrap(), 0);
+        assert!(mpi_world_of(&[], 2, 1)
+            .unwrap_err()
+            .msg
+            .contains("use -partition 2x1"));
+        assert_eq!(mpi_world_of(&[1, 1, 1], 3, 2).unwrap(), 2);
+        assert_eq!(mpi_world_of(&[1, 1], 2, 0).unwrap(), 0);
+        assert_eq!(
+            mpi_world_of(&[1, 1], 3, 0).unwrap_err().msg,
+            "Processor partitions do not match number of allocated processors"
+        );
+        assert!(mpi_world_of(&[1, 2], 3, 0)
+            .unwrap_err()
+            .msg
+            .starts_with("Partition 1 has 2 MPI ranks"));
     }
 
     #[test]
