@@ -568,9 +568,9 @@ impl Env for Lammps {
 
     fn extract_setting(&self, name: &str) -> Option<f64> {
         Some(match name {
-            // one process per world: rank 0 of a world of size 1
-            "world_rank" => 0.0,
-            "world_size" | "nthreads" => 1.0,
+            "world_rank" => self.vars.place().world.rank() as f64,
+            "world_size" => self.vars.place().world.size() as f64,
+            "nthreads" => 1.0,
             "universe_rank" => self.vars.place().universe_rank as f64,
             "universe_size" => self.vars.place().universe_size as f64,
             "dimension" => self.domain.dimension as f64,

@@ -1196,7 +1196,8 @@ pub fn read_restart(lmp: &mut Lammps, w: &[String]) -> Result<()> {
     lmp.domain.set_initial_box(false);
     lmp.domain.set_global_box();
     lmp.domain.box_exist = true;
-    lmp.console.println("  1 by 1 by 1 MPI processor grid");
+    let grid = crate::output::runinfo::procgrid_line(lmp);
+    lmp.console.println(&grid);
     // groups
     let ngroup = r.count()?;
     let mut names: Vec<Option<String>> = vec![None; lmp.groups.names.len()];

@@ -128,7 +128,8 @@ pub fn create_box(lmp: &mut Lammps, w: &[String]) -> Result<()> {
     }
     lmp.console.println(&format!("Created {}", t));
     check_tilt(lmp)?;
-    lmp.console.println("  1 by 1 by 1 MPI processor grid");
+    let grid = crate::output::runinfo::procgrid_line(lmp);
+    lmp.console.println(&grid);
     Ok(())
 }
 

@@ -859,7 +859,8 @@ fn setup_box(lmp: &mut Lammps, h: &Header, o: &Opts) -> Result<[f64; 3]> {
     let d = &mut lmp.domain;
     let small = set_initial_box(d);
     d.set_global_box();
-    lmp.console.println("  1 by 1 by 1 MPI processor grid");
+    let grid = crate::output::runinfo::procgrid_line(lmp);
+    lmp.console.println(&grid);
     Ok(small)
 }
 

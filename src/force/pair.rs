@@ -526,6 +526,7 @@ pub fn compute(lmp: &mut Lammps, history_update: bool) -> Result<()> {
             bounds.push(a);
         }
         bounds.push(nlocal);
+        scratch.threads_used = scratch.threads_used.max(bounds.len() - 1);
         {
             let mut hist: &mut [f64] = &mut list.history;
             let mut touch: &mut [bool] = &mut list.touch;
@@ -601,6 +602,9 @@ pub struct PairOut {
 /// Per-pair scratch reused between steps.
 #[derive(Debug, Clone, Default)]
 pub struct Scratch {
+    /// Most threads one force computation used since the last run summary took it
+    /// (`threads_used`): the OpenMP-threads figure of `N MPI tasks x M OpenMP threads`.
+    pub threads_used: usize,
     out: Vec<PairOut>,
     /// 1: the pair touched and `out` holds its contribution; 0: no contribution.
     state: Vec<u8>,

@@ -360,13 +360,79 @@ fn g10(x: f64) -> String {
 /// Timers of one run, in seconds.
 pub use crate::run::Timing;
 
+/// Threads of this world's contact loop in the run now ending (and the count starts over for
+/// the next run): the most that one force computation used. lmp-rs's threads are rayon's
+/// (`RAYON_NUM_THREADS`), used only for neighbor lists of at least
+/// `LMP_RS_PARALLEL_MIN_PAIRS` pairs, so a small system reports 1 whatever the pool size,
+/// as it ran; LAMMPS reports its OpenMP threads here.
+fn threads_used(lmp: &mut Lammps) -> usize {
+    match lmp.pair.as_mut() {
+        Some(p) => std::mem::take(&mut p.scratch.threads_used).max(1),
+        None => 1,
+    }
+}
+
+/// `  PX by PY by PZ MPI processor grid`, the line `create_box`, `read_data` and
+/// `read_restart` print: LAMMPS's choice (`ProcMap::onelevel_grid`) of the grid over this
+/// world's ranks that has the least inter-processor surface for the box (first best in
+/// LAMMPS's factor order; pz = 1 in 2d). Every world of the exact engine has one rank.
+pub fn procgrid_line(lmp: &Lammps) -> String {
+    let n = lmp.vars.place().world.size().max(1);
+    let d = &lmp.domain;
+    let (lx, ly, lz) = (
+        d.boxhi[0] - d.boxlo[0],
+        d.boxhi[1] - d.boxlo[1],
+        d.boxhi[2] - d.boxlo[2],
+    );
+    let (px, py, pz) = procgrid(n, [lx * ly, lx * lz, ly * lz], d.dimension == 2);
+    format!("  {} by {} by {} MPI processor grid", px, py, pz)
+}
+
+fn procgrid(n: usize, area: [f64; 3], two_d: bool) -> (usize, usize, usize) {
+    let mut best = (1, 1, n);
+    let mut bestsurf = f64::INFINITY;
+    for i in (1..=n).filter(|i| n % i == 0) {
+        let nyz = n / i;
+        for j in (1..=nyz).filter(|j| nyz % j == 0) {
+            let k = nyz / j;
+            if two_d && k != 1 {
+                continue;
+            }
+            let surf =
+                area[0] / (i * j) as f64 + area[1] / (i * k) as f64 + area[2] / (j * k) as f64;
+            if surf < bestsurf {
+                bestsurf = surf;
+                best = (i, j, k);
+            }
+        }
+    }
+    best
+}
+
+#[cfg(test)]
+mod grid_tests {
+    #[test]
+    fn grids_as_lammps() {
+        let cube = [1.0, 1.0, 1.0];
+        assert_eq!(super::procgrid(1, cube, false), (1, 1, 1));
+        assert_eq!(super::procgrid(8, cube, false), (2, 2, 2));
+        assert_eq!(super::procgrid(2, cube, false), (1, 1, 2));
+        // long in x: cut x
+        assert_eq!(super::procgrid(2, [4.0, 4.0, 1.0], false), (2, 1, 1));
+        assert_eq!(super::procgrid(4, cube, true), (2, 2, 1));
+    }
+}
+
 /// End-of-run summary (LAMMPS `Finish::end`). `full = false` (`run N post no`): only the
 /// `Loop time` line.
 pub fn finish(lmp: &mut Lammps, nsteps: i64, t: &Timing, full: bool, cpu_pct: f64) {
     let natoms = lmp.atom.natoms();
+    let tasks = lmp.vars.place().world.size();
+    let threads = threads_used(lmp);
     let mut s = format!(
-        "Loop time of {} on 1 procs for {} steps with {} atoms\n\n",
+        "Loop time of {} on {} procs for {} steps with {} atoms\n\n",
         fmt::fmt_g(t.total, 6),
+        tasks * threads,
         nsteps,
         natoms
     );
@@ -378,8 +444,10 @@ pub fn finish(lmp: &mut Lammps, nsteps: i64, t: &Timing, full: bool, cpu_pct: f6
         s.push_str(&performance(lmp, nsteps, t.total));
     }
     s.push_str(&format!(
-        "{}% CPU use with 1 MPI tasks x 1 OpenMP threads\n\n",
-        fmt::fmt_f(cpu_pct, 1)
+        "{}% CPU use with {} MPI tasks x {} OpenMP threads\n\n",
+        fmt::fmt_f(cpu_pct, 1),
+        tasks,
+        threads
     ));
     if let Some(m) = &lmp.output.min_stats {
         s.push_str(m);
