@@ -1,8 +1,11 @@
 #!/usr/bin/env bash
 # Set a machine up for the test suite: a Python venv (.venv) with the real LAMMPS 22 Jul 2025
 # (PyPI lammps[mpi], whose mpich wheel provides libmpi.so.12), numpy, pytest and the study
-# tools' scipy + matplotlib; then the release build of lmp-rs. Idempotent: an existing
-# .venv with LAMMPS is kept (a fresh machine installs in about a minute).
+# tools' scipy + matplotlib; then the release build of lmp-rs (no MPI); then the MPI build
+# (cargo feature `mpi`, into target/mpi/release/lmp-rs) against the system's MPICH, whose
+# Debian packages (mpich libmpich-dev, and libclang-dev for rsmpi's bindgen) are installed
+# with apt-get when missing and we are root. SKIP_MPI=1 skips the MPI part. Idempotent: an
+# existing .venv with LAMMPS is kept (a fresh machine installs in about a minute).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 t0=$(date +%s)
@@ -22,3 +25,20 @@ fi
 echo "venv ready after $(( $(date +%s) - t0 )) s"
 cargo build --release
 echo "build done after $(( $(date +%s) - t0 )) s"
+if [ "${SKIP_MPI:-0}" != 1 ]; then
+  # the system MPI, never the venv's (its mpicc would make the binary need the wheel's libmpi)
+  if ! command -v mpicc.mpich >/dev/null 2>&1 || ! command -v mpiexec.mpich >/dev/null 2>&1 \
+     || ! ls /usr/lib/llvm-*/lib/libclang-[0-9]*.so* >/dev/null 2>&1; then
+    if [ "$(id -u)" = 0 ] && command -v apt-get >/dev/null 2>&1; then
+      echo "installing MPICH and libclang (Debian packages mpich libmpich-dev libclang-dev)"
+      apt-get update -q >/dev/null
+      DEBIAN_FRONTEND=noninteractive apt-get install -y -q mpich libmpich-dev libclang-dev >/dev/null
+    else
+      echo "note: no MPICH development files (apt-get install mpich libmpich-dev libclang-dev as root); MPI build skipped"
+    fi
+  fi
+  if command -v mpicc.mpich >/dev/null 2>&1; then
+    MPICC=$(command -v mpicc.mpich) cargo build --release --features mpi --target-dir target/mpi
+    echo "MPI build (target/mpi/release/lmp-rs) done after $(( $(date +%s) - t0 )) s"
+  fi
+fi

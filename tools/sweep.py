@@ -18,9 +18,31 @@ generated bed is made once in OUT/bed/ by LAMMPS (lmp-rs when LAMMPS is missing)
 read the same file.
 
 Presets: `python tools/sweep.py --list`.
+
+On a cluster (the run folders, results and figures are the same; `--analyze-only` afterwards
+collects what the cluster ran):
+
+    python tools/sweep.py PRESET --mpi-script N [--engine lmp-rs|lammps]
+        writes OUT/mpi/in.sweep (a uloop script: N partitions take the jobs one after another,
+        as LAMMPS's `variable job uloop`), OUT/mpi/jobs/jobK.in (one job's variables, log and
+        dump paths, then `include` of its input) and OUT/mpi/run_mpi.sh, which runs
+        `mpiexec -np N lmp-rs -partition Nx1 -in in.sweep` (the MPI build of lmp-rs,
+        target/mpi/release/lmp-rs or $LMP_RS_MPI; `--engine lammps`: the venv's lmp).
+    python tools/sweep.py PRESET --mpi N       the same, then runs run_mpi.sh here and analyses.
+    python tools/sweep.py PRESET --slurm [--per-task K] [--max-parallel M] [--time HH:MM:SS]
+        writes OUT/slurm/sweep.sbatch, a Slurm job array (`sbatch OUT/slurm/sweep.sbatch`)
+        whose task T runs jobs T*K .. T*K+K-1 of OUT/slurm/jobs.txt one after another, each
+        with the ordinary (no MPI) binary in its own run folder; K defaults so that the array
+        stays within 1000 tasks (the usual MaxArraySize).
+
+Each job run this way leaves OUT/ENGINE/TAG/external_done ("rc R wall W"); `--analyze-only`
+(or the end of `--mpi`) turns those into done.json, so later calls resume and analyse as usual.
 """
 import argparse
 import concurrent.futures as cf
+import re
+import shlex
+import subprocess
 import csv
 import json
 import math
@@ -214,6 +236,186 @@ def run_sweep(preset, engine_arg, out, jobs=1, timeout=6 * 3600, log=print):
     return status
 
 
+# ----------------------------------------------------------------------------- on a cluster
+
+EXTERNAL = "external_done"
+
+
+def mpi_binary(engine):
+    """argv prefix of the program mpiexec starts: lmp-rs's MPI build, or LAMMPS's lmp."""
+    if engine == "lammps":
+        return H.lammps_command()[0]
+    env = os.environ.get("LMP_RS_MPI")
+    return [env if env else str(REPO / "target" / "mpi" / "release" / "lmp-rs")]
+
+
+def mpiexec_for(engine):
+    """The launcher that belongs to the program's MPI: $MPIEXEC, else the venv's mpiexec for
+    LAMMPS (its wheel's MPICH) and the system MPICH's mpiexec.mpich for lmp-rs."""
+    if os.environ.get("MPIEXEC"):
+        return os.environ["MPIEXEC"]
+    if engine == "lammps":
+        p = Path(sys.executable).parent / "mpiexec"
+        if p.exists():
+            return str(p)
+    for name in ("mpiexec.mpich", "mpiexec"):
+        for d in os.environ.get("PATH", "").split(os.pathsep):
+            if d and (Path(d) / name).is_file():
+                return str(Path(d) / name)
+    return "mpiexec"
+
+
+def lmp_str(v):
+    """A value as one LAMMPS word (quoted when it has blanks)."""
+    v = str(v)
+    return f'"{v}"' if re.search(r"\s", v) else v
+
+
+def write_mpi_script(preset, engine, out, nparts, bed):
+    """Write OUT/mpi/in.sweep, OUT/mpi/jobs/jobK.in and OUT/mpi/run_mpi.sh; returns run_mpi.sh.
+    Jobs already done (done.json) are left out."""
+    P = PRESETS[preset]
+    mdir = (Path(out) / "mpi").resolve()
+    jdir = mdir / "jobs"
+    jdir.mkdir(parents=True, exist_ok=True)
+    for f in jdir.glob("job*.in"):
+        f.unlink()
+    todo = []
+    for job in P["jobs"]:
+        rundir = (Path(out) / engine / job["tag"]).resolve()
+        variables = job_vars(job, bed)
+        if not is_done(rundir, job, variables):
+            todo.append((job, rundir, variables))
+    if not todo:
+        return None
+    nparts = max(1, min(nparts, len(todo)))
+    for k, (job, rundir, variables) in enumerate(todo, 1):
+        rundir.mkdir(parents=True, exist_ok=True)
+        for f in ("done.json", "failed.json", "analysis.json", EXTERNAL):
+            (rundir / f).unlink(missing_ok=True)
+        v = dict(variables)
+        v["dump"] = str(rundir / v.get("dump", "dump.fines"))
+        lines = [f"# job {k}: {job['tag']} ({job['input']}), written by tools/sweep.py {preset}",
+                 f"log {lmp_str(rundir / H.LOG)}"]
+        for name, val in v.items():
+            # a job's values replace the previous job's (variables outlive `clear`)
+            lines += [f"variable {name} delete", f"variable {name} index {lmp_str(val)}"]
+        lines += [f"include {lmp_str((INPUTS / job['input']).resolve())}",
+                  f'print "rc 0" file {lmp_str(rundir / EXTERNAL)}',
+                  "clear"]
+        for name in v:
+            lines.append(f"variable {name} delete")
+        (jdir / f"job{k}.in").write_text("\n".join(lines) + "\n")
+    (mdir / "in.sweep").write_text(
+        f"# {preset}: {len(todo)} jobs handed out to the partitions as they free up (uloop), written by\n"
+        f"# tools/sweep.py; run as: mpiexec -np {nparts} lmp-rs -partition {nparts}x1 -in in.sweep\n"
+        f"variable        sweepjob uloop {len(todo)}\n"
+        "label           sweep_next\n"
+        "include         jobs/job${sweepjob}.in\n"
+        "next            sweepjob\n"
+        "jump            SELF sweep_next\n")
+    argv = [mpiexec_for(engine), "-np", str(nparts)] + mpi_binary(engine) + [
+        "-partition", f"{nparts}x1", "-in", "in.sweep", "-nocite"]
+    sh = mdir / "run_mpi.sh"
+    sh.write_text("#!/bin/sh\n"
+                  f"# {preset}: {len(todo)} jobs on {nparts} MPI partitions ({engine}); MPIEXEC=... to choose the launcher\n"
+                  'cd "$(dirname "$0")" || exit 1\n'
+                  f"exec ${{MPIEXEC:-{shlex.quote(argv[0])}}} " + " ".join(shlex.quote(a) for a in argv[1:]) + "\n")
+    sh.chmod(0o755)
+    return sh
+
+
+def write_slurm(preset, engine, out, bed, per_task=None, max_parallel=None, walltime="24:00:00"):
+    """Write OUT/slurm/jobs.txt and OUT/slurm/sweep.sbatch (a job array); returns the sbatch path."""
+    P = PRESETS[preset]
+    sdir = (Path(out) / "slurm").resolve()
+    sdir.mkdir(parents=True, exist_ok=True)
+    rows = []
+    for job in P["jobs"]:
+        rundir = (Path(out) / engine / job["tag"]).resolve()
+        variables = job_vars(job, bed)
+        if is_done(rundir, job, variables):
+            continue
+        rundir.mkdir(parents=True, exist_ok=True)
+        argv = ["-in", str((INPUTS / job["input"]).resolve()), "-log", H.LOG, "-nocite"] + H.var_args(variables)
+        rows.append(f"{rundir}\t" + " ".join(shlex.quote(a) for a in argv))
+    (sdir / "jobs.txt").write_text("".join(r + "\n" for r in rows))
+    n = len(rows)
+    if n == 0:
+        return None
+    k = per_task or max(1, math.ceil(n / 1000))
+    ntasks = math.ceil(n / k)
+    prog = H.lammps_command()[0] if engine == "lammps" else [str(H.find_lmp_rs() or REPO / "target" / "release" / "lmp-rs")]
+    throttle = f"%{max_parallel}" if max_parallel else ""
+    sb = sdir / "sweep.sbatch"
+    body = r"""#!/bin/bash
+# @PRESET@: @N@ runs of @ENGINE@, @K@ per array task, written by tools/sweep.py
+#SBATCH --job-name=sweep-@PRESET@
+#SBATCH --array=0-@LAST@@THROTTLE@
+#SBATCH --ntasks=1
+#SBATCH --cpus-per-task=1
+#SBATCH --time=@TIME@
+#SBATCH --output=@SDIR@/slurm-%A_%a.out
+# jobs.txt: one run a line, its folder, a tab, then its command-line arguments (shell-quoted)
+JOBS=@JOBS@
+PROG=(@PROG@)
+export OMP_NUM_THREADS=1 RAYON_NUM_THREADS=${SLURM_CPUS_PER_TASK:-1}
+first=$(( SLURM_ARRAY_TASK_ID * @K@ + 1 ))
+last=$(( first + @K@ - 1 ))
+status=0
+for i in $(seq "$first" "$last"); do
+  line=$(sed -n "${i}p" "$JOBS")
+  [ -n "$line" ] || break
+  dir=${line%%$'\t'*}
+  args=${line#*$'\t'}
+  cd "$dir" || { status=1; continue; }
+  rm -f done.json failed.json analysis.json @MARK@
+  eval "set -- $args"
+  t0=$SECONDS
+  "${PROG[@]}" "$@" > screen.out 2>&1
+  rc=$?
+  echo "rc $rc wall $(( SECONDS - t0 ))" > @MARK@
+  [ $rc = 0 ] || status=1
+done
+exit $status
+"""
+    for key, val in {"@PRESET@": preset, "@N@": str(n), "@ENGINE@": engine, "@K@": str(k),
+                     "@LAST@": str(ntasks - 1), "@THROTTLE@": throttle, "@TIME@": walltime,
+                     "@SDIR@": str(sdir), "@JOBS@": shlex.quote(str(sdir / "jobs.txt")),
+                     "@PROG@": " ".join(shlex.quote(a) for a in prog), "@MARK@": EXTERNAL}.items():
+        body = body.replace(key, val)
+    sb.write_text(body)
+    sb.chmod(0o755)
+    return sb
+
+
+def loop_time(log):
+    """Sum of the `Loop time of T` values of a log (the wall time of a job run by MPI)."""
+    try:
+        text = Path(log).read_text(errors="replace")
+    except OSError:
+        return 0.0
+    return sum(float(m) for m in re.findall(r"^Loop time of (\S+) on", text, re.M))
+
+
+def collect_external(preset, engine, out, bed):
+    """done.json (or failed.json) for the jobs a cluster ran (their external_done marker)."""
+    n = 0
+    for job in PRESETS[preset]["jobs"]:
+        rundir = Path(out) / engine / job["tag"]
+        mark = rundir / EXTERNAL
+        if not mark.exists() or (rundir / "done.json").exists():
+            continue
+        words = mark.read_text().split()
+        rc = int(words[1]) if len(words) > 1 and words[0] == "rc" else 1
+        wall = float(words[3]) if len(words) > 3 and words[2] == "wall" else loop_time(rundir / H.LOG)
+        rec = {"engine": engine, "input": job["input"], "vars": job_vars(job, bed), "rc": rc, "wall": wall,
+               "argv": ["(cluster)"], "finished": time.strftime("%Y-%m-%d %H:%M:%S", time.localtime(mark.stat().st_mtime))}
+        (rundir / ("done.json" if rc == 0 else "failed.json")).write_text(json.dumps(rec, indent=1))
+        n += 1
+    return n
+
+
 # ----------------------------------------------------------------------------------- analysis
 
 FIELDS = ["preset", "engine", "tag", "input", "R", "en", "mu", "vexc", "nfine", "tend", "dt", "wall_s",
@@ -345,6 +547,12 @@ def main(argv=None):
     ap.add_argument("--analyze-only", action="store_true", help="do not run, analyse what is done")
     ap.add_argument("--timeout", type=float, default=6 * 3600, help="per-run limit [s]")
     ap.add_argument("--no-figures", action="store_true")
+    ap.add_argument("--mpi-script", type=int, metavar="N", help="write OUT/mpi/run_mpi.sh for N MPI partitions (uloop) and stop")
+    ap.add_argument("--mpi", type=int, metavar="N", help="write the MPI partition script and run it here")
+    ap.add_argument("--slurm", action="store_true", help="write OUT/slurm/sweep.sbatch (a Slurm job array) and stop")
+    ap.add_argument("--per-task", type=int, default=None, help="Slurm: runs per array task")
+    ap.add_argument("--max-parallel", type=int, default=None, help="Slurm: array tasks at a time (%%M)")
+    ap.add_argument("--time", default="24:00:00", help="Slurm: time limit of one array task")
     a = ap.parse_args(argv)
     if a.list or not a.preset:
         for k, p in PRESETS.items():
@@ -360,7 +568,32 @@ def main(argv=None):
     def log(msg):
         print(msg, flush=True)
 
+    cluster = a.mpi_script or a.mpi or a.slurm
+    if cluster and a.engine == "both":
+        print("--mpi/--mpi-script/--slurm run one engine: give --engine lmp-rs or --engine lammps", file=sys.stderr)
+        return 2
+    if a.slurm:
+        sb = write_slurm(a.preset, a.engine, out, make_bed(a.preset, out, log), a.per_task, a.max_parallel, a.time)
+        log(f"wrote {sb}: sbatch it, then tools/sweep.py {a.preset} --engine {a.engine} --analyze-only" if sb
+            else "every job is done already")
+        return 0
+    if a.mpi_script or a.mpi:
+        sh = write_mpi_script(a.preset, a.engine, out, a.mpi_script or a.mpi, make_bed(a.preset, out, log))
+        if sh is None:
+            log("every job is done already")
+        elif a.mpi_script:
+            log(f"wrote {sh}: run it, then tools/sweep.py {a.preset} --engine {a.engine} --analyze-only")
+            return 0
+        else:
+            log(f"running {sh}")
+            rc = subprocess.run([str(sh)]).returncode
+            log(f"run_mpi.sh ended with status {rc}")
+        a.analyze_only = True
     if a.analyze_only:
+        for e in engines:
+            n = collect_external(a.preset, e, out, make_bed(a.preset, out, log))
+            if n:
+                log(f"{e}: {n} jobs run on the cluster collected")
         status = {}
         for e in engines:
             for job in PRESETS[a.preset]["jobs"]:

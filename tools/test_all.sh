@@ -6,7 +6,7 @@
 # or, if that is unset, in inputs/validation/PASSING (one name per line, # comments); other
 # cases are run and reported but do not fail the suite. Set LMP_RS_VALIDATE_ONLY=all to
 # require every case. Python: $PYTHON, else .venv/bin/python, else python3.
-# Skips: SKIP_CARGO=1, SKIP_REFCHECK=1, SKIP_VALIDATE=1.
+# Skips: SKIP_CARGO=1, SKIP_REFCHECK=1, SKIP_VALIDATE=1, SKIP_MPI=1 (the MPI build's tests).
 set -uo pipefail
 cd "$(dirname "$0")/.."
 ROOT=$(pwd)
@@ -24,6 +24,19 @@ bad() { fail=$((fail+1)); echo "FAIL  $1"; }
 if [ "${SKIP_CARGO:-0}" != 1 ]; then
   echo "== cargo test --release"
   if cargo test --release; then ok "cargo test"; else bad "cargo test"; fi
+fi
+
+if [ "${SKIP_CARGO:-0}" != 1 ] && [ "${SKIP_MPI:-0}" != 1 ]; then
+  # the MPI build (feature mpi; tools/setup_env.sh installs MPICH): partitions over
+  # mpiexec -np 2 and -np 3, and the threaded partitions of its one-rank start
+  if command -v mpicc.mpich >/dev/null 2>&1 && command -v mpiexec.mpich >/dev/null 2>&1; then
+    echo "== cargo test --release --features mpi (target/mpi)"
+    if MPICC=$(command -v mpicc.mpich) LMP_RS_MPIEXEC=$(command -v mpiexec.mpich) \
+       cargo test --release --features mpi --target-dir target/mpi --test mpi --test partition --test accel_switches; then
+      ok "cargo test --features mpi"; else bad "cargo test --features mpi"; fi
+  else
+    echo "info  no MPICH (mpicc.mpich, mpiexec.mpich): the MPI build is not tested (tools/setup_env.sh installs it)"
+  fi
 fi
 
 if [ "${SKIP_CARGO:-0}" != 1 ]; then

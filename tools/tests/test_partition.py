@@ -85,3 +85,24 @@ def test_sweep_en_partitions_lmp_rs_vs_lammps(tmp_path):
         assert (c / f"dump.en_{k}").read_bytes() == want, f"case {k}: one-world lmp-rs differs from LAMMPS"
     # the cases differ (e_n matters): not the same dump four times
     assert len({(a / f"dump.en_{k}").read_bytes() for k in range(1, CASES + 1)}) == CASES
+
+
+def test_sweep_en_mpi_partitions_lmp_rs_vs_lammps(tmp_path):
+    """The MPI build of lmp-rs (target/mpi/release/lmp-rs, feature mpi) under the system
+    MPICH's mpiexec: `mpiexec -np 2 lmp-rs -partition 2x1`, every case's dump as LAMMPS's."""
+    mpiexec = _mpiexec()
+    sys_mpiexec = shutil.which("mpiexec.mpich")
+    lmp_rs_mpi = Path(os.environ.get("LMP_RS_MPI", TOOLS.parent / "target" / "mpi" / "release" / "lmp-rs"))
+    if mpiexec is None or sys_mpiexec is None or not lmp_rs_mpi.exists():
+        pytest.skip("needs the venv's mpiexec (LAMMPS), mpiexec.mpich and the MPI build of lmp-rs")
+    lmp = H.lammps_command()[0]
+    if len(lmp) != 1:
+        pytest.skip("no lmp executable for mpiexec")
+    a, b = (_stage(tmp_path, n) for n in ("lammps", "lmp_rs_mpi"))
+    out_a = _run([str(mpiexec), "-np", "2"] + lmp + ["-partition", "2x1", "-in", INPUT.name, "-nocite"], a)
+    out_b = _run([sys_mpiexec, "-np", "2", str(lmp_rs_mpi), "-partition", "2x1", "-in", INPUT.name, "-nocite"], b)
+    _check_universe(a, out_a, 2)
+    _check_universe(b, out_b, 2)
+    for k in range(1, CASES + 1):
+        want = (a / f"dump.en_{k}").read_bytes()
+        assert (b / f"dump.en_{k}").read_bytes() == want, f"case {k}: lmp-rs over MPI differs from LAMMPS"
