@@ -4,9 +4,11 @@
 //! MPI (and of each threaded partition); `universe::mpi::MpiComm` (feature `mpi`) wraps an MPI
 //! communicator.
 //!
-//! How an engine that spreads one run over the ranks of a world is meant to use it (the
-//! frozen-bed engine, to come; today every world has one rank and the exact engine refuses
-//! more):
+//! An engine finds its world's communicator at `lmp.vars.place().world` (and the universe's
+//! at `.universe`); it survives `clear`. How an engine that spreads one run over the ranks of a
+//! world is meant to use it (the frozen-bed engine, to come; today every world has one rank and
+//! `universe::mpi_world_of` refuses more, so that refusal moves to the engine's `run` once it
+//! takes such runs):
 //! - the share of the fines: rank `r` of `n` owns the contiguous block
 //!   [`block(nfines, r, n)`](block) of the fines in their serial order, the frozen bed is
 //!   replicated on every rank;
