@@ -31,14 +31,20 @@ if [ "${SKIP_MPI:-0}" != 1 ]; then
      || ! ls /usr/lib/llvm-*/lib/libclang-[0-9]*.so* >/dev/null 2>&1; then
     if [ "$(id -u)" = 0 ] && command -v apt-get >/dev/null 2>&1; then
       echo "installing MPICH and libclang (Debian packages mpich libmpich-dev libclang-dev)"
-      apt-get update -q >/dev/null
-      DEBIAN_FRONTEND=noninteractive apt-get install -y -q mpich libmpich-dev libclang-dev >/dev/null
+      if ! { apt-get update -q >/dev/null && DEBIAN_FRONTEND=noninteractive \
+             apt-get install -y -q mpich libmpich-dev libclang-dev >/dev/null; }; then
+        echo "WARNING: apt-get could not install MPICH; the MPI build is skipped"
+      fi
     else
       echo "note: no MPICH development files (apt-get install mpich libmpich-dev libclang-dev as root); MPI build skipped"
     fi
   fi
   if command -v mpicc.mpich >/dev/null 2>&1; then
-    MPICC=$(command -v mpicc.mpich) cargo build --release --features mpi --target-dir target/mpi
-    echo "MPI build (target/mpi/release/lmp-rs) done after $(( $(date +%s) - t0 )) s"
+    if MPICC=$(command -v mpicc.mpich) cargo build --release --features mpi --target-dir target/mpi; then
+      echo "MPI build (target/mpi/release/lmp-rs) done after $(( $(date +%s) - t0 )) s"
+    else
+      # not fatal here: tools/test_all.sh then reports the MPI build's tests as failed
+      echo "WARNING: the MPI build (cargo build --release --features mpi) failed"
+    fi
   fi
 fi
