@@ -237,6 +237,27 @@ fn error_on_one_partition_aborts_the_universe() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
+/// `-partition 1 1 1` (a list of sizes) is three worlds of one rank, as `3x1`; a world
+/// variable gives each its own value.
+#[test]
+fn partition_size_list() {
+    let dir = scratch("mpi-list");
+    std::fs::write(
+        dir.join("in.w"),
+        "variable w world a b c\nprint \"world ${w} rank $(extract_setting(universe_rank))\"\n",
+    )
+    .unwrap();
+    let r = mpirun(&dir, 3, &["-partition", "1", "1", "1", "-in", "in.w"]);
+    assert_eq!(r.code, 0, "{}\n{}", r.stdout, r.stderr);
+    assert!(r.stdout.contains("Running on 3 partitions of processors"));
+    for (p, w) in ["a", "b", "c"].iter().enumerate() {
+        let s = read(&dir.join(format!("screen.{}", p)));
+        assert!(s.contains(&format!("\nworld {} rank {}\n", w, p)), "{}", s);
+        assert!(read(&dir.join(format!("log.lammps.{}", p))).contains("Processor partition"));
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
 /// One rank: the MPI build runs as the build without MPI (threaded partitions included).
 #[test]
 fn one_rank_is_the_ordinary_program() {
