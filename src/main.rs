@@ -54,6 +54,10 @@ fn help_text() -> String {
             "-in none/filename",
             "read input from file or stdin (default) (-i)",
         ),
+        (
+            "-kokkos on/off ...",
+            "turn KOKKOS mode on or off (-k; lmp-rs has no KOKKOS: on is an ERROR)",
+        ),
         ("-log none/filename", "where to send log output (-l)"),
         ("-cite", "select citation reminder style (-c)"),
         ("-nocite", "disable citation reminder (-nc)"),
