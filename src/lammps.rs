@@ -124,6 +124,8 @@ pub struct Lammps {
     pub restart: crate::restart::RestartState,
     /// `min_style` / `min_modify` settings.
     pub min: crate::min::MinParams,
+    /// `suffix` / `-suffix` state (survives `clear`, as in LAMMPS).
+    pub accel: crate::input::accel::Accel,
 }
 
 impl Default for Lammps {
@@ -157,6 +159,7 @@ impl Lammps {
             last_line: String::new(),
             restart: Default::default(),
             min: crate::min::MinParams::default(),
+            accel: Default::default(),
         };
         lmp.vars.set_rng_factory(|seed| {
             Box::new(MarsRng(
@@ -183,7 +186,9 @@ impl Lammps {
         let readers = std::mem::take(&mut self.update.virial_readers);
         let flip = self.compat_twist_flip;
         let engine = self.engine;
+        let accel = std::mem::take(&mut self.accel);
         *self = Lammps::new();
+        self.accel = accel;
         self.compat_twist_flip = flip;
         self.engine = engine;
         self.console = console;

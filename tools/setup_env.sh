@@ -2,9 +2,12 @@
 # Set a machine up for the test suite: a Python venv (.venv) with the real LAMMPS 22 Jul 2025
 # (PyPI lammps[mpi], whose mpich wheel provides libmpi.so.12), numpy, pytest and the study
 # tools' scipy + matplotlib; maturin and nbclient/ipykernel for the Python module and its
-# notebook; then the release build of lmp-rs and the Python module `lmp_rs` (pip install
-# ./python, into .venv). Idempotent: an existing .venv with LAMMPS is kept (a fresh machine
-# installs in about a minute).
+# notebook; then the release build of lmp-rs (no MPI) and the Python module `lmp_rs` (pip
+# install ./python, into .venv); then the MPI build (cargo feature `mpi`, into
+# target/mpi/release/lmp-rs) against the system's MPICH, whose Debian packages (mpich
+# libmpich-dev, and libclang-dev for rsmpi's bindgen) are installed with apt-get when missing
+# and we are root. SKIP_MPI=1 skips the MPI part. Idempotent: an existing .venv with LAMMPS is
+# kept (a fresh machine installs in about a minute).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 t0=$(date +%s)
@@ -35,3 +38,26 @@ echo "build done after $(( $(date +%s) - t0 )) s"
 PATH="$(pwd)/.venv/bin:$PATH" .venv/bin/python -m pip install -q --no-build-isolation ./python ||
   echo "setup_env: building the Python module (pip install ./python) FAILED"
 echo "python module installed after $(( $(date +%s) - t0 )) s"
+if [ "${SKIP_MPI:-0}" != 1 ]; then
+  # the system MPI, never the venv's (its mpicc would make the binary need the wheel's libmpi)
+  if ! command -v mpicc.mpich >/dev/null 2>&1 || ! command -v mpiexec.mpich >/dev/null 2>&1 \
+     || ! ls /usr/lib/llvm-*/lib/libclang-[0-9]*.so* >/dev/null 2>&1; then
+    if [ "$(id -u)" = 0 ] && command -v apt-get >/dev/null 2>&1; then
+      echo "installing MPICH and libclang (Debian packages mpich libmpich-dev libclang-dev)"
+      if ! { apt-get update -q >/dev/null && DEBIAN_FRONTEND=noninteractive \
+             apt-get install -y -q mpich libmpich-dev libclang-dev >/dev/null; }; then
+        echo "WARNING: apt-get could not install MPICH; the MPI build is skipped"
+      fi
+    else
+      echo "note: no MPICH development files (apt-get install mpich libmpich-dev libclang-dev as root); MPI build skipped"
+    fi
+  fi
+  if command -v mpicc.mpich >/dev/null 2>&1; then
+    if MPICC=$(command -v mpicc.mpich) cargo build --release --features mpi --target-dir target/mpi; then
+      echo "MPI build (target/mpi/release/lmp-rs) done after $(( $(date +%s) - t0 )) s"
+    else
+      # not fatal here: tools/test_all.sh then reports the MPI build's tests as failed
+      echo "WARNING: the MPI build (cargo build --release --features mpi) failed"
+    fi
+  fi
+fi
