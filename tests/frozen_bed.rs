@@ -73,20 +73,34 @@ fn multi(dir: &Path) -> BTreeSet<i64> {
         .collect()
 }
 
-/// Thermo rows and the run summary's neighbor lines (not timings).
+/// Thermo rows (without timing columns such as CPULeft) and the run summary's neighbor
+/// lines (not timings).
 fn thermo(screen: &str) -> Vec<String> {
-    screen
-        .lines()
-        .filter(|l| {
-            let t = l.trim_start();
-            (t.starts_with(|c: char| c.is_ascii_digit()) && !t.contains("CPU use"))
-                || t.starts_with("Step")
-                || l.starts_with("Total # of neighbors")
-                || l.starts_with("Neighbor list builds")
-                || l.starts_with("Dangerous builds")
-        })
-        .map(|l| l.to_string())
-        .collect()
+    let mut skip: Option<usize> = None;
+    let mut out = vec![];
+    for l in screen.lines() {
+        let t = l.trim_start();
+        if t.starts_with("Step") {
+            skip = t
+                .split_whitespace()
+                .position(|w| w == "CPULeft" || w == "CPU");
+            out.push(l.to_string());
+        } else if t.starts_with(|c: char| c.is_ascii_digit()) && !t.contains("CPU use") {
+            let w: Vec<&str> = t
+                .split_whitespace()
+                .enumerate()
+                .filter(|(k, _)| Some(*k) != skip)
+                .map(|(_, w)| w)
+                .collect();
+            out.push(w.join(" "));
+        } else if l.starts_with("Total # of neighbors")
+            || l.starts_with("Neighbor list builds")
+            || l.starts_with("Dangerous builds")
+        {
+            out.push(l.to_string());
+        }
+    }
+    out
 }
 
 /// Every frame of `a` and `b` identical for every atom outside `allowed`; returns how many
@@ -178,13 +192,16 @@ fn percolation_job_same_bits_as_exact_engine() {
         "inputs/data/bed_small.data",
         "-var",
         "nfine",
-        "200",
+        "60",
         "-var",
         "tend",
-        "0.05",
+        "0.17",
         "-var",
         "tentry",
-        "0.02",
+        "0.15",
+        "-var",
+        "analyze",
+        "no",
         "-var",
         "tdump",
         "0.002",
@@ -208,9 +225,21 @@ fn percolation_job_same_bits_as_exact_engine() {
     let (de, se) = run("perc_exact", "inputs/in.percolate", &ex, &[]);
     let (df, sf) = run("perc_fast", "inputs/in.percolate", &abs, &[]);
     assert!(sf.contains("lmp-rs engine: frozen-bed"));
+    // some fines entered the bed before the switch (the rest are parked)
+    let active = sf
+        .lines()
+        .find_map(|l| {
+            l.strip_prefix("ENTRY: ")?
+                .split_whitespace()
+                .next()?
+                .parse::<usize>()
+                .ok()
+        })
+        .expect("the ENTRY line");
+    assert!(active >= 10, "only {active} fines entered");
     let allowed = multi(&df);
     let n = same_dumps(&de.join("dump.fines"), &df.join("dump.fines"), &allowed);
-    assert!(n > 200 * 20, "compared {n} atom-frames");
+    assert!(n > 60 * 60, "compared {n} atom-frames");
     assert_eq!(thermo(&se), thermo(&sf));
 }
 

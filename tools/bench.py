@@ -2,7 +2,14 @@
 """Time LAMMPS and lmp-rs on the same input, alternating the two programs.
 
 usage: bench.py INPUT [-var NAME VALUE ...] [--steps N] [--repeat N] [--group-type T]
-                [--group NAME] [--threads N] [--record] [--bench-file FILE]
+                [--group NAME] [--threads N[,M...]] [--record] [--bench-file FILE]
+       bench.py --preset paper [-var R 50 -var mu 0 ...] [--threads 1,2] [--record]
+
+--preset paper: inputs/bench/in.paper (the 20D bed of 9,167 frozen spheres, 10^4 fines at rest
+in its pores, the study's contact model, dt 0.2 us), 15,000 steps, particles = group fine.
+Besides the whole-process wall time, the run loop of each program is compared: the sum of its
+`Loop time` lines, and that time per particle-step of the subset (ns per fine-step); with
+several --threads values lmp-rs runs once per value (the loop scaling against one thread).
 
 Wall time is that of the whole process (start-up, setup and output included). LAMMPS runs
 with OMP_NUM_THREADS=1 (the `lmp` executable of the PyPI package when present, else the Python
@@ -82,16 +89,31 @@ def main(argv=None):
             rest.append(argv[i])
             i += 1
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("input")
+    ap.add_argument("input", nargs="?")
+    ap.add_argument("--preset", choices=["paper"], help="a named benchmark (see above)")
     ap.add_argument("--steps", type=int)
     ap.add_argument("--repeat", type=int, default=3)
     ap.add_argument("--group-type", type=int)
     ap.add_argument("--group")
-    ap.add_argument("--threads", type=int, default=1, help="RAYON_NUM_THREADS for lmp-rs")
+    ap.add_argument("--threads", default="1", help="RAYON_NUM_THREADS for lmp-rs (a comma list runs each)")
     ap.add_argument("--record", action="store_true")
     ap.add_argument("--bench-file", default=str(H.REPO / "BENCHMARKS.md"))
     ap.add_argument("--timeout", type=float, default=3600)
     a = ap.parse_args(rest)
+    if a.preset == "paper":
+        a.input = a.input or str(H.REPO / "inputs" / "bench" / "in.paper")
+        if a.steps is None and not any(n == "steps" for n, _ in variables):
+            a.steps = 15000
+        if a.group_type is None and a.group is None:
+            a.group = "fine"
+        if not any(n == "bed" for n, _ in variables):
+            variables.append(("bed", str(H.REPO / "inputs" / "data" / "bed_20D.data")))
+        if a.repeat == 3 and "--repeat" not in rest:
+            a.repeat = 1
+    if not a.input:
+        ap.error("an INPUT or --preset is needed")
+    thread_list = [int(t) for t in str(a.threads).split(",") if t.strip()]
+    a.threads = thread_list[0]
     if a.steps is not None:
         variables.append(("steps", str(a.steps)))
     inp = Path(a.input).resolve()
@@ -99,7 +121,8 @@ def main(argv=None):
     import validate
     variables += validate.located_vars(inp, variables)
     have_rs = H.find_lmp_rs() is not None
-    progs = ["lammps"] + (["lmp-rs"] if have_rs else [])
+    progs = ["lammps"] + ([f"lmp-rs@{t}" for t in thread_list] if have_rs else [])
+    loops = {p: [] for p in progs}
     if not have_rs:
         print("bench: lmp-rs binary not found (LMP_RS or target/release/lmp-rs): timing LAMMPS only")
     times = {p: [] for p in progs}
@@ -108,15 +131,18 @@ def main(argv=None):
     try:
         for k in range(a.repeat):
             for p in progs:
-                d = tmp / f"{p}-{k}"
+                d = tmp / f"{p}-{k}".replace("@", "-t")
                 staged, before = H.stage(inp, d)
-                env = {"OMP_NUM_THREADS": "1"} if p == "lammps" else {"RAYON_NUM_THREADS": str(a.threads)}
-                r = H.run_program(p, staged, d, variables, timeout=a.timeout, extra_env=env)
+                prog, _, nt = p.partition("@")
+                env = {"OMP_NUM_THREADS": "1"} if p == "lammps" else {"RAYON_NUM_THREADS": nt}
+                r = H.run_program(prog, staged, d, variables, timeout=a.timeout, extra_env=env)
                 if not r.ok:
                     print(f"bench: {p} failed (rc={r.rc})\n{r.error_tail()}")
                     return 2
                 times[p].append(r.wall)
-                print(f"  run {k + 1}/{a.repeat} {p:7s} {r.wall:9.3f} s", flush=True)
+                ltext = (d / H.LOG).read_text(errors="replace") if (d / H.LOG).exists() else ""
+                loops[p].append(sum(sec for sec, _, _, _ in lmpio.parse_log_text(ltext)["loops"]))
+                print(f"  run {k + 1}/{a.repeat} {p:10s} {r.wall:9.3f} s (loop {loops[p][-1]:.3f} s)", flush=True)
                 if p == "lammps" and k == 0:
                     text = (d / H.LOG).read_text(errors="replace")
                     log = lmpio.parse_log_text(text)
@@ -134,15 +160,28 @@ def main(argv=None):
           f"lmp-rs RAYON_NUM_THREADS={a.threads}")
     label = f"type {a.group_type}" if a.group_type is not None else (f"group {a.group}" if a.group else None)
     rows = {}
+    if have_rs:
+        med["lmp-rs"] = med[rs1]
     for p in progs:
         aps = info["atom_steps"] / med[p] if med[p] > 0 else float("nan")
         sub = info["subset"] * info["steps"] / med[p] if info.get("subset") is not None else None
         rows[p] = (med[p], aps, sub)
         print(f"{p:7s} median wall {med[p]:9.3f} s   {aps:12.4g} atom-steps/s"
               + (f"   {sub:12.4g} particle-steps/s ({label}, {info['subset']} particles)" if sub is not None else ""))
-    ratio = med["lammps"] / med["lmp-rs"] if have_rs else None
+    rs1 = progs[1] if have_rs else None
+    ratio = med["lammps"] / med[rs1] if have_rs else None
     if ratio:
-        print(f"speed-up lmp-rs vs LAMMPS (LAMMPS time / lmp-rs time): {ratio:.3f}x")
+        print(f"speed-up lmp-rs vs LAMMPS (LAMMPS time / lmp-rs time, whole process): {ratio:.3f}x")
+    lmed = {p: statistics.median(v) for p, v in loops.items() if v}
+    nsub = info.get("subset")
+    for p in progs:
+        if p in lmed and nsub:
+            ns = lmed[p] / (nsub * info["steps"]) * 1e9
+            print(f"{p:10s} loop {lmed[p]:9.3f} s   {ns:8.2f} ns per particle-step ({label})")
+    if have_rs and lmed.get(rs1):
+        print(f"loop speed-up lmp-rs vs LAMMPS: {lmed['lammps'] / lmed[rs1]:.2f}x (threads {thread_list[0]})")
+        for p in progs[2:]:
+            print(f"loop scaling {p} vs {rs1}: {lmed[rs1] / lmed[p]:.2f}x")
     if a.record:
         bf = Path(a.bench_file)
         if not bf.exists():
@@ -151,7 +190,7 @@ def main(argv=None):
                           "| date | input | vars | repeat | machine | LAMMPS runner | lmp-rs threads | LAMMPS s | lmp-rs s "
                           "| speed-up | LAMMPS atom-steps/s | lmp-rs atom-steps/s | subset | lmp-rs particle-steps/s |\n"
                           "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n")
-        rs = rows.get("lmp-rs")
+        rs = rows.get(rs1) if have_rs else None
         row = (f"| {datetime.date.today()} | {inp.name} | {' '.join(f'{n}={v}' for n, v in variables) or '-'} | "
                f"{a.repeat} | {model} ({ncpu} cores) | {runner.split(' /')[0]} | {a.threads} | {rows['lammps'][0]:.3f} | "
                f"{rs[0]:.3f} | {ratio:.3f} | " if rs else
@@ -160,6 +199,29 @@ def main(argv=None):
         row += f"{rows['lammps'][1]:.4g} | {rs[1]:.4g} | " if rs else f"{rows['lammps'][1]:.4g} | - | "
         row += f"{label or '-'} ({info.get('subset')}) | {rs[2]:.4g} |" if rs and rs[2] is not None else f"{label or '-'} | - |"
         bf.write_text(insert_row(bf.read_text(), row))
+        if have_rs and nsub and lmed.get(rs1):
+            ns = {p: lmed[p] / (nsub * info["steps"]) * 1e9 for p in progs}
+            scal = " ".join(f"{p.split('@')[1]}t:{lmed[rs1] / lmed[p]:.2f}x" for p in progs[1:])
+            row2 = (f"| {datetime.date.today()} | {inp.name} | {' '.join(f'{n}={v}' for n, v in variables) or '-'} | "
+                    f"{model} ({ncpu} cores) | {nsub} | {info['steps']} | {lmed['lammps']:.3f} | {ns['lammps']:.1f} | "
+                    f"{lmed[rs1]:.3f} | {ns[rs1]:.2f} | {lmed['lammps'] / lmed[rs1]:.1f} | {scal} | "
+                    f"{med['lammps']:.2f} / {med[rs1]:.2f} = {ratio:.2f}x |")
+            text = bf.read_text()
+            head = "## Loop time per particle-step"
+            if head not in text:
+                text = (text.rstrip("\n") + f"\n\n{head}\n\nGenerated by `tools/bench.py --record` (loop = sum of each program's "
+                        "`Loop time` lines; ns per particle-step of the subset; lmp-rs at 1 thread unless the scaling "
+                        "column says otherwise; LAMMPS one core).\n\n"
+                        "| date | input | vars | machine | particles | steps | LAMMPS loop s | LAMMPS ns | lmp-rs loop s | "
+                        "lmp-rs ns | loop speed-up | lmp-rs thread scaling | whole process s (LAMMPS / lmp-rs) |\n"
+                        "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n")
+            lines = text.splitlines()
+            k = lines.index(head)
+            j = next(i for i in range(k, len(lines)) if lines[i].startswith("|---"))
+            while j + 1 < len(lines) and lines[j + 1].startswith("|"):
+                j += 1
+            lines.insert(j + 1, row2)
+            bf.write_text("\n".join(lines) + "\n")
         print(f"recorded in {bf}")
     return 0
 

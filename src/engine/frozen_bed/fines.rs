@@ -10,7 +10,7 @@
 use super::bed::Bed;
 use super::plan::{Action, NWALL};
 use crate::force::granular::{
-    compute_contact, pair_contact, ContactInput, GranularModel, MAX_HISTORY,
+    compute_contact, pair_contact, ClassicPair, ContactInput, GranularModel, MAX_HISTORY,
 };
 use crate::modify::fix::wall_gran::wall_input;
 use crate::neighbor::ghost_rule::{GhostRule, Site};
@@ -216,6 +216,8 @@ pub struct Stepper<'a> {
     pub transfer: &'a [f64],
     /// Local atom index of each fine.
     pub atom_of: &'a [usize],
+    /// The classic pair style's own kernel (`gran/hooke` ...), if any.
+    pub classic: Option<&'a ClassicPair>,
 }
 
 impl Stepper<'_> {
@@ -330,12 +332,20 @@ impl Stepper<'_> {
             history_update: true,
         };
         let msize = m.history_size();
-        let o = pair_contact(m, None, &inp, &mut p.touch[slot].hist[..msize]);
+        let o = pair_contact(m, self.classic, &inp, &mut p.touch[slot].hist[..msize]);
         if let Some(o) = o {
-            let gf = [0.0 - o.f[0], 0.0 - o.f[1], 0.0 - o.f[2]];
-            for n in 0..3 {
-                f[n] += gf[n];
-                t[n] += o.torque_j[n];
+            if bed.shifted[img] {
+                // the fine is the list's ghost j: its force and torque reach it through
+                // the ghost's buffers (0 − F, 0 + τj), added to the atom afterwards
+                for n in 0..3 {
+                    f[n] += 0.0 - o.f[n];
+                    t[n] += 0.0 + o.torque_j[n];
+                }
+            } else {
+                for n in 0..3 {
+                    f[n] -= o.f[n];
+                    t[n] += o.torque_j[n];
+                }
             }
             if let Some(vv) = vir {
                 let fv = o.f;
@@ -440,7 +450,7 @@ impl Stepper<'_> {
             };
             let msize = m.history_size();
             let h = &mut p.touch[slot].hist[..msize];
-            if let Some(o) = pair_contact(m, None, &inp, h) {
+            if let Some(o) = pair_contact(m, self.classic, &inp, h) {
                 for n in 0..3 {
                     f[n] += o.f[n];
                     t[n] += o.torque_i[n];

@@ -74,6 +74,7 @@ struct Ctx {
     transfer: Vec<f64>,
     /// Local atom index of each fine (changes with the atom sort).
     atom_of: Vec<usize>,
+    classic: Option<crate::force::granular::ClassicPair>,
 }
 
 impl Ctx {
@@ -92,6 +93,7 @@ impl Ctx {
             rule: &self.rule,
             transfer: &self.transfer,
             atom_of: &self.atom_of,
+            classic: self.classic.as_ref(),
         }
     }
 }
@@ -284,6 +286,7 @@ impl Engine {
                 rule,
                 transfer,
                 atom_of,
+                classic: pair.classic.clone(),
             },
             work,
             cur,

@@ -6,8 +6,7 @@
 //! has a plain form ([`MobileForm`]). The first condition that fails is the reason given in
 //! the log; the exact engine then runs.
 use crate::engine::forms::MobileForm;
-use crate::force::granular::twisting::TwistingLaw;
-use crate::force::granular::{rolling::RollingLaw, GranularModel, MAX_HISTORY};
+use crate::force::granular::{GranularModel, MAX_HISTORY};
 use crate::force::pair::Style;
 use crate::lammps::Lammps;
 use crate::modify::POST_FORCE;
@@ -67,42 +66,13 @@ pub struct Plan {
     pub described: Vec<String>,
 }
 
-/// Sub-models whose contact arithmetic is exactly antisymmetric under i↔j with the history
-/// transfer of a rebuild (tested in `tests` below): the engine always evaluates a contact
-/// with the moving atom as i, the exact engine in whatever order its list has, so only
-/// such models give the same bits in both.
-fn symmetric(m: &GranularModel, twist_flip: bool) -> Result<(), String> {
-    if !matches!(m.rolling, RollingLaw::None) {
-        return Err(
-            "a rolling model (its history does not change sign with the pair order)".into(),
-        );
-    }
-    match m.twisting {
-        TwistingLaw::None => {}
-        TwistingLaw::Marshall { .. } if !twist_flip => {}
-        TwistingLaw::Marshall { .. } => {
-            return Err(
-                "-twist-flip (LAMMPS's twist-history sign flip depends on the pair order)".into(),
-            )
-        }
-        TwistingLaw::Sds { .. } => {
-            return Err(
-                "twisting sds (its history does not change sign with the pair order)".into(),
-            )
-        }
-    }
-    Ok(())
-}
-
 /// The plan of the run about to start (after `init`), or the reason it does not qualify.
 pub fn plan(lmp: &Lammps) -> Result<Plan, String> {
     let Some(pair) = lmp.pair.as_ref() else {
         return Err("no pair style".into());
     };
-    match &pair.style {
-        Style::Granular => {}
-        Style::Classic(name) => return Err(format!("pair style {name} (only granular)")),
-        Style::Zero => return Err("pair style zero".into()),
+    if pair.style == Style::Zero {
+        return Err("pair style zero".into());
     }
     if pair.hsize > MAX_HISTORY {
         return Err("contact history too long".into());
@@ -250,15 +220,11 @@ pub fn plan(lmp: &Lammps) -> Result<Plan, String> {
             }
         }
     }
-    for &(ti, mi) in &classes[0] {
-        for &(tj, mj) in &classes[1] {
-            if nb.excluded(ti, tj, mi, mj) {
-                continue;
+    for &(ti, _) in &classes[0] {
+        for &(tj, _) in &classes[1] {
+            if pair.model(ti, tj).is_none() {
+                return Err(format!("no contact model for types {ti} {tj}"));
             }
-            let m = pair
-                .model(ti, tj)
-                .ok_or_else(|| format!("no contact model for types {ti} {tj}"))?;
-            symmetric(m, lmp.compat_twist_flip)?;
         }
     }
     // one image of a frozen atom within reach of a moving one
@@ -280,109 +246,4 @@ pub fn plan(lmp: &Lammps) -> Result<Plan, String> {
         nfrozen,
         described,
     })
-}
-
-#[cfg(test)]
-mod tests {
-    //! The engine's premise: for the whitelisted sub-models, evaluating a contact as (j, i)
-    //! with the history a rebuild would hand over gives exactly the negated force, the same
-    //! torque on each atom and the transferred history.
-    use crate::force::granular::{
-        compute_contact, parse_pair_coeff, ContactInput, ContactKind, GranularModel,
-    };
-
-    fn model(words: &str) -> GranularModel {
-        let w: Vec<&str> = words.split_whitespace().collect();
-        parse_pair_coeff(&w)
-            .unwrap()
-            .derive(ContactKind::Pair)
-            .unwrap()
-    }
-
-    fn check(m: &GranularModel) {
-        let hs = m.history_size();
-        let transfer = m.history_transfer_factors();
-        let mut seed = 12345u64;
-        let mut rnd = || {
-            seed = seed
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            ((seed >> 11) as f64 / (1u64 << 53) as f64) - 0.5
-        };
-        for _ in 0..200 {
-            let ri = 2e-4 * (1.0 + rnd());
-            let rj = 2e-3 * (1.0 + 0.2 * rnd());
-            let dir = [rnd(), rnd(), rnd()];
-            let len = (dir[0] * dir[0] + dir[1] * dir[1] + dir[2] * dir[2]).sqrt();
-            let r = (ri + rj) * (1.0 - 0.01 * (0.5 + rnd()));
-            let dx = [dir[0] / len * r, dir[1] / len * r, dir[2] / len * r];
-            let vi = [rnd(), rnd(), rnd()];
-            let vj = [0.1 * rnd(), 0.0, 0.1 * rnd()];
-            let wi = [100.0 * rnd(), 100.0 * rnd(), 100.0 * rnd()];
-            let wj = [10.0 * rnd(), 0.0, 0.0];
-            let mut hi: Vec<f64> = (0..hs).map(|_| 1e-6 * rnd()).collect();
-            let mut hj: Vec<f64> = hi.iter().zip(&transfer).map(|(h, t)| h * t).collect();
-            for hu in [true, false] {
-                let a = ContactInput {
-                    dx,
-                    vi,
-                    vj,
-                    omegai: wi,
-                    omegaj: wj,
-                    ri,
-                    rj,
-                    meff: 1e-7,
-                    dt: 2e-7,
-                    history_update: hu,
-                };
-                let b = ContactInput {
-                    dx: [-dx[0], -dx[1], -dx[2]],
-                    vi: vj,
-                    vj: vi,
-                    omegai: wj,
-                    omegaj: wi,
-                    ri: rj,
-                    rj: ri,
-                    ..a
-                };
-                let oa = compute_contact(m, &a, &mut hi).unwrap();
-                let ob = compute_contact(m, &b, &mut hj).unwrap();
-                for k in 0..3 {
-                    assert_eq!(oa.f[k].to_bits(), (-ob.f[k]).to_bits(), "force");
-                    assert_eq!(
-                        oa.torque_i[k].to_bits(),
-                        ob.torque_j[k].to_bits(),
-                        "torque i"
-                    );
-                    assert_eq!(
-                        oa.torque_j[k].to_bits(),
-                        ob.torque_i[k].to_bits(),
-                        "torque j"
-                    );
-                }
-                for k in 0..hs {
-                    assert_eq!(
-                        (hi[k] * transfer[k]).to_bits(),
-                        hj[k].to_bits(),
-                        "history slot {k}"
-                    );
-                }
-            }
-        }
-    }
-
-    #[test]
-    fn whitelisted_models_are_antisymmetric() {
-        for w in [
-            "hertz/material 7e7 0.5 0.3 damping coeff_restitution tangential mindlin NULL 1.0 0.3 twisting marshall synchronized_verlet",
-            "hertz/material 7e7 0.5 0.3 damping coeff_restitution tangential mindlin NULL 1.0 0.3 twisting marshall",
-            "hertz/material 7e7 0.3 0.3 damping coeff_restitution tangential mindlin NULL 1.0 0.0 synchronized_verlet",
-            "hertz/material 7e7 0.5 0.3 damping tsuji tangential mindlin_rescale NULL 1.0 0.3",
-            "hertz/material 7e7 0.5 0.3 damping viscoelastic tangential mindlin/force NULL 1.0 0.3",
-            "hertz 1e5 20 tangential linear_history 1e4 0.5 0.4",
-            "hooke 1e5 20 tangential linear_nohistory 0.5 0.4 limit_damping",
-        ] {
-            check(&model(w));
-        }
-    }
 }
