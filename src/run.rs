@@ -426,14 +426,14 @@ fn verlet_steps(lmp: &mut Lammps, n: i64, timing: &mut Timing, vir_every: bool) 
 }
 
 /// Which engine takes the run about to start: the frozen-bed plan, or `None` for the exact
-/// engine. The log says which in one line whenever the system has a `fix freeze` (the
-/// frozen-bed engine's first condition) or an engine was asked for.
+/// engine. The log says which in one line when the run has the frozen-bed shape (one
+/// nve/sphere, a fix freeze, integrated pairs excluded: `plan::shaped`) or uses that engine.
 fn engine_plan(lmp: &mut Lammps) -> Result<Option<crate::engine::frozen_bed::plan::Plan>> {
     use crate::engine::Choice;
     let choice = lmp.engine;
-    let has_freeze = lmp.modify.fixes.iter().any(|f| f.borrow().is_freeze());
+    let shaped = crate::engine::frozen_bed::plan::shaped(lmp);
     if choice == Choice::Exact {
-        if has_freeze {
+        if shaped {
             lmp.console.println("lmp-rs engine: exact (requested)");
         }
         return Ok(None);
@@ -452,7 +452,7 @@ fn engine_plan(lmp: &mut Lammps) -> Result<Option<crate::engine::frozen_bed::pla
             if choice == Choice::FrozenBed {
                 bail!("The frozen-bed engine cannot take this run: {}", why);
             }
-            if has_freeze {
+            if shaped {
                 lmp.console.println(&format!(
                     "lmp-rs engine: exact (frozen-bed engine not used: {why})"
                 ));
@@ -484,6 +484,7 @@ pub fn run_command(
     };
     let mut nleft = ra.nsteps;
     let mut iter = 0;
+    let mut plan;
     while nleft > 0 || iter == 0 {
         if lmp.modify.timeout {
             break;
@@ -503,13 +504,15 @@ pub fn run_command(
             // Verlet::init's warning: only for runs, not write_data's or rerun's init
             crate::output::runinfo::init_warnings(lmp);
             init(lmp)?;
+            plan = engine_plan(lmp)?;
             setup(lmp)?;
         } else {
+            plan = engine_plan(lmp)?;
             lmp.update.run_active = true;
             crate::output::setup(lmp)?;
         }
         let mut timing = Timing::default();
-        let r = match engine_plan(lmp)? {
+        let r = match plan.take() {
             Some(plan) => {
                 let r = crate::engine::frozen_bed::run(lmp, plan, n, &mut timing);
                 lmp.update.vflag = true;

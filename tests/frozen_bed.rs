@@ -252,7 +252,7 @@ fn runs_that_do_not_qualify_say_why_and_forcing_is_an_error() {
         set type 1 diameter 0.004\nset type 2 diameter 0.0005\nset type 2 density 2500\n\
         set type 1 density 2500\npair_style granular\n\
         pair_coeff * * hertz/material 7e7 0.5 0.3 tangential mindlin NULL 1.0 0.3\n\
-        group bed type 1\ngroup fine type 2\nfix f bed freeze\nfix n fine nve/sphere\n\
+        group bed type 1\ngroup fine type 2\nneigh_modify exclude type 2 2\nfix f bed freeze\nfix n fine nve/sphere\n\
         fix l fine langevin 0 0 1 48279\ntimestep 1e-7\nrun 10\n";
     std::fs::write(dir.join("in.reason"), script).unwrap();
     let r = common::run_lmp(&dir, &["-in", "in.reason", "-log", "none"]);

@@ -329,6 +329,10 @@ fn masking_is_narrow() {
     let ours =
         "   Step          CPU           Temp     \n         0   0.0001         1.6          \n";
     assert!(first_difference(&mask(ours, false), &mask(want, true)).is_some());
+    // the engine line is dropped on lmp-rs's side only
+    let want = "lmp-rs engine: exact (requested)\nx\n";
+    assert!(first_difference(&mask("x\n", false), &mask(want, true)).is_some());
+    assert!(first_difference(&mask(want, false), &mask("x\n", true)).is_none());
     let want = "WARNING: x y (src/src/a.cpp:12)\n";
     let ours = "WARNING: x z (src/b.rs:3)\n";
     assert!(first_difference(&mask(ours, false), &mask(want, true)).is_some());

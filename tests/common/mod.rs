@@ -103,6 +103,11 @@ pub fn mask(text: &str, golden: bool) -> Vec<String> {
         if golden && openmp_only(raw) {
             continue;
         }
+        // lmp-rs's one line per frozen-bed-shaped run saying which engine runs it (README,
+        // "Differences from LAMMPS"); LAMMPS has no such line
+        if !golden && raw.starts_with("lmp-rs engine: ") {
+            continue;
+        }
         let mut l = strip_location(raw);
         if l.starts_with("ERROR") && l.ends_with(')') {
             if let Some(p) = l.find(" (data file ") {

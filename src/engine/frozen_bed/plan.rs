@@ -66,6 +66,40 @@ pub struct Plan {
     pub described: Vec<String>,
 }
 
+/// Whether the run has the frozen-bed shape: one `fix nve/sphere`, a `fix freeze`, and every
+/// pair of integrated atoms excluded. Only then does the log say why the engine is not used
+/// (other runs' logs stay LAMMPS's own).
+pub fn shaped(lmp: &Lammps) -> bool {
+    let mut integ = vec![];
+    let mut freeze = false;
+    for f in &lmp.modify.fixes {
+        let f = f.borrow();
+        if f.is_freeze() {
+            freeze = true;
+        }
+        if let MobileForm::Integrator { .. } = f.mobile_form(lmp) {
+            integ.push(f.base().groupbit);
+        } else if f.mask() & crate::modify::INITIAL_INTEGRATE != 0 {
+            return false;
+        }
+    }
+    if !freeze || integ.len() != 1 {
+        return false;
+    }
+    let a = &lmp.atom;
+    let mut kinds: Vec<(usize, u32)> = vec![];
+    for i in 0..a.nlocal() {
+        if a.mask[i] & integ[0] != 0 && !kinds.contains(&(a.type_[i], a.mask[i])) {
+            kinds.push((a.type_[i], a.mask[i]));
+        }
+    }
+    kinds.iter().all(|&(ti, mi)| {
+        kinds
+            .iter()
+            .all(|&(tj, mj)| lmp.neighbor.excluded(ti, tj, mi, mj))
+    })
+}
+
 /// The plan of the run about to start (after `init`), or the reason it does not qualify.
 pub fn plan(lmp: &Lammps) -> Result<Plan, String> {
     let Some(pair) = lmp.pair.as_ref() else {
