@@ -160,15 +160,13 @@ def main(argv=None):
           f"lmp-rs RAYON_NUM_THREADS={a.threads}")
     label = f"type {a.group_type}" if a.group_type is not None else (f"group {a.group}" if a.group else None)
     rows = {}
-    if have_rs:
-        med["lmp-rs"] = med[rs1]
+    rs1 = progs[1] if have_rs else None
     for p in progs:
         aps = info["atom_steps"] / med[p] if med[p] > 0 else float("nan")
         sub = info["subset"] * info["steps"] / med[p] if info.get("subset") is not None else None
         rows[p] = (med[p], aps, sub)
         print(f"{p:7s} median wall {med[p]:9.3f} s   {aps:12.4g} atom-steps/s"
               + (f"   {sub:12.4g} particle-steps/s ({label}, {info['subset']} particles)" if sub is not None else ""))
-    rs1 = progs[1] if have_rs else None
     ratio = med["lammps"] / med[rs1] if have_rs else None
     if ratio:
         print(f"speed-up lmp-rs vs LAMMPS (LAMMPS time / lmp-rs time, whole process): {ratio:.3f}x")

@@ -765,14 +765,7 @@ impl Accumulate<'_> {
             return;
         }
         // LAMMPS ev_tally_xyz: half a ghost pair's virial per side with newton off
-        let v = [
-            dx[0] * f[0],
-            dx[1] * f[1],
-            dx[2] * f[2],
-            dx[0] * f[1],
-            dx[0] * f[2],
-            dx[1] * f[2],
-        ];
+        let v = crate::physics::virial_terms(dx, f);
         if self.newton {
             for n in 0..6 {
                 self.vir[n] += v[n];

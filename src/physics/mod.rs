@@ -8,4 +8,4 @@ pub mod integrate;
 pub mod wall;
 
 pub use integrate::{drift, kick, sphere_factors, sphere_factors_from};
-pub use wall::{flat_wall_gap, gravity_force, viscous_force};
+pub use wall::{flat_wall_gap, gravity_force, virial_terms, viscous_force};

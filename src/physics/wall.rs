@@ -31,6 +31,19 @@ pub fn viscous_force(f: [f64; 3], gamma: f64, v: [f64; 3]) -> [f64; 3] {
     ]
 }
 
+/// A pair's six virial terms `dx·f` (xx, yy, zz, xy, xz, yz: LAMMPS `ev_tally_xyz`).
+#[inline(always)]
+pub fn virial_terms(dx: [f64; 3], f: [f64; 3]) -> [f64; 6] {
+    [
+        dx[0] * f[0],
+        dx[1] * f[1],
+        dx[2] * f[2],
+        dx[0] * f[1],
+        dx[0] * f[2],
+        dx[1] * f[2],
+    ]
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -348,15 +348,7 @@ impl Stepper<'_> {
                 }
             }
             if let Some(vv) = vir {
-                let fv = o.f;
-                let v6 = [
-                    dx[0] * fv[0],
-                    dx[1] * fv[1],
-                    dx[2] * fv[2],
-                    dx[0] * fv[1],
-                    dx[0] * fv[2],
-                    dx[1] * fv[2],
-                ];
+                let v6 = crate::physics::virial_terms(dx, o.f);
                 for n in 0..6 {
                     vv[n] += v6[n];
                 }
@@ -456,15 +448,7 @@ impl Stepper<'_> {
                     t[n] += o.torque_i[n];
                 }
                 if tally {
-                    let fv = o.f;
-                    let v6 = [
-                        dx[0] * fv[0],
-                        dx[1] * fv[1],
-                        dx[2] * fv[2],
-                        dx[0] * fv[1],
-                        dx[0] * fv[2],
-                        dx[1] * fv[2],
-                    ];
+                    let v6 = crate::physics::virial_terms(dx, o.f);
                     for n in 0..6 {
                         vir_acc[n] += v6[n];
                     }

@@ -227,31 +227,25 @@ fn simd_level() -> u8 {
     })
 }
 
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx512f")]
-unsafe fn run_avx512(
-    st: &Stepper,
-    work: &mut [Fine],
-    k0: usize,
-    span: &Span,
-    live: &dyn Fn(&Fine) -> bool,
-    vir: &mut [[f64; 6]],
-) -> Result<Option<i64>, Overflow> {
-    run_lanes(st, work, k0, span, live, vir)
+/// `run_lanes` compiled with a target feature (the caller checks the processor has it).
+macro_rules! with_feature {
+    ($name:ident, $feature:literal) => {
+        #[cfg(target_arch = "x86_64")]
+        #[target_feature(enable = $feature)]
+        unsafe fn $name(
+            st: &Stepper,
+            work: &mut [Fine],
+            k0: usize,
+            span: &Span,
+            live: &dyn Fn(&Fine) -> bool,
+            vir: &mut [[f64; 6]],
+        ) -> Result<Option<i64>, Overflow> {
+            run_lanes(st, work, k0, span, live, vir)
+        }
+    };
 }
-
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-unsafe fn run_avx2(
-    st: &Stepper,
-    work: &mut [Fine],
-    k0: usize,
-    span: &Span,
-    live: &dyn Fn(&Fine) -> bool,
-    vir: &mut [[f64; 6]],
-) -> Result<Option<i64>, Overflow> {
-    run_lanes(st, work, k0, span, live, vir)
-}
+with_feature!(run_avx512, "avx512f");
+with_feature!(run_avx2, "avx2");
 
 #[inline(always)]
 fn run_lanes(
