@@ -503,7 +503,9 @@ impl Engine {
         let mut xs: Vec<[f64; 3]> = self.work.iter().map(|p| p.x).collect();
         let mut ims: Vec<[i32; 3]> = self.work.iter().map(|p| p.image).collect();
         lmp.domain.pbc(&mut xs, &mut ims);
-        if lmp.domain.nonperiodic_any() {
+        // an atom still outside after the wrap (beyond a non-periodic face, or more than a
+        // period away) is lost, as in the exact engine's exchange
+        {
             let lost = xs.iter().filter(|x| !lmp.domain.inside(x)).count();
             if lost > 0 {
                 let n = lmp.atom.natoms_total;
