@@ -197,6 +197,22 @@ pub fn init(lmp: &mut Lammps) -> Result<()> {
     Ok(())
 }
 
+/// Serial `comm->exchange`: atoms outside the box after the periodic wrap are lost, one
+/// dimension after another (x, y, z), each hole filled by the current last atom. Outside a
+/// periodic box too: `pbc` wraps by at most one period, so an atom that moved further between
+/// rebuilds stays outside and is dropped (then "Lost atoms" at the next thermo output).
+fn exchange_lost(atom: &mut crate::atom::Atom, lo: &[f64; 3], hi: &[f64; 3]) {
+    for d in 0..3 {
+        // LAMMPS's test: a NaN coordinate is not outside (binning then stops the run)
+        let out = |x: &[f64; 3]| x[d] < lo[d] || x[d] >= hi[d];
+        if !atom.x.iter().any(out) {
+            continue;
+        }
+        let lost: Vec<bool> = atom.x.iter().map(out).collect();
+        atom.delete_where(&lost);
+    }
+}
+
 /// Neighbor rebuild including the periodic wrap, lost-atom removal and the spatial sort.
 pub fn reneighbor(lmp: &mut Lammps, setup: bool) -> Result<()> {
     let atom = &mut lmp.atom;
@@ -210,29 +226,15 @@ pub fn reneighbor(lmp: &mut Lammps, setup: bool) -> Result<()> {
         if lmp.domain.shrinkwrap_any() {
             lmp.domain.reset_box_lamda(&mut atom.x, &mut atom.image);
         }
-        if lmp.domain.nonperiodic_any() {
-            let lost: Vec<bool> = atom
-                .x
-                .iter()
-                .map(|l| (0..3).any(|d| l[d] < 0.0 || l[d] >= 1.0))
-                .collect();
-            if lost.iter().any(|&b| b) {
-                atom.delete_where(&lost);
-            }
-        }
+        exchange_lost(atom, &[0.0; 3], &[1.0; 3]);
     } else {
         lmp.domain
             .pbc_vremap(&mut atom.x, &mut atom.image, &mut atom.v, &atom.mask, false);
         if lmp.domain.shrinkwrap_any() {
             lmp.domain.shrink_wrap(&atom.x);
         }
-        // atoms outside a non-periodic boundary are lost (serial comm->exchange drops them)
-        if lmp.domain.nonperiodic_any() {
-            let lost: Vec<bool> = atom.x.iter().map(|x| !lmp.domain.inside(x)).collect();
-            if lost.iter().any(|&b| b) {
-                atom.delete_where(&lost);
-            }
-        }
+        let (lo, hi) = (lmp.domain.boxlo, lmp.domain.boxhi);
+        exchange_lost(atom, &lo, &hi);
     }
     let ts = lmp.update.ntimestep;
     if atom.sortfreq > 0 && (setup || ts >= atom.nextsort) {

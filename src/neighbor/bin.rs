@@ -254,6 +254,11 @@ impl Binned {
             }
             let c = grid_of(i);
             let b = grids[c].coord2bin(p);
+            // never reached after the run's exchange drops atoms outside the box; a guard so
+            // that a position outside the grid is an error, not an out-of-bounds index
+            if b >= grids[c].mbins {
+                bail!("Atom outside the neighbor bins - simulation unstable");
+            }
             self.atom2bin[i] = b as u32;
             self.next[i] = self.head[c][b];
             self.head[c][b] = i as i32;
