@@ -400,6 +400,13 @@ impl std::fmt::Write for StackBuf {
 /// calls `f(digits, exp10)` where `digits` has exactly `nd` ASCII digits.
 fn with_e_digits<R>(x: f64, nd: usize, f: impl FnOnce(&[u8], i32) -> R) -> R {
     let ax = x.abs();
+    if nd > EXACT_DIGITS {
+        // Rust's precision stops at 65,535; past EXACT_DIGITS the digits are zeros
+        let s = format!("{:.*e}", EXACT_DIGITS - 1, ax);
+        let (mut d, e) = split_e(s.as_bytes());
+        d.resize(nd, b'0');
+        return f(&d, e);
+    }
     let mut sb = StackBuf { b: [0; 64], n: 0 };
     if write!(sb, "{:.*e}", nd - 1, ax).is_ok() {
         let (d, e) = split_e(&sb.b[..sb.n]);
@@ -410,6 +417,10 @@ fn with_e_digits<R>(x: f64, nd: usize, f: impl FnOnce(&[u8], i32) -> R) -> R {
         f(&d, e)
     }
 }
+
+/// Digits after which every double's exact decimal expansion is zeros: at most 767
+/// significant digits and 1,074 decimals.
+const EXACT_DIGITS: usize = 1200;
 
 /// Splits Rust's `d.ddde-5` into (digits without the point, exponent).
 fn split_e(s: &[u8]) -> (Vec<u8>, i32) {
@@ -464,6 +475,12 @@ fn body_e(body: &mut String, x: f64, prec: usize, alt: bool, upper: bool) {
 
 /// Body (no sign) of `%.{prec}f` of |x|, finite x.
 fn body_f(body: &mut String, x: f64, prec: usize, alt: bool) {
+    if prec > EXACT_DIGITS {
+        // past EXACT_DIGITS decimals the digits are zeros (Rust's precision stops at 65,535)
+        let _ = write!(body, "{:.*}", EXACT_DIGITS, x.abs());
+        pad(body, prec - EXACT_DIGITS, '0');
+        return;
+    }
     let _ = write!(body, "{:.*}", prec, x.abs());
     if prec == 0 && alt {
         body.push('.');
@@ -781,6 +798,34 @@ mod tests {
     }
     fn ci(f: &str, n: i64) -> String {
         sprintf(f, &[CArg::Int(n)]).unwrap()
+    }
+
+    /// Precisions past Rust's 65,535 (glibc takes them): the digits past the exact expansion
+    /// are zeros, and the capped path gives what the direct one gives where both work.
+    #[test]
+    fn huge_precision() {
+        let f = c("%.70000f", 1.5);
+        assert_eq!(f.len(), 70002);
+        assert!(f.starts_with("1.5") && f[3..].bytes().all(|b| b == b'0'));
+        let e = c("%.70000e", 0.1);
+        assert!(e.starts_with("1.000000000000000055511151231257827021181583404541015625000"));
+        assert!(e.ends_with("0e-01") && e.len() == 70006);
+        // %g strips the zeros again: the exact value of 0.1
+        assert_eq!(
+            c("%.70000g", 0.1),
+            "0.1000000000000000055511151231257827021181583404541015625"
+        );
+        assert_eq!(c("%#.70000g", 5e-324).len(), 70006);
+        for x in [1.0 / 3.0, 5e-324, 1.7976931348623157e308, 0.1] {
+            for p in [1300usize, 2000] {
+                let direct_e = format!("{:.*e}", p, x);
+                let (m, ex) = direct_e.split_once('e').unwrap();
+                let ex: i32 = ex.parse().unwrap();
+                let want = format!("{}e{}{:02}", m, if ex < 0 { '-' } else { '+' }, ex.abs());
+                assert_eq!(c(&format!("%.{}e", p), x), want);
+                assert_eq!(c(&format!("%.{}f", p), x), format!("{:.*}", p, x));
+            }
+        }
     }
 
     #[test]

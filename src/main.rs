@@ -137,7 +137,19 @@ fn main() {
         if cl.plog != Dest::Default {
             early_exit(&lmp_rs::err!("Can only use -plog with multiple partitions"));
         }
-        std::process::exit(run_world(&cl, start, None));
+        // on a thread with the partitions' 64 MiB stack: formulas nest up to
+        // MAX_FORMULA_DEPTH levels (the main thread's 8 MiB hold about 8,000)
+        let code = std::thread::scope(|sc| {
+            match std::thread::Builder::new()
+                .name("world".into())
+                .stack_size(64 << 20)
+                .spawn_scoped(sc, || run_world(&cl, start, None))
+            {
+                Ok(h) => h.join().unwrap_or(101),
+                Err(_) => run_world(&cl, start, None),
+            }
+        });
+        std::process::exit(code);
     }
     if cl.input.is_none() {
         early_exit(&lmp_rs::err!(

@@ -70,6 +70,20 @@ pub fn lammps_float_format_ok(fmt: &str) -> bool {
     })
 }
 
+/// `snprintf` into a C buffer of `size` bytes: at most `size - 1` bytes survive (cut at a
+/// character boundary).
+pub fn snprintf1(size: usize, fmt: &str, x: f64) -> String {
+    let mut s = sprintf1(fmt, x);
+    if s.len() >= size {
+        let mut k = size - 1;
+        while !s.is_char_boundary(k) {
+            k -= 1;
+        }
+        s.truncate(k);
+    }
+    s
+}
+
 /// `sprintf(buf, fmt, x)` for a format with one floating conversion and literal text around it
 /// (`%%` is a literal percent). A format without a usable conversion prints literally.
 pub fn sprintf1(fmt: &str, x: f64) -> String {

@@ -144,7 +144,9 @@ pub enum Expr {
     Num(f64),
     Neg(Box<Expr>),
     Not(Box<Expr>),
-    Bin(BinOp, Box<Expr>, Box<Expr>),
+    /// `first op1 rhs1 op2 rhs2 ...` applied left to right (`((first op1 rhs1) op2 rhs2)`):
+    /// a flat list, so a long sum costs no recursion depth.
+    Chain(Box<Expr>, Vec<(BinOp, Expr)>),
     Math(MathFn, Vec<Expr>),
     /// Group function with raw (trimmed) arguments.
     Group(GroupFn, Vec<String>),
@@ -251,22 +253,44 @@ fn parse_index(s: &str) -> std::result::Result<Index, ParseError> {
     Ok(Index::Num(n))
 }
 
+/// Deepest nesting of parentheses, function calls and unary operators a formula may have
+/// (LAMMPS evaluates 10,000 nested parentheses; deeper input is an ERROR, not a stack
+/// overflow). Long flat formulas (a 200,000-term sum) have no limit.
+pub const MAX_FORMULA_DEPTH: usize = 10_000;
+
+fn too_deep<T>() -> std::result::Result<T, ParseError> {
+    Err(ParseError(format!(
+        "Variable formula nested too deeply (more than {} levels)",
+        MAX_FORMULA_DEPTH
+    )))
+}
+
 struct Parser;
 
 impl Parser {
-    /// expr := unary (binop unary)*, precedence climbing, all left-associative.
-    fn expr(i: &str, min: u8) -> std::result::Result<(Expr, &str), ParseError> {
-        let (mut lhs, mut rest) = Self::unary(i)?;
+    /// expr := unary (binop unary)*, precedence climbing, all left-associative. The operators
+    /// taken at one level form one [`Expr::Chain`]; the recursion for a right operand only
+    /// climbs the (seven) precedence levels.
+    fn expr(i: &str, min: u8, depth: usize) -> std::result::Result<(Expr, &str), ParseError> {
+        let (first, mut rest) = Self::unary(i, depth)?;
+        let mut ops = Vec::new();
+        let done = |first: Expr, ops: Vec<(BinOp, Expr)>| {
+            if ops.is_empty() {
+                first
+            } else {
+                Expr::Chain(Box::new(first), ops)
+            }
+        };
         loop {
             let r = ws(rest);
             let Some((op, after)) = Self::binop(r)? else {
-                return Ok((lhs, r));
+                return Ok((done(first, ops), r));
             };
             if op.prec() < min {
-                return Ok((lhs, r));
+                return Ok((done(first, ops), r));
             }
-            let (rhs, r2) = Self::expr(after, op.prec() + 1)?;
-            lhs = Expr::Bin(op, Box::new(lhs), Box::new(rhs));
+            let (rhs, r2) = Self::expr(after, op.prec() + 1, depth)?;
+            ops.push((op, rhs));
             rest = r2;
         }
     }
@@ -301,27 +325,30 @@ impl Parser {
         perr()
     }
 
-    fn unary(i: &str) -> std::result::Result<(Expr, &str), ParseError> {
+    fn unary(i: &str, depth: usize) -> std::result::Result<(Expr, &str), ParseError> {
         let i = ws(i);
+        if depth > MAX_FORMULA_DEPTH {
+            return too_deep();
+        }
         if let Some(r) = i.strip_prefix('-') {
-            let (e, r) = Self::unary(r)?;
+            let (e, r) = Self::unary(r, depth + 1)?;
             return Ok((Expr::Neg(Box::new(e)), r));
         }
         if let Some(r) = i.strip_prefix('!') {
             if !r.starts_with('=') {
-                let (e, r) = Self::unary(r)?;
+                let (e, r) = Self::unary(r, depth + 1)?;
                 return Ok((Expr::Not(Box::new(e)), r));
             }
         }
-        Self::primary(i)
+        Self::primary(i, depth)
     }
 
-    fn primary(i: &str) -> std::result::Result<(Expr, &str), ParseError> {
+    fn primary(i: &str, depth: usize) -> std::result::Result<(Expr, &str), ParseError> {
         if i.starts_with('(') {
             let Some((inner, rest)) = balanced(i, '(', ')') else {
                 return perr();
             };
-            return Ok((parse_expr(inner)?, rest));
+            return Ok((parse_nested(inner, depth + 1)?, rest));
         }
         if let Ok((rest, num)) = number(i) {
             let v: f64 = num.parse().map_err(|_| ParseError(SYNTAX.into()))?;
@@ -377,7 +404,7 @@ impl Parser {
                 }
                 let exprs = args
                     .iter()
-                    .map(|a| parse_expr(a))
+                    .map(|a| parse_nested(a, depth + 1))
                     .collect::<std::result::Result<_, _>>()?;
                 return Ok((Expr::Math(f, exprs), rest));
             }
@@ -457,10 +484,32 @@ fn is_special(w: &str) -> bool {
 
 /// Parse a whole formula.
 pub fn parse_expr(text: &str) -> std::result::Result<Expr, ParseError> {
+    // one pass first: the parser finds each parenthesis's partner by scanning, which would
+    // cost the square of the length for absurdly deep nesting
+    let mut open = 0usize;
+    for c in text.bytes() {
+        match c {
+            b'(' => {
+                open += 1;
+                if open > MAX_FORMULA_DEPTH {
+                    return too_deep();
+                }
+            }
+            b')' => open = open.saturating_sub(1),
+            _ => {}
+        }
+    }
+    parse_nested(text, 0)
+}
+
+fn parse_nested(text: &str, depth: usize) -> std::result::Result<Expr, ParseError> {
+    if depth > MAX_FORMULA_DEPTH {
+        return too_deep();
+    }
     if ws(text).is_empty() {
         return perr();
     }
-    let (e, rest) = Parser::expr(text, 0)?;
+    let (e, rest) = Parser::expr(text, 0, depth)?;
     if !ws(rest).is_empty() {
         return perr();
     }
@@ -477,7 +526,7 @@ enum ATree {
     V(Rc<Vec<f64>>),
     Neg(Box<ATree>),
     Not(Box<ATree>),
-    Bin(BinOp, Box<ATree>, Box<ATree>),
+    Chain(Box<ATree>, Vec<(BinOp, ATree)>),
     Math(MathFn, Vec<ATree>),
 }
 
@@ -592,10 +641,13 @@ impl Ctx<'_> {
             ATree::V(v) => v.get(i).copied().unwrap_or(0.0),
             ATree::Neg(a) => -self.eval_at(a, i)?,
             ATree::Not(a) => not(self.eval_at(a, i)?),
-            ATree::Bin(op, a, b) => {
-                let x = self.eval_at(a, i)?;
-                let y = self.eval_at(b, i)?;
-                self.binop(*op, x, y)?
+            ATree::Chain(first, ops) => {
+                let mut x = self.eval_at(first, i)?;
+                for (op, b) in ops {
+                    let y = self.eval_at(b, i)?;
+                    x = self.binop(*op, x, y)?;
+                }
+                x
             }
             ATree::Math(f, args) => {
                 let v = args
@@ -619,12 +671,23 @@ impl Ctx<'_> {
                 ATree::S(x) => ATree::S(not(x)),
                 t => ATree::Not(Box::new(t)),
             },
-            Expr::Bin(op, a, b) => {
-                let x = self.resolve(a, atom)?;
-                let y = self.resolve(b, atom)?;
-                match (x, y) {
-                    (ATree::S(x), ATree::S(y)) => ATree::S(self.binop(*op, x, y)?),
-                    (x, y) => ATree::Bin(*op, Box::new(x), Box::new(y)),
+            Expr::Chain(first, ops) => {
+                // as nested binary nodes would: fold while the left value is a scalar
+                let mut acc = self.resolve(first, atom)?;
+                let mut rest = Vec::new();
+                for (op, b) in ops {
+                    let y = self.resolve(b, atom)?;
+                    match (&acc, y) {
+                        (ATree::S(x), ATree::S(y)) if rest.is_empty() => {
+                            acc = ATree::S(self.binop(*op, *x, y)?)
+                        }
+                        (_, y) => rest.push((*op, y)),
+                    }
+                }
+                if rest.is_empty() {
+                    acc
+                } else {
+                    ATree::Chain(Box::new(acc), rest)
                 }
             }
             Expr::Math(f, args) => {
@@ -1394,7 +1457,9 @@ fn vector_len(t: &ATree) -> Option<Option<usize>> {
         ATree::S(_) => None,
         ATree::V(v) => Some(Some(v.len())),
         ATree::Neg(a) | ATree::Not(a) => vector_len(a),
-        ATree::Bin(_, a, b) => merge(vector_len(a), vector_len(b)),
+        ATree::Chain(first, ops) => ops
+            .iter()
+            .fold(vector_len(first), |acc, (_, b)| merge(acc, vector_len(b))),
         ATree::Math(_, args) => args.iter().fold(None, |acc, a| merge(acc, vector_len(a))),
     }
 }
@@ -1487,11 +1552,17 @@ mod tests {
     #[test]
     fn precedence_shapes() {
         let e = parse_expr("-2^2").unwrap();
-        assert!(matches!(e, Expr::Bin(BinOp::Pow, ref a, _) if matches!(**a, Expr::Neg(_))));
-        let e = parse_expr("2^3^2").unwrap();
         assert!(
-            matches!(e, Expr::Bin(BinOp::Pow, ref a, _) if matches!(**a, Expr::Bin(BinOp::Pow, _, _)))
+            matches!(e, Expr::Chain(ref a, ref ops) if matches!(**a, Expr::Neg(_)) && ops.len() == 1)
         );
+        // left-associative: one chain 2 ^3 ^2
+        let e = parse_expr("2^3^2").unwrap();
+        assert!(matches!(e, Expr::Chain(_, ref ops)
+            if ops.len() == 2 && ops.iter().all(|(o, _)| *o == BinOp::Pow)));
+        // 1+2*3: the product is one right operand
+        let e = parse_expr("1+2*3").unwrap();
+        assert!(matches!(e, Expr::Chain(_, ref ops)
+            if ops.len() == 1 && matches!(ops[0].1, Expr::Chain(..))));
         assert!(parse_expr("1+").is_err());
         assert!(parse_expr("${a}*10").is_err());
         assert!(parse_expr("()").is_err());

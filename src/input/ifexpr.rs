@@ -3,6 +3,7 @@
 //! Operands are numbers or bare strings; operators by falling precedence: `!`,
 //! `< <= > >=`, `== !=`, `&&`, `|| |^`; parentheses group. Comparisons need two numbers or
 //! two strings (strings compare like `strcmp`); logical operators need numbers.
+use super::formula::MAX_FORMULA_DEPTH;
 use crate::bail;
 use crate::error::Result;
 
@@ -69,8 +70,8 @@ fn op(s: &str) -> Result<Option<(Op, &str)>> {
     bail!("{}", SYNTAX)
 }
 
-fn expr(s: &str, min: u8) -> Result<(Val, &str)> {
-    let (mut lhs, mut rest) = unary(s)?;
+fn expr(s: &str, min: u8, depth: usize) -> Result<(Val, &str)> {
+    let (mut lhs, mut rest) = unary(s, depth)?;
     loop {
         let r = ws(rest);
         let Some((o, after)) = op(r)? else {
@@ -79,23 +80,29 @@ fn expr(s: &str, min: u8) -> Result<(Val, &str)> {
         if o.prec() < min {
             return Ok((lhs, r));
         }
-        let (rhs, r2) = expr(after, o.prec() + 1)?;
+        let (rhs, r2) = expr(after, o.prec() + 1, depth)?;
         lhs = apply(o, lhs, rhs)?;
         rest = r2;
     }
 }
 
-fn unary(s: &str) -> Result<(Val, &str)> {
+fn unary(s: &str, depth: usize) -> Result<(Val, &str)> {
     let s = ws(s);
+    if depth > MAX_FORMULA_DEPTH {
+        bail!(
+            "If command Boolean nested too deeply (more than {} levels)",
+            MAX_FORMULA_DEPTH
+        );
+    }
     if let Some(r) = s.strip_prefix('!') {
-        let (v, r) = unary(r)?;
+        let (v, r) = unary(r, depth + 1)?;
         return match v {
             Val::Num(x) => Ok((Val::Num(if x == 0.0 { 1.0 } else { 0.0 }), r)),
             Val::Str(_) => bail!("If command requires a number for the ! operator"),
         };
     }
     if let Some(r) = s.strip_prefix('(') {
-        let (v, r) = expr(r, 0)?;
+        let (v, r) = expr(r, 0, depth + 1)?;
         let Some(r) = ws(r).strip_prefix(')') else {
             bail!("{}", SYNTAX)
         };
@@ -150,7 +157,7 @@ fn cmp(o: Op, ord: Option<std::cmp::Ordering>, eq: bool) -> bool {
 
 /// Evaluate an (already substituted) `if` Boolean: true when the result is non-zero.
 pub fn evaluate_boolean(s: &str) -> Result<bool> {
-    let (v, rest) = expr(s, 0)?;
+    let (v, rest) = expr(s, 0, 0)?;
     if !ws(rest).is_empty() {
         bail!("{}", SYNTAX);
     }

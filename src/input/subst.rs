@@ -102,7 +102,8 @@ pub fn immediate(inner: &str, vars: &Variables, env: &dyn Env) -> Result<String>
             if !cfmt::lammps_float_format_ok(f) {
                 bail!("Incorrect conversion in format string");
             }
-            Ok(cfmt::sprintf1(f, x))
+            // LAMMPS formats into a 256-byte buffer: at most 255 characters survive
+            Ok(cfmt::snprintf1(256, f, x))
         }
     }
 }
@@ -135,6 +136,15 @@ mod tests {
         assert_eq!(
             substitute("print '$a' \"$a\" a'$a'", &v, &NoSim, None).unwrap(),
             "print '$a' \"$a\" a'$a'"
+        );
+        // LAMMPS's 256-byte buffer; precisions past Rust's 65,535 are no panic
+        assert_eq!(
+            substitute("$(1.5:%.70000f)", &v, &NoSim, None).unwrap(),
+            format!("1.5{}", "0".repeat(252))
+        );
+        assert_eq!(
+            substitute("$(1.5:%.300f)", &v, &NoSim, None).unwrap().len(),
+            255
         );
         assert_eq!(
             substitute("$(1/3) $(PI:%.3f) $((1+2)*2)", &v, &NoSim, None).unwrap(),

@@ -649,7 +649,8 @@ impl Variables {
             }
             Style::Format => {
                 let x = self.compute_equal(&v.data[0], env)?;
-                cfmt::sprintf1(&v.data[1], x)
+                // LAMMPS formats into its VALUELENGTH (64-byte) buffer: 63 characters survive
+                cfmt::snprintf1(64, &v.data[1], x)
             }
             Style::Vector => {
                 // LAMMPS writes each value with {fmt}'s shortest round trip
@@ -884,6 +885,8 @@ mod tests {
         def(&mut v, "x equal PI").unwrap();
         def(&mut v, "f format x %.4e").unwrap();
         assert_eq!(get(&v, "f"), "3.1416e+00");
+        def(&mut v, "h format x %.70000f").unwrap();
+        assert_eq!(get(&v, "h"), format!("{:.100}", std::f64::consts::PI)[..63]);
         assert_eq!(
             def(&mut v, "g format x %g").unwrap_err().msg,
             "Incorrect conversion in format string"

@@ -1,0 +1,144 @@
+//! Issue 16: hostile and careless input whose reproducer is too big (or too odd) for a file in
+//! `inputs/bad`: generated here. Each run must end with LAMMPS's answer or a clean ERROR —
+//! never a panic, a stack overflow or a runaway allocation.
+mod common;
+use std::path::Path;
+
+fn run(dir: &Path, name: &str, script: &str) -> common::RunOut {
+    std::fs::write(dir.join(name), script).unwrap();
+    let r = common::run_lmp(dir, &["-in", name, "-log", "none"]);
+    assert!(
+        !r.stderr.contains("panicked at") && !r.stderr.contains("overflowed its stack"),
+        "{}: {}",
+        name,
+        r.stderr
+    );
+    r
+}
+
+fn error_line(r: &common::RunOut) -> String {
+    r.stdout
+        .lines()
+        .find(|l| l.starts_with("ERROR"))
+        .unwrap_or("")
+        .to_string()
+}
+
+fn printed(r: &common::RunOut, key: &str) -> String {
+    r.stdout
+        .lines()
+        .find_map(|l| l.strip_prefix(key))
+        .unwrap_or_else(|| panic!("no '{}' line in\n{}", key, r.stdout))
+        .to_string()
+}
+
+/// LAMMPS evaluates a 200,000-term sum, 10,000 nested parentheses and a 10,000-deep right
+/// nesting; deeper nesting is an ERROR at the documented limit (LAMMPS itself crashes there).
+#[test]
+fn long_and_deep_formulas() {
+    let dir = common::scratch("deepformula");
+    let sum = vec!["1"; 200_000].join("+");
+    let r = run(
+        &dir,
+        "sum.in",
+        &format!("variable a equal {sum}\nprint \"a = ${{a}}\"\n"),
+    );
+    assert_eq!(printed(&r, "a = "), "200000");
+    let pow = vec!["1"; 100_000].join("^");
+    let r = run(
+        &dir,
+        "pow.in",
+        &format!("variable a equal {pow}\nprint \"a = ${{a}}\"\n"),
+    );
+    assert_eq!(printed(&r, "a = "), "1");
+    let n = 10_000;
+    let nest = format!("{}1{}", "(".repeat(n), ")".repeat(n));
+    let r = run(
+        &dir,
+        "paren.in",
+        &format!("variable a equal {nest}\nprint \"a = ${{a}}\"\n"),
+    );
+    assert_eq!(printed(&r, "a = "), "1");
+    let right = format!("{}1{}", "(1+".repeat(n), ")".repeat(n));
+    let r = run(
+        &dir,
+        "right.in",
+        &format!("variable a equal {right}\nprint \"a = ${{a}}\"\n"),
+    );
+    assert_eq!(printed(&r, "a = "), "10001");
+    // an atom-style formula is the same tree, evaluated per atom
+    let atoms = vec!["x"; 100_000].join("+");
+    let r = run(
+        &dir,
+        "atom.in",
+        &format!(
+            "region b block 0 1 0 1 0 1\ncreate_box 1 b\ncreate_atoms 1 single 0.5 0.5 0.5\n\
+             variable a atom {atoms}\ncompute s all reduce sum v_a\nthermo_style custom c_s\n\
+             mass 1 1\nrun 0\nvariable r equal c_s\nprint \"r = ${{r}}\"\n"
+        ),
+    );
+    assert_eq!(printed(&r, "r = "), "50000");
+
+    let deep = "Variable formula nested too deeply (more than 10000 levels)";
+    let n = 100_000;
+    let nest = format!("{}1{}", "(".repeat(n), ")".repeat(n));
+    for (name, f) in [
+        ("paren2.in", nest.clone()),
+        ("unary.in", format!("{}1", "-".repeat(n))),
+        ("not.in", format!("{}1", "!".repeat(n))),
+        (
+            "func.in",
+            format!("{}1{}", "sqrt(".repeat(n), ")".repeat(n)),
+        ),
+    ] {
+        let r = run(
+            &dir,
+            name,
+            &format!("variable a equal {f}\nprint \"a = ${{a}}\"\n"),
+        );
+        assert_eq!(r.code, 1, "{}", name);
+        assert!(
+            error_line(&r).contains(deep),
+            "{}: {}",
+            name,
+            error_line(&r)
+        );
+    }
+    let r = run(&dir, "imm.in", &format!("print \"$({nest})\"\n"));
+    assert!(error_line(&r).contains(deep), "{}", error_line(&r));
+    let r = run(
+        &dir,
+        "if.in",
+        &format!("if \"{nest} > 0\" then \"print yes\"\n"),
+    );
+    assert!(
+        error_line(&r).contains("If command Boolean nested too deeply"),
+        "{}",
+        error_line(&r)
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// Precisions past Rust's 65,535 (glibc takes them): LAMMPS's immediate variable keeps 255
+/// characters of its 256-byte buffer, a format-style variable 63; thermo and dump lines are
+/// written whole.
+#[test]
+fn huge_printf_precision() {
+    let dir = common::scratch("hugeprec");
+    let r = run(
+        &dir,
+        "p.in",
+        "variable x equal 1.5\nprint \"v = $(v_x:%.70000f)\"\nvariable f format x %.70000e\n\
+         print \"f = ${f}\"\n\
+         region b block 0 1 0 1 0 1\ncreate_box 1 b\ncreate_atoms 1 single 0.5 0.5 0.5\nmass 1 1\n\
+         thermo_modify format float %.70000f\ndump d all custom 1 p.dump id x\n\
+         dump_modify d format float %.70000f\nrun 0\n",
+    );
+    assert_eq!(r.code, 0, "{}", r.stdout);
+    assert_eq!(printed(&r, "v = "), format!("1.5{}", "0".repeat(252)));
+    assert_eq!(printed(&r, "f = "), format!("1.5{}", "0".repeat(60)));
+    let dump = std::fs::read_to_string(dir.join("p.dump")).unwrap();
+    let atom = dump.lines().last().unwrap();
+    assert_eq!(atom, format!("1 0.5{}", "0".repeat(69_999)));
+    let _ = std::fs::remove_dir_all(&dir);
+}
