@@ -55,12 +55,19 @@ pub fn numeric(s: &str) -> Result<f64> {
             s
         );
     }
-    s.parse::<f64>().map_err(|_| {
+    let x = s.parse::<f64>().map_err(|_| {
         crate::err!(
             "Expected floating point parameter instead of '{}' in input script or data file",
             s
         )
-    })
+    })?;
+    if !x.is_finite() {
+        bail!(
+            "Floating point number {} in input script or data file is out of range",
+            s
+        );
+    }
+    Ok(x)
 }
 
 /// An integer argument (LAMMPS `utils::inumeric` / `bnumeric`).
@@ -77,12 +84,17 @@ pub fn inumeric(s: &str) -> Result<i64> {
             s
         );
     }
-    s.parse::<i64>().map_err(|_| {
-        crate::err!(
-            "Expected integer parameter instead of '{}' in input script or data file",
-            s
-        )
-    })
+    s.parse::<i64>()
+        .map_err(|_| crate::err!("Integer {} in input script or data file is out of range", s))
+}
+
+/// A 32-bit integer argument (LAMMPS `utils::inumeric`, which returns an `int`).
+pub fn inumeric32(s: &str) -> Result<i64> {
+    let n = inumeric(s)?;
+    if n < i32::MIN as i64 || n > i32::MAX as i64 {
+        bail!("Integer {} in input script or data file is out of range", s);
+    }
+    Ok(n)
 }
 
 /// yes/no, on/off, true/false (LAMMPS `utils::logical`).

@@ -669,7 +669,7 @@ pub fn restart(lmp: &mut Lammps, w: &[String]) -> Result<()> {
     if w[0].starts_with("v_") {
         bail!("restart with a variable interval is not yet implemented in lmp-rs");
     }
-    let every = crate::args::inumeric(&w[0])?;
+    let every = crate::args::inumeric32(&w[0])?;
     let per = &mut lmp.restart.periodic;
     if every == 0 {
         if w.len() != 1 {

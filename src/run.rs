@@ -119,7 +119,8 @@ pub fn parse_run(lmp: &Lammps, words: &[String]) -> Result<RunArgs> {
     }
     if upto {
         let target = n;
-        if target < lmp.update.ntimestep {
+        // LAMMPS: also when more than 2^31-1 steps remain
+        if target < lmp.update.ntimestep || target - lmp.update.ntimestep > i32::MAX as i64 {
             bail!(
                 "Invalid run command upto value: {}. Must be >= {}",
                 target,
@@ -128,8 +129,11 @@ pub fn parse_run(lmp: &Lammps, words: &[String]) -> Result<RunArgs> {
         }
         n = target - lmp.update.ntimestep;
     }
-    if n < 0 {
+    if n < 0 || n > i32::MAX as i64 {
         bail!("Invalid run command N value: {}", n);
+    }
+    if lmp.update.ntimestep.checked_add(n).is_none() {
+        bail!("Too many timesteps");
     }
     if let Some(s) = start {
         if s > lmp.update.ntimestep {

@@ -33,7 +33,7 @@ pub fn dimension(lmp: &mut Lammps, w: &[String]) -> Result<()> {
     if lmp.domain.box_exist {
         bail!("Dimension command after simulation box is defined");
     }
-    let d = args::inumeric(&w[0])?;
+    let d = args::inumeric32(&w[0])?;
     if d != 2 && d != 3 {
         bail!("Invalid dimension argument: {}", w[0]);
     }
@@ -118,7 +118,7 @@ pub fn atom_modify(lmp: &mut Lammps, w: &[String]) -> Result<()> {
                 if i + 2 >= w.len() + 0 && w.len() < i + 3 {
                     bail!("Illegal atom_modify sort command");
                 }
-                lmp.atom.sortfreq = args::inumeric(&w[i + 1])?;
+                lmp.atom.sortfreq = args::inumeric32(&w[i + 1])?;
                 lmp.atom.sortbin = args::numeric(&w[i + 2])?;
                 if lmp.atom.sortfreq < 0 || lmp.atom.sortbin < 0.0 {
                     bail!("Illegal atom_modify sort command");
@@ -314,7 +314,7 @@ pub fn neigh_modify(lmp: &mut Lammps, w: &[String]) -> Result<()> {
         };
         match w[i].as_str() {
             "every" => {
-                n.every = args::inumeric(need(1)?)?;
+                n.every = args::inumeric32(need(1)?)?;
                 if n.every <= 0 {
                     return Err(
                         err!("Invalid neigh_modify every argument: {}", n.every).at_arg(i + 1)
@@ -323,7 +323,7 @@ pub fn neigh_modify(lmp: &mut Lammps, w: &[String]) -> Result<()> {
                 i += 2;
             }
             "delay" => {
-                n.delay = args::inumeric(need(1)?)?;
+                n.delay = args::inumeric32(need(1)?)?;
                 if n.delay < 0 {
                     return Err(
                         err!("Invalid neigh_modify delay argument: {}", n.delay).at_arg(i + 1)
@@ -344,11 +344,11 @@ pub fn neigh_modify(lmp: &mut Lammps, w: &[String]) -> Result<()> {
                 i += 2;
             }
             "one" => {
-                n.one = args::inumeric(need(1)?)?;
+                n.one = args::inumeric32(need(1)?)?;
                 i += 2;
             }
             "page" => {
-                n.page = args::inumeric(need(1)?)?;
+                n.page = args::inumeric32(need(1)?)?;
                 i += 2;
             }
             "binsize" => {
@@ -562,7 +562,7 @@ pub fn thermo(lmp: &mut Lammps, w: &[String]) -> Result<()> {
     if w[0].starts_with("v_") {
         bail!("thermo with a variable frequency is not yet implemented in lmp-rs");
     }
-    let n = args::inumeric(&w[0])?;
+    let n = args::inumeric32(&w[0])?;
     if n < 0 {
         return Err(err!("Illegal thermo output frequency {}", n).at_arg(0));
     }

@@ -173,7 +173,7 @@ pub fn dump_command(lmp: &mut Lammps, words: &[String]) -> Result<()> {
         "extxyz" => (Style::ExtXyz, false),
         s => return Err(err!("Unrecognized dump style '{}'", s).suggest(s, STYLES.to_vec())),
     };
-    let every = args::inumeric(&words[3])?;
+    let every = args::inumeric32(&words[3])?;
     if every <= 0 {
         bail!("Illegal dump command: dump frequency must be > 0");
     }

@@ -37,9 +37,7 @@ use super::tangential::TangentialSpec;
 use super::twisting::TwistingSpec;
 
 fn num(w: &str) -> Result<f64, String> {
-    w.parse::<f64>().map_err(|_| {
-        format!("Expected floating point parameter instead of {w} in input script or data file")
-    })
+    crate::args::numeric(w).map_err(|e| e.msg)
 }
 
 /// The sub-model mapping of LAMMPS's `GranularModel::define_classic_model` (used by

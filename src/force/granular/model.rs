@@ -109,15 +109,7 @@ fn parse_coeff(w: &str) -> Result<Option<f64>, String> {
 
 /// Floating-point number as LAMMPS's `utils::numeric` accepts it.
 fn parse_number(w: &str) -> Result<f64, String> {
-    let ok = !w.is_empty()
-        && w.chars()
-            .all(|c| c.is_ascii_digit() || matches!(c, '+' | '-' | '.' | 'e' | 'E'));
-    match w.parse::<f64>() {
-        Ok(v) if ok => Ok(v),
-        _ => Err(format!(
-            "Expected floating point parameter instead of {w} in input script or data file"
-        )),
-    }
+    crate::args::numeric(w).map_err(|e| e.msg)
 }
 
 /// Reads `name c1 .. cn` at `words[i..]`; returns (name, coeffs, next index).

@@ -34,7 +34,7 @@ impl Adapt {
         if a.len() < 2 {
             bail!("Illegal fix adapt command: missing argument(s)");
         }
-        let nevery = args::inumeric(&a[0])?;
+        let nevery = args::inumeric32(&a[0])?;
         if nevery < 0 {
             bail!("Illegal fix adapt every value {}", nevery);
         }

@@ -17,9 +17,9 @@ pub fn frequencies(a: &[String], style: &str) -> Result<(i64, i64, i64)> {
         bail!("Illegal {} command: missing argument(s)", style);
     }
     Ok((
-        args::inumeric(&a[0])?,
-        args::inumeric(&a[1])?,
-        args::inumeric(&a[2])?,
+        args::inumeric32(&a[0])?,
+        args::inumeric32(&a[1])?,
+        args::inumeric32(&a[2])?,
     ))
 }
 

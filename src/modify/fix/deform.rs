@@ -138,7 +138,7 @@ impl Deform {
         if a.is_empty() {
             bail!("Illegal {} command: missing argument(s)", cmd);
         }
-        let nevery = args::inumeric(&a[0])?;
+        let nevery = args::inumeric32(&a[0])?;
         if nevery <= 0 {
             bail!("Fix {} Nevery must be > 0", base.style);
         }

@@ -59,7 +59,7 @@ impl Halt {
         if a.len() < 4 {
             bail!("Illegal fix halt command: missing argument(s)");
         }
-        let nevery = args::inumeric(&a[0])?;
+        let nevery = args::inumeric32(&a[0])?;
         if nevery <= 0 {
             bail!("Illegal fix halt command: nevery must be > 0");
         }

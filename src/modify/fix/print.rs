@@ -28,7 +28,7 @@ impl Print {
         let (nevery, var_print) = match a[0].strip_prefix("v_") {
             Some(name) => (1, Some(name.to_string())),
             None => {
-                let n = args::inumeric(&a[0])?;
+                let n = args::inumeric32(&a[0])?;
                 if n <= 0 {
                     bail!("Illegal fix print nevery value {}; must be > 0", n);
                 }
