@@ -242,7 +242,7 @@ pub fn reneighbor(lmp: &mut Lammps, setup: bool) -> Result<()> {
     }
     let ts = lmp.update.ntimestep;
     if atom.sortfreq > 0 && (setup || ts >= atom.nextsort) {
-        crate::commands::atoms::sort(lmp);
+        crate::commands::atoms::sort(lmp)?;
     }
     let (hsize, transfer) = match &lmp.pair {
         Some(p) => (p.history_size(), p.transfer_factors()),

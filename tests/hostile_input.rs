@@ -142,3 +142,37 @@ fn huge_printf_precision() {
     assert_eq!(atom, format!("1 0.5{}", "0".repeat(69_999)));
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// A multi-file dump (`*`) with `dump_modify units yes` starts every file with its units, as
+/// LAMMPS 22 Jul 2025 writes them (the headers below are LAMMPS's, from this script); a single
+/// file has them once.
+#[test]
+fn multi_file_dump_units_in_every_file() {
+    let dir = common::scratch("multiunits");
+    let r = run(
+        &dir,
+        "mu.in",
+        "units si\natom_style sphere\nregion box block 0 0.1 0 0.1 0 0.1 units box\n\
+         create_box 1 box\ncreate_atoms 1 random 4 1234 NULL\n\
+         set type 1 diameter 0.001 density 1\n\
+         dump d all atom 5 d.*.txt\ndump_modify d units yes time yes\n\
+         dump c all custom 5 c.*.txt id x\ndump_modify c units yes\n\
+         dump s all custom 5 s.txt id x\ndump_modify s units yes\nrun 10\n",
+    );
+    assert_eq!(r.code, 0, "{}", r.stdout);
+    for step in [0, 5, 10] {
+        let d = std::fs::read_to_string(dir.join(format!("d.{}.txt", step))).unwrap();
+        let time = ["0", "5e-08", "1e-07"][step / 5];
+        let want = format!(
+            "ITEM: UNITS\nsi\nITEM: TIME\n{}\nITEM: TIMESTEP\n{}\nITEM: NUMBER OF ATOMS\n4\n",
+            time, step
+        );
+        assert!(d.starts_with(&want), "d.{}.txt:\n{}", step, d);
+        let c = std::fs::read_to_string(dir.join(format!("c.{}.txt", step))).unwrap();
+        let want = format!("ITEM: UNITS\nsi\nITEM: TIMESTEP\n{}\n", step);
+        assert!(c.starts_with(&want), "c.{}.txt:\n{}", step, c);
+    }
+    let s = std::fs::read_to_string(dir.join("s.txt")).unwrap();
+    assert_eq!(s.matches("ITEM: UNITS").count(), 1);
+    let _ = std::fs::remove_dir_all(&dir);
+}

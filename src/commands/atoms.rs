@@ -1381,13 +1381,13 @@ pub fn displace_atoms(lmp: &mut Lammps, w: &[String]) -> Result<()> {
 }
 
 /// LAMMPS's spatial sort (`Atom::sort`, spec granular.md §11.4).
-pub fn sort(lmp: &mut Lammps) {
+pub fn sort(lmp: &mut Lammps) -> Result<()> {
     let a = &mut lmp.atom;
     let ts = lmp.update.ntimestep;
     a.nextsort = (ts / a.sortfreq) * a.sortfreq + a.sortfreq;
     let n = a.nlocal();
     if n == 0 {
-        return;
+        return Ok(());
     }
     let binsize = if a.sortbin > 0.0 {
         a.sortbin
@@ -1395,7 +1395,7 @@ pub fn sort(lmp: &mut Lammps) {
         0.5 * lmp.neighbor.cutneighmax
     };
     if binsize == 0.0 {
-        return;
+        return Ok(());
     }
     let d = &lmp.domain;
     // LAMMPS `Atom::setup_sort_bins`: a triclinic box sorts over its bounding box
@@ -1417,8 +1417,11 @@ pub fn sort(lmp: &mut Lammps) {
         }
         inv[k] = nb[k] as f64 / len;
     }
+    if nb.iter().map(|&b| b as f64).product::<f64>() > i32::MAX as f64 {
+        bail!("Too many atom sorting bins");
+    }
     if nb[0] * nb[1] * nb[2] == 1 {
-        return;
+        return Ok(());
     }
     let bin = |x: &[f64; 3]| -> usize {
         let mut c = [0usize; 3];
@@ -1442,10 +1445,11 @@ pub fn sort(lmp: &mut Lammps) {
     keys.sort();
     let perm: Vec<usize> = keys.into_iter().map(|(_, i)| i).collect();
     if perm.iter().enumerate().all(|(k, &i)| k == i) {
-        return;
+        return Ok(());
     }
     a.permute(&perm);
     // pair history is keyed by tags at the rebuild that follows every sort
+    Ok(())
 }
 
 /// LAMMPS's `RanMars::select_subset` on one process: marks exactly `ntarget` of `n` items.

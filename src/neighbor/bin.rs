@@ -129,8 +129,10 @@ impl BinGrid {
             g.mbinlo[d] = lo - 1;
             g.mbin[d] = (hi + 1) - (lo - 1) + 1;
         }
+        // LAMMPS allows 2^31 bins; lmp-rs stops at 2^27 (512 MiB of bin heads), far past any
+        // sensible grid: an absurd ghost cutoff is an error, not a runaway allocation
         let total = g.mbin[0] as i128 * g.mbin[1] as i128 * g.mbin[2] as i128 + 1;
-        if total > i32::MAX as i128 {
+        if !(0..=(1i128 << 27)).contains(&total) || g.mbin.iter().any(|&m| m <= 0) {
             bail!("Too many neighbor bins");
         }
         g.mbins = total as usize;

@@ -77,6 +77,26 @@ pub struct BorderBox {
     pub scale: [f64; 3],
 }
 
+/// Refuse a ghost cutoff whose periodic images would number more than 2^31 atoms (LAMMPS
+/// overflows its counters there and crashes): checked before any ghost is made.
+pub fn check_images(bx: &BorderBox, cutmax: f64, nlocal: usize) -> crate::error::Result<()> {
+    let mut images = nlocal.max(1) as f64;
+    for dim in 0..3 {
+        if !bx.periodic[dim] || (bx.dimension == 2 && dim == 2) {
+            continue;
+        }
+        let maxneed = (cutmax * bx.scale[dim] / bx.prd[dim]).floor() + 1.0;
+        images *= 2.0 * maxneed + 1.0;
+    }
+    if !(images <= i32::MAX as f64) {
+        crate::bail!(
+            "Ghost cutoff {} too large for the periodic box: more than 2^31 ghost atoms",
+            crate::fmt::fmt_g(cutmax, 6)
+        );
+    }
+    Ok(())
+}
+
 impl Ghosts {
     pub fn nghost(&self) -> usize {
         self.src.len()

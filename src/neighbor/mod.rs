@@ -439,6 +439,62 @@ impl Neighbor {
                 scale: [1.0; 3],
             },
         };
+        // Verlet::setup orders neighbor->setup_bins before comm->borders: a box far smaller
+        // than the cutoff stops here, before its ghost images are made
+        let mut bin_grid = None;
+        if let Some(c) = &colls {
+            // NBinMulti::setup_bins for triclinic: bounding boxes, as for style bin
+            let tri_boxes = tri.map(|d| {
+                let cg = d.cutghost_dims(cutghost);
+                let lo = [0.0 - cg[0], 0.0 - cg[1], 0.0 - cg[2]];
+                let hi = [1.0 + cg[0], 1.0 + cg[1], 1.0 + cg[2]];
+                let (bsublo, bsubhi) = d.bbox(&lo, &hi);
+                [d.boxlo_bound, d.boxhi_bound, bsublo, bsubhi]
+            });
+            self.grids = c.grids(
+                inp.boxlo,
+                inp.boxhi,
+                cutghost,
+                self.binsize_user,
+                inp.dimension,
+                tri_boxes,
+            )?;
+        } else if self.style != NeighStyle::Nsq {
+            let binsize = if self.binsize_user > 0.0 {
+                self.binsize_user
+            } else {
+                0.5 * self.cutneighmax
+            };
+            bin_grid = Some(match tri {
+                Some(d) => {
+                    // NBinStandard::setup_bins for triclinic: bounding boxes
+                    let cg = d.cutghost_dims(cutghost);
+                    let lo = [0.0 - cg[0], 0.0 - cg[1], 0.0 - cg[2]];
+                    let hi = [1.0 + cg[0], 1.0 + cg[1], 1.0 + cg[2]];
+                    let (bsublo, bsubhi) = d.bbox(&lo, &hi);
+                    BinGrid::setup_bsub(
+                        d.boxlo_bound,
+                        d.boxhi_bound,
+                        bsublo,
+                        bsubhi,
+                        binsize,
+                        inp.dimension,
+                        true,
+                    )?
+                }
+                None => BinGrid::setup(
+                    inp.boxlo,
+                    inp.boxhi,
+                    inp.boxlo,
+                    inp.boxhi,
+                    cutghost,
+                    binsize,
+                    inp.dimension,
+                    true,
+                )?,
+            });
+        }
+        comm::check_images(&bx, cutghost, nlocal)?;
         match &colls {
             Some(c) if inp.comm_multi => {
                 let cg = c.cutghost(inp.multi_reduce, inp.cutusermulti);
@@ -498,22 +554,6 @@ impl Neighbor {
             for g in nlocal..nlocal + ng {
                 coll.push(coll[own(g)]);
             }
-            // NBinMulti::setup_bins for triclinic: bounding boxes, as for style bin
-            let tri_boxes = tri.map(|d| {
-                let cg = d.cutghost_dims(cutghost);
-                let lo = [0.0 - cg[0], 0.0 - cg[1], 0.0 - cg[2]];
-                let hi = [1.0 + cg[0], 1.0 + cg[1], 1.0 + cg[2]];
-                let (bsublo, bsubhi) = d.bbox(&lo, &hi);
-                [d.boxlo_bound, d.boxhi_bound, bsublo, bsubhi]
-            });
-            self.grids = c.grids(
-                inp.boxlo,
-                inp.boxhi,
-                cutghost,
-                self.binsize_user,
-                inp.dimension,
-                tri_boxes,
-            )?;
             self.binned.bin_atoms(&self.grids, &xall, &|i| coll[i])?;
             let st = c.stencils(&self.grids, inp.newton, inp.dimension, tri.is_some());
             let tag_of = |j: usize| inp.tag[own(j)];
@@ -545,39 +585,7 @@ impl Neighbor {
             self.grids = vec![];
         } else {
             // NBinStandard, NStencilBin, NPairBin
-            let binsize = if self.binsize_user > 0.0 {
-                self.binsize_user
-            } else {
-                0.5 * self.cutneighmax
-            };
-            let grid = match tri {
-                Some(d) => {
-                    // NBinStandard::setup_bins for triclinic: bounding boxes
-                    let cg = d.cutghost_dims(cutghost);
-                    let lo = [0.0 - cg[0], 0.0 - cg[1], 0.0 - cg[2]];
-                    let hi = [1.0 + cg[0], 1.0 + cg[1], 1.0 + cg[2]];
-                    let (bsublo, bsubhi) = d.bbox(&lo, &hi);
-                    BinGrid::setup_bsub(
-                        d.boxlo_bound,
-                        d.boxhi_bound,
-                        bsublo,
-                        bsubhi,
-                        binsize,
-                        inp.dimension,
-                        true,
-                    )?
-                }
-                None => BinGrid::setup(
-                    inp.boxlo,
-                    inp.boxhi,
-                    inp.boxlo,
-                    inp.boxhi,
-                    cutghost,
-                    binsize,
-                    inp.dimension,
-                    true,
-                )?,
-            };
+            let grid = bin_grid.expect("style bin sets up its grid before the ghosts");
             self.binned
                 .bin_atoms(std::slice::from_ref(&grid), &xall, &|_| 0)?;
             let cut = self.cutneighmax;

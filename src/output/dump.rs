@@ -687,8 +687,9 @@ fn write_one(lmp: &mut Lammps, k: usize) -> Result<()> {
         columns: d.header_columns(),
         values,
         strings,
-        // dump yaml repeats the units in every snapshot
-        units: if d.units && (!d.wrote_units || d.style == Style::Yaml) {
+        // dump yaml repeats the units in every snapshot; a multi-file dump (`*`) opens a
+        // new file for each, which LAMMPS starts with its units
+        units: if d.units && (!d.wrote_units || d.style == Style::Yaml || d.file.contains('*')) {
             Some(lmp.units.style.to_string())
         } else {
             None
