@@ -379,7 +379,10 @@ fn verlet_steps(lmp: &mut Lammps, n: i64, timing: &mut Timing, vir_every: bool) 
         let t1 = Instant::now();
         timing.modify += (t1 - t0).as_secs_f64();
         let ts = lmp.update.ntimestep;
-        if lmp.neighbor.forced_at(ts) || lmp.neighbor.decide(&lmp.atom.x) {
+        // LAMMPS `Neighbor::decide`: a periodic restart step forces the rebuild (restart_check),
+        // like a fix's next_reneighbor, before `ago` is counted
+        let restart_step = crate::restart::output_next(lmp) == Some(ts);
+        if lmp.neighbor.forced_at(ts) || restart_step || lmp.neighbor.decide(&lmp.atom.x) {
             run_hook(&hooks.pre_exchange, lmp, |f, l| f.pre_exchange(l))?;
             reneighbor(lmp, false)?;
             timing.neigh += t1.elapsed().as_secs_f64();
