@@ -283,6 +283,12 @@ impl Domain {
         for d in 0..3 {
             if periodic[d] {
                 let (lo, hi, period) = (lo[d], hi[d], prd[d]);
+                // LAMMPS loops forever on an infinite coordinate, a coordinate so far out
+                // that adding the period no longer changes it, or an inverted box: such a
+                // point stays where it is (outside the box, so it is dropped or reported)
+                if !(x[d].is_finite() && period > 0.0 && ((x[d] - lo) / period).abs() < 1.0e9) {
+                    continue;
+                }
                 while x[d] < lo {
                     x[d] += period;
                     image[d] -= 1;

@@ -19,6 +19,7 @@ pub mod group;
 pub mod input;
 pub mod lammps;
 pub mod lattice;
+pub mod lineio;
 pub mod math_eigen;
 pub mod min;
 pub mod modify;

@@ -176,3 +176,65 @@ fn multi_file_dump_units_in_every_file() {
     assert_eq!(s.matches("ITEM: UNITS").count(), 1);
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// Unbounded lines: `include`, `read_data`, `read_dump` and `lmp-rs dump summary` of
+/// /dev/zero, and a small .gz data file whose one line is 200 MB, stop with an ERROR at the
+/// 64 MiB line bound instead of growing a buffer (LAMMPS crashes or runs out of memory).
+#[test]
+fn unbounded_lines() {
+    let dir = common::scratch("longlines");
+    let head = "units si\natom_style sphere\n";
+    let boxed = "region box block 0 1 0 1 0 1\ncreate_box 1 box\n";
+    for (name, script, want) in [
+        (
+            "inc.in",
+            format!("{head}include /dev/zero\n"),
+            "Cannot read input script /dev/zero: line longer than 67108864 bytes",
+        ),
+        (
+            "data.in",
+            format!("{head}read_data /dev/zero\n"),
+            "Error reading data file /dev/zero after line 0: line longer than 67108864 bytes",
+        ),
+        (
+            "dump.in",
+            format!("{head}{boxed}read_dump /dev/zero 0 x y z\n"),
+            "line longer than 67108864 bytes",
+        ),
+    ] {
+        let r = run(&dir, name, &script);
+        assert_eq!(r.code, 1, "{}", name);
+        assert!(
+            error_line(&r).contains(want),
+            "{}: {}",
+            name,
+            error_line(&r)
+        );
+    }
+    {
+        use std::io::Write;
+        let f = std::fs::File::create(dir.join("big.data.gz")).unwrap();
+        let mut g = flate2::write::GzEncoder::new(f, flate2::Compression::default());
+        g.write_all(b"LAMMPS data\n\n1 atoms\n").unwrap();
+        let chunk = vec![b'1'; 1 << 20];
+        for _ in 0..200 {
+            g.write_all(&chunk).unwrap();
+        }
+        g.finish().unwrap();
+    }
+    let r = run(&dir, "gz.in", &format!("{head}read_data big.data.gz\n"));
+    assert!(
+        error_line(&r).contains("after line 3: line longer than 67108864 bytes"),
+        "{}",
+        error_line(&r)
+    );
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_lmp-rs"))
+        .args(["dump", "summary", "/dev/zero"])
+        .output()
+        .unwrap();
+    let text =
+        String::from_utf8_lossy(&out.stdout).into_owned() + &String::from_utf8_lossy(&out.stderr);
+    assert!(text.contains("line longer than 67108864 bytes"), "{}", text);
+    assert!(!text.contains("panicked"), "{}", text);
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -72,14 +72,16 @@ impl Lines {
     /// The next line without its end of line; `None` at end of file.
     fn next(&mut self) -> Result<Option<String>> {
         self.buf.clear();
-        let n = self.r.read_until(b'\n', &mut self.buf).map_err(|e| {
-            err_one!(
-                "Error reading data file {} after line {}: {}",
-                self.file,
-                self.line,
-                e
-            )
-        })?;
+        let n =
+            crate::lineio::read_line_bounded(&mut self.r, &mut self.buf, crate::lineio::MAX_LINE)
+                .map_err(|e| {
+                err_one!(
+                    "Error reading data file {} after line {}: {}",
+                    self.file,
+                    self.line,
+                    e
+                )
+            })?;
         if n == 0 {
             return Ok(None);
         }

@@ -651,6 +651,10 @@ fn process(lmp: &mut Lammps, rd: &ReadDump, f: &Frame, lay: &Layout) -> Result<C
                 d.yz = yz;
             }
         }
+        // LAMMPS Domain::set_initial_box: inverted or empty bounds (or NaN) are an error
+        if (0..3).any(|k| !(d.boxlo[k] < d.boxhi[k])) {
+            return Err(crate::err_one!("Box bounds are invalid or missing"));
+        }
         small = Some(crate::commands::data::set_initial_box(d));
         d.set_global_box();
     }

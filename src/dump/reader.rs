@@ -7,7 +7,7 @@
 use super::{DumpError, DumpKind, Frame, RawText, StrColumn};
 use flate2::read::MultiGzDecoder;
 use std::fs::File;
-use std::io::{BufRead, BufReader, Read, Seek, SeekFrom};
+use std::io::{BufReader, Read, Seek, SeekFrom};
 
 enum Source {
     Plain(BufReader<File>),
@@ -17,10 +17,11 @@ enum Source {
 
 impl Source {
     fn read_line(&mut self, buf: &mut Vec<u8>) -> std::io::Result<usize> {
+        use crate::lineio::{read_line_bounded, MAX_LINE};
         match self {
-            Source::Plain(r) => r.read_until(b'\n', buf),
-            Source::Gz(r) => r.read_until(b'\n', buf),
-            Source::Mem(r) => r.read_until(b'\n', buf),
+            Source::Plain(r) => read_line_bounded(r, buf, MAX_LINE),
+            Source::Gz(r) => read_line_bounded(r, buf, MAX_LINE),
+            Source::Mem(r) => read_line_bounded(r, buf, MAX_LINE),
         }
     }
 }

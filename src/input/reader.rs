@@ -67,8 +67,25 @@ impl ScriptReader {
     }
 
     fn open(path: &str) -> Result<Source> {
-        let bytes = std::fs::read(path)
+        let f = std::fs::File::open(path)
             .map_err(|e| err_one!("Cannot open input script {}: {}", path, io_reason(&e)))?;
+        // line by line with a bound on the line length (`include /dev/zero` stops at once)
+        let mut r = std::io::BufReader::with_capacity(1 << 16, f);
+        let mut bytes = Vec::new();
+        loop {
+            match crate::lineio::read_line_bounded(&mut r, &mut bytes, crate::lineio::MAX_LINE) {
+                Ok(0) => break,
+                Ok(_) => {}
+                Err(e) => {
+                    let reason = if e.kind() == std::io::ErrorKind::InvalidData {
+                        e.to_string()
+                    } else {
+                        io_reason(&e)
+                    };
+                    return Err(err_one!("Cannot read input script {}: {}", path, reason));
+                }
+            }
+        }
         let text = String::from_utf8_lossy(&bytes).into_owned();
         Ok(Source {
             name: path.to_string(),
