@@ -118,6 +118,8 @@ pub struct Lammps {
     pub compat_twist_flip: bool,
     /// The command being executed, for `Last input line:` in error messages.
     pub last_line: String,
+    /// The non-ASCII warning was given (LAMMPS warns once).
+    pub utf8_warned: bool,
     /// Fix data left by `read_restart`, and the periodic `restart` settings.
     pub restart: crate::restart::RestartState,
     /// `min_style` / `min_modify` settings.
@@ -152,6 +154,7 @@ impl Lammps {
             reader: crate::input::reader::ScriptReader::new(),
             compat_twist_flip: false,
             last_line: String::new(),
+            utf8_warned: false,
             restart: Default::default(),
             min: crate::min::MinParams::default(),
         };

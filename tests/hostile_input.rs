@@ -238,3 +238,42 @@ fn unbounded_lines() {
     assert!(!text.contains("panicked"), "{}", text);
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// A UTF-8 byte-order mark and a Latin-1 comment, from a file and on standard input: LAMMPS
+/// warns once ("Detected non-ASCII characters ...") and runs every line.
+#[test]
+fn bom_and_latin1_script() {
+    let dir = common::scratch("bom");
+    let script: &[u8] = b"\xef\xbb\xbfprint \"hello\"\n# caf\xe9 latin1\nprint \"after\"\n";
+    std::fs::write(dir.join("bom.in"), script).unwrap();
+    let warn = "WARNING: Detected non-ASCII characters in input. Will try to continue by replacing with ASCII equivalents where known.";
+    let r = common::run_lmp(&dir, &["-in", "bom.in", "-log", "none"]);
+    let stdin = {
+        use std::io::Write;
+        let mut c = std::process::Command::new(env!("CARGO_BIN_EXE_lmp-rs"))
+            .args(["-log", "none"])
+            .current_dir(&dir)
+            .stdin(std::process::Stdio::piped())
+            .stdout(std::process::Stdio::piped())
+            .spawn()
+            .unwrap();
+        c.stdin.take().unwrap().write_all(script).unwrap();
+        let out = c.wait_with_output().unwrap();
+        String::from_utf8_lossy(&out.stdout).into_owned()
+    };
+    for out in [r.stdout, stdin] {
+        let lines: Vec<&str> = out.lines().collect();
+        assert_eq!(
+            lines.iter().filter(|l| l.starts_with(warn)).count(),
+            1,
+            "{}",
+            out
+        );
+        assert!(
+            lines.contains(&"hello") && lines.contains(&"after"),
+            "{}",
+            out
+        );
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -88,7 +88,18 @@ impl Lammps {
     pub fn one(&mut self, text: &str) -> std::result::Result<(), Stop> {
         // LAMMPS reports the raw line (before comment removal and substitution)
         self.last_line = text.to_string();
-        let stripped = words::strip_comment(text).to_string();
+        let mut stripped = words::strip_comment(text).to_string();
+        // LAMMPS Input::parse: known non-ASCII look-alikes are replaced, with one warning a run
+        if let Some(s) = words::utf8_subst(&stripped) {
+            stripped = s;
+            if !self.utf8_warned {
+                self.utf8_warned = true;
+                crate::warning!(
+                    self.console,
+                    "Detected non-ASCII characters in input. Will try to continue by replacing with ASCII equivalents where known."
+                );
+            }
+        }
         let mut progress: Vec<String> = Vec::new();
         let substituted = {
             let mut cb = |s: &str| progress.push(s.to_string());

@@ -6,7 +6,6 @@
 use super::words;
 use crate::error::Result;
 use crate::{bail, err_one};
-use std::io::BufRead;
 
 /// One logical line and where it came from (for error messages).
 #[derive(Debug, Clone, PartialEq)]
@@ -183,9 +182,12 @@ impl ScriptReader {
         let l = match &top.content {
             Content::Text { lines } => lines.get(top.pos).cloned(),
             Content::Stdin => {
-                let mut s = String::new();
-                match std::io::stdin().lock().read_line(&mut s) {
-                    Ok(n) if n > 0 => Some(s),
+                // bytes, not a String: a Latin-1 comment must not end the script silently
+                let mut b = Vec::new();
+                let mut stdin = std::io::stdin().lock();
+                match crate::lineio::read_line_bounded(&mut stdin, &mut b, crate::lineio::MAX_LINE)
+                {
+                    Ok(n) if n > 0 => Some(String::from_utf8_lossy(&b).into_owned()),
                     _ => None,
                 }
             }

@@ -58,6 +58,28 @@ impl Quote {
 }
 
 /// Everything before the first `#` that is outside single/double/triple quotes.
+/// LAMMPS `utils::utf8_subst`: the non-ASCII look-alikes LAMMPS knows become their ASCII
+/// equivalents (no-break and other spaces, the byte-order mark, curly quotes, modifier
+/// plus/minus, the minus sign). `None` when the line is plain ASCII. Characters LAMMPS does
+/// not know it garbles (drops their first byte); lmp-rs keeps them unchanged.
+pub fn utf8_subst(line: &str) -> Option<String> {
+    if line.is_ascii() {
+        return None;
+    }
+    Some(
+        line.chars()
+            .map(|c| match c {
+                '\u{00A0}' | '\u{2000}'..='\u{200B}' | '\u{202F}' | '\u{2060}' | '\u{FEFF}' => ' ',
+                '\u{02D6}' => '+',
+                '\u{02D7}' | '\u{2212}' => '-',
+                '\u{2018}' | '\u{2019}' => '\'',
+                '\u{201C}' | '\u{201D}' => '"',
+                c => c,
+            })
+            .collect(),
+    )
+}
+
 pub fn strip_comment(line: &str) -> &str {
     let mut q = Quote::None;
     let mut i = 0;
