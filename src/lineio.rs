@@ -1,8 +1,9 @@
-//! Bounded line reading for every text file lmp-rs reads (input scripts, data files, dump
-//! files, plain or gzipped): a line longer than [`MAX_LINE`] bytes is an error, so
-//! `read_data /dev/zero` or a small `.gz` holding one 3 GB line stop at once instead of
-//! growing a buffer until memory runs out.
-use std::io::{BufRead, Error, ErrorKind, Result};
+//! Careful file I/O. Reading: bounded lines for every text file lmp-rs reads (input scripts,
+//! data files, dump files, plain or gzipped): a line longer than [`MAX_LINE`] bytes is an
+//! error, so `read_data /dev/zero` or a small `.gz` holding one 3 GB line stop at once
+//! instead of growing a buffer until memory runs out. Writing: [`write_whole`] puts restart
+//! and data files on disk whole or not at all.
+use std::io::{BufRead, Error, ErrorKind, Result, Write};
 
 /// Longest line accepted: 64 MiB (a 200,000-term formula is 400 kB).
 pub const MAX_LINE: usize = 64 << 20;
@@ -51,6 +52,50 @@ pub fn too_long(max: usize) -> String {
     format!("line longer than {} bytes", max)
 }
 
+/// Why [`write_whole`] failed: creating the file, or writing it.
+#[derive(Debug)]
+pub enum WriteError {
+    Open(Error),
+    Write(Error),
+}
+
+/// Write `bytes` to `path` so that a kill at any moment leaves either the old file or the
+/// whole new one: written to a temporary file beside it, then renamed over it. A path
+/// that exists but is not a regular file (`/dev/null`, a FIFO, a symbolic link) is written in
+/// place, as is any path whose folder refuses the temporary file.
+pub fn write_whole(path: &str, bytes: &[u8]) -> std::result::Result<(), WriteError> {
+    let p = std::path::Path::new(path);
+    let in_place = match std::fs::symlink_metadata(p) {
+        Ok(m) => !m.file_type().is_file(),
+        Err(_) => false,
+    };
+    let name = p.file_name().map(|n| n.to_string_lossy().into_owned());
+    if !in_place {
+        if let Some(name) = name {
+            let tmp = p.with_file_name(format!(".{}.tmp{}", name, std::process::id()));
+            if let Ok(mut f) = std::fs::File::create(&tmp) {
+                // no fsync: the rename alone keeps a killed process from leaving half a file
+                // (LAMMPS syncs nothing either; a power cut is out of scope)
+                let r = f.write_all(bytes);
+                drop(f);
+                if let Err(e) = r {
+                    let _ = std::fs::remove_file(&tmp);
+                    return Err(WriteError::Write(e));
+                }
+                return match std::fs::rename(&tmp, p) {
+                    Ok(()) => Ok(()),
+                    Err(e) => {
+                        let _ = std::fs::remove_file(&tmp);
+                        Err(WriteError::Open(e))
+                    }
+                };
+            }
+        }
+    }
+    let mut f = std::fs::File::create(p).map_err(WriteError::Open)?;
+    f.write_all(bytes).map_err(WriteError::Write)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -71,5 +116,39 @@ mod tests {
         let e = read_line_bounded(&mut z, &mut b, 100).unwrap_err();
         assert_eq!(e.kind(), ErrorKind::InvalidData);
         assert!(b.len() <= 104);
+    }
+
+    #[test]
+    fn whole_files() {
+        let dir = std::env::temp_dir().join(format!("lmp-rs-whole-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let f = dir.join("a.restart");
+        let path = f.to_str().unwrap();
+        write_whole(path, b"old").unwrap();
+        write_whole(path, b"new contents").unwrap();
+        assert_eq!(std::fs::read(&f).unwrap(), b"new contents");
+        // no temporary file left beside it
+        assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 1);
+        // a device is written in place, never replaced
+        write_whole("/dev/null", b"x").unwrap();
+        assert!(std::fs::metadata("/dev/null")
+            .unwrap()
+            .file_type()
+            .is_char_device_like());
+        assert!(matches!(
+            write_whole(dir.join("no/such/dir/f").to_str().unwrap(), b"x"),
+            Err(WriteError::Open(_))
+        ));
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+
+    trait CharDev {
+        fn is_char_device_like(&self) -> bool;
+    }
+    impl CharDev for std::fs::FileType {
+        fn is_char_device_like(&self) -> bool {
+            use std::os::unix::fs::FileTypeExt;
+            self.is_char_device()
+        }
     }
 }

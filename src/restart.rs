@@ -591,12 +591,13 @@ fn file_name(pattern: &str, ts: i64) -> String {
 
 fn write_file(lmp: &Lammps, file: &str) -> Result<()> {
     let bytes = restart_bytes(lmp)?;
-    std::fs::write(file, bytes).map_err(|e| {
-        err_one!(
+    // whole or not at all: a kill during the write leaves the previous file
+    crate::lineio::write_whole(file, &bytes).map_err(|e| match e {
+        crate::lineio::WriteError::Open(e) | crate::lineio::WriteError::Write(e) => err_one!(
             "Cannot open restart file {}: {}",
             file,
             crate::commands::data::sys_error(&e)
-        )
+        ),
     })
 }
 

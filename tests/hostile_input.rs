@@ -277,3 +277,24 @@ fn bom_and_latin1_script() {
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// `pair_coeff 2 1` is `pair_coeff 1 2` (LAMMPS swaps two plain type numbers I > J);
+/// with a wildcard it stays an error.
+#[test]
+fn pair_coeff_swapped_types() {
+    let dir = common::scratch("paircoeffswap");
+    let coeff = "hertz/material 1e6 0.3 0.3 tangential linear_history 1.0 0.0 0.5";
+    let head = "units si\natom_style sphere\ncomm_modify vel yes\nregion box block 0 1 0 1 0 1\n\
+                create_box 2 box\npair_style granular\n";
+    let r = run(
+        &dir,
+        "ok.in",
+        &format!(
+            "{head}pair_coeff 2 1 {coeff}\npair_coeff 1 1 {coeff}\npair_coeff 2 2 {coeff}\nrun 0\n"
+        ),
+    );
+    assert_eq!(r.code, 0, "{}", r.stdout);
+    let r = run(&dir, "bad.in", &format!("{head}pair_coeff 2* 1 {coeff}\n"));
+    assert!(error_line(&r).contains("Incorrect args for pair coefficients"));
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -13,7 +13,7 @@ use crate::error::Result;
 use crate::fmt::write_shortest;
 use crate::lammps::Lammps;
 use crate::{args, bail, err, err_one};
-use std::io::{BufRead, BufReader, Write};
+use std::io::{BufRead, BufReader};
 use std::time::Instant;
 
 mod atomic;
@@ -1223,10 +1223,15 @@ pub fn write_data(lmp: &mut Lammps, w: &[String]) -> Result<()> {
     for w in warnings {
         crate::warning!(lmp.console, "{}", w);
     }
-    let mut f = std::fs::File::create(&file)
-        .map_err(|e| err_one!("Cannot open data file {}: {}", file, sys_error(&e)))?;
-    f.write_all(text.as_bytes())
-        .map_err(|e| err_one!("Error writing data file {}: {}", file, sys_error(&e)))?;
+    // whole or not at all: a kill during the write leaves the previous file
+    crate::lineio::write_whole(&file, text.as_bytes()).map_err(|e| match e {
+        crate::lineio::WriteError::Open(e) => {
+            err_one!("Cannot open data file {}: {}", file, sys_error(&e))
+        }
+        crate::lineio::WriteError::Write(e) => {
+            err_one!("Error writing data file {}: {}", file, sys_error(&e))
+        }
+    })?;
     Ok(())
 }
 

@@ -190,8 +190,14 @@ pub fn pair_coeff(lmp: &mut Lammps, words: &[String]) -> Result<()> {
     if words.len() < 2 {
         bail!("Incorrect args for pair coefficients");
     }
-    let (ilo, ihi) = args::bounds(&words[0], 1, ntypes as i64)?;
-    let (jlo, jhi) = args::bounds(&words[1], 1, ntypes as i64)?;
+    // LAMMPS Input::pair_coeff: two plain numbers I > J are swapped (no wildcards)
+    let plain = |w: &str| !w.is_empty() && w.bytes().all(|b| b.is_ascii_digit());
+    let (wi, wj) = match (words[0].parse::<i64>(), words[1].parse::<i64>()) {
+        (Ok(a), Ok(b)) if plain(&words[0]) && plain(&words[1]) && a > b => (&words[1], &words[0]),
+        _ => (&words[0], &words[1]),
+    };
+    let (ilo, ihi) = args::bounds(wi, 1, ntypes as i64)?;
+    let (jlo, jhi) = args::bounds(wj, 1, ntypes as i64)?;
     let rest: Vec<&str> = words[2..].iter().map(|s| s.as_str()).collect();
     let spec = match &p.style {
         Style::Granular => Some(granular::parse_pair_coeff(&rest).map_err(|e| err!("{}", e))?),
