@@ -1405,7 +1405,8 @@ fn unpack_atoms(lmp: &mut Lammps, buf: &[f64], peratom: &mut [PendingFix]) -> Re
     let mut m = 0;
     while m < buf.len() {
         let len = buf[m];
-        if !(len >= SPHERE_RECORD as f64) || m + len as usize > buf.len() {
+        // compared as doubles: a huge length must not overflow `m + len`
+        if !(len >= SPHERE_RECORD as f64) || len > (buf.len() - m) as f64 || len.fract() != 0.0 {
             return Err(corrupt());
         }
         let rec = &buf[m..m + len as usize];
@@ -1433,7 +1434,7 @@ fn unpack_atoms(lmp: &mut Lammps, buf: &[f64], peratom: &mut [PendingFix]) -> Re
             let Some(&n) = rec.get(e) else {
                 return Err(corrupt());
             };
-            if !(n >= 1.0) || e + n as usize > rec.len() {
+            if !(n >= 1.0) || n > (rec.len() - e) as f64 || n.fract() != 0.0 {
                 return Err(corrupt());
             }
             let vals = &rec[e + 1..e + n as usize];

@@ -298,3 +298,61 @@ fn pair_coeff_swapped_types() {
     assert!(error_line(&r).contains("Incorrect args for pair coefficients"));
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// Restart fields taken on trust: every 4-byte position of a small restart file overwritten
+/// with a huge int, a huge double (record lengths, NTYPES, tags, cutoffs) or NaN must give a
+/// clean result (a run or an ERROR), never a panic or a runaway allocation.
+#[test]
+fn mutated_restart_fields() {
+    let dir = common::scratch("restartfields");
+    let r = run(
+        &dir,
+        "w.in",
+        "units si\natom_style sphere\natom_modify map array\ncomm_modify vel yes\n\
+         region box block 0 0.01 0 0.01 0 0.01 units box\ncreate_box 2 box\n\
+         create_atoms 1 single 0.002 0.002 0.002 units box\n\
+         create_atoms 2 single 0.0029 0.002 0.002 units box\n\
+         set type * diameter 0.001 density 2500\npair_style granular\n\
+         pair_coeff * * hertz/material 1e6 0.3 0.3 tangential linear_history 1.0 0.0 0.5\n\
+         velocity all set 0.01 0 0\nfix 1 all nve/sphere\ntimestep 1e-6\nrun 5\n\
+         write_restart base.restart\n",
+    );
+    assert_eq!(r.code, 0, "{}", r.stdout);
+    let base = std::fs::read(dir.join("base.restart")).unwrap();
+    std::fs::write(
+        dir.join("r.in"),
+        "read_restart m.restart\ncomm_modify vel yes\nfix 1 all nve/sphere\nrun 2\n",
+    )
+    .unwrap();
+    let patterns: [&[u8]; 3] = [
+        &i32::MAX.to_le_bytes(),
+        &1.0e300f64.to_le_bytes(),
+        &f64::NAN.to_le_bytes(),
+    ];
+    let mut failures = vec![];
+    for off in (0..base.len()).step_by(4) {
+        for p in patterns {
+            if off + p.len() > base.len() {
+                continue;
+            }
+            let mut m = base.clone();
+            m[off..off + p.len()].copy_from_slice(p);
+            std::fs::write(dir.join("m.restart"), &m).unwrap();
+            let out = std::process::Command::new(env!("CARGO_BIN_EXE_lmp-rs"))
+                .args(["-in", "r.in", "-log", "none", "-screen", "none"])
+                .current_dir(&dir)
+                .output()
+                .unwrap();
+            let code = out.status.code().unwrap_or(-1);
+            let err = String::from_utf8_lossy(&out.stderr);
+            if code != 0 && code != 1 || err.contains("panicked") {
+                failures.push(format!(
+                    "offset {} pattern {:?}: exit {} {}",
+                    off, p, code, err
+                ));
+            }
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+    let _ = std::fs::remove_dir_all(&dir);
+}

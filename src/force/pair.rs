@@ -83,7 +83,7 @@ impl Pair {
                 ntypes
             );
         }
-        let n2 = (ntypes + 1) * (ntypes + 1);
+        let n2 = table_len(ntypes)?;
         self.ntypes = ntypes;
         self.spec = vec![None; n2];
         self.set = vec![false; n2];
@@ -96,6 +96,23 @@ impl Pair {
     pub fn model(&self, i: usize, j: usize) -> Option<&GranularModel> {
         self.models[self.idx(i, j)].as_ref()
     }
+}
+
+/// Entries of the per-type-pair tables, refused (as LAMMPS's memory->create fails) when
+/// they would take more than 4 GiB: 100,000 atom types would ask for terabytes.
+fn table_len(ntypes: usize) -> Result<usize> {
+    let n2 = (ntypes as f64 + 1.0) * (ntypes as f64 + 1.0);
+    let per = (std::mem::size_of::<Option<ModelSpec>>()
+        + std::mem::size_of::<bool>()
+        + std::mem::size_of::<Option<GranularModel>>()
+        + std::mem::size_of::<f64>()) as f64;
+    if n2 * per > (1u64 << 32) as f64 {
+        bail!(
+            "Failed to allocate {:.0} bytes for array pair:coefficients",
+            n2 * per
+        );
+    }
+    Ok(n2 as usize)
 }
 
 /// The pair styles [`pair_style`] knows (for `-help` and "Did you mean").
@@ -117,7 +134,7 @@ pub fn pair_style(lmp: &mut Lammps, words: &[String]) -> Result<()> {
     }
     let name = words[0].as_str();
     let ntypes = lmp.atom.ntypes;
-    let n2 = (ntypes + 1) * (ntypes + 1);
+    let n2 = table_len(ntypes)?;
     let mut p = Pair {
         style: Style::Granular,
         style_name: name.to_string(),
