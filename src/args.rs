@@ -5,7 +5,8 @@
 use crate::bail;
 use crate::error::Result;
 
-fn is_float_syntax(s: &str) -> bool {
+/// LAMMPS `utils::is_double`: `[+-]? (digits [. digits?] | . digits) ([eE] [+-]? digits)?`.
+pub fn is_float_syntax(s: &str) -> bool {
     // [+-]? (digits [. digits?] | . digits) ([eE] [+-]? digits)?
     let b = s.as_bytes();
     let mut i = 0;

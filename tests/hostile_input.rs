@@ -356,3 +356,18 @@ fn mutated_restart_fields() {
     assert!(failures.is_empty(), "{}", failures.join("\n"));
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// `velocity ... set v_q` with an equal-style variable gives every atom its value (LAMMPS).
+#[test]
+fn velocity_set_equal_style() {
+    let dir = common::scratch("velequal");
+    let r = run(
+        &dir,
+        "v.in",
+        "units si\natom_style sphere\natom_modify map array\nregion box block 0 1 0 1 0 1 units box\n\
+         create_box 1 box\ncreate_atoms 1 single 0.5 0.5 0.5\ncreate_atoms 1 single 0.2 0.5 0.5\n\
+         variable q equal 2.5\nvelocity all set v_q NULL NULL\nprint \"vx=$(vx[1]) $(vx[2])\"\n",
+    );
+    assert_eq!(printed(&r, "vx="), "2.5 2.5");
+    let _ = std::fs::remove_dir_all(&dir);
+}

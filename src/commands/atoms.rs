@@ -113,7 +113,7 @@ pub fn create_atoms(lmp: &mut Lammps, w: &[String]) -> Result<()> {
             }
         }
         "random" => {
-            let n = args::inumeric(&rest[0])?;
+            let n = args::inumeric32(&rest[0])?;
             let seed = args::inumeric(&rest[1])?;
             if n < 0 {
                 return Err(err!("Illegal create_atoms number of random atoms {}", n).at_arg(2));
@@ -708,7 +708,21 @@ pub fn velocity(lmp: &mut Lammps, w: &[String]) -> Result<()> {
                 if word == "NULL" {
                     continue;
                 }
-                let vals = set_values(lmp, word)?;
+                // LAMMPS Velocity::set: an equal-style variable gives every atom one value
+                let vals = match word.strip_prefix("v_") {
+                    Some(name) => {
+                        use crate::input::variable::Style;
+                        match lmp.vars.style_of(name) {
+                            None => bail!("Variable name for velocity set does not exist"),
+                            Some(Style::Equal | Style::Internal | Style::Timer) => {
+                                vec![lmp.vars.compute_equal(name, lmp)?; n]
+                            }
+                            Some(Style::Atom | Style::AtomFile) => set_values(lmp, word)?,
+                            Some(_) => bail!("Variable for velocity set is invalid style"),
+                        }
+                    }
+                    None => set_values(lmp, word)?,
+                };
                 for k in 0..n {
                     if in_group[k] {
                         let val = vals[k] * sc[d];

@@ -127,6 +127,10 @@ pub fn create_box(lmp: &mut Lammps, w: &[String]) -> Result<()> {
         p.fit_to_ntypes(n as usize)?;
     }
     lmp.console.println(&format!("Created {}", t));
+    // LAMMPS Domain::set_initial_box: a zero-width (or NaN) box
+    if (0..3).any(|k| !(lmp.domain.boxlo[k] < lmp.domain.boxhi[k])) {
+        return Err(crate::err_one!("Box bounds are invalid or missing"));
+    }
     check_tilt(lmp)?;
     lmp.console.println("  1 by 1 by 1 MPI processor grid");
     Ok(())

@@ -571,6 +571,9 @@ pub fn thermo(lmp: &mut Lammps, w: &[String]) -> Result<()> {
 }
 
 pub fn thermo_style(lmp: &mut Lammps, w: &[String]) -> Result<()> {
+    if !lmp.domain.box_exist {
+        bail!("Thermo_style command before simulation box is defined");
+    }
     crate::output::thermo::check_refs(lmp, w)?;
     let modified = lmp.output.thermo.modified;
     lmp.output.thermo.set_style(w)?;

@@ -826,8 +826,14 @@ impl Ctx<'_> {
             }
             (_, 0) => {
                 // LAMMPS reads the text form back with atof(): the %.15g round trip of §2.4.
+                // the text must be a number (utils::is_double), else LAMMPS stops naming the
+                // referenced variable; an equal-style inf or nan stops there too
                 match self.vars.retrieve(name, self.env)? {
-                    Some(s) => Ok(ATree::S(atof(&s))),
+                    Some(s) if crate::args::is_float_syntax(&s) => Ok(ATree::S(atof(&s))),
+                    Some(_) => bail!(
+                        "Variable {}: Non-numeric variable value in variable formula",
+                        name
+                    ),
                     None => Err(self.fail("Invalid variable evaluation in variable formula")),
                 }
             }

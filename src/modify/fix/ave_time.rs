@@ -138,6 +138,17 @@ impl AveTime {
             }
             None => " %g".to_string(),
         };
+        if let Ave::Window(m) = ave {
+            // LAMMPS allocates nwindow x nvalues doubles up front; refused here past 4 GiB
+            // (LAMMPS's memory->create fails where the machine has no room for them)
+            let ours = m as f64 * (24.0 + 8.0 * values.len() as f64);
+            if ours > (1u64 << 32) as f64 {
+                return Err(crate::err_one!(
+                    "Failed to allocate {} bytes for array ave/time:vector_list",
+                    m as u64 * values.len() as u64 * 8
+                ));
+            }
+        }
         let f = AveTime {
             base,
             sched: Schedule::new(nevery, nrepeat, nfreq, startstep),

@@ -117,6 +117,10 @@ pub fn fix_command(lmp: &mut Lammps, words: &[String]) -> Result<()> {
     if words.len() < 3 {
         bail!("Illegal fix command: missing argument(s)");
     }
+    // LAMMPS Modify::add_fix: only a few styles (property/atom here) precede the box
+    if !lmp.domain.box_exist && words[2] != "property/atom" {
+        bail!("Fix {} command before simulation box is defined", words[2]);
+    }
     let id = words[0].clone();
     if !id.chars().all(|c| c.is_ascii_alphanumeric() || c == '_') {
         bail!("Fix ID must be alphanumeric or underscore characters");
