@@ -441,6 +441,20 @@ fn dump_tool() {
     assert_eq!(rc, 0, "{s}");
     let (rc, s) = cli_run(&["compare", ps, d.to_str().unwrap(), "--columns", "x,y"]);
     assert_eq!(rc, 0, "{s}");
+    // different column sets are a difference (they were compared on the shared ones only)
+    let mut renamed = read_all(&p, false).unwrap();
+    for f in renamed.iter_mut() {
+        for c in f.columns.iter_mut() {
+            if c == "vz" {
+                *c = "fz".into();
+            }
+        }
+    }
+    let r = tmp("renamed.dump");
+    std::fs::write(&r, rewrite(&renamed, false)).unwrap();
+    let (rc, s) = cli_run(&["compare", ps, r.to_str().unwrap()]);
+    assert_eq!(rc, 1, "{s}");
+    assert!(s.contains("columns '"), "{s}");
 
     let (u, ugz) = (
         samples().join("dump.unscaled.lammpstrj"),

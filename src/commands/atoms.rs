@@ -286,6 +286,15 @@ pub fn create_atoms(lmp: &mut Lammps, w: &[String]) -> Result<()> {
                 ilo[2] = 0;
                 ihi[2] = 0;
             }
+            // LAMMPS counts the sites first and stops past 2^31-1 (it counts them one by one,
+            // which for `lattice sc 1e-9` in a 1 m box never ends); here the cell range tells
+            let nsites = (0..3)
+                .map(|k| (ihi[k] as f64 - ilo[k] as f64 + 1.0).max(0.0))
+                .product::<f64>()
+                * lat.basis.len() as f64;
+            if !(nsites <= i32::MAX as f64) {
+                bail!("Create_atoms lattice size overflow on 1 or more procs");
+            }
             for kz in ilo[2]..=ihi[2] {
                 for ky in ilo[1]..=ihi[1] {
                     for kx in ilo[0]..=ihi[0] {

@@ -503,6 +503,23 @@ fn compare(o: &Opts, out: &mut dyn Write) -> Result<i32, String> {
                 }
             }
         }
+        if only.is_none() {
+            // columns only one file has are a difference, not something to skip silently
+            let mut sa: Vec<&String> = fa.columns.iter().collect();
+            let mut sb: Vec<&String> = fb.columns.iter().collect();
+            sa.sort();
+            sb.sort();
+            if sa != sb {
+                note(
+                    format!(
+                        "step {step}: columns '{}' vs '{}'",
+                        fa.columns.join(" "),
+                        fb.columns.join(" ")
+                    ),
+                    &mut first_diff,
+                );
+            }
+        }
         let cols: Vec<String> = match &only {
             Some(c) => c.clone(),
             None => fa
