@@ -371,3 +371,44 @@ fn velocity_set_equal_style() {
     assert_eq!(printed(&r, "vx="), "2.5 2.5");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// `rerun` with the default thermo style (its pe compute) runs as in LAMMPS, whose thermo
+/// lines for this script are quoted; lmp-rs stopped with "Energy was not tallied".
+#[test]
+fn rerun_default_thermo() {
+    let dir = common::scratch("rerunthermo");
+    let head = "units si\natom_style sphere\natom_modify map array\ncomm_modify vel yes\n\
+                region box block 0 0.01 0 0.01 0 0.01 units box\ncreate_box 1 box\n\
+                create_atoms 1 random 20 5 NULL overlap 0.001 maxtry 100\n\
+                set type 1 diameter 0.001 density 2500\npair_style granular\n\
+                pair_coeff * * hertz/material 1e6 0.3 0.3 tangential linear_history 1.0 0.0 0.5\n";
+    let r = run(
+        &dir,
+        "w.in",
+        &format!(
+            "{head}velocity all set 0.01 0 0\nfix 1 all nve/sphere\ntimestep 1e-6\n\
+             dump d all custom 10 w.dump id type x y z vx vy vz\nrun 30\n"
+        ),
+    );
+    assert_eq!(r.code, 0, "{}", r.stdout);
+    let r = run(
+        &dir,
+        "r.in",
+        &format!("{head}rerun w.dump dump x y z vx vy vz\n"),
+    );
+    assert_eq!(r.code, 0, "{}", r.stdout);
+    let lines: Vec<&str> = r.stdout.lines().collect();
+    let k = lines
+        .iter()
+        .position(|l| l.trim_start().starts_with("Step"))
+        .unwrap();
+    assert_eq!(
+        lines[k + 1],
+        "         0   3.3266725e+12  0              0              1.3089969e-09  0.00087266463"
+    );
+    assert_eq!(
+        lines[k + 2],
+        "        30   3.3266725e+12  0              0              1.3089969e-09  0.00087266463"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}

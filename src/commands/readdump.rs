@@ -910,6 +910,9 @@ pub fn rerun(lmp: &mut Lammps, w: &[String]) -> Result<()> {
             }
             lmp.neighbor.list = history.clone();
             setup_minimal(lmp)?;
+            // LAMMPS Rerun: modify->addstep_compute_all(step) makes every compute current
+            // on each snapshot, so setup_minimal's ev_set tallies energy (default thermo)
+            lmp.update.eflag_global = step;
             for f in &fixes {
                 let every = f.borrow().nevery();
                 if f.borrow().mask() & modify::END_OF_STEP != 0 && every > 0 && step % every == 0 {
