@@ -270,7 +270,8 @@ impl Env for Lammps {
                     Some("zmax") => (2, true),
                     _ => bail!("Invalid group function in variable formula"),
                 };
-                let mut v = if max { -f64::MAX } else { f64::MAX };
+                // LAMMPS Group::bounds starts from BIG = 1e20 (what an empty group gives)
+                let mut v: f64 = if max { -1.0e20 } else { 1.0e20 };
                 for i in s.iter() {
                     v = if max {
                         v.max(a.x[i][k])

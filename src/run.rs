@@ -166,6 +166,10 @@ pub fn init(lmp: &mut Lammps) -> Result<()> {
     for c in &lmp.modify.computes {
         c.clear_cache();
     }
+    // LAMMPS Neighbor::init
+    if lmp.neighbor.page < 10 * lmp.neighbor.one {
+        bail!("Neighbor page size must be >= 10x the one atom setting");
+    }
     crate::restart::before_pair_init(lmp);
     crate::force::pair::init(lmp)?;
     crate::restart::after_pair_init(lmp);

@@ -412,3 +412,17 @@ fn rerun_default_thermo() {
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// bound() of an empty group is LAMMPS's BIG, 1e20 (xmin) and -1e20 (xmax).
+#[test]
+fn bound_of_empty_group() {
+    let dir = common::scratch("emptybound");
+    let r = run(
+        &dir,
+        "b.in",
+        "units si\natom_style sphere\nregion box block 0 1 0 1 0 1 units box\ncreate_box 1 box\n\
+         group e empty\nprint \"b=$(bound(e,xmin)) $(bound(e,xmax))\"\n",
+    );
+    assert_eq!(printed(&r, "b="), "1e+20 -1e+20");
+    let _ = std::fs::remove_dir_all(&dir);
+}

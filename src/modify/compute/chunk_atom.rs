@@ -888,10 +888,10 @@ impl ChunkAtom {
             let lo;
             let hi;
             if origin[m] < binlo[idim] {
-                let n = ((binlo[idim] - origin[m]) * invdelta) as i32;
+                let n = ((binlo[idim] - origin[m]) * invdelta).cast_int();
                 lo = origin[m] + n as f64 * delta;
             } else {
-                let n = ((origin[m] - binlo[idim]) * invdelta) as i32;
+                let n = ((origin[m] - binlo[idim]) * invdelta).cast_int();
                 let mut l = origin[m] - n as f64 * delta;
                 if l > binlo[idim] {
                     l -= delta;
@@ -899,21 +899,26 @@ impl ChunkAtom {
                 lo = l;
             }
             if origin[m] < binhi[idim] {
-                let n = ((binhi[idim] - origin[m]) * invdelta) as i32;
+                let n = ((binhi[idim] - origin[m]) * invdelta).cast_int();
                 let mut h = origin[m] + n as f64 * delta;
                 if h < binhi[idim] {
                     h += delta;
                 }
                 hi = h;
             } else {
-                let n = ((origin[m] - binhi[idim]) * invdelta) as i32;
+                let n = ((origin[m] - binhi[idim]) * invdelta).cast_int();
                 hi = origin[m] - n as f64 * delta;
             }
             if lo > hi {
                 bail!("Invalid bin bounds in compute chunk/atom");
             }
             st.offset[m] = lo;
-            st.nlayers[m] = ((hi - lo) * invdelta + 0.5) as i32 as usize;
+            let nl = ((hi - lo) * invdelta + 0.5).cast_int();
+            if nl < 0 {
+                // LAMMPS's int overflows here; it would allocate a negative count
+                bail!("Invalid bin bounds in compute chunk/atom");
+            }
+            st.nlayers[m] = nl as usize;
             nbins *= st.nlayers[m];
         }
         let mut coord = Vec::with_capacity(nbins);
@@ -1385,5 +1390,21 @@ impl Compute for ChunkAtom {
     }
     fn as_any(&self) -> Option<&dyn std::any::Any> {
         Some(self)
+    }
+}
+
+/// C's `static_cast<int>` of a double as x86 does it: out of range (or NaN) gives INT_MIN,
+/// so huge bin counts fail LAMMPS's bound checks instead of saturating to 2^31-1.
+trait CastInt {
+    fn cast_int(self) -> i32;
+}
+
+impl CastInt for f64 {
+    fn cast_int(self) -> i32 {
+        if self > -2147483649.0 && self < 2147483648.0 {
+            self as i32
+        } else {
+            i32::MIN
+        }
     }
 }
