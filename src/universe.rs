@@ -288,6 +288,16 @@ pub fn run_partitions(
     world: &(dyn Fn(WorldSpec) -> i32 + Sync),
 ) -> Result<i32> {
     let nworlds = procs.len();
+    // one thread (64 MiB of stack) a partition: more than a machine gives would fail one by
+    // one after the universe has started
+    const MAX_PARTITIONS: usize = 1024;
+    if nworlds > MAX_PARTITIONS {
+        crate::bail!(
+            "lmp-rs runs at most {} partitions (one thread each), -partition asks for {}",
+            MAX_PARTITIONS,
+            nworlds
+        );
+    }
     let screen: Option<Box<dyn Write + Send>> = match &cl.screen {
         Dest::Default => Some(Box::new(std::io::stdout())),
         Dest::None => None,

@@ -317,3 +317,21 @@ fn partition_errors() {
     assert!(s.contains(&"ERROR: Numeric index 3 is out of bounds (1-2)".to_string()));
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// More partitions than lmp-rs runs as threads: one ERROR line before anything starts (once,
+/// every thread that could not start printed a note to stderr and no ERROR appeared).
+#[test]
+fn too_many_partitions() {
+    let dir = scratch("partition-many");
+    std::fs::write(dir.join("in.p"), "print hi\n").unwrap();
+    let out = run_lmp(&dir, &["-partition", "100000x1", "-in", "in.p"]);
+    assert_eq!(out.code, 1);
+    assert!(
+        out.stdout.starts_with(
+            "ERROR: lmp-rs runs at most 1024 partitions (one thread each), -partition asks for 100000"
+        ),
+        "{}",
+        out.stdout
+    );
+    assert!(!dir.join("log.lammps").exists());
+}
