@@ -89,7 +89,12 @@ pub fn doc_code(msg: &str) -> Option<u32> {
         Some(22)
     } else if msg.starts_with("No fixes with time integration") {
         Some(28)
-    } else if msg.ends_with("before simulation box is defined") {
+    } else if msg == "One or more atoms are time integrated more than once" {
+        Some(32)
+    } else if msg.ends_with("before simulation box is defined")
+        && !(msg.starts_with("Fix ") && msg.ends_with(" command before simulation box is defined"))
+    {
+        // (Modify::add_fix's message has no link)
         Some(33)
     } else if msg.ends_with("after simulation box is defined") {
         Some(34)

@@ -186,8 +186,26 @@ pub fn init(lmp: &mut Lammps) -> Result<()> {
         bail!("Cannot use multi/reduce communication without mode multi");
     }
     let fixes = lmp.modify.fixes.clone();
-    for f in fixes {
+    for f in &fixes {
         f.borrow_mut().init(lmp)?;
+    }
+    // LAMMPS Modify::init: an atom in the groups of two time-integrating fixes
+    let bits: Vec<u32> = fixes
+        .iter()
+        .filter(|f| matches!(f.borrow().base().style.as_str(), "nve" | "nve/sphere"))
+        .map(|f| f.borrow().base().groupbit)
+        .collect();
+    if bits.len() > 1
+        && lmp
+            .atom
+            .mask
+            .iter()
+            .any(|&m| bits.iter().filter(|&&b| m & b != 0).count() > 1)
+    {
+        crate::warning!(
+            lmp.console,
+            "One or more atoms are time integrated more than once"
+        );
     }
     let computes = lmp.modify.computes.clone();
     for c in &computes {

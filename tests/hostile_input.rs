@@ -426,3 +426,28 @@ fn bound_of_empty_group() {
     assert_eq!(printed(&r, "b="), "1e+20 -1e+20");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// Two time-integrating fixes on one atom: LAMMPS's warning, where LAMMPS prints it (after the
+/// pair mixing line, before the neighbor list info).
+#[test]
+fn time_integrated_twice_warning() {
+    let dir = common::scratch("twiceint");
+    let r = run(
+        &dir,
+        "t.in",
+        "units si\natom_style sphere\nregion box block 0 1 0 1 0 1 units box\ncreate_box 1 box\n\
+         create_atoms 1 single 0.5 0.5 0.5\nfix 1 all nve/sphere\nfix 2 all nve/sphere\n\
+         pair_style granular\n\
+         pair_coeff * * hertz/material 1e6 0.3 0.3 tangential linear_history 1.0 0.0 0.5\n\
+         comm_modify vel yes\nset type 1 diameter 0.1 density 1\nrun 0\n",
+    );
+    let lines: Vec<&str> = r.stdout.lines().collect();
+    let w = lines
+        .iter()
+        .position(|l| *l == "WARNING: One or more atoms are time integrated more than once")
+        .unwrap_or_else(|| panic!("{}", r.stdout));
+    assert!(lines[w + 1].starts_with("For more information see https://docs.lammps.org/err0032"));
+    assert!(lines[w - 1].starts_with("Generated 0 of 0 mixed pair_coeff terms"));
+    assert_eq!(lines[w + 2], "Neighbor list info ...");
+    let _ = std::fs::remove_dir_all(&dir);
+}
