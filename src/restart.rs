@@ -591,12 +591,13 @@ fn file_name(pattern: &str, ts: i64) -> String {
 
 fn write_file(lmp: &Lammps, file: &str) -> Result<()> {
     let bytes = restart_bytes(lmp)?;
-    std::fs::write(file, bytes).map_err(|e| {
-        err_one!(
+    // whole or not at all: a kill during the write leaves the previous file
+    crate::lineio::write_whole(file, &bytes).map_err(|e| match e {
+        crate::lineio::WriteError::Open(e) | crate::lineio::WriteError::Write(e) => err_one!(
             "Cannot open restart file {}: {}",
             file,
             crate::commands::data::sys_error(&e)
-        )
+        ),
     })
 }
 
@@ -669,7 +670,7 @@ pub fn restart(lmp: &mut Lammps, w: &[String]) -> Result<()> {
     if w[0].starts_with("v_") {
         bail!("restart with a variable interval is not yet implemented in lmp-rs");
     }
-    let every = crate::args::inumeric(&w[0])?;
+    let every = crate::args::inumeric32(&w[0])?;
     let per = &mut lmp.restart.periodic;
     if every == 0 {
         if w.len() != 1 {
@@ -1405,7 +1406,8 @@ fn unpack_atoms(lmp: &mut Lammps, buf: &[f64], peratom: &mut [PendingFix]) -> Re
     let mut m = 0;
     while m < buf.len() {
         let len = buf[m];
-        if !(len >= SPHERE_RECORD as f64) || m + len as usize > buf.len() {
+        // compared as doubles: a huge length must not overflow `m + len`
+        if !(len >= SPHERE_RECORD as f64) || len > (buf.len() - m) as f64 || len.fract() != 0.0 {
             return Err(corrupt());
         }
         let rec = &buf[m..m + len as usize];
@@ -1433,7 +1435,7 @@ fn unpack_atoms(lmp: &mut Lammps, buf: &[f64], peratom: &mut [PendingFix]) -> Re
             let Some(&n) = rec.get(e) else {
                 return Err(corrupt());
             };
-            if !(n >= 1.0) || e + n as usize > rec.len() {
+            if !(n >= 1.0) || n > (rec.len() - e) as f64 || n.fract() != 0.0 {
                 return Err(corrupt());
             }
             let vals = &rec[e + 1..e + n as usize];

@@ -119,7 +119,8 @@ pub fn parse_run(lmp: &Lammps, words: &[String]) -> Result<RunArgs> {
     }
     if upto {
         let target = n;
-        if target < lmp.update.ntimestep {
+        // LAMMPS: also when more than 2^31-1 steps remain
+        if target < lmp.update.ntimestep || target - lmp.update.ntimestep > i32::MAX as i64 {
             bail!(
                 "Invalid run command upto value: {}. Must be >= {}",
                 target,
@@ -128,8 +129,11 @@ pub fn parse_run(lmp: &Lammps, words: &[String]) -> Result<RunArgs> {
         }
         n = target - lmp.update.ntimestep;
     }
-    if n < 0 {
+    if n < 0 || n > i32::MAX as i64 {
         bail!("Invalid run command N value: {}", n);
+    }
+    if lmp.update.ntimestep.checked_add(n).is_none() {
+        bail!("Too many timesteps");
     }
     if let Some(s) = start {
         if s > lmp.update.ntimestep {
@@ -162,6 +166,10 @@ pub fn init(lmp: &mut Lammps) -> Result<()> {
     for c in &lmp.modify.computes {
         c.clear_cache();
     }
+    // LAMMPS Neighbor::init
+    if lmp.neighbor.page < 10 * lmp.neighbor.one {
+        bail!("Neighbor page size must be >= 10x the one atom setting");
+    }
     crate::restart::before_pair_init(lmp);
     crate::force::pair::init(lmp)?;
     crate::restart::after_pair_init(lmp);
@@ -178,8 +186,26 @@ pub fn init(lmp: &mut Lammps) -> Result<()> {
         bail!("Cannot use multi/reduce communication without mode multi");
     }
     let fixes = lmp.modify.fixes.clone();
-    for f in fixes {
+    for f in &fixes {
         f.borrow_mut().init(lmp)?;
+    }
+    // LAMMPS Modify::init: an atom in the groups of two time-integrating fixes
+    let bits: Vec<u32> = fixes
+        .iter()
+        .filter(|f| matches!(f.borrow().base().style.as_str(), "nve" | "nve/sphere"))
+        .map(|f| f.borrow().base().groupbit)
+        .collect();
+    if bits.len() > 1
+        && lmp
+            .atom
+            .mask
+            .iter()
+            .any(|&m| bits.iter().filter(|&&b| m & b != 0).count() > 1)
+    {
+        crate::warning!(
+            lmp.console,
+            "One or more atoms are time integrated more than once"
+        );
     }
     let computes = lmp.modify.computes.clone();
     for c in &computes {
@@ -197,6 +223,22 @@ pub fn init(lmp: &mut Lammps) -> Result<()> {
     Ok(())
 }
 
+/// Serial `comm->exchange`: atoms outside the box after the periodic wrap are lost, one
+/// dimension after another (x, y, z), each hole filled by the current last atom. Outside a
+/// periodic box too: `pbc` wraps by at most one period, so an atom that moved further between
+/// rebuilds stays outside and is dropped (then "Lost atoms" at the next thermo output).
+fn exchange_lost(atom: &mut crate::atom::Atom, lo: &[f64; 3], hi: &[f64; 3]) {
+    for d in 0..3 {
+        // LAMMPS's test: a NaN coordinate is not outside (binning then stops the run)
+        let out = |x: &[f64; 3]| x[d] < lo[d] || x[d] >= hi[d];
+        if !atom.x.iter().any(out) {
+            continue;
+        }
+        let lost: Vec<bool> = atom.x.iter().map(out).collect();
+        atom.delete_where(&lost);
+    }
+}
+
 /// Neighbor rebuild including the periodic wrap, lost-atom removal and the spatial sort.
 pub fn reneighbor(lmp: &mut Lammps, setup: bool) -> Result<()> {
     let atom = &mut lmp.atom;
@@ -210,33 +252,19 @@ pub fn reneighbor(lmp: &mut Lammps, setup: bool) -> Result<()> {
         if lmp.domain.shrinkwrap_any() {
             lmp.domain.reset_box_lamda(&mut atom.x, &mut atom.image);
         }
-        if lmp.domain.nonperiodic_any() {
-            let lost: Vec<bool> = atom
-                .x
-                .iter()
-                .map(|l| (0..3).any(|d| l[d] < 0.0 || l[d] >= 1.0))
-                .collect();
-            if lost.iter().any(|&b| b) {
-                atom.delete_where(&lost);
-            }
-        }
+        exchange_lost(atom, &[0.0; 3], &[1.0; 3]);
     } else {
         lmp.domain
             .pbc_vremap(&mut atom.x, &mut atom.image, &mut atom.v, &atom.mask, false);
         if lmp.domain.shrinkwrap_any() {
             lmp.domain.shrink_wrap(&atom.x);
         }
-        // atoms outside a non-periodic boundary are lost (serial comm->exchange drops them)
-        if lmp.domain.nonperiodic_any() {
-            let lost: Vec<bool> = atom.x.iter().map(|x| !lmp.domain.inside(x)).collect();
-            if lost.iter().any(|&b| b) {
-                atom.delete_where(&lost);
-            }
-        }
+        let (lo, hi) = (lmp.domain.boxlo, lmp.domain.boxhi);
+        exchange_lost(atom, &lo, &hi);
     }
     let ts = lmp.update.ntimestep;
     if atom.sortfreq > 0 && (setup || ts >= atom.nextsort) {
-        crate::commands::atoms::sort(lmp);
+        crate::commands::atoms::sort(lmp)?;
     }
     let (hsize, transfer) = match &lmp.pair {
         Some(p) => (p.history_size(), p.transfer_factors()),
@@ -394,7 +422,10 @@ fn verlet_steps(lmp: &mut Lammps, n: i64, timing: &mut Timing, vir_every: bool) 
         let t1 = Instant::now();
         timing.modify += (t1 - t0).as_secs_f64();
         let ts = lmp.update.ntimestep;
-        if lmp.neighbor.forced_at(ts) || lmp.neighbor.decide(&lmp.atom.x) {
+        // LAMMPS `Neighbor::decide`: a periodic restart step forces the rebuild (restart_check),
+        // like a fix's next_reneighbor, before `ago` is counted
+        let restart_step = crate::restart::output_next(lmp) == Some(ts);
+        if lmp.neighbor.forced_at(ts) || restart_step || lmp.neighbor.decide(&lmp.atom.x) {
             run_hook(&hooks.pre_exchange, lmp, |f, l| f.pre_exchange(l))?;
             reneighbor(lmp, false)?;
             timing.neigh += t1.elapsed().as_secs_f64();

@@ -113,7 +113,7 @@ pub fn create_atoms(lmp: &mut Lammps, w: &[String]) -> Result<()> {
             }
         }
         "random" => {
-            let n = args::inumeric(&rest[0])?;
+            let n = args::inumeric32(&rest[0])?;
             let seed = args::inumeric(&rest[1])?;
             if n < 0 {
                 return Err(err!("Illegal create_atoms number of random atoms {}", n).at_arg(2));
@@ -311,6 +311,15 @@ pub fn create_atoms(lmp: &mut Lammps, w: &[String]) -> Result<()> {
             if lmp.domain.dimension == 2 {
                 ilo[2] = 0;
                 ihi[2] = 0;
+            }
+            // LAMMPS counts the sites first and stops past 2^31-1 (it counts them one by one,
+            // which for `lattice sc 1e-9` in a 1 m box never ends); here the cell range tells
+            let nsites = (0..3)
+                .map(|k| (ihi[k] as f64 - ilo[k] as f64 + 1.0).max(0.0))
+                .product::<f64>()
+                * lat.basis.len() as f64;
+            if !(nsites <= i32::MAX as f64) {
+                bail!("Create_atoms lattice size overflow on 1 or more procs");
             }
             for kz in ilo[2]..=ihi[2] {
                 for ky in ilo[1]..=ihi[1] {
@@ -734,7 +743,21 @@ pub fn velocity(lmp: &mut Lammps, w: &[String]) -> Result<()> {
                 if word == "NULL" {
                     continue;
                 }
-                let vals = set_values(lmp, word)?;
+                // LAMMPS Velocity::set: an equal-style variable gives every atom one value
+                let vals = match word.strip_prefix("v_") {
+                    Some(name) => {
+                        use crate::input::variable::Style;
+                        match lmp.vars.style_of(name) {
+                            None => bail!("Variable name for velocity set does not exist"),
+                            Some(Style::Equal | Style::Internal | Style::Timer) => {
+                                vec![lmp.vars.compute_equal(name, lmp)?; n]
+                            }
+                            Some(Style::Atom | Style::AtomFile) => set_values(lmp, word)?,
+                            Some(_) => bail!("Variable for velocity set is invalid style"),
+                        }
+                    }
+                    None => set_values(lmp, word)?,
+                };
                 for k in 0..n {
                     if in_group[k] {
                         let val = vals[k] * sc[d];
@@ -1424,13 +1447,13 @@ pub fn displace_atoms(lmp: &mut Lammps, w: &[String]) -> Result<()> {
 }
 
 /// LAMMPS's spatial sort (`Atom::sort`, spec granular.md §11.4).
-pub fn sort(lmp: &mut Lammps) {
+pub fn sort(lmp: &mut Lammps) -> Result<()> {
     let a = &mut lmp.atom;
     let ts = lmp.update.ntimestep;
     a.nextsort = (ts / a.sortfreq) * a.sortfreq + a.sortfreq;
     let n = a.nlocal();
     if n == 0 {
-        return;
+        return Ok(());
     }
     let binsize = if a.sortbin > 0.0 {
         a.sortbin
@@ -1438,7 +1461,7 @@ pub fn sort(lmp: &mut Lammps) {
         0.5 * lmp.neighbor.cutneighmax
     };
     if binsize == 0.0 {
-        return;
+        return Ok(());
     }
     let d = &lmp.domain;
     // LAMMPS `Atom::setup_sort_bins`: a triclinic box sorts over its bounding box
@@ -1460,8 +1483,11 @@ pub fn sort(lmp: &mut Lammps) {
         }
         inv[k] = nb[k] as f64 / len;
     }
+    if nb.iter().map(|&b| b as f64).product::<f64>() > i32::MAX as f64 {
+        bail!("Too many atom sorting bins");
+    }
     if nb[0] * nb[1] * nb[2] == 1 {
-        return;
+        return Ok(());
     }
     let bin = |x: &[f64; 3]| -> usize {
         let mut c = [0usize; 3];
@@ -1485,10 +1511,11 @@ pub fn sort(lmp: &mut Lammps) {
     keys.sort();
     let perm: Vec<usize> = keys.into_iter().map(|(_, i)| i).collect();
     if perm.iter().enumerate().all(|(k, &i)| k == i) {
-        return;
+        return Ok(());
     }
     a.permute(&perm);
     // pair history is keyed by tags at the rebuild that follows every sort
+    Ok(())
 }
 
 /// LAMMPS's `RanMars::select_subset` on one process: marks exactly `ntarget` of `n` items.

@@ -651,6 +651,10 @@ fn process(lmp: &mut Lammps, rd: &ReadDump, f: &Frame, lay: &Layout) -> Result<C
                 d.yz = yz;
             }
         }
+        // LAMMPS Domain::set_initial_box: inverted or empty bounds (or NaN) are an error
+        if (0..3).any(|k| !(d.boxlo[k] < d.boxhi[k])) {
+            return Err(crate::err_one!("Box bounds are invalid or missing"));
+        }
         small = Some(crate::commands::data::set_initial_box(d));
         d.set_global_box();
     }
@@ -906,6 +910,9 @@ pub fn rerun(lmp: &mut Lammps, w: &[String]) -> Result<()> {
             }
             lmp.neighbor.list = history.clone();
             setup_minimal(lmp)?;
+            // LAMMPS Rerun: modify->addstep_compute_all(step) makes every compute current
+            // on each snapshot, so setup_minimal's ev_set tallies energy (default thermo)
+            lmp.update.eflag_global = step;
             for f in &fixes {
                 let every = f.borrow().nevery();
                 if f.borrow().mask() & modify::END_OF_STEP != 0 && every > 0 && step % every == 0 {

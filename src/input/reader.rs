@@ -6,7 +6,6 @@
 use super::words;
 use crate::error::Result;
 use crate::{bail, err_one};
-use std::io::BufRead;
 
 /// One logical line and where it came from (for error messages).
 #[derive(Debug, Clone, PartialEq)]
@@ -67,8 +66,25 @@ impl ScriptReader {
     }
 
     fn open(path: &str) -> Result<Source> {
-        let bytes = std::fs::read(path)
+        let f = std::fs::File::open(path)
             .map_err(|e| err_one!("Cannot open input script {}: {}", path, io_reason(&e)))?;
+        // line by line with a bound on the line length (`include /dev/zero` stops at once)
+        let mut r = std::io::BufReader::with_capacity(1 << 16, f);
+        let mut bytes = Vec::new();
+        loop {
+            match crate::lineio::read_line_bounded(&mut r, &mut bytes, crate::lineio::MAX_LINE) {
+                Ok(0) => break,
+                Ok(_) => {}
+                Err(e) => {
+                    let reason = if e.kind() == std::io::ErrorKind::InvalidData {
+                        e.to_string()
+                    } else {
+                        io_reason(&e)
+                    };
+                    return Err(err_one!("Cannot read input script {}: {}", path, reason));
+                }
+            }
+        }
         let text = String::from_utf8_lossy(&bytes).into_owned();
         Ok(Source {
             name: path.to_string(),
@@ -166,9 +182,12 @@ impl ScriptReader {
         let l = match &top.content {
             Content::Text { lines } => lines.get(top.pos).cloned(),
             Content::Stdin => {
-                let mut s = String::new();
-                match std::io::stdin().lock().read_line(&mut s) {
-                    Ok(n) if n > 0 => Some(s),
+                // bytes, not a String: a Latin-1 comment must not end the script silently
+                let mut b = Vec::new();
+                let mut stdin = std::io::stdin().lock();
+                match crate::lineio::read_line_bounded(&mut stdin, &mut b, crate::lineio::MAX_LINE)
+                {
+                    Ok(n) if n > 0 => Some(String::from_utf8_lossy(&b).into_owned()),
                     _ => None,
                 }
             }

@@ -173,7 +173,7 @@ pub fn dump_command(lmp: &mut Lammps, words: &[String]) -> Result<()> {
         "extxyz" => (Style::ExtXyz, false),
         s => return Err(err!("Unrecognized dump style '{}'", s).suggest(s, STYLES.to_vec())),
     };
-    let every = args::inumeric(&words[3])?;
+    let every = args::inumeric32(&words[3])?;
     if every <= 0 {
         bail!("Illegal dump command: dump frequency must be > 0");
     }
@@ -687,8 +687,9 @@ fn write_one(lmp: &mut Lammps, k: usize) -> Result<()> {
         columns: d.header_columns(),
         values,
         strings,
-        // dump yaml repeats the units in every snapshot
-        units: if d.units && (!d.wrote_units || d.style == Style::Yaml) {
+        // dump yaml repeats the units in every snapshot; a multi-file dump (`*`) opens a
+        // new file for each, which LAMMPS starts with its units
+        units: if d.units && (!d.wrote_units || d.style == Style::Yaml || d.file.contains('*')) {
             Some(lmp.units.style.to_string())
         } else {
             None

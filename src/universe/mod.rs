@@ -425,6 +425,16 @@ pub fn run_partitions(
     world: &(dyn Fn(WorldSpec) -> i32 + Sync),
 ) -> Result<i32> {
     let nworlds = procs.len();
+    // one thread (64 MiB of stack) a partition: more than a machine gives would fail one by
+    // one after the universe has started
+    const MAX_PARTITIONS: usize = 1024;
+    if nworlds > MAX_PARTITIONS {
+        crate::bail!(
+            "lmp-rs runs at most {} partitions (one thread each), -partition asks for {}",
+            MAX_PARTITIONS,
+            nworlds
+        );
+    }
     let streams = open_streams(cl, true)?;
     universe_header(&streams, cl, procs, banner, true);
     let specs: Vec<WorldSpec> = (0..nworlds)

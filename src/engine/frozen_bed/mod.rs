@@ -529,8 +529,9 @@ impl Engine {
             }
             let keep = lmp.update.ntimestep;
             lmp.update.ntimestep = m;
-            crate::commands::atoms::sort(lmp);
+            let sorted = crate::commands::atoms::sort(lmp);
             lmp.update.ntimestep = keep;
+            sorted?;
             let a = &lmp.atom;
             for (k, t) in self.ctx.st.tag.iter().enumerate() {
                 self.ctx.atom_of[k] = a
