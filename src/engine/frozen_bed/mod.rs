@@ -323,9 +323,12 @@ impl Engine {
             let window = fixed_window().unwrap_or(self.window);
             let mut w_end = end.min(s + window);
             let mut rebuild_at_end = false;
+            // a periodic restart step forces the rebuild (LAMMPS `Neighbor::decide`)
+            let restart_at = crate::restart::output_next(lmp);
             for t in s + 1..=w_end {
                 let ago_t = self.ago + (t - s);
-                if lmp.neighbor.forced_at(t) || (!self.check && self.eligible(ago_t)) {
+                let forced = lmp.neighbor.forced_at(t) || restart_at == Some(t);
+                if forced || (!self.check && self.eligible(ago_t)) {
                     w_end = t;
                     rebuild_at_end = true;
                     break;
@@ -352,7 +355,7 @@ impl Engine {
             self.replay_to(s, m)?;
             timing.pair += t1.elapsed().as_secs_f64();
             let t2 = Instant::now();
-            let forced = lmp.neighbor.forced_at(m);
+            let forced = lmp.neighbor.forced_at(m) || crate::restart::output_next(lmp) == Some(m);
             let ago_m = self.ago + (m - s);
             if !forced && self.check && ago_m == self.delay.max(self.every) {
                 lmp.neighbor.ndanger += 1;
