@@ -200,7 +200,8 @@ def main(argv=None):
         if have_rs and nsub and lmed.get(rs1):
             ns = {p: lmed[p] / (nsub * info["steps"]) * 1e9 for p in progs}
             scal = " ".join(f"{p.split('@')[1]}t:{lmed[rs1] / lmed[p]:.2f}x" for p in progs[1:])
-            row2 = (f"| {datetime.date.today()} | {inp.name} | {' '.join(f'{n}={v}' for n, v in variables) or '-'} | "
+            shown = " ".join(f"{n}={str(v).replace(str(H.REPO) + '/', '')}" for n, v in variables) or "-"
+            row2 = (f"| {datetime.date.today()} | {inp.name} | {shown} | "
                     f"{model} ({ncpu} cores) | {nsub} | {info['steps']} | {lmed['lammps']:.3f} | {ns['lammps']:.1f} | "
                     f"{lmed[rs1]:.3f} | {ns[rs1]:.2f} | {lmed['lammps'] / lmed[rs1]:.1f} | {scal} | "
                     f"{med['lammps']:.2f} / {med[rs1]:.2f} = {ratio:.2f}x |")

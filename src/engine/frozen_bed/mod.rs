@@ -382,6 +382,17 @@ impl Engine {
         span: &Span,
         live: &(dyn Fn(&Fine) -> bool + Sync),
     ) -> Result<Option<i64>> {
+        self.blocks_from(span, live, false)
+    }
+
+    /// [`Self::blocks`]; with `fresh`, each block first starts again from `cur` (the
+    /// window-start state), copied inside the parallel loop.
+    fn blocks_from(
+        &mut self,
+        span: &Span,
+        live: &(dyn Fn(&Fine) -> bool + Sync),
+        fresh: bool,
+    ) -> Result<Option<i64>> {
         let stepper = self.ctx.stepper();
         let nf = self.work.len();
         let want_vir = span
@@ -397,23 +408,32 @@ impl Engine {
         } else {
             vir_all.chunks_mut(LANES).collect()
         };
-        let run_one = |b: usize, w: &mut [Fine], v: &mut [[f64; 6]]| {
+        let run_one = |b: usize, w: &mut [Fine], c: &[Fine], v: &mut [[f64; 6]]| {
+            if fresh {
+                w.clone_from_slice(c);
+                for p in w.iter_mut() {
+                    p.stopped = -1;
+                }
+            }
             lanes::run(&stepper, w, b * LANES, span, live, v)
         };
+        let cur = &self.cur;
         let results: Vec<std::result::Result<Option<i64>, Overflow>> =
             if nblocks <= 1 || rayon::current_num_threads() == 1 {
                 self.work
                     .chunks_mut(LANES)
+                    .zip(cur.chunks(LANES))
                     .zip(virs.iter_mut())
                     .enumerate()
-                    .map(|(b, (w, v))| run_one(b, w, v))
+                    .map(|(b, ((w, c), v))| run_one(b, w, c, v))
                     .collect()
             } else {
                 self.work
                     .par_chunks_mut(LANES)
+                    .zip(cur.par_chunks(LANES))
                     .zip(virs.par_iter_mut())
                     .enumerate()
-                    .map(|(b, (w, v))| run_one(b, w, v))
+                    .map(|(b, ((w, c), v))| run_one(b, w, c, v))
                     .collect()
             };
         let mut first: Option<i64> = None;
@@ -443,10 +463,6 @@ impl Engine {
                 chk && !once && a >= delay && a % every == 0
             })
             .collect();
-        self.work.clone_from_slice(&self.cur);
-        for p in self.work.iter_mut() {
-            p.stopped = -1;
-        }
         let span = Span {
             first: s + 1,
             last: end,
@@ -455,7 +471,7 @@ impl Engine {
             resume: false,
             tally,
         };
-        self.blocks(&span, &|_| true)
+        self.blocks_from(&span, &|_| true, true)
     }
 
     /// Brings every fine of `work` to the initial half of step `m` (from `cur` at `s`),
