@@ -121,6 +121,10 @@ pub fn plan(lmp: &Lammps) -> Result<Plan, String> {
     if lmp.neighbor.boxcheck {
         return Err("a fix changes the box".into());
     }
+    if lmp.output.thermo.lost != crate::output::thermo::Lost::Error {
+        // the engine stops at a lost atom (`Lost atoms: ...`) instead of carrying on without it
+        return Err("thermo_modify lost warn/ignore".into());
+    }
     // the fixes, each through its plain form
     let mut integrator: Option<(u32, f64)> = None;
     let mut freeze: Option<u32> = None;
