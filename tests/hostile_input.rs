@@ -451,3 +451,29 @@ fn time_integrated_twice_warning() {
     assert_eq!(lines[w + 2], "Neighbor list info ...");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn wall_history_is_not_sized_by_the_largest_tag() {
+    // one atom with ID 10^9 on a fix wall/gran wall: the wall's history lives in records by
+    // tag (the dense table would need 10^9 of them); the run and its restart file complete
+    let dir = common::scratch("hostile_walltag");
+    std::fs::write(
+        dir.join("data.bigtag"),
+        "LAMMPS data file\n\n2 atoms\n1 atom types\n\n0 0.01 xlo xhi\n0 0.01 ylo yhi\n0 0.01 zlo zhi\n\n\
+         Atoms # sphere\n\n1 1 0.001 2500 0.005 0.005 0.0004 0 0 0\n\
+         1000000000 1 0.001 2500 0.003 0.005 0.0003 0 0 0\n",
+    )
+    .unwrap();
+    let script = "units si\natom_style sphere\natom_modify map hash\nboundary p p f\n\
+        comm_modify vel yes\nread_data data.bigtag\npair_style granular\n\
+        pair_coeff * * hertz/material 7e7 0.5 0.3 tangential mindlin NULL 1.0 0.3\n\
+        fix n all nve/sphere\nfix g all gravity 9.81 vector 0 0 -1\n\
+        fix w all wall/gran granular hertz/material 7e7 0.5 0.3 tangential mindlin NULL 1.0 0.3 zplane 0 NULL\n\
+        timestep 1e-6\nthermo 100\nrun 300\nwrite_restart r.bin\nclear\nread_restart r.bin\n\
+        fix w all wall/gran granular hertz/material 7e7 0.5 0.3 tangential mindlin NULL 1.0 0.3 zplane 0 NULL\n\
+        fix n all nve/sphere\ntimestep 1e-6\nrun 10\n";
+    let r = run(&dir, "in.walltag", script);
+    assert_eq!(r.code, 0, "{}", r.stdout);
+    assert!(r.stdout.contains("Total wall time"), "{}", r.stdout);
+    assert!(std::fs::metadata(dir.join("r.bin")).unwrap().len() < 1 << 20);
+}

@@ -50,6 +50,11 @@ pub struct WallGran {
     history: Vec<f64>,
     /// Per tag: the history record may be non-zero (a contact since it was last cleared).
     hist_live: Vec<bool>,
+    /// Records by tag once tags run far beyond the number of atoms (one atom with tag 10^9
+    /// must not size a table of 10^9 records): a missing record is a zero one.
+    sparse: Option<std::collections::HashMap<usize, Vec<f64>>>,
+    /// Largest tag + 1 the dense table grows to (at least 2^20, 4 per atom).
+    dense_limit: usize,
     members: crate::atom::GroupCache,
     /// Scratch: the members within reach of a flat wall this step.
     near: Vec<u32>,
@@ -185,6 +190,8 @@ impl WallGran {
             hsize: model.history_size(),
             history: vec![],
             hist_live: vec![],
+            sparse: None,
+            dense_limit: 1 << 20,
             members: Default::default(),
             near: vec![],
             contacts,
@@ -230,6 +237,12 @@ impl WallGran {
     #[inline]
     fn separate(&mut self, tag: i64) {
         let tag = tag.max(0) as usize;
+        if let Some(m) = self.sparse.as_mut() {
+            if !m.is_empty() {
+                m.remove(&tag);
+            }
+            return;
+        }
         if tag < self.hist_live.len() && self.hist_live[tag] {
             let hs = self.hsize;
             self.history[tag * hs..(tag + 1) * hs]
@@ -237,6 +250,32 @@ impl WallGran {
                 .for_each(|h| *h = 0.0);
             self.hist_live[tag] = false;
         }
+    }
+
+    /// The record of the atom with this tag, made (zero) if new and marked live.
+    fn record(&mut self, tag: usize) -> &mut [f64] {
+        let hs = self.hsize;
+        if self.sparse.is_none() && tag + 1 > self.dense_limit {
+            // from the dense table to records by tag (the live ones carry over)
+            let mut m = std::collections::HashMap::new();
+            for (t, &live) in self.hist_live.iter().enumerate() {
+                if live {
+                    m.insert(t, self.history[t * hs..(t + 1) * hs].to_vec());
+                }
+            }
+            self.history = vec![];
+            self.hist_live = vec![];
+            self.sparse = Some(m);
+        }
+        if let Some(m) = self.sparse.as_mut() {
+            return m.entry(tag).or_insert_with(|| vec![0.0; hs]);
+        }
+        if self.hist_live.len() < tag + 1 {
+            self.history.resize((tag + 1) * hs, 0.0);
+            self.hist_live.resize(tag + 1, false);
+        }
+        self.hist_live[tag] = true;
+        &mut self.history[tag * hs..(tag + 1) * hs]
     }
 
     /// One pass over the group: LAMMPS `post_force` (`history_update` false at setup).
@@ -268,7 +307,7 @@ impl WallGran {
         }
         let atom = &mut lmp.atom;
         let nlocal = atom.nlocal();
-        let hs = self.hsize;
+        self.dense_limit = self.dense_limit.max(4 * nlocal);
         if let Some(c) = self.contacts.as_mut() {
             c.clear();
             c.resize(nlocal, [0.0; 8]);
@@ -355,12 +394,8 @@ impl WallGran {
                 }
             }
             let tag = atom.tag[i].max(0) as usize;
-            if self.hist_live.len() < tag + 1 {
-                self.history.resize((tag + 1) * hs, 0.0);
-                self.hist_live.resize(tag + 1, false);
-            }
-            let hist = &mut self.history[tag * hs..(tag + 1) * hs];
-            self.hist_live[tag] = true;
+            let model = self.model;
+            let hist = self.record(tag);
             let inp = wall_input(
                 dx,
                 rwall,
@@ -372,7 +407,7 @@ impl WallGran {
                 dt,
                 history_update,
             );
-            let Some(o) = compute_contact(&self.model, &inp, hist) else {
+            let Some(o) = compute_contact(&model, &inp, hist) else {
                 continue;
             };
             for k in 0..3 {
@@ -473,6 +508,9 @@ impl Fix for WallGran {
     }
     fn pack_restart(&self, tag: i64) -> Vec<f64> {
         let (t, hs) = (tag.max(0) as usize, self.hsize);
+        if let Some(m) = self.sparse.as_ref() {
+            return m.get(&t).cloned().unwrap_or_else(|| vec![0.0; hs]);
+        }
         match self.history.get(t * hs..(t + 1) * hs) {
             Some(h) => h.to_vec(),
             None => vec![0.0; hs],
@@ -483,12 +521,16 @@ impl Fix for WallGran {
         if hs == 0 || values.len() < hs {
             return;
         }
-        if self.hist_live.len() < t + 1 {
-            self.history.resize((t + 1) * hs, 0.0);
-            self.hist_live.resize(t + 1, false);
+        let live = values[..hs].iter().any(|&v| v != 0.0);
+        if !live && (self.sparse.is_some() || t >= self.hist_live.len()) {
+            // a zero record is a missing one
+            self.separate(tag);
+            return;
         }
-        self.history[t * hs..(t + 1) * hs].copy_from_slice(&values[..hs]);
-        self.hist_live[t] = values[..hs].iter().any(|&v| v != 0.0);
+        self.record(t).copy_from_slice(&values[..hs]);
+        if self.sparse.is_none() {
+            self.hist_live[t] = live;
+        }
     }
     fn peratom(&self, lmp: &Lammps, col: Option<usize>) -> Option<Result<Vec<f64>>> {
         let c = self.contacts.as_ref()?;
