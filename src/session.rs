@@ -78,18 +78,7 @@ impl Session {
                 )
             })?;
         }
-        let (es, el) = match cl.echo.as_str() {
-            "none" => (false, false),
-            "screen" => (true, false),
-            "both" => (true, true),
-            _ => (false, true),
-        };
-        lmp.console.echo_screen = es;
-        lmp.console.echo_log = el;
-        lmp.console.nonbuf = cl.nonbuf;
-        lmp.update.skiprun = cl.skiprun;
-        lmp.compat_twist_flip = cl.twist_flip;
-        lmp.output.nocite = cl.nocite || cl.cite.as_deref() == Some("none");
+        cl.apply_settings(&mut lmp);
         lmp.console.println(BANNER);
         for (name, values) in &cl.vars {
             lmp.vars.define_index(name, values)?;

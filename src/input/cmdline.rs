@@ -50,6 +50,26 @@ pub struct CmdLine {
     pub partition: Vec<String>,
 }
 
+impl CmdLine {
+    /// The switches that set up an instance (echo, buffering, -skiprun, -twist-flip,
+    /// -engine, -nocite), the same for the program and the library session.
+    pub fn apply_settings(&self, lmp: &mut crate::lammps::Lammps) {
+        let (es, el) = match self.echo.as_str() {
+            "none" => (false, false),
+            "screen" => (true, false),
+            "both" => (true, true),
+            _ => (false, true),
+        };
+        lmp.console.echo_screen = es;
+        lmp.console.echo_log = el;
+        lmp.console.nonbuf = self.nonbuf;
+        lmp.update.skiprun = self.skiprun;
+        lmp.compat_twist_flip = self.twist_flip;
+        lmp.engine = self.engine;
+        lmp.output.nocite = self.nocite || self.cite.as_deref() == Some("none");
+    }
+}
+
 impl Default for CmdLine {
     fn default() -> Self {
         CmdLine {
