@@ -32,6 +32,7 @@ struct Lanes {
     dtfm: [f64; LANES],
     dtirot: [f64; LANES],
     m: [f64; LANES],
+    r: [f64; LANES],
     /// Bit j: lane j has candidates.
     cand: u32,
     /// Bit j: lane j still steps (not stopped, not skipped).
@@ -88,6 +89,7 @@ impl Lanes {
             dtfm: [0.0; LANES],
             dtirot: [0.0; LANES],
             m: [0.0; LANES],
+            r: [0.0; LANES],
             cand: 0,
             live: 0,
         });
@@ -102,6 +104,7 @@ impl Lanes {
             l.dtfm[j] = st.st.dtfm[k0 + j];
             l.dtirot[j] = st.st.dtirotate[k0 + j];
             l.m[j] = st.st.rmass[k0 + j];
+            l.r[j] = st.st.radius[k0 + j];
             if live(p) {
                 l.live |= 1 << j;
             }
@@ -404,8 +407,18 @@ fn run_lanes(
                     hi,
                     ..
                 } => {
+                    // the fines within reach of the wall (the wall's own touch test), and
+                    // those whose contact with it just ended (their history is cleared)
+                    let mut near = 0u32;
+                    for j in 0..LANES {
+                        let dd = crate::physics::flat_wall_gap(ln.x[*dim][j], *lo, *hi);
+                        near |= ((dd * dd < ln.r[j] * ln.r[j]) as u32) << j;
+                    }
                     for j in bits(ln.live) {
                         if !g.as_ref().is_none_or(|g| g[j]) {
+                            continue;
+                        }
+                        if near & (1 << j) == 0 && !work[j].wall_live[*slot] {
                             continue;
                         }
                         let (mut f, mut tq) = (get(&ln.f, j), get(&ln.t, j));
