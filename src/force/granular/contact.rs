@@ -57,7 +57,7 @@ pub struct ContactOutput {
 
 /// Evaluates one contact. Returns `None` and zeroes `history` when not touching
 /// (`rsq >= radsum²`, spec §7.2). `history.len()` must be `m.history_size()`.
-#[inline]
+#[inline(always)]
 pub fn compute_contact(
     m: &GranularModel,
     c: &ContactInput,

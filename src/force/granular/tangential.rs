@@ -356,6 +356,7 @@ fn set3(h: &mut [f64], v: V3) {
 }
 
 /// spec §5.2, in the 22Jul2025 form (slip branch rebuilt from the unrotated vtr).
+#[inline(always)]
 fn mindlin(
     kt: f64,
     mu: f64,
