@@ -5,17 +5,12 @@ use std::path::PathBuf;
 
 /// The `shared/` folder holding `spec/` and `golden/`.
 ///
-/// Looked up, in order: the `LMP_SHARED` environment variable, `<manifest>/../shared`,
-/// then `/work/shared`.
+/// The `LMP_SHARED` environment variable, else `<manifest>/../shared` (where CI puts it).
 pub fn shared_dir() -> PathBuf {
     if let Ok(p) = std::env::var("LMP_SHARED") {
         return PathBuf::from(p);
     }
-    let beside = PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../shared"));
-    if beside.join("golden").is_dir() {
-        return beside;
-    }
-    PathBuf::from("/work/shared")
+    PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../shared"))
 }
 
 /// `shared/golden/granular_cases.json`.

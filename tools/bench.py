@@ -189,10 +189,11 @@ def main(argv=None):
                           "| speed-up | LAMMPS atom-steps/s | lmp-rs atom-steps/s | subset | lmp-rs particle-steps/s |\n"
                           "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n")
         rs = rows.get(rs1) if have_rs else None
-        row = (f"| {datetime.date.today()} | {inp.name} | {' '.join(f'{n}={v}' for n, v in variables) or '-'} | "
+        shown = " ".join(f"{n}={str(v).replace(str(H.REPO) + '/', '')}" for n, v in variables) or "-"
+        row = (f"| {datetime.date.today()} | {inp.name} | {shown} | "
                f"{a.repeat} | {model} ({ncpu} cores) | {runner.split(' /')[0]} | {a.threads} | {rows['lammps'][0]:.3f} | "
                f"{rs[0]:.3f} | {ratio:.3f} | " if rs else
-               f"| {datetime.date.today()} | {inp.name} | {' '.join(f'{n}={v}' for n, v in variables) or '-'} | "
+               f"| {datetime.date.today()} | {inp.name} | {shown} | "
                f"{a.repeat} | {model} ({ncpu} cores) | {runner.split(' /')[0]} | - | {rows['lammps'][0]:.3f} | - | - | ")
         row += f"{rows['lammps'][1]:.4g} | {rs[1]:.4g} | " if rs else f"{rows['lammps'][1]:.4g} | - | "
         row += f"{label or '-'} ({info.get('subset')}) | {rs[2]:.4g} |" if rs and rs[2] is not None else f"{label or '-'} | - |"
@@ -200,7 +201,6 @@ def main(argv=None):
         if have_rs and nsub and lmed.get(rs1):
             ns = {p: lmed[p] / (nsub * info["steps"]) * 1e9 for p in progs}
             scal = " ".join(f"{p.split('@')[1]}t:{lmed[rs1] / lmed[p]:.2f}x" for p in progs[1:])
-            shown = " ".join(f"{n}={str(v).replace(str(H.REPO) + '/', '')}" for n, v in variables) or "-"
             row2 = (f"| {datetime.date.today()} | {inp.name} | {shown} | "
                     f"{model} ({ncpu} cores) | {nsub} | {info['steps']} | {lmed['lammps']:.3f} | {ns['lammps']:.1f} | "
                     f"{lmed[rs1]:.3f} | {ns[rs1]:.2f} | {lmed['lammps'] / lmed[rs1]:.1f} | {scal} | "

@@ -33,11 +33,9 @@ HARNESS_FILES = {SCREEN, LOG}
 
 
 def shared_dir():
-    """The project's shared folder: env LMP_SHARED, else <repo>/../shared, else /work/shared."""
-    for c in (os.environ.get("LMP_SHARED"), REPO.parent / "shared", "/work/shared"):
-        if c and Path(c).is_dir():
-            return Path(c)
-    return Path("/work/shared")
+    """The project's shared folder: env LMP_SHARED, else <repo>/../shared."""
+    env = os.environ.get("LMP_SHARED")
+    return Path(env) if env else REPO.parent / "shared"
 
 
 def preload_mpi():

@@ -9,12 +9,9 @@ pub mod sweep;
 
 /// `shared/golden/formats/REL`.
 pub fn golden(rel: &str) -> PathBuf {
-    let mut p = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
-    p.push("../../shared/golden/formats");
-    if !p.exists() {
-        p = PathBuf::from("/work/shared/golden/formats");
-    }
-    p.join(rel)
+    lmp_rs::testutil::shared_dir()
+        .join("golden/formats")
+        .join(rel)
 }
 
 /// A fresh scratch folder under the target directory.

@@ -8,7 +8,7 @@
 //! candidate refreshes and walls run per lane, on the fine's own records.
 use super::fines::{Fine, Overflow, Stepper};
 use super::plan::Action;
-use crate::physics::{drift, gravity_force, kick, viscous_force};
+use crate::physics::{gravity_force, viscous_force};
 
 /// Fines per block.
 pub const LANES: usize = 32;
@@ -64,7 +64,8 @@ fn put(a: &mut Comp, l: usize, v: [f64; 3]) {
     a[2][l] = v[2];
 }
 
-/// `a = a + c·b` lane by lane: [`kick`] (and [`drift`] with a constant `c`) on components.
+/// `a = a + c·b` lane by lane: `physics::kick` (and `physics::drift` with a constant `c`)
+/// on components.
 #[inline(always)]
 fn kick_lanes(a: &mut [f64; LANES], c: &[f64; LANES], b: &[f64; LANES]) {
     for j in 0..LANES {
@@ -132,7 +133,7 @@ impl Lanes {
         p.torque = get(&self.t, j);
     }
 
-    /// nve/sphere's initial integrate on every lane ([`kick`], [`drift`], [`kick`]).
+    /// nve/sphere's initial integrate on every lane (kick, drift, kick).
     #[inline(always)]
     fn first_half(&mut self, dtv: f64) {
         let dtv = [dtv; LANES];
@@ -141,7 +142,6 @@ impl Lanes {
             kick_lanes(&mut self.x[d], &dtv, &self.v[d]);
             kick_lanes(&mut self.w[d], &self.dtirot, &self.t[d]);
         }
-        let _ = (kick as fn(_, _, _) -> _, drift as fn(_, _, _) -> _);
     }
 
     /// nve/sphere's final integrate on every lane.

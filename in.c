@@ -1,1 +1,0 @@
-print "X $(is_os(lin))"
