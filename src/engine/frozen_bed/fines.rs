@@ -49,8 +49,18 @@ pub struct Fine {
     /// Position where the candidates were gathered, and their skin.
     pub xref: [f64; 3],
     pub skin: f64,
-    /// Step at which the fine stopped after its initial half (a rebuild trigger), or -1.
+    /// Step at which the fine stopped after its initial half (a rebuild step), or -1.
     pub stopped: i64,
+    /// The first step of the current span on which the fine triggers the exact engine's
+    /// rebuild (moved more than half the skin from `xhold` on an eligible step), or -1.
+    pub trig: i64,
+    /// The last step on which the fine's candidates were gathered again, or -1.
+    pub refreshed_at: i64,
+    /// Selects the fine for a replay.
+    pub mark: bool,
+    /// The step of the window-start copy this fine replays from (the window's first step
+    /// minus one, or a rebuild step inside the window after which it was replayed).
+    pub base: i64,
     pub image: [i32; 3],
     /// Steps (so far in this run) on which the fine touched three or more frozen atoms at
     /// once: from then on the order of its contact sum may differ from the exact engine's.
@@ -99,6 +109,10 @@ impl Fine {
             wall: [[0.0; H]; NWALL],
             wall_live: [false; NWALL],
             stopped: -1,
+            trig: -1,
+            refreshed_at: -1,
+            mark: false,
+            base: -1,
             multi: 0,
         }
     }
@@ -174,6 +188,44 @@ impl Fine {
     }
 }
 
+/// Refreshes logged per fine and window (more make the fine's trajectory depend on the
+/// window's rebuild steps: it is replayed).
+pub const RLOG: usize = 3;
+
+/// A candidate refresh during a window: when, the candidates, and the list order assumed
+/// for them (from the trigger reference of that moment, which a rebuild found later in the
+/// window may change).
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Refresh {
+    pub t: i64,
+    pub rep: u16,
+    pub ncand: u8,
+    pub cand: [u32; CAP],
+}
+
+/// The refreshes of one fine in the current window (`n` > [`RLOG`]: some not kept).
+#[derive(Debug, Clone, Copy, Default)]
+pub struct RefreshLog {
+    pub n: u8,
+    pub e: [Refresh; RLOG],
+}
+
+impl RefreshLog {
+    #[inline]
+    pub fn push(&mut self, t: i64, p: &Fine) {
+        let n = self.n as usize;
+        if n < RLOG {
+            self.e[n] = Refresh {
+                t,
+                rep: p.rep,
+                ncand: p.ncand,
+                cand: p.cand,
+            };
+        }
+        self.n = self.n.saturating_add(1);
+    }
+}
+
 /// Per-fine constants of a run.
 #[derive(Debug, Clone, Default)]
 pub struct FineStatic {
@@ -224,16 +276,21 @@ impl Stepper<'_> {
     /// Which candidates the exact engine evaluates under the frozen atom (bits of
     /// [`Fine::rep`]), decided from the positions of the last rebuild as the list build does.
     pub fn reps(&self, k: usize, p: &Fine) -> u16 {
+        self.reps_of(k, p.xhold, &p.cand[..p.ncand as usize])
+    }
+
+    /// [`Self::reps`] for candidates `cand` and the trigger reference `xhold`.
+    pub fn reps_of(&self, k: usize, xhold: [f64; 3], cand: &[u32]) -> u16 {
         let mut m = 0u16;
         let fine = Site {
-            x: p.xhold,
+            x: xhold,
             tag: self.st.tag[k],
             coll: self.st.coll[k],
             index: self.atom_of[k],
             ghost: false,
         };
-        for c in 0..p.ncand as usize {
-            let img = p.cand[c] as usize;
+        for (c, &img) in cand.iter().enumerate() {
+            let img = img as usize;
             let bed = Site {
                 x: self.bed.x[img],
                 tag: self.bed.tag[img],
@@ -267,7 +324,10 @@ impl Stepper<'_> {
                 });
             }
             skin *= 0.5;
+            super::stat_add(9, 1);
         }
+        super::stat_add(8, 1);
+        super::stat_add(10, buf.len() as i64);
         p.ncand = buf.len() as u8;
         p.cand[..buf.len()].copy_from_slice(buf);
         for (c, &img) in buf.iter().enumerate() {

@@ -6,7 +6,7 @@
 //! arithmetic is exactly the scalar expression of `crate::physics` (no fused operations), so
 //! the results are the same bits for any block size or instruction set. Contacts,
 //! candidate refreshes and walls run per lane, on the fine's own records.
-use super::fines::{Fine, Overflow, Stepper};
+use super::fines::{Fine, Overflow, RefreshLog, Stepper};
 use super::plan::Action;
 use crate::physics::{gravity_force, viscous_force};
 
@@ -16,7 +16,7 @@ pub const LANES: usize = 32;
 /// Relative margin of the no-contact screen on squared distances.
 const SCREEN: f64 = 1.0 + 1e-9;
 
-type Comp = [[f64; LANES]; 3];
+pub type Comp = [[f64; LANES]; 3];
 
 /// The kinematic state of a block, one array per component.
 struct Lanes {
@@ -166,6 +166,46 @@ impl Lanes {
     }
 }
 
+/// The first step `t` in `from..=to` with `eligible[t - from]` on which lane `j` of a
+/// block (bit `j` of `search`) is farther than the trigger distance from `xhold[j]`, from
+/// the block's recorded positions (`rec[t - rec_first]`); -1 where there is none. The
+/// arithmetic is the lane loop's trigger test.
+#[allow(clippy::too_many_arguments)]
+pub fn first_triggers(
+    rec: &[Comp],
+    rec_first: i64,
+    xhold: &Comp,
+    mut search: u32,
+    from: i64,
+    to: i64,
+    eligible: &[bool],
+    triggersq: f64,
+) -> [i64; LANES] {
+    let mut out = [-1i64; LANES];
+    for t in from..=to {
+        if search == 0 {
+            break;
+        }
+        if !eligible[(t - from) as usize] {
+            continue;
+        }
+        let r = &rec[(t - rec_first) as usize];
+        let mut hit = 0u32;
+        for j in 0..LANES {
+            let dx = r[0][j] - xhold[0][j];
+            let dy = r[1][j] - xhold[1][j];
+            let dz = r[2][j] - xhold[2][j];
+            hit |= ((dx * dx + dy * dy + dz * dz > triggersq) as u32) << j;
+        }
+        hit &= search;
+        for j in bits(hit) {
+            out[j] = t;
+        }
+        search &= !hit;
+    }
+    out
+}
+
 /// How a block run starts and stops.
 pub struct Span<'a> {
     /// The steps run: `first..=last`.
@@ -182,12 +222,15 @@ pub struct Span<'a> {
 }
 
 /// Advances the fines of `work` (block starting at fine `k0`) over `span`; fines for which
-/// `live` is false are left as they are. A fine that triggers the exact engine's rebuild
-/// stops after that step's initial half (`Fine::stopped`); returns the earliest such step.
+/// `live` is false are left as they are. Each fine's position after the initial half of
+/// step `t` is recorded in `rec[t - rec_first]` (steps outside `rec` are not recorded); the
+/// first eligible step on which a fine triggers the exact engine's rebuild goes to
+/// `Fine::trig` (the fine goes on); returns the earliest such step.
 ///
 /// The lane loops are compiled three times (AVX-512, AVX2, the baseline) and the widest the
 /// processor has is used: only the vector width differs, never the arithmetic (no fused
 /// multiply-add is ever formed), so every variant gives the same bits.
+#[allow(clippy::too_many_arguments)]
 pub fn run(
     st: &Stepper,
     work: &mut [Fine],
@@ -195,19 +238,22 @@ pub fn run(
     span: &Span,
     live: &dyn Fn(&Fine) -> bool,
     vir: &mut [[f64; 6]],
+    rec: &mut [Comp],
+    rec_first: i64,
+    log: &mut [RefreshLog],
 ) -> Result<Option<i64>, Overflow> {
     #[cfg(target_arch = "x86_64")]
     {
         if simd_level() >= 2 {
             // SAFETY: the processor has AVX-512F (checked at run time by simd_level)
-            return unsafe { run_avx512(st, work, k0, span, live, vir) };
+            return unsafe { run_avx512(st, work, k0, span, live, vir, rec, rec_first, log) };
         }
         if simd_level() == 1 {
             // SAFETY: the processor has AVX2 (checked at run time by simd_level)
-            return unsafe { run_avx2(st, work, k0, span, live, vir) };
+            return unsafe { run_avx2(st, work, k0, span, live, vir, rec, rec_first, log) };
         }
     }
-    run_lanes(st, work, k0, span, live, vir)
+    run_lanes(st, work, k0, span, live, vir, rec, rec_first, log)
 }
 
 /// 2: AVX-512F, 1: AVX2, 0: baseline; `LMP_RS_SIMD=0|1|2` caps it (for tests).
@@ -235,6 +281,7 @@ macro_rules! with_feature {
     ($name:ident, $feature:literal) => {
         #[cfg(target_arch = "x86_64")]
         #[target_feature(enable = $feature)]
+        #[allow(clippy::too_many_arguments)]
         unsafe fn $name(
             st: &Stepper,
             work: &mut [Fine],
@@ -242,8 +289,11 @@ macro_rules! with_feature {
             span: &Span,
             live: &dyn Fn(&Fine) -> bool,
             vir: &mut [[f64; 6]],
+            rec: &mut [Comp],
+            rec_first: i64,
+            log: &mut [RefreshLog],
         ) -> Result<Option<i64>, Overflow> {
-            run_lanes(st, work, k0, span, live, vir)
+            run_lanes(st, work, k0, span, live, vir, rec, rec_first, log)
         }
     };
 }
@@ -251,6 +301,7 @@ with_feature!(run_avx512, "avx512f");
 with_feature!(run_avx2, "avx2");
 
 #[inline(always)]
+#[allow(clippy::too_many_arguments)]
 fn run_lanes(
     st: &Stepper,
     work: &mut [Fine],
@@ -258,12 +309,16 @@ fn run_lanes(
     span: &Span,
     live: &dyn Fn(&Fine) -> bool,
     vir: &mut [[f64; 6]],
+    rec: &mut [Comp],
+    rec_first: i64,
+    log: &mut [RefreshLog],
 ) -> Result<Option<i64>, Overflow> {
     debug_assert!(work.len() <= LANES);
     let mut ln = Lanes::load(work, k0, st, live);
     let n = ln.n;
     let _ = n;
     let mut first: Option<i64> = None;
+    let mut triggered = 0u32;
     let mut buf = Vec::with_capacity(64);
     let mut d2 = [0.0f64; LANES];
     // per action: the lanes in its group (all of them, usually)
@@ -290,6 +345,17 @@ fn run_lanes(
         let last = t == span.last;
         if !(span.resume && t == span.first) {
             ln.first_half(st.dtv);
+            if let Some(r) = usize::try_from(t - rec_first).ok().and_then(|i| rec.get_mut(i)) {
+                // the live lanes only (the others hold a replay's stale values)
+                let live = ln.live;
+                for d in 0..3 {
+                    for j in 0..LANES {
+                        if live & (1 << j) != 0 {
+                            r[d][j] = ln.x[d][j];
+                        }
+                    }
+                }
+            }
             let el = span.eligible[(t - span.first) as usize];
             if last && span.stop_at_last {
                 for j in bits(ln.live) {
@@ -306,14 +372,13 @@ fn run_lanes(
                 for (j, &r) in d2.iter().enumerate() {
                     hit |= ((r > st.triggersq) as u32) << j;
                 }
-                hit &= ln.live;
+                hit &= ln.live & !triggered;
                 if hit != 0 {
                     first = Some(first.map_or(t, |f| f.min(t)));
                     for j in bits(hit) {
-                        ln.store(j, &mut work[j]);
-                        work[j].stopped = t;
+                        work[j].trig = t;
                     }
-                    ln.live &= !hit;
+                    triggered |= hit;
                 }
             }
         }
@@ -327,6 +392,10 @@ fn run_lanes(
         for j in bits(moved & ln.live) {
             let p = &mut work[j];
             st.refresh_if_moved(k0 + j, p, get(&ln.x, j), &mut buf)?;
+            p.refreshed_at = t;
+            if let Some(l) = log.get_mut(j) {
+                l.push(t, p);
+            }
             ln.sync_refs(j, p);
         }
         // forces: contacts (per fine), then the post-force fixes in definition order

@@ -14,9 +14,11 @@
 //! **Exactness.** Positions are wrapped into the periodic box only on the exact engine's
 //! neighbor-rebuild steps, which depend on all moving atoms (the first step on which any of
 //! them has moved more than half the skin). The engine reproduces that schedule: each
-//! window stops every fine at its own first trigger step; if one triggered, the window is
-//! replayed up to the earliest trigger (the step the exact engine rebuilds), where positions
-//! are wrapped, the atoms sorted when due, and the trigger references reset. A fine's
+//! window runs every fine to its end, recording its positions; the earliest trigger is the
+//! step the exact engine rebuilds on, where positions are wrapped, the atoms sorted when
+//! due, and the trigger references reset. Only the fines that rebuild changes (a wrap, a
+//! pair whose list order changes) are replayed from the window start; the others keep
+//! their trajectory, and the next trigger is found from the records. A fine's
 //! arithmetic is then the exact engine's for that atom, except for the order in which three
 //! or more simultaneous contacts are summed (here: ascending frozen-atom tag; there: the
 //! neighbor list's order). Fines with at most two contacts at a time are bitwise identical
@@ -37,16 +39,17 @@ use crate::lammps::Lammps;
 use crate::modify::{self, FixRef};
 use crate::run::Timing;
 use bed::Bed;
-use fines::{Fine, FineStatic, Overflow, Stepper};
-use lanes::{Span, LANES};
+use fines::{Fine, FineStatic, Overflow, RefreshLog, Stepper};
+use lanes::{Comp, Span, LANES};
 use plan::{Action, Plan};
 use rayon::prelude::*;
 use std::time::Instant;
 
 pub use plan::plan;
 
-/// Longest window of steps (a replay after a rebuild costs up to one window). The window
-/// length never changes a result; `LMP_RS_WINDOW` fixes it (tests).
+/// Window of steps (the positions of every step of a window are recorded: 24 bytes per
+/// fine and step). The window length never changes a result; `LMP_RS_WINDOW` sets it
+/// (tests).
 const MAX_WINDOW: i64 = 512;
 
 fn fixed_window() -> Option<i64> {
@@ -57,6 +60,30 @@ fn fixed_window() -> Option<i64> {
             .and_then(|v| v.parse().ok())
             .filter(|&w: &i64| w > 0)
     })
+}
+
+// `LMP_RS_ENGINE_STATS=1`: counters printed to stderr at the end of each run (fine-steps of
+// the passes, of the replays, useful ones, windows, rebuilds; why fines were replayed: wrap,
+// a refresh whose list order changed, a pair order changed; candidate refreshes, skin
+// halvings, candidates gathered). Diagnostics only.
+static STATS: [std::sync::atomic::AtomicI64; 11] = [const { std::sync::atomic::AtomicI64::new(0) }; 11];
+fn stats_on() -> bool {
+    static ON: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
+    *ON.get_or_init(|| std::env::var_os("LMP_RS_ENGINE_STATS").is_some())
+}
+pub(super) fn stat_add(k: usize, v: i64) {
+    if stats_on() {
+        STATS[k].fetch_add(v, std::sync::atomic::Ordering::Relaxed);
+    }
+}
+fn stats_print() {
+    if stats_on() {
+        let g = |k: usize| STATS[k].load(std::sync::atomic::Ordering::Relaxed);
+        eprintln!(
+            "engine stats: pass fine-steps {} replay {} useful {} windows {} rebuilds {} wrap {} refresh {} rep {}; refreshes {} halvings {} cands {}",
+            g(0), g(1), g(2), g(3), g(4), g(5), g(6), g(7), g(8), g(9), g(10)
+        );
+    }
 }
 
 /// What stays fixed during a run.
@@ -112,6 +139,13 @@ struct Engine {
     once: bool,
     window: i64,
     vir: Vec<[f64; 6]>,
+    /// Positions after each initial half of the current window, per block and step.
+    rec: Vec<Comp>,
+    /// Per fine: the step its copy in `cur` is at (the window start, or a rebuild step
+    /// inside the window after which it was replayed).
+    base: Vec<i64>,
+    /// Per fine: its candidate refreshes in the current window.
+    rlog: Vec<RefreshLog>,
 }
 
 fn overflow_error(o: Overflow) -> crate::error::LmpError {
@@ -295,8 +329,11 @@ impl Engine {
             every: nb.every.max(1),
             check: nb.check,
             once: nb.once,
-            window: 64,
+            window: MAX_WINDOW,
             vir: vec![],
+            rec: vec![],
+            base: vec![],
+            rlog: vec![],
         })
     }
 
@@ -306,8 +343,24 @@ impl Engine {
         !self.once && ago_t >= self.delay && ago_t % self.every == 0
     }
 
+    /// Whether the exact engine tests for a rebuild on step `t`, given a reference step
+    /// `r` with `ago_r` steps since the last rebuild there.
+    fn eligible_at(&self, t: i64, r: i64, ago_r: i64) -> bool {
+        self.check && self.eligible(ago_r + (t - r))
+    }
+
     /// Advances every fine from step `s` to `end` (both after a complete step), reproducing
     /// the exact engine's rebuild steps. `tally`: the step whose virial is needed.
+    ///
+    /// Each window runs every fine to its end, recording each fine's position after every
+    /// initial half and its first rebuild trigger. The earliest trigger `m` is the exact
+    /// engine's rebuild step: the positions at `m` (from the records) are wrapped and
+    /// sorted there as the exact engine does. A fine for which that rebuild changes
+    /// nothing it computes — no wrap, the same list order of its pairs, no candidate
+    /// refresh from `m` on — keeps its trajectory (only its trigger reference moves to its
+    /// position at `m`); the others are replayed from their window-start copy to `m`, take
+    /// the rebuild, and run again to the window's end. Then the next trigger is looked for
+    /// from `m`, and so on.
     fn advance(
         &mut self,
         lmp: &mut Lammps,
@@ -335,63 +388,67 @@ impl Engine {
                 }
             }
             let t0 = Instant::now();
-            let trig = self.pass(s, w_end, rebuild_at_end, tally)?;
+            let mut next = self.pass(s, w_end, rebuild_at_end, tally)?;
+            self.base.clear();
+            self.base.resize(self.work.len(), s);
             timing.pair += t0.elapsed().as_secs_f64();
-            let m = match trig {
-                Some(m) => Some(m),
-                None if rebuild_at_end => Some(w_end),
-                None => None,
-            };
-            let Some(m) = m else {
-                std::mem::swap(&mut self.cur, &mut self.work);
-                self.ago += w_end - s;
-                s = w_end;
-                // no rebuild in the window: longer windows (fewer copies)
-                self.window = (self.window * 2).min(MAX_WINDOW);
-                continue;
-            };
-            // replay the fines that did not stop exactly at m up to m's initial half
-            let t1 = Instant::now();
-            self.replay_to(s, m)?;
-            timing.pair += t1.elapsed().as_secs_f64();
-            let t2 = Instant::now();
-            let forced = lmp.neighbor.forced_at(m) || crate::restart::output_next(lmp) == Some(m);
-            let ago_m = self.ago + (m - s);
-            if !forced && self.check && ago_m == self.delay.max(self.every) {
-                lmp.neighbor.ndanger += 1;
+            let nf = self.work.len() as i64;
+            stat_add(0, nf * (w_end - s));
+            stat_add(2, nf * (w_end - s));
+            stat_add(3, 1);
+            let mut last_rb: Option<i64> = None;
+            loop {
+                let m = match next {
+                    Some(m) => m,
+                    None if rebuild_at_end => w_end,
+                    None => break,
+                };
+                stat_add(4, 1);
+                let t2 = Instant::now();
+                let forced =
+                    lmp.neighbor.forced_at(m) || crate::restart::output_next(lmp) == Some(m);
+                let ago_m = match last_rb {
+                    Some(r) => m - r,
+                    None => self.ago + (m - s),
+                };
+                if !forced && self.check && ago_m == self.delay.max(self.every) {
+                    lmp.neighbor.ndanger += 1;
+                }
+                last_rb = Some(m);
+                if rebuild_at_end && m == w_end {
+                    // every fine stopped after the initial half of m
+                    self.rebuild_all(lmp, m)?;
+                    timing.neigh += t2.elapsed().as_secs_f64();
+                    let t3 = Instant::now();
+                    self.finish_step(m, tally)?;
+                    timing.pair += t3.elapsed().as_secs_f64();
+                    break;
+                }
+                next = self.rebuild_within(lmp, s, m, w_end, rebuild_at_end, tally, timing)?;
+                timing.neigh += t2.elapsed().as_secs_f64();
             }
-            self.rebuild(lmp, m)?;
-            timing.neigh += t2.elapsed().as_secs_f64();
-            let t3 = Instant::now();
-            self.finish_step(m, tally)?;
-            timing.pair += t3.elapsed().as_secs_f64();
             std::mem::swap(&mut self.cur, &mut self.work);
-            // windows of about a quarter of the steps between rebuilds
-            let epoch = ago_m.max(1);
-            self.window = (epoch / 4).clamp(4, MAX_WINDOW);
-            self.ago = 0;
-            s = m;
+            self.ago = match last_rb {
+                Some(r) => w_end - r,
+                None => self.ago + (w_end - s),
+            };
+            s = w_end;
         }
         Ok(())
     }
 
     /// Runs every block of `work` over `span` (fines for which `live` is true), in
-    /// parallel; returns the earliest rebuild trigger.
-    fn blocks(
-        &mut self,
-        span: &Span,
-        live: &(dyn Fn(&Fine) -> bool + Sync),
-    ) -> Result<Option<i64>> {
-        self.blocks_from(span, live, false)
-    }
-
-    /// [`Self::blocks`]; with `fresh`, each block first starts again from `cur` (the
-    /// window-start state), copied inside the parallel loop.
+    /// parallel, recording positions from step `rec_first` into the window's records
+    /// (`wlen` steps per block); with `fresh`, each block first starts again from `cur`
+    /// (the window-start state), copied inside the parallel loop. Returns the earliest
+    /// rebuild trigger.
     fn blocks_from(
         &mut self,
         span: &Span,
         live: &(dyn Fn(&Fine) -> bool + Sync),
         fresh: bool,
+        wlen: usize,
+        rec_first: i64,
     ) -> Result<Option<i64>> {
         let stepper = self.ctx.stepper();
         let nf = self.work.len();
@@ -408,32 +465,55 @@ impl Engine {
         } else {
             vir_all.chunks_mut(LANES).collect()
         };
-        let run_one = |b: usize, w: &mut [Fine], c: &[Fine], v: &mut [[f64; 6]]| {
+        let wlen = wlen.max(1);
+        if self.rec.len() < nblocks * wlen {
+            self.rec.resize(nblocks * wlen, [[0.0; LANES]; 3]);
+        }
+        if self.rlog.len() != nf {
+            self.rlog = vec![RefreshLog::default(); nf];
+        }
+        let base = span.first - 1;
+        let run_one = |b: usize,
+                       w: &mut [Fine],
+                       c: &[Fine],
+                       v: &mut [[f64; 6]],
+                       r: &mut [Comp],
+                       lg: &mut [RefreshLog]| {
             if fresh {
+                lg.iter_mut().for_each(|l| l.n = 0);
                 w.clone_from_slice(c);
                 for p in w.iter_mut() {
                     p.stopped = -1;
+                    p.trig = -1;
+                    p.refreshed_at = -1;
+                    p.mark = false;
+                    p.base = base;
                 }
             }
-            lanes::run(&stepper, w, b * LANES, span, live, v)
+            lanes::run(&stepper, w, b * LANES, span, live, v, r, rec_first, lg)
         };
         let cur = &self.cur;
+        let recs = self.rec[..nblocks * wlen].chunks_mut(wlen);
         let results: Vec<std::result::Result<Option<i64>, Overflow>> =
             if nblocks <= 1 || rayon::current_num_threads() == 1 {
                 self.work
                     .chunks_mut(LANES)
                     .zip(cur.chunks(LANES))
                     .zip(virs.iter_mut())
+                    .zip(recs)
+                    .zip(self.rlog.chunks_mut(LANES))
                     .enumerate()
-                    .map(|(b, ((w, c), v))| run_one(b, w, c, v))
+                    .map(|(b, ((((w, c), v), r), lg))| run_one(b, w, c, v, r, lg))
                     .collect()
             } else {
                 self.work
                     .par_chunks_mut(LANES)
                     .zip(cur.par_chunks(LANES))
                     .zip(virs.par_iter_mut())
+                    .zip(self.rec[..nblocks * wlen].par_chunks_mut(wlen))
+                    .zip(self.rlog.par_chunks_mut(LANES))
                     .enumerate()
-                    .map(|(b, ((w, c), v))| run_one(b, w, c, v))
+                    .map(|(b, ((((w, c), v), r), lg))| run_one(b, w, c, v, r, lg))
                     .collect()
             };
         let mut first: Option<i64> = None;
@@ -445,9 +525,9 @@ impl Engine {
         Ok(first)
     }
 
-    /// Pass over all fines from `cur` (after step `s`) into `work`, up to `end`: each fine
-    /// stops after the initial half of its first rebuild-trigger step (or of `end` when
-    /// `stop_at_end`). Returns the earliest trigger.
+    /// Pass over all fines from `cur` (after step `s`) into `work`, up to `end` (every fine
+    /// stops after the initial half of `end` when `stop_at_end`), recording positions and
+    /// first triggers. Returns the earliest trigger.
     fn pass(
         &mut self,
         s: i64,
@@ -455,13 +535,8 @@ impl Engine {
         stop_at_end: bool,
         tally: Option<i64>,
     ) -> Result<Option<i64>> {
-        let ago0 = self.ago;
-        let (once, delay, every, chk) = (self.once, self.delay, self.every, self.check);
         let eligible: Vec<bool> = (s + 1..=end)
-            .map(|t| {
-                let a = ago0 + (t - s);
-                chk && !once && a >= delay && a % every == 0
-            })
+            .map(|t| self.eligible_at(t, s, self.ago))
             .collect();
         let span = Span {
             first: s + 1,
@@ -471,29 +546,170 @@ impl Engine {
             resume: false,
             tally,
         };
-        self.blocks_from(&span, &|_| true, true)
+        self.blocks_from(&span, &|_| true, true, (end - s) as usize, s + 1)
     }
 
-    /// Brings every fine of `work` to the initial half of step `m` (from `cur` at `s`),
-    /// keeping those that already stopped exactly there.
-    fn replay_to(&mut self, s: i64, m: i64) -> Result<()> {
-        for (p, c) in self.work.iter_mut().zip(&self.cur) {
-            if p.stopped != m {
-                *p = c.clone();
-                p.stopped = -1;
+    /// The exact engine's rebuild at step `m` inside the window `s..w_end` (every fine has
+    /// run the whole window): positions at `m` from the records, wrapped and sorted; the
+    /// fines the rebuild changes replayed and run again. Returns the next trigger after `m`.
+    #[allow(clippy::too_many_arguments)]
+    fn rebuild_within(
+        &mut self,
+        lmp: &mut Lammps,
+        s: i64,
+        m: i64,
+        w_end: i64,
+        stop_end: bool,
+        tally: Option<i64>,
+        timing: &mut Timing,
+    ) -> Result<Option<i64>> {
+        let nf = self.work.len();
+        let wlen = (w_end - s) as usize;
+        let at = |rec: &[Comp], f: usize, t: i64| -> [f64; 3] {
+            let r = &rec[(f / LANES) * wlen + (t - s - 1) as usize];
+            let j = f % LANES;
+            [r[0][j], r[1][j], r[2][j]]
+        };
+        let xm: Vec<[f64; 3]> = (0..nf).map(|f| at(&self.rec, f, m)).collect();
+        let ims: Vec<[i32; 3]> = self.work.iter().map(|p| p.image).collect();
+        let (wx, wim) = self.wrap_sort(lmp, m, xm.clone(), ims)?;
+        // which fines the rebuild changes
+        let stepper = self.ctx.stepper();
+        let mut nmarked = 0usize;
+        let mut bases: Vec<i64> = vec![];
+        for (f, p) in self.work.iter_mut().enumerate() {
+            p.xhold = xm[f];
+            // the list order of every candidate set used from m on, from the rebuild's
+            // reference (a refresh from m on assumed the old one)
+            let lg = &self.rlog[f];
+            let c2 = p.refreshed_at >= m
+                && (lg.n as usize > fines::RLOG
+                    || lg.e[..lg.n as usize].iter().any(|e| {
+                        e.t >= m && stepper.reps_of(f, xm[f], &e.cand[..e.ncand as usize]) != e.rep
+                    }));
+            let (c1, c3) = (wx[f] != xm[f], stepper.reps(f, p) != p.rep);
+            if stats_on() {
+                stat_add(5, c1 as i64);
+                stat_add(6, c2 as i64);
+                stat_add(7, c3 as i64);
+            }
+            let changed = c1 || c2 || c3;
+            p.mark = changed;
+            if changed {
+                nmarked += 1;
+                if !bases.contains(&self.base[f]) {
+                    bases.push(self.base[f]);
+                }
             }
         }
-        let eligible = vec![false; (m - s) as usize];
-        let span = Span {
-            first: s + 1,
-            last: m,
-            eligible: &eligible,
-            stop_at_last: true,
-            resume: false,
-            tally: None,
+        stat_add(1, nmarked as i64 * (w_end - s));
+        let t1 = Instant::now();
+        if nmarked > 0 {
+            // back to their window-start copies, then up to the initial half of m
+            for (f, (p, c)) in self.work.iter_mut().zip(&self.cur).enumerate() {
+                if p.mark {
+                    *p = c.clone();
+                    p.mark = true;
+                    p.stopped = -1;
+                    p.base = self.base[f];
+                    self.rlog[f].n = 0;
+                }
+            }
+            bases.sort_unstable();
+            for &b in &bases {
+                let (first, resume) = if b == s { (s + 1, false) } else { (b, true) };
+                let eligible = vec![false; (m - first + 1) as usize];
+                let span = Span {
+                    first,
+                    last: m,
+                    eligible: &eligible,
+                    stop_at_last: true,
+                    resume,
+                    tally: None,
+                };
+                self.blocks_from(&span, &|p: &Fine| p.mark && p.base == b, false, wlen, s + 1)?;
+            }
+            // the rebuild, for them; the new window-start copy is there
+            let stepper = self.ctx.stepper();
+            for (f, p) in self.work.iter_mut().enumerate() {
+                if !p.mark {
+                    continue;
+                }
+                if p.x != xm[f] {
+                    crate::bail!("invariant: a replay reproduces the recorded position (atom {})", self.ctx.st.tag[f]);
+                }
+                if wx[f] != p.x {
+                    p.refresh = true;
+                }
+                p.x = wx[f];
+                p.image = wim[f];
+                p.xhold = wx[f];
+                p.rep = stepper.reps(f, p);
+                p.stopped = -1;
+                p.trig = -1;
+                p.base = m;
+                self.base[f] = m;
+                self.cur[f] = p.clone();
+            }
+            // the rest of the window from m
+            let eligible: Vec<bool> = (m..=w_end).map(|t| self.eligible_at(t, m, 0)).collect();
+            let span = Span {
+                first: m,
+                last: w_end,
+                eligible: &eligible,
+                stop_at_last: stop_end,
+                resume: true,
+                tally,
+            };
+            self.blocks_from(&span, &|p: &Fine| p.mark, false, wlen, s + 1)?;
+        }
+        timing.pair += t1.elapsed().as_secs_f64();
+        // the next trigger of the others, from the records (block by block)
+        let last = if stop_end { w_end - 1 } else { w_end };
+        let elig: Vec<bool> = (m + 1..=last).map(|t| self.eligible_at(t, m, 0)).collect();
+        let trsq = self.ctx.triggersq;
+        let scan = |(w, r): (&mut [Fine], &[Comp])| -> Option<i64> {
+            let mut xh = [[0.0; LANES]; 3];
+            let mut search = 0u32;
+            for (j, p) in w.iter().enumerate() {
+                if !p.mark {
+                    for d in 0..3 {
+                        xh[d][j] = p.xhold[d];
+                    }
+                    search |= 1 << j;
+                }
+            }
+            let found = lanes::first_triggers(r, s + 1, &xh, search, m + 1, last, &elig, trsq);
+            let mut next: Option<i64> = None;
+            for (j, p) in w.iter_mut().enumerate() {
+                if !p.mark {
+                    p.trig = found[j];
+                }
+                p.mark = false;
+                if p.trig > m {
+                    next = Some(next.map_or(p.trig, |n: i64| n.min(p.trig)));
+                }
+            }
+            next
         };
-        self.blocks(&span, &|p: &Fine| p.stopped != m)?;
-        Ok(())
+        let nblocks = nf.div_ceil(LANES);
+        let recs = &self.rec[..nblocks * wlen];
+        let next = if nblocks <= 1 || rayon::current_num_threads() == 1 {
+            self.work
+                .chunks_mut(LANES)
+                .zip(recs.chunks(wlen))
+                .map(scan)
+                .min_by_key(|n| n.unwrap_or(i64::MAX))
+                .flatten()
+        } else {
+            self.work
+                .par_chunks_mut(LANES)
+                .zip(recs.par_chunks(wlen))
+                .map(scan)
+                .min_by_key(|n| n.unwrap_or(i64::MAX))
+                .flatten()
+        };
+        Ok(next)
     }
 
     /// The rest of step `m` for every fine (after the rebuild).
@@ -507,31 +723,19 @@ impl Engine {
             resume: true,
             tally,
         };
-        self.blocks(&span, &|_| true)?;
+        self.blocks_from(&span, &|_| true, false, 0, i64::MAX)?;
         for p in self.work.iter_mut() {
             p.stopped = -1;
         }
         Ok(())
     }
 
-    /// The exact engine's reneighboring at step `m`, for what it does to atoms: the
-    /// periodic wrap, the lost-atom check, the spatial sort when due; the trigger
-    /// references reset.
-    fn rebuild(&mut self, lmp: &mut Lammps, m: i64) -> Result<()> {
-        lmp.neighbor.ncalls += 1;
-        let mut xs: Vec<[f64; 3]> = self.work.iter().map(|p| p.x).collect();
-        let mut ims: Vec<[i32; 3]> = self.work.iter().map(|p| p.image).collect();
-        lmp.domain.pbc(&mut xs, &mut ims);
-        // an atom still outside after the wrap (beyond a non-periodic face, or more than a
-        // period away) is lost, as in the exact engine's exchange
-        {
-            let lost = xs.iter().filter(|x| !lmp.domain.inside(x)).count();
-            if lost > 0 {
-                let n = lmp.atom.natoms_total;
-                let _ = m;
-                crate::bail!("Lost atoms: original {} current {}", n, n - lost as u64);
-            }
-        }
+    /// The exact engine's reneighboring at step `m` when every fine stopped after its
+    /// initial half there: wrap, sort, trigger references reset, pair orders.
+    fn rebuild_all(&mut self, lmp: &mut Lammps, m: i64) -> Result<()> {
+        let xs: Vec<[f64; 3]> = self.work.iter().map(|p| p.x).collect();
+        let ims: Vec<[i32; 3]> = self.work.iter().map(|p| p.image).collect();
+        let (xs, ims) = self.wrap_sort(lmp, m, xs, ims)?;
         for (p, (x, im)) in self.work.iter_mut().zip(xs.into_iter().zip(ims)) {
             if x != p.x {
                 p.refresh = true;
@@ -540,11 +744,39 @@ impl Engine {
             p.image = im;
             p.xhold = x;
         }
+        // the list's order of each pair follows the new build (positions, local order)
+        let stepper = self.ctx.stepper();
+        for (k, p) in self.work.iter_mut().enumerate() {
+            p.rep = stepper.reps(k, p);
+        }
+        Ok(())
+    }
+
+    /// The exact engine's reneighboring at step `m`, for what it does to atoms: the
+    /// periodic wrap of the fines at positions `xs` (images `ims`), the lost-atom check,
+    /// the spatial sort when due. Returns the wrapped positions and images.
+    #[allow(clippy::type_complexity)]
+    fn wrap_sort(
+        &mut self,
+        lmp: &mut Lammps,
+        m: i64,
+        mut xs: Vec<[f64; 3]>,
+        mut ims: Vec<[i32; 3]>,
+    ) -> Result<(Vec<[f64; 3]>, Vec<[i32; 3]>)> {
+        lmp.neighbor.ncalls += 1;
+        lmp.domain.pbc(&mut xs, &mut ims);
+        // an atom still outside after the wrap (beyond a non-periodic face, or more than a
+        // period away) is lost, as in the exact engine's exchange
+        let lost = xs.iter().filter(|x| !lmp.domain.inside(x)).count();
+        if lost > 0 {
+            let n = lmp.atom.natoms_total;
+            crate::bail!("Lost atoms: original {} current {}", n, n - lost as u64);
+        }
         let a = &mut lmp.atom;
         if a.sortfreq > 0 && m >= a.nextsort {
-            for (k, p) in self.work.iter().enumerate() {
-                a.x[self.ctx.atom_of[k]] = p.x;
-                a.image[self.ctx.atom_of[k]] = p.image;
+            for (k, (x, im)) in xs.iter().zip(&ims).enumerate() {
+                a.x[self.ctx.atom_of[k]] = *x;
+                a.image[self.ctx.atom_of[k]] = *im;
             }
             let keep = lmp.update.ntimestep;
             lmp.update.ntimestep = m;
@@ -564,12 +796,7 @@ impl Engine {
                     as u32;
             }
         }
-        // the list's order of each pair follows the new build (positions, local order)
-        let stepper = self.ctx.stepper();
-        for (k, p) in self.work.iter_mut().enumerate() {
-            p.rep = stepper.reps(k, p);
-        }
-        Ok(())
+        Ok((xs, ims))
     }
 
     /// With `LMP_RS_MULTI_CONTACT=FILE`: appends `tag steps` for every fine that touched
@@ -801,6 +1028,7 @@ pub fn run(lmp: &mut Lammps, plan: Plan, n: i64, timing: &mut Timing) -> Result<
     let t_end = Instant::now();
     eng.write_back(lmp);
     eng.report_multi(ts);
+    stats_print();
     let m = eng.materialize(lmp);
     timing.neigh += t_end.elapsed().as_secs_f64();
     timing.total += t_start.elapsed().as_secs_f64();
