@@ -31,6 +31,7 @@ fn run(tag: &str, script: &str, args: &[&str], envs: &[(&str, &str)]) -> (PathBu
     }
     let out = cmd.current_dir(&dir).output().expect("run lmp-rs");
     let screen = String::from_utf8_lossy(&out.stdout).into_owned();
+    std::fs::write(dir.join("stderr.txt"), &out.stderr).unwrap();
     assert!(
         out.status.success(),
         "{tag}: lmp-rs failed:\n{}\n{}",
@@ -175,6 +176,10 @@ fn threads_windows_and_vector_width_change_nothing() {
         ("inv_w999", vec![("LMP_RS_WINDOW", "999")]),
         ("inv_simd0", vec![("LMP_RS_SIMD", "0")]),
         ("inv_simd1", vec![("LMP_RS_SIMD", "1")]),
+        // windows that never / always record positions (replay all, or only the changed)
+        ("inv_rec0", vec![("LMP_RS_RECORD", "0")]),
+        ("inv_rec1", vec![("LMP_RS_RECORD", "1")]),
+        ("inv_rec0_w7", vec![("LMP_RS_RECORD", "0"), ("LMP_RS_WINDOW", "7")]),
     ] {
         let (d, _) = run(tag, PERIODIC, &["-var", "steps", "1500"], &envs);
         let got = std::fs::read(d.join("dump.fines")).unwrap();
@@ -241,6 +246,34 @@ fn percolation_job_same_bits_as_exact_engine() {
     let n = same_dumps(&de.join("dump.fines"), &df.join("dump.fines"), &allowed);
     assert!(n > 60 * 60, "compared {n} atom-frames");
     assert_eq!(thermo(&se), thermo(&sf));
+    // windows that never record positions (every fine replayed to each rebuild step), and
+    // short windows that always do: the same bits; and the run did rebuild inside windows
+    for (tag, envs) in [
+        ("perc_rec0", vec![("LMP_RS_RECORD", "0")]),
+        (
+            "perc_rec1",
+            vec![("LMP_RS_RECORD", "1"), ("LMP_RS_WINDOW", "37")],
+        ),
+    ] {
+        let mut envs = envs;
+        envs.push(("LMP_RS_ENGINE_STATS", "1"));
+        let (d, s) = run(tag, "inputs/in.percolate", &abs, &envs);
+        let got = std::fs::read(d.join("dump.fines")).unwrap();
+        let want = std::fs::read(df.join("dump.fines")).unwrap();
+        assert!(got == want, "{tag}: dump differs");
+        assert_eq!(thermo(&s), thermo(&sf), "{tag}");
+        // "engine stats: ... rebuilds N ..." (one line per run): rebuilds inside windows
+        let stats = std::fs::read_to_string(d.join("stderr.txt")).unwrap();
+        let rebuilds: i64 = stats
+            .lines()
+            .filter_map(|l| {
+                let w: Vec<&str> = l.split_whitespace().collect();
+                let k = w.iter().position(|&x| x == "rebuilds")?;
+                w.get(k + 1)?.parse::<i64>().ok()
+            })
+            .sum();
+        assert!(rebuilds > 20, "{tag}: {rebuilds} rebuilds\n{stats}");
+    }
 }
 
 #[test]

@@ -33,6 +33,12 @@ struct Lanes {
     dtirot: [f64; LANES],
     m: [f64; LANES],
     r: [f64; LANES],
+    /// The no-contact screen's clearance: lane j cannot reach any of its candidates while
+    /// it stays closer than `sqrt(gap2[j])` to `xg[j]` (-1: test the candidates).
+    xg: Comp,
+    gap2: [f64; LANES],
+    /// Bit j: lane j touches a frozen atom (its contacts are evaluated whatever the screen).
+    touch: u32,
     /// Bit j: lane j has candidates.
     cand: u32,
     /// Bit j: lane j still steps (not stopped, not skipped).
@@ -91,6 +97,9 @@ impl Lanes {
             dtirot: [0.0; LANES],
             m: [0.0; LANES],
             r: [0.0; LANES],
+            xg: z,
+            gap2: [-1.0; LANES],
+            touch: 0,
             cand: 0,
             live: 0,
         });
@@ -106,6 +115,9 @@ impl Lanes {
             l.dtirot[j] = st.st.dtirotate[k0 + j];
             l.m[j] = st.st.rmass[k0 + j];
             l.r[j] = st.st.radius[k0 + j];
+            if p.ntouch > 0 {
+                l.touch |= 1 << j;
+            }
             if live(p) {
                 l.live |= 1 << j;
             }
@@ -118,6 +130,7 @@ impl Lanes {
     fn sync_refs(&mut self, j: usize, p: &Fine) {
         put(&mut self.xref, j, p.xref);
         self.skin2[j] = if p.refresh { -1.0 } else { p.skin * p.skin };
+        self.gap2[j] = -1.0;
         if p.ncand > 0 {
             self.cand |= 1 << j;
         } else {
@@ -153,17 +166,71 @@ impl Lanes {
         }
     }
 
-    /// Squared distance of every lane from a reference (`Neighbor::check_distance`'s
-    /// expression).
-    #[inline(always)]
-    fn dist2(&self, r: &Comp, out: &mut [f64; LANES]) {
-        for j in 0..LANES {
-            let dx = self.x[0][j] - r[0][j];
-            let dy = self.x[1][j] - r[1][j];
-            let dz = self.x[2][j] - r[2][j];
-            out[j] = dx * dx + dy * dy + dz * dz;
-        }
+}
+
+/// Bit j: lane j of `x` is farther than `lim` (squared) from `r[j]`
+/// (`Neighbor::check_distance`'s expression).
+#[inline(always)]
+fn beyond(x: &Comp, r: &Comp, lim: f64) -> u32 {
+    let mut m = 0u32;
+    for j in 0..LANES {
+        let dx = x[0][j] - r[0][j];
+        let dy = x[1][j] - r[1][j];
+        let dz = x[2][j] - r[2][j];
+        m |= ((dx * dx + dy * dy + dz * dz > lim) as u32) << j;
     }
+    m
+}
+
+/// Bit j: lane j moved beyond its candidates' skin (`skin2`), or must gather again
+/// (`skin2` < 0).
+#[inline(always)]
+fn moved(x: &Comp, r: &Comp, skin2: &[f64; LANES]) -> u32 {
+    let mut m = 0u32;
+    for j in 0..LANES {
+        let dx = x[0][j] - r[0][j];
+        let dy = x[1][j] - r[1][j];
+        let dz = x[2][j] - r[2][j];
+        let d2 = dx * dx + dy * dy + dz * dz;
+        m |= ((d2 > skin2[j] || skin2[j] < 0.0) as u32) << j;
+    }
+    m
+}
+
+/// Bit j: lane j of `x` is closer than `sqrt(gap2[j])` to `xg[j]`.
+#[inline(always)]
+fn within(x: &Comp, xg: &Comp, gap2: &[f64; LANES]) -> u32 {
+    let mut m = 0u32;
+    for j in 0..LANES {
+        let dx = x[0][j] - xg[0][j];
+        let dy = x[1][j] - xg[1][j];
+        let dz = x[2][j] - xg[2][j];
+        m |= ((dx * dx + dy * dy + dz * dz < gap2[j]) as u32) << j;
+    }
+    m
+}
+
+/// The screen of one fine at `x`: `None` if a candidate is within the screen's reach
+/// (`SCREEN` on squared distances, far above the round-off between the two copies of a
+/// pair across a boundary: the exact test follows), else the squared clearance — a
+/// distance it can move from `x` and still be out of every candidate's contact distance,
+/// with relative margins of 1e-6 (round-off is ~1e-15); -1 when there is none.
+#[inline]
+fn screen(p: &Fine, x: [f64; 3]) -> Option<f64> {
+    let mut gmin = f64::INFINITY;
+    for c in 0..p.ncand as usize {
+        let q = p.cx[c];
+        let dx = x[0] - q[0];
+        let dy = x[1] - q[1];
+        let dz = x[2] - q[2];
+        let d2 = dx * dx + dy * dy + dz * dz;
+        if d2 < p.ccut2[c] * SCREEN {
+            return None;
+        }
+        gmin = gmin.min(d2.sqrt() - p.ccut2[c].sqrt() * (1.0 + 1e-6));
+    }
+    let g = gmin * (1.0 - 1e-6);
+    Some(if g > 0.0 { g * g } else { -1.0 })
 }
 
 /// The first step `t` in `from..=to` with `eligible[t - from]` on which lane `j` of a
@@ -320,7 +387,7 @@ fn run_lanes(
     let mut first: Option<i64> = None;
     let mut triggered = 0u32;
     let mut buf = Vec::with_capacity(64);
-    let mut d2 = [0.0f64; LANES];
+    let all: u32 = if n == LANES { u32::MAX } else { (1u32 << n) - 1 };
     // per action: the lanes in its group (all of them, usually)
     let groups: Vec<Option<[bool; LANES]>> = st
         .actions
@@ -348,10 +415,14 @@ fn run_lanes(
             if let Some(r) = usize::try_from(t - rec_first).ok().and_then(|i| rec.get_mut(i)) {
                 // the live lanes only (the others hold a replay's stale values)
                 let live = ln.live;
-                for d in 0..3 {
-                    for j in 0..LANES {
-                        if live & (1 << j) != 0 {
-                            r[d][j] = ln.x[d][j];
+                if live == all {
+                    *r = ln.x;
+                } else {
+                    for d in 0..3 {
+                        for j in 0..LANES {
+                            if live & (1 << j) != 0 {
+                                r[d][j] = ln.x[d][j];
+                            }
                         }
                     }
                 }
@@ -365,14 +436,8 @@ fn run_lanes(
                 ln.live = 0;
                 continue;
             }
-            if el {
-                let xh = ln.xhold;
-                ln.dist2(&xh, &mut d2);
-                let mut hit = 0u32;
-                for (j, &r) in d2.iter().enumerate() {
-                    hit |= ((r > st.triggersq) as u32) << j;
-                }
-                hit &= ln.live & !triggered;
+            if el && ln.live & !triggered != 0 {
+                let hit = beyond(&ln.x, &ln.xhold, st.triggersq) & ln.live & !triggered;
                 if hit != 0 {
                     first = Some(first.map_or(t, |f| f.min(t)));
                     for j in bits(hit) {
@@ -383,12 +448,7 @@ fn run_lanes(
             }
         }
         // candidates of the fines that moved beyond their skin
-        let xr = ln.xref;
-        ln.dist2(&xr, &mut d2);
-        let mut moved = 0u32;
-        for j in 0..LANES {
-            moved |= ((d2[j] > ln.skin2[j] || ln.skin2[j] < 0.0) as u32) << j;
-        }
+        let moved = moved(&ln.x, &ln.xref, &ln.skin2);
         for j in bits(moved & ln.live) {
             let p = &mut work[j];
             st.refresh_if_moved(k0 + j, p, get(&ln.x, j), &mut buf)?;
@@ -409,23 +469,27 @@ fn run_lanes(
                 }
             }
         }
-        for j in bits(ln.live & ln.cand) {
-            // most fines touch nothing: a screen with a margin far above the round-off
-            // between the two copies of a pair across a boundary (the exact test follows)
-            let p = &work[j];
-            if p.ntouch == 0 {
+        // most fines touch nothing: the contacts of those that do, or that come within the
+        // screen's reach of a candidate (tested when a fine leaves its clearance)
+        let busy = ln.live & ln.cand;
+        let mut go = busy & ln.touch;
+        let test = busy & !ln.touch;
+        if test != 0 {
+            for j in bits(test & !within(&ln.x, &ln.xg, &ln.gap2)) {
                 let x = get(&ln.x, j);
-                let near = (0..p.ncand as usize).any(|c| {
-                    let q = p.cx[c];
-                    let dx = x[0] - q[0];
-                    let dy = x[1] - q[1];
-                    let dz = x[2] - q[2];
-                    dx * dx + dy * dy + dz * dz < p.ccut2[c] * SCREEN
-                });
-                if !near {
-                    continue;
+                match screen(&work[j], x) {
+                    None => {
+                        go |= 1 << j;
+                        ln.gap2[j] = -1.0;
+                    }
+                    Some(g2) => {
+                        ln.gap2[j] = g2;
+                        put(&mut ln.xg, j, x);
+                    }
                 }
             }
+        }
+        for j in bits(go) {
             let vj = if tally { vir.get_mut(j) } else { None };
             let (f, tq) = st.contacts(
                 k0 + j,
@@ -437,6 +501,11 @@ fn run_lanes(
             )?;
             put(&mut ln.f, j, f);
             put(&mut ln.t, j, tq);
+            if work[j].ntouch > 0 {
+                ln.touch |= 1 << j;
+            } else {
+                ln.touch &= !(1 << j);
+            }
         }
         for (a, g) in st.actions.iter().zip(&groups) {
             match a {

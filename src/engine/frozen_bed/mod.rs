@@ -86,6 +86,17 @@ fn stats_print() {
     }
 }
 
+/// `LMP_RS_RECORD=0|1`: windows never / always record positions (tests; the choice
+/// never changes a result).
+fn forced_record() -> Option<bool> {
+    static R: std::sync::OnceLock<Option<bool>> = std::sync::OnceLock::new();
+    *R.get_or_init(|| match std::env::var("LMP_RS_RECORD").ok().as_deref() {
+        Some("0") => Some(false),
+        Some("1") => Some(true),
+        _ => None,
+    })
+}
+
 /// What stays fixed during a run.
 struct Ctx {
     plan: Plan,
@@ -146,6 +157,10 @@ struct Engine {
     base: Vec<i64>,
     /// Per fine: its candidate refreshes in the current window.
     rlog: Vec<RefreshLog>,
+    /// The current window records positions (after its first rebuild, it always does).
+    recorded: bool,
+    /// The last window had a rebuild (the next one records).
+    had_rebuild: bool,
 }
 
 fn overflow_error(o: Overflow) -> crate::error::LmpError {
@@ -334,6 +349,8 @@ impl Engine {
             rec: vec![],
             base: vec![],
             rlog: vec![],
+            recorded: false,
+            had_rebuild: true,
         })
     }
 
@@ -388,7 +405,11 @@ impl Engine {
                 }
             }
             let t0 = Instant::now();
-            let mut next = self.pass(s, w_end, rebuild_at_end, tally)?;
+            let record = match forced_record() {
+                Some(r) => r,
+                None => self.had_rebuild || self.trigger_likely(w_end - s),
+            };
+            let mut next = self.pass(s, w_end, rebuild_at_end, tally, record)?;
             self.base.clear();
             self.base.resize(self.work.len(), s);
             timing.pair += t0.elapsed().as_secs_f64();
@@ -428,6 +449,7 @@ impl Engine {
                 timing.neigh += t2.elapsed().as_secs_f64();
             }
             std::mem::swap(&mut self.cur, &mut self.work);
+            self.had_rebuild = last_rb.is_some();
             self.ago = match last_rb {
                 Some(r) => w_end - r,
                 None => self.ago + (w_end - s),
@@ -465,7 +487,6 @@ impl Engine {
         } else {
             vir_all.chunks_mut(LANES).collect()
         };
-        let wlen = wlen.max(1);
         if self.rec.len() < nblocks * wlen {
             self.rec.resize(nblocks * wlen, [[0.0; LANES]; 3]);
         }
@@ -493,7 +514,12 @@ impl Engine {
             lanes::run(&stepper, w, b * LANES, span, live, v, r, rec_first, lg)
         };
         let cur = &self.cur;
-        let recs = self.rec[..nblocks * wlen].chunks_mut(wlen);
+        // wlen 0: nothing recorded
+        let recs: Vec<&mut [Comp]> = if wlen == 0 {
+            (0..nblocks).map(|_| &mut [][..]).collect()
+        } else {
+            self.rec[..nblocks * wlen].chunks_mut(wlen).collect()
+        };
         let results: Vec<std::result::Result<Option<i64>, Overflow>> =
             if nblocks <= 1 || rayon::current_num_threads() == 1 {
                 self.work
@@ -510,7 +536,7 @@ impl Engine {
                     .par_chunks_mut(LANES)
                     .zip(cur.par_chunks(LANES))
                     .zip(virs.par_iter_mut())
-                    .zip(self.rec[..nblocks * wlen].par_chunks_mut(wlen))
+                    .zip(recs.into_par_iter())
                     .zip(self.rlog.par_chunks_mut(LANES))
                     .enumerate()
                     .map(|(b, ((((w, c), v), r), lg))| run_one(b, w, c, v, r, lg))
@@ -534,10 +560,12 @@ impl Engine {
         end: i64,
         stop_at_end: bool,
         tally: Option<i64>,
+        record: bool,
     ) -> Result<Option<i64>> {
         let eligible: Vec<bool> = (s + 1..=end)
             .map(|t| self.eligible_at(t, s, self.ago))
             .collect();
+        self.recorded = record;
         let span = Span {
             first: s + 1,
             last: end,
@@ -546,7 +574,22 @@ impl Engine {
             resume: false,
             tally,
         };
-        self.blocks_from(&span, &|_| true, true, (end - s) as usize, s + 1)
+        let wlen = if record { (end - s) as usize } else { 0 };
+        self.blocks_from(&span, &|_| true, true, wlen, s + 1)
+    }
+
+    /// Whether a fine may reach the rebuild trigger within `w` steps: its distance from
+    /// its trigger reference plus twice its speed's travel, against half the trigger
+    /// distance. Only chooses whether a window records positions (a window that does not
+    /// and meets a trigger replays every fine to it): never changes a result.
+    fn trigger_likely(&self, w: i64) -> bool {
+        let half = 0.5 * self.ctx.triggersq.sqrt();
+        let travel = 2.0 * w as f64 * self.ctx.dt;
+        self.cur.iter().any(|p| {
+            let d = [p.x[0] - p.xhold[0], p.x[1] - p.xhold[1], p.x[2] - p.xhold[2]];
+            let v = (p.v[0] * p.v[0] + p.v[1] * p.v[1] + p.v[2] * p.v[2]).sqrt();
+            (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt() + travel * v > half
+        })
     }
 
     /// The exact engine's rebuild at step `m` inside the window `s..w_end` (every fine has
@@ -570,7 +613,19 @@ impl Engine {
             let j = f % LANES;
             [r[0][j], r[1][j], r[2][j]]
         };
-        let xm: Vec<[f64; 3]> = (0..nf).map(|f| at(&self.rec, f, m)).collect();
+        let all = !self.recorded;
+        if all {
+            // nothing recorded: every fine replayed to m, positions from the replay
+            for p in self.work.iter_mut() {
+                p.mark = true;
+            }
+            self.replay_marked(s, m, wlen, &[s])?;
+        }
+        let xm: Vec<[f64; 3]> = if all {
+            self.work.iter().map(|p| p.x).collect()
+        } else {
+            (0..nf).map(|f| at(&self.rec, f, m)).collect()
+        };
         let ims: Vec<[i32; 3]> = self.work.iter().map(|p| p.image).collect();
         let (wx, wim) = self.wrap_sort(lmp, m, xm.clone(), ims)?;
         // which fines the rebuild changes
@@ -578,6 +633,10 @@ impl Engine {
         let mut nmarked = 0usize;
         let mut bases: Vec<i64> = vec![];
         for (f, p) in self.work.iter_mut().enumerate() {
+            if all {
+                nmarked += 1;
+                continue;
+            }
             p.xhold = xm[f];
             // the list order of every candidate set used from m on, from the rebuild's
             // reference (a refresh from m on assumed the old one)
@@ -605,29 +664,9 @@ impl Engine {
         stat_add(1, nmarked as i64 * (w_end - s));
         let t1 = Instant::now();
         if nmarked > 0 {
-            // back to their window-start copies, then up to the initial half of m
-            for (f, (p, c)) in self.work.iter_mut().zip(&self.cur).enumerate() {
-                if p.mark {
-                    *p = c.clone();
-                    p.mark = true;
-                    p.stopped = -1;
-                    p.base = self.base[f];
-                    self.rlog[f].n = 0;
-                }
-            }
-            bases.sort_unstable();
-            for &b in &bases {
-                let (first, resume) = if b == s { (s + 1, false) } else { (b, true) };
-                let eligible = vec![false; (m - first + 1) as usize];
-                let span = Span {
-                    first,
-                    last: m,
-                    eligible: &eligible,
-                    stop_at_last: true,
-                    resume,
-                    tally: None,
-                };
-                self.blocks_from(&span, &|p: &Fine| p.mark && p.base == b, false, wlen, s + 1)?;
+            if !all {
+                bases.sort_unstable();
+                self.replay_marked(s, m, wlen, &bases)?;
             }
             // the rebuild, for them; the new window-start copy is there
             let stepper = self.ctx.stepper();
@@ -636,7 +675,10 @@ impl Engine {
                     continue;
                 }
                 if p.x != xm[f] {
-                    crate::bail!("invariant: a replay reproduces the recorded position (atom {})", self.ctx.st.tag[f]);
+                    crate::bail!(
+                        "invariant: a replay reproduces the recorded position (atom {})",
+                        self.ctx.st.tag[f]
+                    );
                 }
                 if wx[f] != p.x {
                     p.refresh = true;
@@ -651,7 +693,7 @@ impl Engine {
                 self.base[f] = m;
                 self.cur[f] = p.clone();
             }
-            // the rest of the window from m
+            // the rest of the window from m, recorded
             let eligible: Vec<bool> = (m..=w_end).map(|t| self.eligible_at(t, m, 0)).collect();
             let span = Span {
                 first: m,
@@ -662,6 +704,7 @@ impl Engine {
                 tally,
             };
             self.blocks_from(&span, &|p: &Fine| p.mark, false, wlen, s + 1)?;
+            self.recorded = true;
         }
         timing.pair += t1.elapsed().as_secs_f64();
         // the next trigger of the others, from the records (block by block)
@@ -710,6 +753,35 @@ impl Engine {
                 .flatten()
         };
         Ok(next)
+    }
+
+    /// The marked fines back to their window-start copies (step `self.base`, one of
+    /// `bases`), then up to the initial half of step `m`.
+    fn replay_marked(&mut self, s: i64, m: i64, wlen: usize, bases: &[i64]) -> Result<()> {
+        for (f, (p, c)) in self.work.iter_mut().zip(&self.cur).enumerate() {
+            if p.mark {
+                *p = c.clone();
+                p.mark = true;
+                p.stopped = -1;
+                p.base = self.base[f];
+                self.rlog[f].n = 0;
+            }
+        }
+        for &b in bases {
+            let (first, resume) = if b == s { (s + 1, false) } else { (b, true) };
+            let eligible = vec![false; (m - first + 1) as usize];
+            let span = Span {
+                first,
+                last: m,
+                eligible: &eligible,
+                stop_at_last: true,
+                resume,
+                tally: None,
+            };
+            let rec = if self.recorded { wlen } else { 0 };
+            self.blocks_from(&span, &|p: &Fine| p.mark && p.base == b, false, rec, s + 1)?;
+        }
+        Ok(())
     }
 
     /// The rest of step `m` for every fine (after the rebuild).
