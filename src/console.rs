@@ -11,6 +11,9 @@ pub struct Console {
     pub echo_screen: bool,
     pub echo_log: bool,
     pub nonbuf: bool,
+    /// The terminal progress line of long runs (`output::progress`; off unless the program
+    /// turns it on for a terminal screen).
+    pub progress: crate::output::progress::Progress,
 }
 
 impl Default for Console {
@@ -21,6 +24,7 @@ impl Default for Console {
             echo_screen: false,
             echo_log: true,
             nonbuf: false,
+            progress: Default::default(),
         }
     }
 }
@@ -39,6 +43,9 @@ impl Console {
 
     pub fn screen(&mut self, s: &str) {
         if let Some(w) = self.screen.as_mut() {
+            if let Some(erase) = self.progress.take_erase() {
+                let _ = w.write_all(erase.as_bytes());
+            }
             let _ = w.write_all(s.as_bytes());
             if self.nonbuf {
                 let _ = w.flush();

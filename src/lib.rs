@@ -34,5 +34,6 @@ pub mod run;
 pub mod session;
 #[doc(hidden)]
 pub mod testutil;
+pub mod threads;
 pub mod units;
 pub mod universe;

@@ -87,6 +87,10 @@ fn help_text() -> String {
             "-engine auto/exact/frozen_bed",
             "lmp-rs: which engine runs (default auto)",
         ),
+        (
+            "-progress yes/no",
+            "lmp-rs: progress/ETA line of long runs on a terminal (default yes)",
+        ),
     ] {
         s.push_str(&format!("{:<28}: {}\n", flag, what));
     }
@@ -178,6 +182,10 @@ fn main() {
         Ok(p) => p,
         Err(e) => early_exit(&e),
     };
+    // the thread pool up front: a refused thread is an ERROR, not a panic at the first run
+    if let Err(e) = lmp_rs::threads::init_pool() {
+        early_exit(&e);
+    }
     #[cfg(feature = "mpi")]
     if let Some(u) = mpi_universe {
         // LAMMPS's universe over MPI ranks: one world per partition
@@ -310,6 +318,12 @@ fn run_world(cl: &CmdLine, start: Instant, spec: Option<WorldSpec>) -> i32 {
         }
     }
     cl.apply_settings(&mut lmp);
+    if spec.is_none() {
+        // the progress line: only on the program's own screen (standard output)
+        lmp.console.progress = lmp_rs::output::progress::Progress::for_program(
+            cl.screen == Dest::Default && cl.progress,
+        );
+    }
     lmp.console.println(BANNER);
     if let Some(p) = partition {
         lmp.console.println(&format!("Processor partition = {}", p));

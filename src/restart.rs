@@ -938,6 +938,109 @@ fn read_header(r: &mut In) -> Result<Header> {
     Ok(h)
 }
 
+/// Every header field checked before it sets or sizes anything (issue 16): a value that no
+/// LAMMPS run writes is a corrupted file, named field by field; LAMMPS's own checks of the
+/// same settings (box bounds, periodic pairs, 2d with a non-periodic z) with its messages.
+/// `room` is the file's length: counts that could not fit in it are corrupt too.
+fn check_header(h: &Header, room: usize) -> Result<()> {
+    let bad =
+        |what: &str, v: &dyn std::fmt::Display| Err(err!("Invalid {} {} in restart file", what, v));
+    if h.ntimestep < 0 {
+        return bad("timestep", &h.ntimestep);
+    }
+    if h.dimension != 2 && h.dimension != 3 {
+        return bad("dimension", &(h.dimension as i64 as i32));
+    }
+    if h.nprocs > room / 8 {
+        return bad("number of processors", &h.nprocs);
+    }
+    let mut b = [Face::P; 6];
+    for (k, &c) in h.boundary.iter().enumerate() {
+        b[k] = face_of(c)?;
+    }
+    for k in 0..3 {
+        if (b[2 * k] == Face::P) != (b[2 * k + 1] == Face::P) {
+            bail!("Both sides of boundary must be periodic");
+        }
+    }
+    if h.dimension == 2 && b[4] != Face::P {
+        bail!("Cannot run 2d simulation with nonperiodic Z dimension");
+    }
+    // only the `m` faces use their minimum (the others may hold anything)
+    if !h.boundmin.is_empty()
+        && (h.boundmin.len() != 6 || (0..6).any(|k| b[k] == Face::M && !h.boundmin[k].is_finite()))
+    {
+        return bad("boundary minimum", &format!("{:?}", h.boundmin));
+    }
+    // each atom's record holds at least its length and the 16 sphere fields
+    if h.natoms < 0 || h.natoms as u64 > (room / (8 * (SPHERE_RECORD + 1))) as u64 {
+        return bad("number of atoms", &h.natoms);
+    }
+    if h.ntypes == 0 {
+        return bad("number of atom types", &h.ntypes);
+    }
+    if (0..3)
+        .any(|k| !(h.boxlo[k].is_finite() && h.boxhi[k].is_finite() && h.boxlo[k] < h.boxhi[k]))
+    {
+        return Err(crate::err_one!("Box bounds are invalid or missing"));
+    }
+    if let Some(dt) = h.dt.filter(|dt| !dt.is_finite()) {
+        return bad("timestep size", &dt);
+    }
+    if let Some(f) = h.sortfreq.filter(|&f| f < 0) {
+        return bad("atom sort frequency", &f);
+    }
+    if let Some(bin) = h.sortbin.filter(|b| !(b.is_finite() && *b >= 0.0)) {
+        return bad("atom sort bin size", &bin);
+    }
+    if !(h.comm_cutoff.is_finite() && h.comm_cutoff >= 0.0) {
+        return bad("communication cutoff", &h.comm_cutoff);
+    }
+    if !h.atime.is_finite() {
+        return bad("elapsed time", &h.atime);
+    }
+    if h.atimestep < 0 {
+        return bad("timestep of the elapsed time", &h.atimestep);
+    }
+    Ok(())
+}
+
+/// LAMMPS `Atom::tag_check` on the atoms read, with LAMMPS 22 Jul 2025's messages.
+fn check_tags(lmp: &Lammps) -> Result<()> {
+    let t = &lmp.atom.tag;
+    let (Some(&min), Some(&max)) = (t.iter().min(), t.iter().max()) else {
+        return Ok(());
+    };
+    if min < 0 {
+        bail!("One or more Atom IDs are negative");
+    }
+    if max >= i32::MAX as i64 {
+        bail!("One or more atom IDs are too big");
+    }
+    if max > 0 && min == 0 {
+        bail!("One or more atom IDs are zero");
+    }
+    if max < t.len() as i64 {
+        bail!("Duplicate atom IDs exist");
+    }
+    Ok(())
+}
+
+/// Whether LAMMPS keeps an atom of the file at `x`: one process owns the box, and in a
+/// non-periodic dimension an atom outside `[lo, hi)` is on no process (dropped; the count
+/// check then fails, as in LAMMPS). An infinite coordinate in a periodic dimension cannot be
+/// wrapped (LAMMPS hangs there): dropped too. NaN in a periodic dimension is kept, as LAMMPS
+/// keeps it.
+fn owned(d: &crate::domain::Domain, x: [f64; 3]) -> bool {
+    (0..3).all(|k| {
+        if d.periodic[k] {
+            !x[k].is_infinite()
+        } else {
+            x[k] >= d.boxlo[k] && x[k] < d.boxhi[k]
+        }
+    })
+}
+
 /// One granular model of the PAIR section (LAMMPS `GranularModel::read_restart`).
 fn read_model(r: &mut In) -> Result<ModelSpec> {
     let mut subs: Vec<(String, Vec<f64>)> = vec![];
@@ -1136,6 +1239,7 @@ pub fn read_restart(lmp: &mut Lammps, w: &[String]) -> Result<()> {
     if h.boxlo.len() != 3 || h.boxhi.len() != 3 || h.boundary.len() != 6 {
         return Err(corrupt());
     }
+    check_header(&h, r.b.len())?;
     // units first: they reset timestep and skin, which the file then overrides
     let u = crate::units::Units::new(&h.units)?;
     lmp.units = u;
@@ -1332,10 +1436,15 @@ pub fn read_restart(lmp: &mut Lammps, w: &[String]) -> Result<()> {
     if r.at != r.b.len() {
         return Err(corrupt());
     }
+    // LAMMPS prints the count it assigned, then checks it and the IDs
+    lmp.console
+        .println(&format!("  {} atoms", lmp.atom.nlocal()));
     let a = &mut lmp.atom;
     if a.nlocal() as i64 != h.natoms {
         bail!("Did not assign all restart atoms correctly");
     }
+    check_tags(lmp)?;
+    let a = &mut lmp.atom;
     a.natoms_total = a.nlocal() as u64;
     a.rebuild_map();
     if remap {
@@ -1344,7 +1453,6 @@ pub fn read_restart(lmp: &mut Lammps, w: &[String]) -> Result<()> {
             lmp.domain.remap(&mut a.x[i], &mut a.image[i]);
         }
     }
-    lmp.console.println(&format!("  {} atoms", h.natoms));
     // the pair history goes straight to the neighbor list's first build
     if let Some(k) = peratom.iter().position(|f| f.id == NEIGH_ID) {
         let hist = &peratom[k].peratom;
@@ -1412,10 +1520,14 @@ fn unpack_atoms(lmp: &mut Lammps, buf: &[f64], peratom: &mut [PendingFix]) -> Re
         }
         let rec = &buf[m..m + len as usize];
         m += len as usize;
-        let tag = unubuf(rec[4]);
+        // a tagint (32 bits) in the ubuf, as LAMMPS's default build reads it
+        let tag = unubuf(rec[4]) as i32 as i64;
         let itype = unubuf(rec[5]);
-        if tag <= 0 || itype < 1 || itype as usize > lmp.atom.ntypes {
-            return Err(corrupt());
+        if itype < 1 || itype as usize > lmp.atom.ntypes {
+            bail!("Invalid atom type {} in restart file", itype);
+        }
+        if !owned(&lmp.domain, [rec[1], rec[2], rec[3]]) {
+            continue;
         }
         let a = &mut lmp.atom;
         a.add(

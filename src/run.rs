@@ -451,6 +451,7 @@ fn verlet_steps(lmp: &mut Lammps, n: i64, timing: &mut Timing, vir_every: bool) 
             crate::output::write(lmp)?;
             timing.output += t4.elapsed().as_secs_f64();
         }
+        crate::output::progress::tick(lmp);
     }
     timing.total += t_start.elapsed().as_secs_f64();
     Ok(done)

@@ -49,6 +49,7 @@ impl Session {
         if !cl.partition.is_empty() {
             crate::bail!("-partition is not supported by library instances of lmp-rs");
         }
+        crate::threads::init_pool()?;
         let mut lmp = Lammps::new();
         match &cl.screen {
             Dest::None => lmp.console.screen = None,

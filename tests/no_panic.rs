@@ -260,6 +260,13 @@ fn config(cases: u32) -> ProptestConfig {
         cases,
         max_shrink_iters: 64,
         failure_persistence: None,
+        // deterministic in CI (issue 16); PROPTEST_RNG_SEED=N explores other cases
+        rng_seed: proptest::test_runner::RngSeed::Fixed(
+            std::env::var("PROPTEST_RNG_SEED")
+                .ok()
+                .and_then(|v| v.parse().ok())
+                .unwrap_or(16),
+        ),
         ..ProptestConfig::default()
     }
 }

@@ -198,7 +198,7 @@ impl DumpWriter {
             return Ok(());
         }
         let r = match self.sink.as_mut() {
-            Some(Sink::Plain(w)) => w.write_all(self.buf.as_bytes()),
+            Some(Sink::Plain(w)) => write_whole(w, self.buf.as_bytes()),
             Some(Sink::Gz(w)) => w.write_all(self.buf.as_bytes()),
             Some(Sink::Mem(v)) => {
                 v.extend_from_slice(self.buf.as_bytes());
@@ -211,7 +211,10 @@ impl DumpWriter {
         r
     }
 
-    /// Appends one snapshot.
+    /// Appends one snapshot. The frame is rendered whole into memory first and reaches a
+    /// plain file in one write (LAMMPS writes a snapshot in pieces and flushes it at its
+    /// end): a run killed between snapshots leaves only whole frames, and a failed write
+    /// (disk full, file size limit) is cut back to the end of the previous frame.
     pub fn write_frame(&mut self, f: &Frame) -> std::io::Result<()> {
         if self.layout == Layout::Yaml {
             if self.header {
@@ -349,9 +352,6 @@ impl DumpWriter {
                 self.buf.push(' ');
             }
             self.buf.push('\n');
-            if self.buf.len() > 1 << 16 {
-                self.put()?;
-            }
         }
         Ok(())
     }
@@ -439,9 +439,6 @@ impl DumpWriter {
                 self.buf.push_str(", ");
             }
             self.buf.push_str("]\n");
-            if self.buf.len() > 1 << 16 {
-                self.put()?;
-            }
         }
         Ok(())
     }
@@ -522,9 +519,6 @@ impl DumpWriter {
                 }
             }
             self.buf.push('\n');
-            if self.buf.len() > 1 << 16 {
-                self.put()?;
-            }
         }
         Ok(())
     }
@@ -609,4 +603,24 @@ impl Drop for DumpWriter {
     fn drop(&mut self) {
         let _ = self.finish_inner();
     }
+}
+
+/// One frame into a plain file: the buffered bytes first, then `b` at once; on an error the
+/// file is cut back to its length before `b`, so that no part of a frame stays in it.
+fn write_whole(w: &mut BufWriter<File>, b: &[u8]) -> std::io::Result<()> {
+    w.flush()?;
+    let f = w.get_mut();
+    // the length, not the stream position: an appended file (`dump_modify append yes`)
+    // reports position 0 until its first write
+    let start = f.metadata().map(|m| m.len()).ok();
+    let r = f.write_all(b);
+    if r.is_err() {
+        if let Some(start) = start {
+            use std::io::Seek;
+            if f.set_len(start).is_ok() {
+                let _ = f.seek(std::io::SeekFrom::Start(start));
+            }
+        }
+    }
+    r
 }

@@ -32,6 +32,9 @@ pub struct CmdLine {
     pub twist_flip: bool,
     /// `-engine auto|exact|frozen_bed` (lmp-rs only): which engine runs the runs.
     pub engine: crate::engine::Choice,
+    /// `-progress yes|no` (lmp-rs only): the terminal progress line of long runs
+    /// (`output::progress`; default yes, drawn only on an interactive terminal).
+    pub progress: bool,
     /// `-cite none|screen|log|both|FILE`.
     pub cite: Option<String>,
     pub help: bool,
@@ -83,6 +86,7 @@ impl Default for CmdLine {
             nocite: false,
             twist_flip: false,
             engine: Default::default(),
+            progress: true,
             cite: None,
             help: false,
             version: false,
@@ -214,6 +218,15 @@ pub fn parse(args: &[String]) -> Result<CmdLine> {
                 let v = one(i)?;
                 c.engine = crate::engine::Choice::parse(v)
                     .ok_or_else(|| crate::err!("Invalid command-line argument: {} {}", a, v))?;
+                i += 2;
+            }
+            "-progress" => {
+                let v = one(i)?;
+                c.progress = match v.as_str() {
+                    "yes" => true,
+                    "no" => false,
+                    _ => crate::bail!("Invalid command-line argument: {} {}", a, v),
+                };
                 i += 2;
             }
             "-cite" | "-c" => {

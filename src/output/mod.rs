@@ -2,6 +2,7 @@
 //! and the end-of-run summary (`Finish`).
 pub mod cite;
 pub mod dump;
+pub mod progress;
 pub mod runinfo;
 pub mod thermo;
 

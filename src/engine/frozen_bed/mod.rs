@@ -795,6 +795,7 @@ pub fn run(lmp: &mut Lammps, plan: Plan, n: i64, timing: &mut Timing) -> Result<
                 crate::output::write(lmp)?;
                 timing.output += t1.elapsed().as_secs_f64();
             }
+            crate::output::progress::tick(lmp);
         }
         Ok(())
     })();
