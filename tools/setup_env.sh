@@ -19,12 +19,14 @@ fi
 # The reader matrix of tools/test_all.sh (tools/ecosystem_check.sh: other programs reading
 # lmp-rs's files): MDAnalysis, ase, lammps-logfile and PyYAML, ~100 MB, about a minute from PyPI.
 # CI_NO_READERS=1 skips them (test_all.sh then reports the matrix as skipped, or fails under
-# CI=true); CI_OVITO=1 also installs OVITO (~0.5 GB; its column is skipped without it).
+# CI=true). OVITO (pinned; ~210 MB download with PySide6-Essentials, ~520 MB installed, about
+# 15 s on a fast link) is installed too, so that its column of the matrix runs; CI_NO_OVITO=1
+# skips it (the column is then reported as not checked, and a CI=true run fails).
 if [ "${CI_NO_READERS:-0}" != 1 ] && ! .venv/bin/python -c "import MDAnalysis, ase, lammps_logfile, yaml" >/dev/null 2>&1; then
   .venv/bin/python -m pip install -q "MDAnalysis==2.11.0" "ase==3.30.0" lammps-logfile pyyaml
 fi
-if [ "${CI_OVITO:-0}" = 1 ]; then
-  .venv/bin/python -m pip install -q ovito
+if [ "${CI_NO_READERS:-0}" != 1 ] && [ "${CI_NO_OVITO:-0}" != 1 ] && ! .venv/bin/python -c "import ovito" >/dev/null 2>&1; then
+  .venv/bin/python -m pip install -q "ovito==3.17.2"
 fi
 if ! .venv/bin/python -c "import maturin, nbclient, nbformat, ipykernel" >/dev/null 2>&1; then
   .venv/bin/python -m pip install -q maturin nbclient nbformat ipykernel

@@ -8,8 +8,9 @@
 # require every case. Python: $PYTHON, else .venv/bin/python, else python3.
 # The reader matrix (tools/ecosystem_check.sh + ecosystem_compare.py: MDAnalysis, ase, LAMMPS's
 # read_dump/read_data, lammps.formats.LogFile, lammps-logfile, OVITO when installed, on lmp-rs's
-# files) runs last when MDAnalysis and ase import (setup_env.sh installs them); without them it
-# is reported as skipped, and under CI=true it fails.
+# files) runs last when MDAnalysis and ase import (setup_env.sh installs them, and OVITO); without
+# them it is reported as skipped, and under CI=true it fails (also when OVITO is missing:
+# CI_NO_OVITO=1 accepts that).
 # Skips: SKIP_CARGO=1, SKIP_PYTEST=1, SKIP_REFCHECK=1, SKIP_VALIDATE=1, SKIP_READERS=1, SKIP_PYTHON=1 (the Python
 # module's tests and the notebook), SKIP_MPI=1 (the MPI build's tests).
 set -uo pipefail
@@ -101,6 +102,10 @@ if [ "${SKIP_READERS:-0}" != 1 ]; then
     echo "$summary"
     # a matrix that checked nothing is a failure, not a pass
     if [[ "$summary" =~ ^ecosystem:\ 0\ reader ]]; then rc2=1; fi
+    # under CI every reader column runs, OVITO's included (setup_env.sh installs it)
+    if [[ "${CI:-}" =~ ^(true|1|yes)$ ]] && [ "${CI_NO_OVITO:-0}" != 1 ] && ! "$PY" -c "import ovito" >/dev/null 2>&1; then
+      rc2=1; echo "OVITO is not installed (bash tools/setup_env.sh installs it; CI_NO_OVITO=1 to run without it)"
+    fi
     if [ $rc1 = 0 ] && [ $rc2 = 0 ]; then ok "reader matrix ($(( $(date +%s) - t0 )) s)"
     else bad "reader matrix (check rc=$rc1, compare rc=$rc2)"; grep -E "REGRESSION|FAIL|ERROR" "$eco/matrix.log" | head -20; fi
     rm -rf "$eco"
