@@ -416,3 +416,65 @@ fn mutated_dump_files() {
     );
     assert!(n >= 20, "only {n} cases ran");
 }
+
+include!("../fuzz/script_reader_body.rs");
+
+/// The libFuzzer target's body (`fuzz/`, nightly only) on stable: mutations of its corpus
+/// (`fuzz/corpus/script_reader/`) and of the bad-input scripts (`inputs/bad/`), in-process.
+#[test]
+fn script_reader_target_on_mutated_corpus() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let mut seeds: Vec<Vec<u8>> = vec![];
+    for d in ["fuzz/corpus/script_reader", "inputs/bad"] {
+        let mut names: Vec<PathBuf> = std::fs::read_dir(root.join(d))
+            .unwrap()
+            .map(|e| e.unwrap().path())
+            .filter(|p| p.is_file())
+            .collect();
+        names.sort();
+        seeds.extend(names.iter().map(|p| std::fs::read(p).unwrap()));
+    }
+    assert!(seeds.len() > 100, "corpus missing: {}", seeds.len());
+    let cases = 20 * env_num("LMP_RS_FUZZ_CASES", 600.0) as usize;
+    let budget = Duration::from_secs_f64(env_num("LMP_RS_FUZZ_SECONDS", 4.0));
+    let mut rng = Rng(0xC0FF_EE00 ^ env_num("LMP_RS_FUZZ_SEED", 0.0) as u64);
+    let t0 = Instant::now();
+    let mut n = 0;
+    for k in 0..cases {
+        if t0.elapsed() > budget {
+            break;
+        }
+        let mut b = seeds[k % seeds.len()].clone();
+        if k >= seeds.len() {
+            if rng.below(2) == 0 {
+                mutate_text(&mut b, &mut rng);
+            } else {
+                mutate_binary(&mut b, &mut rng);
+            }
+            // the reader's own syntax: continuation, triple quotes, comments, labels
+            for _ in 0..rng.below(3) {
+                let tok: &[u8] = [
+                    &b"&\n"[..],
+                    b"\"\"\"",
+                    b"#",
+                    b"'",
+                    b"\"",
+                    b"label nowhere\n",
+                ][rng.below(6)];
+                let at = rng.below(b.len() + 1);
+                b.splice(at..at, tok.iter().copied());
+            }
+        }
+        if std::panic::catch_unwind(|| script_reader_case(&b)).is_err() {
+            let keep = common::scratch("fuzz-script").join("failing-script");
+            std::fs::write(&keep, &b).unwrap();
+            panic!(
+                "script reader panicked on case {k} (input kept as {})",
+                keep.display()
+            );
+        }
+        n += 1;
+    }
+    eprintln!("script reader: {n} inputs");
+    assert!(n >= seeds.len());
+}
