@@ -1049,6 +1049,14 @@ fn read_model(r: &mut In) -> Result<ModelSpec> {
         let name = String::from_utf8_lossy(r.take(n)?).into_owned();
         let nc = r.count()?;
         let co = (0..nc).map(|_| r.f64()).collect::<Result<Vec<f64>>>()?;
+        // pair_coeff reads its numbers as text, which never gives inf or NaN
+        if let Some(v) = co.iter().find(|v| !v.is_finite()) {
+            bail!(
+                "Invalid coefficient {} of the {} model in restart file",
+                v,
+                name
+            );
+        }
         subs.push((name, co));
     }
     let limit_damping = r.i32()? != 0;
@@ -1361,6 +1369,9 @@ pub fn read_restart(lmp: &mut Lammps, w: &[String]) -> Result<()> {
                     for j in i..=n {
                         if r.i32()? != 0 {
                             let cut = r.f64()?;
+                            if !cut.is_finite() {
+                                bail!("Invalid pair cutoff {} in restart file", cut);
+                            }
                             let m = r.i32()?;
                             let mut s = *models
                                 .get(m.max(0) as usize)

@@ -128,6 +128,23 @@ fn each_field_is_checked() {
     let a1 = record(&base, 0.0021);
     let a2 = record(&base, 0.0029);
     let f = |flag| field(&base, flag);
+    // the pair section: the first type pair's (set 1, cutoff -1, model 0), and the first
+    // coefficient of the hertz/material model (E = 1e6)
+    let entry: Vec<u8> = [
+        &1i32.to_le_bytes()[..],
+        &(-1.0f64).to_le_bytes(),
+        &0i32.to_le_bytes(),
+    ]
+    .concat();
+    let cut = base
+        .windows(16)
+        .position(|w| w == entry.as_slice())
+        .expect("pair entry")
+        + 4;
+    let emod = base
+        .windows(8)
+        .position(|w| w == 1e6f64.to_le_bytes())
+        .expect("E");
     // (edit, what the ERROR line must contain; "" = runs as LAMMPS runs it)
     let cases: Vec<(&str, Vec<u8>, &str)> = vec![
         (
@@ -300,6 +317,21 @@ fn each_field_is_checked() {
             "type 0",
             patched(&base, a2 + 40, V::B(0)),
             "Invalid atom type 0 in restart file",
+        ),
+        (
+            "pair cutoff",
+            patched(&base, cut, V::D(f64::INFINITY)),
+            "Invalid pair cutoff inf in restart file",
+        ),
+        (
+            "pair cutoff nan",
+            patched(&base, cut, V::D(f64::NAN)),
+            "Invalid pair cutoff NaN in restart file",
+        ),
+        (
+            "model coefficient",
+            patched(&base, emod, V::D(f64::NAN)),
+            "Invalid coefficient NaN of the hertz/material model in restart file",
         ),
         (
             "record length",
