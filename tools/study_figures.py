@@ -1,6 +1,7 @@
 """Figures of the percolation study (matplotlib, Agg backend), fit for a paper.
 
     python tools/study_figures.py RESULTS.csv [RESULTS.csv ...] --out DIR [--bed BED.data] [--Rp 4]
+                                  [--only Pp,trajectories,throat_pdf] [--more-beds BED2.data]
     python tools/study_figures.py --snapshot RUNDIR --out DIR [--bed BED.data]   # the bed + fines
 
 Every figure is written three times: NAME.pdf and NAME.svg (vector) and NAME.png (300 dpi).
@@ -487,7 +488,8 @@ def fig_throat_pdf(results, png, Rp_paper=PA.RP):
         c, m = style(i)
         ax.plot(r["pdf_x"], r["pdf"], drawstyle="steps-mid", color=c,
                 label=f"{Path(r['file']).name}: N = {r['natoms']}, φ = {r['phi']:.3f}, {r['nfaces']} faces")
-        ax.axvline(r["peak_dt_over_D"], ls="--", lw=1, color=c,
+        # dash patterns differ per bed: peaks that coincide stay distinguishable
+        ax.axvline(r["peak_dt_over_D"], ls=["--", (0, (1, 1.5)), (0, (5, 1, 1, 1))][i % 3], lw=1.2, color=c,
                    label=f"peak {r['peak_dt_over_D']:.3f} → $R_p$ = {r['Rp']:.2f}")
     ax.axvline(1 / Rp_paper, color="0.2", ls=":", lw=1, label=f"paper $R_p$ = {Rp_paper:g}")
     ax.axvline(2 / math.sqrt(3) - 1, color="0.5", ls="-.", lw=1, label="touching-triangle throat")
@@ -498,22 +500,37 @@ def fig_throat_pdf(results, png, Rp_paper=PA.RP):
     return save(fig, png)
 
 
-def sweep_figures(rows, outdir, bed=None, Rp=PA.RP):
-    """All figures that the rows support; returns the list of files written."""
+FIGURES = ("vp_vrms_vs_en", "collapse", "alpha_vs_en", "vp_vs_vrms", "Pp", "trajectories",
+           "bed_snapshot", "throat_pdf")
+
+
+def sweep_figures(rows, outdir, bed=None, Rp=PA.RP, only=None, more_beds=()):
+    """All figures that the rows support (or those named in `only`); returns the files
+    written. The throat PDF shows `bed` and `more_beds`."""
     outdir = Path(outdir)
     outdir.mkdir(parents=True, exist_ok=True)
-    made = [fig_vs_en(rows, outdir / "vp_vrms_vs_en.png"), fig_collapse(rows, outdir / "collapse.png", Rp),
-            fig_alpha(rows, outdir / "alpha_vs_en.png"), fig_vp_vrms(rows, outdir / "vp_vs_vrms.png"),
-            fig_Pp(rows, outdir / "Pp.png")]
+    want = set(only or FIGURES)
+    unknown = want - set(FIGURES)
+    if unknown:
+        raise ValueError(f"unknown figure(s) {sorted(unknown)}; known: {', '.join(FIGURES)}")
+    made = []
+    for name, fn in (("vp_vrms_vs_en", lambda p: fig_vs_en(rows, p)), ("collapse", lambda p: fig_collapse(rows, p, Rp)),
+                     ("alpha_vs_en", lambda p: fig_alpha(rows, p)), ("vp_vs_vrms", lambda p: fig_vp_vrms(rows, p)),
+                     ("Pp", lambda p: fig_Pp(rows, p))):
+        if name in want:
+            made.append(fn(outdir / f"{name}.png"))
     runs = [r for r in rows if r.get("rundir") and (Path(r["rundir"]) / "dump.fines").exists()]
     if runs:
         r0 = sorted(runs, key=lambda r: (r["input"] != "in.percolate", abs(r["en"] - 0.5), -r["mu"]))[0]
-        made.append(fig_trajectories(r0["rundir"], outdir / "trajectories.png",
-                                     title=f"sample trajectories: {r0['engine']} {r0['input']} {r0['tag']}"))
-        made.append(fig_bed_snapshot(r0["rundir"], outdir / "bed_snapshot.png", bed=bed))
-    if bed:
+        if "trajectories" in want:
+            made.append(fig_trajectories(r0["rundir"], outdir / "trajectories.png",
+                                         title=f"sample trajectories: {r0['engine']} {r0['input']} {r0['tag']}"))
+        if "bed_snapshot" in want:
+            made.append(fig_bed_snapshot(r0["rundir"], outdir / "bed_snapshot.png", bed=bed))
+    if bed and "throat_pdf" in want:
         import porethroat
-        made.append(fig_throat_pdf([porethroat.bed_throats(bed)], outdir / "throat_pdf.png", Rp))
+        made.append(fig_throat_pdf([porethroat.bed_throats(b) for b in (bed, *more_beds)],
+                                   outdir / "throat_pdf.png", Rp))
     return [m for m in made if m]
 
 
@@ -523,6 +540,10 @@ def main(argv=None):
     ap.add_argument("--out", required=True)
     ap.add_argument("--bed", default=None)
     ap.add_argument("--Rp", type=float, default=PA.RP)
+    ap.add_argument("--only", default=None, metavar="NAME,NAME",
+                    help="only these figures (" + ", ".join(FIGURES) + ")")
+    ap.add_argument("--more-beds", action="append", default=[], metavar="BED.data",
+                    help="another bed for the throat PDF (repeatable)")
     ap.add_argument("--snapshot", default=None, metavar="RUNDIR",
                     help="only the bed snapshot and trajectories of one run folder")
     a = ap.parse_args(argv)
@@ -538,8 +559,12 @@ def main(argv=None):
     if not a.csv:
         ap.error("give RESULTS.csv files or --snapshot RUNDIR")
     rows = load_rows(a.csv)
-    for f in sweep_figures(rows, a.out, a.bed, a.Rp):
-        print(f)
+    only = [x for x in a.only.split(",") if x] if a.only else None
+    try:
+        for f in sweep_figures(rows, a.out, a.bed, a.Rp, only=only, more_beds=a.more_beds):
+            print(f)
+    except ValueError as e:
+        ap.error(str(e))
     return 0
 
 

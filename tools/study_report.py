@@ -112,12 +112,10 @@ def main(argv=None):
     if csvs and not a.no_copy:
         rows = study_figures.load_rows(csvs)
         bed = REPO / "inputs" / "data" / "bed_small.data"
-        figs = study_figures.sweep_figures(rows, dest / "figures", bed=bed)
-        big = REPO / "scratch" / "bed_10D.data"
-        if big.exists():
-            import porethroat
-            study_figures.fig_throat_pdf([porethroat.bed_throats(bed), porethroat.bed_throats(big)],
-                                         dest / "figures" / "throat_pdf.png")
+        # the throat PDF of the shipped 5D bed and of the shipped paper-scale 20D bed
+        big = REPO / "inputs" / "data" / "bed_20D.data"
+        figs = study_figures.sweep_figures(rows, dest / "figures", bed=bed,
+                                           more_beds=[big] if big.exists() else [])
         print("figures:", ", ".join(str(f.relative_to(REPO)) for f in figs))
     return 0
 

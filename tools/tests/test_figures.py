@@ -62,6 +62,14 @@ def test_sweep_figures_formats_and_style(tmp_path):
     plt.close(fig)
 
 
+def test_only_selected_figures(tmp_path):
+    made = F.sweep_figures(_rows(), tmp_path, only=["collapse", "vp_vs_vrms"])
+    assert sorted(p.name for p in made) == ["collapse.png", "vp_vs_vrms.png"]
+    import pytest
+    with pytest.raises(ValueError, match="unknown figure"):
+        F.sweep_figures(_rows(), tmp_path, only=["nope"])
+
+
 def test_legend_outside_and_plain_log_ticks(tmp_path):
     import matplotlib.pyplot as plt
     fig, ax = plt.subplots()
