@@ -1005,27 +1005,6 @@ fn check_header(h: &Header, room: usize) -> Result<()> {
     Ok(())
 }
 
-/// LAMMPS `Atom::tag_check` on the atoms read, with LAMMPS 22 Jul 2025's messages.
-fn check_tags(lmp: &Lammps) -> Result<()> {
-    let t = &lmp.atom.tag;
-    let (Some(&min), Some(&max)) = (t.iter().min(), t.iter().max()) else {
-        return Ok(());
-    };
-    if min < 0 {
-        bail!("One or more Atom IDs are negative");
-    }
-    if max >= i32::MAX as i64 {
-        bail!("One or more atom IDs are too big");
-    }
-    if max > 0 && min == 0 {
-        bail!("One or more atom IDs are zero");
-    }
-    if max < t.len() as i64 {
-        bail!("Duplicate atom IDs exist");
-    }
-    Ok(())
-}
-
 /// Whether LAMMPS keeps an atom of the file at `x`: one process owns the box, and in a
 /// non-periodic dimension an atom outside `[lo, hi)` is on no process (dropped; the count
 /// check then fails, as in LAMMPS). An infinite coordinate in a periodic dimension cannot be
@@ -1454,7 +1433,7 @@ pub fn read_restart(lmp: &mut Lammps, w: &[String]) -> Result<()> {
     if a.nlocal() as i64 != h.natoms {
         bail!("Did not assign all restart atoms correctly");
     }
-    check_tags(lmp)?;
+    crate::commands::data::tag_check(lmp)?;
     let a = &mut lmp.atom;
     a.natoms_total = a.nlocal() as u64;
     a.rebuild_map();

@@ -399,3 +399,23 @@ fn every_truncation_is_an_error() {
     assert!(failures.is_empty(), "{}", failures.join("\n"));
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// The same ID check on a data file, with LAMMPS 22 Jul 2025's wording (checked against it).
+#[test]
+fn data_file_ids_too_big() {
+    let dir = common::scratch("dataids");
+    std::fs::write(
+        dir.join("d.data"),
+        "LAMMPS data file\n\n2 atoms\n1 atom types\n\n0 0.01 xlo xhi\n0 0.01 ylo yhi\n\
+         0 0.01 zlo zhi\n\nAtoms # sphere\n\n2147483647 1 0.001 2500 0.002 0.002 0.002\n\
+         2 1 0.001 2500 0.005 0.005 0.005\n",
+    )
+    .unwrap();
+    let r = lmp(&dir, "units si\natom_style sphere\nread_data d.data\n");
+    assert!(
+        error_line(&r).starts_with("ERROR: One or more atom IDs are too big"),
+        "{}",
+        r.stdout
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}

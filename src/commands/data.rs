@@ -1089,13 +1089,13 @@ pub(crate) fn tag_check(lmp: &Lammps) -> Result<()> {
     let min = a.tag.iter().copied().min().unwrap_or(0);
     let max = a.tag.iter().copied().max().unwrap_or(0);
     if min < 0 {
-        bail!("One or more atom IDs is negative");
+        bail!("One or more Atom IDs are negative");
     }
     if max >= i32::MAX as i64 {
-        bail!("One or more atom IDs is too big");
+        bail!("One or more atom IDs are too big");
     }
     if max > 0 && min == 0 {
-        bail!("One or more atom IDs is zero");
+        bail!("One or more atom IDs are zero");
     }
     if max < a.nlocal() as i64 {
         bail!("Duplicate atom IDs exist");
