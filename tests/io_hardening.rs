@@ -119,19 +119,19 @@ fn dump_frames_are_whole_when_killed() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
-/// The system refuses the threads (a memory limit with an absurd RAYON_NUM_THREADS): an
-/// ERROR line and exit status 1, not a panic.
+/// The system refuses the threads: an ERROR line and exit status 1, not a panic. Refused
+/// here by asking std for 200 TB thread stacks (`RUST_MIN_STACK`, the default stack size of
+/// the threads rayon spawns; more than the 128 TB of a process's address space, so every
+/// spawn fails whatever the overcommit setting). A memory limit (`prlimit --as`) is no good
+/// trigger: a thread that did spawn may then fail inside std's start-up, which aborts.
 #[test]
 fn thread_pool_refused_is_an_error() {
-    if Command::new("prlimit").arg("--version").output().is_err() {
-        eprintln!("prlimit missing: thread_pool_refused_is_an_error not run");
-        return;
-    }
     let dir = common::scratch("pool");
     std::fs::write(dir.join("in.p"), format!("{SYSTEM}run 1\n")).unwrap();
-    let out = Command::new("prlimit")
-        .args(["--as=1000000000", bin(), "-in", "in.p", "-log", "none"])
-        .env("RAYON_NUM_THREADS", "100000")
+    let out = Command::new(bin())
+        .args(["-in", "in.p", "-log", "none"])
+        .env("RAYON_NUM_THREADS", "4")
+        .env("RUST_MIN_STACK", "200000000000000")
         .current_dir(&dir)
         .output()
         .unwrap();
@@ -141,7 +141,7 @@ fn thread_pool_refused_is_an_error() {
     assert!(!stderr.contains("panicked"), "{stderr}");
     assert!(
         stdout.starts_with(
-            "ERROR: Could not create the thread pool (100000 threads, RAYON_NUM_THREADS=100000): "
+            "ERROR: Could not create the thread pool (4 threads, RAYON_NUM_THREADS=4): "
         ),
         "{stdout}"
     );
