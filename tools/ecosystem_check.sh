@@ -9,9 +9,9 @@
 #   bash tools/ecosystem_check.sh [OUTDIR]       # default: a fresh temporary folder
 #
 # Env: LMP_RS (binary, default target/release/lmp-rs), PYTHON (default .venv/bin/python,
-# else /work/venv/bin/python, else python3), LMP_SHARED (default ../shared or /work/shared).
-# Needs: lammps[mpi] (for the LAMMPS checks), MDAnalysis, ase; ovito and lammps-logfile
-# optional. Takes about 40 s on 2 cores.
+# else python3), LMP_SHARED (default <repo>/../shared, as for the Rust tests).
+# Needs: lammps[mpi] (for the LAMMPS checks), MDAnalysis, ase, ovito (tools/setup_env.sh
+# installs them); lammps-logfile optional. Takes about 40 s on 2 cores.
 #
 # data.atomic comes from make_samples.py's atomic_data script (atom_style atomic, no run).
 # The triclinic samples (dump.triclinic.lammpstrj,
@@ -22,11 +22,10 @@ ROOT=$(cd "$(dirname "$0")/.." && pwd)
 LMP_RS=${LMP_RS:-$ROOT/target/release/lmp-rs}
 if [ -z "${PYTHON:-}" ]; then
   if [ -x "$ROOT/.venv/bin/python" ]; then PYTHON=$ROOT/.venv/bin/python
-  elif [ -x /work/venv/bin/python ]; then PYTHON=/work/venv/bin/python
   else PYTHON=python3; fi
 fi
 if [ -z "${LMP_SHARED:-}" ]; then
-  if [ -d "$ROOT/../shared/golden" ]; then LMP_SHARED=$ROOT/../shared; else LMP_SHARED=/work/shared; fi
+  LMP_SHARED=$ROOT/../shared
 fi
 ECO=$LMP_SHARED/golden/ecosystem
 OUT=${1:-$(mktemp -d /tmp/lmprs_ecosystem.XXXXXX)}
