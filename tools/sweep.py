@@ -22,7 +22,8 @@ failed jobs write failed.json and are retried. Afterwards each run is analysed
 with `--engine both` OUT/side_by_side.csv and .md (LAMMPS vs lmp-rs values with errors and the
 wall time of each program), and the figures in OUT/figures/.
 
-Beds: a preset names the shipped bed (inputs/data/bed_small.data) or in.bed variables; a
+Beds: a preset names the shipped bed (inputs/data/bed_small.data), another data file under
+inputs/ ("data/bed_20D.data"), or in.bed variables; a
 generated bed is made once in OUT/bed/ by LAMMPS (lmp-rs when LAMMPS is missing), and both engines
 read the same file.
 
@@ -196,6 +197,12 @@ def make_bed(preset, out, log=print):
     spec = PRESETS[preset]["bed"]
     if spec == "shipped":
         return SHIPPED_BED
+    if isinstance(spec, str):
+        # a shipped data file named relative to inputs/ (e.g. "data/bed_20D.data")
+        path = INPUTS / spec
+        if not path.is_file():
+            raise RuntimeError(f"preset {preset}: bed {spec} is not a file under inputs/")
+        return path
     bdir = Path(out) / "bed"
     data = bdir / "bed.data"
     done = bdir / "done.json"
@@ -644,8 +651,9 @@ def main(argv=None):
         print("sweep: --set/--seeds need --grid (or put them in a preset file)", file=sys.stderr)
         return 2
     if a.list or not a.preset:
+        width = max(len(k) for k in PRESETS)
         for k, p in PRESETS.items():
-            print(f"{k:9s} {len(p['jobs']):4d} jobs  {p['doc']}")
+            print(f"{k:{width}s} {len(p['jobs']):4d} jobs  {p['doc']}")
         return 0
     if a.preset not in PRESETS:
         print(f"unknown preset {a.preset}; try --list", file=sys.stderr)
