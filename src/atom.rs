@@ -290,3 +290,77 @@ pub struct GroupCache {
     groupbit: u32,
     valid: bool,
 }
+
+/// LAMMPS's spatial sort (`Atom::sort`, spec granular.md §11.4).
+pub fn sort(
+    a: &mut Atom,
+    d: &crate::domain::Domain,
+    ts: i64,
+    cutneighmax: f64,
+) -> crate::error::Result<()> {
+    a.nextsort = (ts / a.sortfreq) * a.sortfreq + a.sortfreq;
+    let n = a.nlocal();
+    if n == 0 {
+        return Ok(());
+    }
+    let binsize = if a.sortbin > 0.0 {
+        a.sortbin
+    } else {
+        0.5 * cutneighmax
+    };
+    if binsize == 0.0 {
+        return Ok(());
+    }
+    // LAMMPS `Atom::setup_sort_bins`: a triclinic box sorts over its bounding box
+    let (blo, bhi) = if d.triclinic {
+        d.bbox(
+            &crate::domain::Domain::SUBLO_LAMDA,
+            &crate::domain::Domain::SUBHI_LAMDA,
+        )
+    } else {
+        (d.boxlo, d.boxhi)
+    };
+    let mut nb = [1usize; 3];
+    let mut inv = [0.0; 3];
+    for k in 0..3 {
+        let len = bhi[k] - blo[k];
+        nb[k] = ((len / binsize) as usize).max(1);
+        if d.dimension == 2 && k == 2 {
+            nb[k] = 1;
+        }
+        inv[k] = nb[k] as f64 / len;
+    }
+    if nb.iter().map(|&b| b as f64).product::<f64>() > i32::MAX as f64 {
+        crate::bail!("Too many atom sorting bins");
+    }
+    if nb[0] * nb[1] * nb[2] == 1 {
+        return Ok(());
+    }
+    let bin = |x: &[f64; 3]| -> usize {
+        let mut c = [0usize; 3];
+        for k in 0..3 {
+            let v = ((x[k] - blo[k]) * inv[k]) as i64;
+            c[k] = v.clamp(0, nb[k] as i64 - 1) as usize;
+        }
+        c[2] * nb[1] * nb[0] + c[1] * nb[0] + c[0]
+    };
+    // LAMMPS `Atom::sort`, triclinic: the atoms (in lamda coordinates here) are binned in
+    // box coordinates against the bounding box, then converted back to lamda: one
+    // lamda2x/x2lamda round trip on every sort, which shows in the last bits of positions
+    let tri = d.triclinic;
+    if tri {
+        d.lamda2x_all(&mut a.x);
+    }
+    let mut keys: Vec<(usize, usize)> = (0..n).map(|i| (bin(&a.x[i]), i)).collect();
+    if tri {
+        d.x2lamda_all(&mut a.x);
+    }
+    keys.sort();
+    let perm: Vec<usize> = keys.into_iter().map(|(_, i)| i).collect();
+    if perm.iter().enumerate().all(|(k, &i)| k == i) {
+        return Ok(());
+    }
+    a.permute(&perm);
+    // pair history is keyed by tags at the rebuild that follows every sort
+    Ok(())
+}

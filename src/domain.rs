@@ -688,3 +688,36 @@ impl Domain {
         }
     }
 }
+
+/// LAMMPS `Domain::print_box`'s text.
+impl Domain {
+    pub fn box_text(&self) -> String {
+        let d = self;
+        format!(
+            "({} {} {}) to ({} {} {})",
+            crate::fmt::fmt_g(d.boxlo[0], 8),
+            crate::fmt::fmt_g(d.boxlo[1], 8),
+            crate::fmt::fmt_g(d.boxlo[2], 8),
+            crate::fmt::fmt_g(d.boxhi[0], 8),
+            crate::fmt::fmt_g(d.boxhi[1], 8),
+            crate::fmt::fmt_g(d.boxhi[2], 8)
+        )
+    }
+
+    /// LAMMPS `Domain::print_box` text after its prefix: `orthogonal box = (..) to (..)` or
+    /// `triclinic box = (..) to (..) with tilt (xy xz yz)`.
+    pub fn box_line(&self) -> String {
+        let d = self;
+        if d.triclinic {
+            format!(
+                "triclinic box = {} with tilt ({} {} {})",
+                self.box_text(),
+                crate::fmt::fmt_g(d.xy, 8),
+                crate::fmt::fmt_g(d.xz, 8),
+                crate::fmt::fmt_g(d.yz, 8)
+            )
+        } else {
+            format!("orthogonal box = {}", self.box_text())
+        }
+    }
+}

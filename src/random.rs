@@ -206,3 +206,73 @@ mod tests {
         assert_eq!(r.uniform(), 0.6610989570617676);
     }
 }
+
+/// LAMMPS's `RanMars::select_subset` on one process: marks exactly `ntarget` of `n` items.
+/// Passes over an active set (unmarked items when adding, marked ones when removing) flip
+/// each item with probability `thresh` = wanted flips / active size (bounded to
+/// [0.01, 0.99]); after each pass only the items visited in it form the two active sets.
+pub fn select_subset(rng: &mut RanMars, ntarget: i64, n: usize) -> Vec<bool> {
+    let mut mark = vec![false; n];
+    // linked lists of the two active sets through `next` (-1 ends a list)
+    let mut next: Vec<i64> = (1..=n as i64).collect();
+    if n > 0 {
+        next[n - 1] = -1;
+    }
+    let mut first: [i64; 2] = [0, -1];
+    let mut active: [i64; 2] = [n as i64, 0];
+    let mut nmark: i64 = 0;
+    if n == 0 {
+        first[0] = -1;
+    }
+    while nmark != ntarget {
+        let add = ntarget - nmark > 0;
+        let mode = if add { 0 } else { 1 };
+        let want = if add {
+            ntarget - nmark
+        } else {
+            nmark - ntarget
+        };
+        let mut thresh = 1.0 * want as f64 / active[mode] as f64;
+        thresh = thresh.max(0.01);
+        thresh = thresh.min(0.99);
+        let mut newactive = [0i64; 2];
+        let mut newfirst = [-1i64; 2];
+        let mut newlast = [-1i64; 2];
+        let mut index = first[mode];
+        let mut nflip = 0;
+        let visited = n > 0 && index >= 0;
+        while n > 0 && index >= 0 {
+            let k = index as usize;
+            if rng.uniform() < thresh {
+                mark[k] = add;
+                nflip += 1;
+            }
+            index = next[k];
+            let which = mark[k] as usize;
+            newactive[which] += 1;
+            if newfirst[which] < 0 {
+                newfirst[which] = k as i64;
+            }
+            if newlast[which] >= 0 {
+                next[newlast[which] as usize] = k as i64;
+            }
+            newlast[which] = k as i64;
+            next[k] = -1;
+        }
+        if visited {
+            active = newactive;
+            first = newfirst;
+        }
+        if add {
+            nmark += nflip;
+        } else {
+            nmark -= nflip;
+        }
+        if !visited {
+            // an empty active set: LAMMPS would loop for ever; callers never ask for more
+            // than n items
+            break;
+        }
+    }
+    mark
+}

@@ -1192,7 +1192,7 @@ pub fn read_restart(lmp: &mut Lammps, w: &[String]) -> Result<()> {
             }
         }
     }
-    let t = crate::commands::boxcmd::box_text(lmp);
+    let t = lmp.domain.box_text();
     lmp.console.println(&format!("  orthogonal box = {}", t));
     lmp.domain.set_initial_box(false);
     lmp.domain.set_global_box();

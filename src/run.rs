@@ -264,7 +264,12 @@ pub fn reneighbor(lmp: &mut Lammps, setup: bool) -> Result<()> {
     }
     let ts = lmp.update.ntimestep;
     if atom.sortfreq > 0 && (setup || ts >= atom.nextsort) {
-        crate::commands::atoms::sort(lmp)?;
+        crate::atom::sort(
+            &mut lmp.atom,
+            &lmp.domain,
+            lmp.update.ntimestep,
+            lmp.neighbor.cutneighmax,
+        )?;
     }
     let (hsize, transfer) = match &lmp.pair {
         Some(p) => (p.history_size(), p.transfer_factors()),

@@ -848,7 +848,7 @@ fn setup_box(lmp: &mut Lammps, h: &Header, o: &Opts) -> Result<[f64; 3]> {
             );
         }
     }
-    let t = crate::commands::boxcmd::box_line(lmp);
+    let t = lmp.domain.box_line();
     lmp.console.println(&format!("  {}", t));
     let d = &mut lmp.domain;
     if (0..3).any(|k| d.boxlo[k] >= d.boxhi[k]) {
@@ -857,7 +857,7 @@ fn setup_box(lmp: &mut Lammps, h: &Header, o: &Opts) -> Result<[f64; 3]> {
     if d.dimension == 2 && (d.boxlo[2] >= 0.0 || d.boxhi[2] <= 0.0) {
         bail!("Read_data zlo/zhi for 2d simulation must straddle 0.0");
     }
-    crate::commands::boxcmd::check_tilt(lmp)?;
+    crate::commands::create_box::check_tilt(lmp)?;
     let d = &mut lmp.domain;
     let small = set_initial_box(d);
     d.set_global_box();

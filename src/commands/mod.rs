@@ -2,12 +2,37 @@
 //!
 //! Flow-control commands (`variable`, `next`, `jump`, `label`, `include`, `if`, `print`,
 //! `quit`, `clear`, `log`, `echo`, `shell`) are the input reader's and live in `input`.
-pub mod atoms;
-pub mod boxcmd;
+pub mod atom_modify;
+pub mod atom_style;
+pub mod boundary;
+pub mod change_box;
+pub mod comm_modify;
+pub mod compute;
+pub mod create_atoms;
+pub mod create_box;
 pub mod data;
+pub mod delete_atoms;
+pub mod dimension;
+pub mod displace_atoms;
 pub mod engine;
-pub mod readdump;
-pub mod setup;
+pub mod group;
+pub mod lattice;
+pub mod mass;
+pub mod neigh_modify;
+pub mod neighbor;
+pub mod newton;
+pub mod read_dump;
+pub mod region;
+pub mod rerun;
+pub mod reset_timestep;
+pub mod set;
+pub mod thermo;
+pub mod thermo_modify;
+pub mod thermo_style;
+pub mod timestep;
+pub mod units;
+pub mod velocity;
+pub mod write_dump;
 
 use crate::error::Result;
 use crate::lammps::Lammps;
@@ -31,34 +56,42 @@ macro_rules! cmd {
 }
 
 pub static COMMANDS: &[Command] = &[
-    cmd!("units", setup::units, "unit style"),
-    cmd!("dimension", setup::dimension, "2d or 3d"),
-    cmd!("newton", setup::newton, "newton pair flag"),
-    cmd!("boundary", setup::boundary, "boundary conditions per face"),
-    cmd!("atom_style", setup::atom_style, "atom style (sphere)"),
-    cmd!("atom_modify", setup::atom_modify, "atom map and sorting"),
+    cmd!("units", units::units, "unit style"),
+    cmd!("dimension", dimension::dimension, "2d or 3d"),
+    cmd!("newton", newton::newton, "newton pair flag"),
+    cmd!(
+        "boundary",
+        boundary::boundary,
+        "boundary conditions per face"
+    ),
+    cmd!("atom_style", atom_style::atom_style, "atom style (sphere)"),
+    cmd!(
+        "atom_modify",
+        atom_modify::atom_modify,
+        "atom map and sorting"
+    ),
     cmd!(
         "lattice",
-        setup::lattice,
+        lattice::lattice,
         "lattice for units lattice and create_atoms"
     ),
-    cmd!("region", setup::region, "define a region"),
+    cmd!("region", region::region, "define a region"),
     cmd!(
         "create_box",
-        boxcmd::create_box,
+        create_box::create_box,
         "create the simulation box"
     ),
     cmd!(
         "change_box",
-        boxcmd::change_box,
+        change_box::change_box,
         "change box size and boundaries"
     ),
-    cmd!("create_atoms", atoms::create_atoms, "create atoms"),
-    cmd!("set", atoms::set, "set per-atom properties"),
-    cmd!("group", setup::group, "define atom groups"),
-    cmd!("mass", setup::mass, "per-type mass (rejected for sphere)"),
-    cmd!("velocity", atoms::velocity, "set velocities"),
-    cmd!("timestep", setup::timestep, "timestep size"),
+    cmd!("create_atoms", create_atoms::create_atoms, "create atoms"),
+    cmd!("set", set::set, "set per-atom properties"),
+    cmd!("group", group::group, "define atom groups"),
+    cmd!("mass", mass::mass, "per-type mass (rejected for sphere)"),
+    cmd!("velocity", velocity::velocity, "set velocities"),
+    cmd!("timestep", timestep::timestep, "timestep size"),
     cmd!(
         "engine",
         engine::engine,
@@ -66,12 +99,20 @@ pub static COMMANDS: &[Command] = &[
     ),
     cmd!(
         "reset_timestep",
-        setup::reset_timestep,
+        reset_timestep::reset_timestep,
         "reset the step counter"
     ),
-    cmd!("neighbor", setup::neighbor, "neighbor skin and style"),
-    cmd!("neigh_modify", setup::neigh_modify, "neighbor list options"),
-    cmd!("comm_modify", setup::comm_modify, "communication options"),
+    cmd!("neighbor", neighbor::neighbor, "neighbor skin and style"),
+    cmd!(
+        "neigh_modify",
+        neigh_modify::neigh_modify,
+        "neighbor list options"
+    ),
+    cmd!(
+        "comm_modify",
+        comm_modify::comm_modify,
+        "communication options"
+    ),
     cmd!("pair_style", crate::force::pair::pair_style, "pair style"),
     cmd!(
         "write_restart",
@@ -91,11 +132,15 @@ pub static COMMANDS: &[Command] = &[
     ),
     cmd!("fix", crate::modify::fix::fix_command, "define a fix"),
     cmd!("unfix", crate::modify::fix::unfix, "delete a fix"),
-    cmd!("compute", setup::compute, "define a compute"),
-    cmd!("uncompute", setup::uncompute, "delete a compute"),
-    cmd!("thermo", setup::thermo, "thermo output frequency"),
-    cmd!("thermo_style", setup::thermo_style, "thermo columns"),
-    cmd!("thermo_modify", setup::thermo_modify, "thermo options"),
+    cmd!("compute", compute::compute, "define a compute"),
+    cmd!("uncompute", compute::uncompute, "delete a compute"),
+    cmd!("thermo", thermo::thermo, "thermo output frequency"),
+    cmd!("thermo_style", thermo_style::thermo_style, "thermo columns"),
+    cmd!(
+        "thermo_modify",
+        thermo_modify::thermo_modify,
+        "thermo options"
+    ),
     cmd!("dump", crate::output::dump::dump_command, "define a dump"),
     cmd!(
         "dump_modify",
@@ -103,8 +148,12 @@ pub static COMMANDS: &[Command] = &[
         "dump options"
     ),
     cmd!("undump", crate::output::dump::undump, "close a dump"),
-    cmd!("delete_atoms", atoms::delete_atoms, "delete atoms"),
-    cmd!("displace_atoms", atoms::displace_atoms, "move atoms"),
+    cmd!("delete_atoms", delete_atoms::delete_atoms, "delete atoms"),
+    cmd!(
+        "displace_atoms",
+        displace_atoms::displace_atoms,
+        "move atoms"
+    ),
     cmd!(
         "read_data",
         data::read_data,
@@ -113,16 +162,16 @@ pub static COMMANDS: &[Command] = &[
     cmd!("write_data", data::write_data, "write a data file"),
     cmd!(
         "read_dump",
-        readdump::read_dump,
+        read_dump::read_dump,
         "read one snapshot of a dump file"
     ),
-    cmd!("rerun", readdump::rerun, "re-evaluate dump file snapshots"),
+    cmd!("rerun", rerun::rerun, "re-evaluate dump file snapshots"),
     cmd!("minimize", crate::min::minimize, "energy minimization (cg)"),
     cmd!("min_style", crate::min::min_style, "minimizer style"),
     cmd!("min_modify", crate::min::min_modify, "minimizer settings"),
     cmd!(
         "write_dump",
-        readdump::write_dump,
+        write_dump::write_dump,
         "write one dump snapshot now"
     ),
 ];

@@ -129,9 +129,7 @@ pub fn pair_style(lmp: &mut Lammps, words: &[String]) -> Result<()> {
     if words.is_empty() {
         bail!("Illegal pair_style command");
     }
-    if !lmp.domain.box_exist {
-        // LAMMPS allows pair_style before the box; coefficients need the box (ntypes).
-    }
+    // LAMMPS allows pair_style before the box; coefficients need the box (ntypes).
     let name = words[0].as_str();
     let ntypes = lmp.atom.ntypes;
     let n2 = table_len(ntypes)?;

@@ -239,26 +239,6 @@ impl Modify {
     }
 }
 
-/// Call one hook on every fix whose mask has `bit`, in definition order.
-pub fn call_hook(
-    lmp: &mut Lammps,
-    bit: u32,
-    f: fn(&mut dyn Fix, &mut Lammps) -> Result<()>,
-) -> Result<()> {
-    let list: Vec<FixRef> = lmp
-        .modify
-        .fixes
-        .iter()
-        .filter(|x| x.borrow().mask() & bit != 0)
-        .cloned()
-        .collect();
-    for fx in list {
-        let mut b = fx.borrow_mut();
-        f(&mut *b, lmp)?;
-    }
-    Ok(())
-}
-
 /// LAMMPS's per-timestep invocation cache of a compute (`invoked_scalar`, `invoked_vector`,
 /// `invoked_peratom`, `invoked_local`): a compute is evaluated at most once per timestep and
 /// later requests on the same step see that value — even if a command changed the atoms in

@@ -548,7 +548,12 @@ impl Engine {
             }
             let keep = lmp.update.ntimestep;
             lmp.update.ntimestep = m;
-            let sorted = crate::commands::atoms::sort(lmp);
+            let sorted = crate::atom::sort(
+                &mut lmp.atom,
+                &lmp.domain,
+                lmp.update.ntimestep,
+                lmp.neighbor.cutneighmax,
+            );
             lmp.update.ntimestep = keep;
             sorted?;
             let a = &lmp.atom;

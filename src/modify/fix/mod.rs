@@ -19,12 +19,6 @@ use crate::error::Result;
 use crate::lammps::Lammps;
 use crate::modify::{Fix, FixBase};
 
-type Ctor = fn(&mut Lammps, FixBase, &[String]) -> Result<Box<dyn FixCreate>>;
-
-/// What a constructor returns; boxed so the registry can hold different fix types.
-pub trait FixCreate: Fix {}
-impl<T: Fix> FixCreate for T {}
-
 /// A registry constructor: parses the fix arguments into a shared, borrowable fix.
 pub type Create = fn(&mut Lammps, FixBase, &[String]) -> Result<crate::modify::FixRef>;
 
@@ -165,9 +159,6 @@ pub fn unfix(lmp: &mut Lammps, words: &[String]) -> Result<()> {
         None => bail!("Could not find fix ID {} to delete", words[0]),
     }
 }
-
-#[allow(dead_code)]
-fn _unused(_: Ctor) {}
 
 /// The wall dimension of a `fix wall/gran` plane (for `change_box` checks); for a
 /// `zcylinder` wall the first of its two dimensions (see [`wall_dims`]).

@@ -1,4 +1,4 @@
-//! `read_dump`, `rerun` and `write_dump` (LAMMPS `ReadDump`, `Rerun`, `WriteDump`).
+//! `read_dump` (LAMMPS `ReadDump`), and the snapshot machinery `rerun` shares.
 //!
 //! Room: turning dump snapshots into atom state and back. The file format itself is
 //! `crate::dump` (the reader here only asks it for frames, in file order, the way LAMMPS's
@@ -6,13 +6,10 @@
 //! by column label, scaled/unwrapped coordinates, replace/purge/trim/add, the box, the
 //! remap into the periodic box with image flags, and the printed counts follow LAMMPS.
 #![allow(clippy::needless_range_loop)]
-
 use crate::dump::{DumpError, DumpReader, Frame};
 use crate::error::Result;
 use crate::lammps::Lammps;
-use crate::modify;
 use crate::{args, bail, err, err_one};
-use std::time::Instant;
 
 #[derive(Clone, Copy, PartialEq, Eq, Debug)]
 enum Field {
@@ -76,9 +73,13 @@ fn field_label(f: Field) -> &'static str {
 
 /// Coordinate column kinds, ordered as LAMMPS's `UNSET .. SCALE_WRAP`.
 const UNSET: u8 = 0;
+
 const NOSCALE_NOWRAP: u8 = 1;
+
 const NOSCALE_WRAP: u8 = 2;
+
 const SCALE_NOWRAP: u8 = 3;
+
 const SCALE_WRAP: u8 = 4;
 
 #[derive(Clone, Copy, PartialEq, Eq, Debug)]
@@ -89,7 +90,7 @@ enum AddFlag {
 }
 
 /// Options and open-file state of one read_dump / rerun.
-struct ReadDump {
+pub(crate) struct ReadDump {
     files: Vec<String>,
     fields: Vec<Field>,
     labels: Vec<Option<String>>,
@@ -106,7 +107,7 @@ struct ReadDump {
 }
 
 /// Column index of each field in one snapshot, plus the coordinate conversion.
-struct Layout {
+pub(crate) struct Layout {
     col: Vec<usize>,
     scaled: bool,
     wrapped: bool,
@@ -142,7 +143,7 @@ fn dump_err(e: DumpError) -> crate::error::LmpError {
 impl ReadDump {
     /// Fields and keywords after the step (read_dump) or after `dump` (rerun); LAMMPS
     /// `ReadDump::fields_and_keywords`. Returns the words after `format STYLE`.
-    fn parse(lmp: &mut Lammps, files: Vec<String>, w: &[String]) -> Result<ReadDump> {
+    pub(crate) fn parse(lmp: &mut Lammps, files: Vec<String>, w: &[String]) -> Result<ReadDump> {
         let mut rd = ReadDump {
             files,
             fields: vec![Field::Id],
@@ -303,7 +304,7 @@ impl ReadDump {
 
     /// First snapshot with step >= `nrequest` over the files in order (LAMMPS `seek`);
     /// with `exact`, it must be that step.
-    fn seek(&mut self, nrequest: i64, exact: bool) -> Result<Option<Frame>> {
+    pub(crate) fn seek(&mut self, nrequest: i64, exact: bool) -> Result<Option<Frame>> {
         for k in 0..self.files.len() {
             self.open(k)?;
             self.currentfile = k;
@@ -323,7 +324,7 @@ impl ReadDump {
 
     /// Next snapshot after `ncurrent` and at most `nlast`, on a multiple of `nevery` (if
     /// set), taking every `nskip`-th such snapshot (LAMMPS `next`).
-    fn next(
+    pub(crate) fn next(
         &mut self,
         ncurrent: i64,
         nlast: i64,
@@ -367,7 +368,7 @@ impl ReadDump {
 
     /// Match the requested fields to the snapshot's columns (LAMMPS
     /// `ReaderNative::read_header` + `ReadDump::header`).
-    fn layout(&self, lmp: &Lammps, f: &Frame) -> Result<Layout> {
+    pub(crate) fn layout(&self, lmp: &Lammps, f: &Frame) -> Result<Layout> {
         if f.triclinic.is_some() != lmp.domain.triclinic {
             return Err(err_one!(
                 "Read_dump triclinic status does not match simulation"
@@ -475,7 +476,7 @@ impl ReadDump {
 
 /// Counts printed by read_dump.
 #[derive(Default)]
-struct Counts {
+pub(crate) struct Counts {
     purge: usize,
     replace: usize,
     trim: usize,
@@ -504,7 +505,7 @@ fn coord(lay: &Layout, d: usize, v: f64, f: &Frame, i: usize) -> f64 {
 
 /// Replace/purge/trim/add atoms from one snapshot, then the box and the remap (LAMMPS
 /// `ReadDump::atoms`).
-fn process(lmp: &mut Lammps, rd: &ReadDump, f: &Frame, lay: &Layout) -> Result<Counts> {
+pub(crate) fn process(lmp: &mut Lammps, rd: &ReadDump, f: &Frame, lay: &Layout) -> Result<Counts> {
     let mut c = Counts::default();
     if rd.purge {
         c.purge = lmp.atom.nlocal();
@@ -686,7 +687,7 @@ fn process(lmp: &mut Lammps, rd: &ReadDump, f: &Frame, lay: &Layout) -> Result<C
 }
 
 /// LAMMPS `Update::reset_timestep` as read_dump and rerun call it.
-fn reset_timestep(lmp: &mut Lammps, n: i64, in_rerun: bool) -> Result<()> {
+pub(crate) fn reset_timestep(lmp: &mut Lammps, n: i64, in_rerun: bool) -> Result<()> {
     if n < 0 {
         bail!("Timestep must be >= 0");
     }
@@ -755,248 +756,10 @@ pub fn read_dump(lmp: &mut Lammps, w: &[String]) -> Result<()> {
     let natoms_prev = lmp.atom.natoms_total;
     let c = process(lmp, &rd, &frame, &lay)?;
     rd.reader = None;
-    let t = crate::commands::boxcmd::box_line(lmp);
+    let t = lmp.domain.box_line();
     lmp.console.print(&format!(
         "  {}\n  {} atoms before read\n  {} atoms in snapshot\n  {} atoms purged\n  {} atoms replaced\n  {} atoms trimmed\n  {} atoms added\n  {} atoms after read\n",
         t, natoms_prev, frame.natoms, c.purge, c.replace, c.trim, c.add, lmp.atom.natoms_total
     ));
     Ok(())
-}
-
-/// `Verlet::setup_minimal(1)`: wrap, exchange, neighbor build, forces (no history update),
-/// fix setup; no atom sort and nothing printed.
-fn setup_minimal(lmp: &mut Lammps) -> Result<()> {
-    let sortfreq = lmp.atom.sortfreq;
-    lmp.atom.sortfreq = 0;
-    let r = crate::run::reneighbor(lmp, true);
-    lmp.atom.sortfreq = sortfreq;
-    r?;
-    lmp.neighbor.ncalls = 0;
-    lmp.atom.clear_forces();
-    let fixes = lmp.modify.fixes.clone();
-    for f in &fixes {
-        let mut b = f.borrow_mut();
-        if b.mask() & modify::PRE_FORCE != 0 {
-            b.setup_pre_force(lmp)?;
-        }
-    }
-    crate::force::pair::compute(lmp, false)?;
-    for f in &fixes {
-        f.borrow_mut().setup(lmp)?;
-    }
-    Ok(())
-}
-
-/// `rerun file1 file2 ... [first N] [last N] [every N] [skip N] [start N] [stop N]
-/// [post yes|no] dump field ... [keyword value ...]`.
-pub fn rerun(lmp: &mut Lammps, w: &[String]) -> Result<()> {
-    if !lmp.domain.box_exist {
-        bail!("Rerun command before simulation box is defined");
-    }
-    if w.len() < 2 {
-        bail!("Illegal rerun command: missing argument(s)");
-    }
-    const KEYS: &[&str] = &[
-        "first", "last", "every", "skip", "start", "stop", "post", "dump",
-    ];
-    let nfile = w
-        .iter()
-        .position(|s| KEYS.contains(&s.as_str()))
-        .unwrap_or(w.len());
-    if nfile == 0 || nfile == w.len() {
-        bail!("Illegal rerun command");
-    }
-    let mut first = 0i64;
-    let mut last = i64::MAX - 1;
-    let mut nevery = 0i64;
-    let mut nskip = 1i64;
-    let mut start: Option<i64> = None;
-    let mut stop: Option<i64> = None;
-    let mut post = false;
-    let mut iarg = nfile;
-    while iarg < w.len() {
-        if w[iarg] == "dump" {
-            break;
-        }
-        let v = w
-            .get(iarg + 1)
-            .ok_or_else(|| err!("Illegal rerun {} command: missing argument(s)", w[iarg]))?;
-        match w[iarg].as_str() {
-            "first" => {
-                first = args::inumeric(v)?;
-                if first < 0 {
-                    bail!("Illegal rerun first value: {}", first);
-                }
-            }
-            "last" => {
-                last = args::inumeric(v)?;
-                if last < 0 {
-                    bail!("Illegal rerun last value: {}", last);
-                }
-            }
-            "every" => {
-                nevery = args::inumeric(v)?;
-                if nevery < 0 {
-                    bail!("Illegal rerun every value: {}", nevery);
-                }
-            }
-            "skip" => {
-                nskip = args::inumeric(v)?;
-                if nskip <= 0 {
-                    bail!("Illegal rerun skip value: {}", nskip);
-                }
-            }
-            "start" => {
-                let s = args::inumeric(v)?;
-                if s < 0 {
-                    bail!("Illegal rerun start value: {}", s);
-                }
-                start = Some(s);
-            }
-            "stop" => {
-                let s = args::inumeric(v)?;
-                if s < 0 {
-                    bail!("Illegal rerun stop value: {}", s);
-                }
-                stop = Some(s);
-            }
-            "post" => post = args::logical(v)?,
-            k => bail!("Unknown rerun keyword: {}", k),
-        }
-        iarg += 2;
-    }
-    let nremain = w.len().saturating_sub(iarg + 1);
-    if iarg >= w.len() || nremain == 0 {
-        bail!("Illegal rerun command: missing dump keyword and fields");
-    }
-    if first > last {
-        bail!("Illegal rerun command: first > last");
-    }
-    if let (Some(a), Some(b)) = (start, stop) {
-        if a > b {
-            bail!("Illegal rerun command: start > stop");
-        }
-    }
-    let mut rd = ReadDump::parse(lmp, w[..nfile].to_vec(), &w[iarg + 1..])?;
-    let u = &mut lmp.update;
-    u.firststep = start.unwrap_or(first);
-    u.beginstep = u.firststep;
-    u.laststep = stop.unwrap_or(last);
-    u.endstep = u.laststep;
-    // rerun's init is a run's (Update::whichflag set): Verlet::init warns as for a run
-    crate::output::runinfo::init_warnings(lmp);
-    crate::run::init(lmp)?;
-    let t0 = Instant::now();
-    let Some(mut frame) = rd.seek(first, false)? else {
-        bail!("Rerun dump file does not contain requested snapshot");
-    };
-    // LAMMPS keeps contact history in per-atom arrays filled at the end of the last run
-    // (fix neigh/history post_run) and does not refill them during setup, so every
-    // snapshot starts from the history of the end of the previous run.
-    let history = lmp.neighbor.list.clone();
-    let mut ndump = 0i64;
-    let mut firstflag = true;
-    lmp.update.run_active = true;
-    let r = (|| -> Result<()> {
-        loop {
-            ndump += 1;
-            let lay = rd.layout(lmp, &frame)?;
-            let step = frame.timestep;
-            reset_timestep(lmp, step, true)?;
-            process(lmp, &rd, &frame, &lay)?;
-            let fixes = lmp.modify.fixes.clone();
-            for f in &fixes {
-                f.borrow_mut().init(lmp)?;
-            }
-            lmp.neighbor.list = history.clone();
-            setup_minimal(lmp)?;
-            // LAMMPS Rerun: modify->addstep_compute_all(step) makes every compute current
-            // on each snapshot, so setup_minimal's ev_set tallies energy (default thermo)
-            lmp.update.eflag_global = step;
-            for f in &fixes {
-                let every = f.borrow().nevery();
-                if f.borrow().mask() & modify::END_OF_STEP != 0 && every > 0 && step % every == 0 {
-                    f.borrow_mut().end_of_step(lmp)?;
-                }
-            }
-            if firstflag {
-                crate::output::setup(lmp)?;
-                lmp.update.first_run_done = true;
-            } else {
-                crate::output::write(lmp)?;
-            }
-            firstflag = false;
-            match rd.next(step, last, nevery, nskip)? {
-                Some(f) => {
-                    if let Some(s) = stop.filter(|&s| f.timestep > s) {
-                        bail!(
-                            "Read rerun dump file timestep {} > specified stop {}",
-                            f.timestep,
-                            s
-                        );
-                    }
-                    frame = f;
-                }
-                None => break,
-            }
-        }
-        // thermo output on the last snapshot
-        let ts = lmp.update.ntimestep;
-        if lmp.output.last_thermo != ts {
-            lmp.output.next_thermo = ts;
-            crate::output::write(lmp)?;
-        }
-        Ok(())
-    })();
-    lmp.update.run_active = false;
-    r?;
-    let fixes = lmp.modify.fixes.clone();
-    for f in fixes {
-        f.borrow_mut().post_run(lmp)?;
-    }
-    let timing = crate::run::Timing {
-        total: t0.elapsed().as_secs_f64(),
-        ..Default::default()
-    };
-    crate::output::finish(lmp, ndump, &timing, post)?;
-    let u = &mut lmp.update;
-    u.firststep = 0;
-    u.laststep = 0;
-    u.beginstep = 0;
-    u.endstep = 0;
-    Ok(())
-}
-
-/// `write_dump group style file args ... [modify dump_modify-args ...]`: one snapshot now.
-pub fn write_dump(lmp: &mut Lammps, w: &[String]) -> Result<()> {
-    if w.len() < 3 {
-        bail!("Illegal write_dump command: missing argument(s)");
-    }
-    let modindex = w.iter().position(|s| s == "modify").unwrap_or(w.len());
-    let mut dargs: Vec<String> = vec![
-        "WRITE_DUMP".into(),
-        w[0].clone(),
-        w[1].clone(),
-        lmp.update.ntimestep.max(1).to_string(),
-    ];
-    dargs.extend_from_slice(&w[2..modindex]);
-    crate::output::dump::dump_command(lmp, &dargs)?;
-    let k = lmp.output.dumps.len() - 1;
-    let r = (|| -> Result<()> {
-        if modindex < w.len() {
-            let mut margs = vec!["WRITE_DUMP".to_string()];
-            margs.extend_from_slice(&w[modindex + 1..]);
-            crate::output::dump::dump_modify(lmp, &margs)?;
-        }
-        if !lmp.update.first_run_done {
-            crate::warning!(lmp.console, "Calling write_dump before a full system init");
-        }
-        crate::output::dump::write_snapshot(lmp, k)
-    })();
-    let d = lmp.output.dumps.remove(k);
-    if let Some(wr) = d.writer {
-        wr.finish()
-            .map_err(|e| err!("Error closing dump file {}: {}", d.file, e))?;
-    }
-    r
 }
