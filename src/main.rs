@@ -15,7 +15,6 @@ use lmp_rs::session::BANNER;
 pub const ATOM_STYLES: &[&str] = &["sphere"];
 pub const INTEGRATE_STYLES: &[&str] = &["verlet"];
 pub const PAIR_STYLES: &[&str] = lmp_rs::force::pair::STYLES;
-pub const COMPUTE_STYLES: &[&str] = lmp_rs::modify::compute::STYLES;
 pub const REGION_STYLES: &[&str] = lmp_rs::region::STYLES;
 pub const DUMP_STYLES: &[&str] = lmp_rs::output::dump::STYLES;
 
@@ -100,7 +99,10 @@ fn help_text() -> String {
         .map(|f| f.name)
         .collect();
     s.push_str(&style_block("Fix styles", &fixes));
-    s.push_str(&style_block("Compute styles", COMPUTE_STYLES));
+    s.push_str(&style_block(
+        "Compute styles",
+        &lmp_rs::modify::compute::style_names(),
+    ));
     s.push_str(&style_block("Region styles", REGION_STYLES));
     s.push_str(&style_block("Dump styles", DUMP_STYLES));
     let mut cmds: Vec<&str> = lmp_rs::commands::COMMANDS.iter().map(|c| c.name).collect();
