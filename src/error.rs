@@ -226,8 +226,9 @@ impl LmpError {
         if self.kind == ErrorKind::One || self.last == LastLine::Hide {
             return false;
         }
-        // formula evaluation and the formatting of immediate `$(...:fmt)` values
-        if self.location.ends_with("input/formula.rs") || self.location.ends_with("input/cfmt.rs") {
+        // formula evaluation (input/formula/) and the formatting of immediate `$(...:fmt)`
+        // values (by the raising file: a move of that code must keep this test true)
+        if self.location.contains("input/formula/") || self.location.ends_with("input/cfmt.rs") {
             return false;
         }
         // messages LAMMPS raises without its input line (checked against its output)

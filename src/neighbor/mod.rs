@@ -385,7 +385,7 @@ impl Neighbor {
         if hsize > 0 && !self.restart_history.is_empty() {
             saved = Saved::default();
             for (t, rec) in std::mem::take(&mut self.restart_history) {
-                for (pt, v) in crate::restart::neigh_partners(&rec, hsize) {
+                for (pt, v) in neigh_partners(&rec, hsize) {
                     saved.put((t, pt), v);
                 }
             }
@@ -725,4 +725,22 @@ impl Neighbor {
         }
         saved
     }
+}
+
+/// Per-partner (partner tag, values) of one atom's NEIGH_HISTORY record
+/// (as `read_restart` keeps it; a tag is an int64 stored as the bits of a double, LAMMPS `ubuf`).
+pub fn neigh_partners(vals: &[f64], hsize: usize) -> Vec<(i64, &[f64])> {
+    let mut out = vec![];
+    let Some(&np) = vals.first() else {
+        return out;
+    };
+    let np = np.max(0.0) as usize;
+    for n in 0..np {
+        let at = 1 + n * (hsize + 1);
+        if at + hsize + 1 > vals.len() {
+            break;
+        }
+        out.push((vals[at].to_bits() as i64, &vals[at + 1..at + 1 + hsize]));
+    }
+    out
 }
