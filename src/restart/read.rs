@@ -225,42 +225,39 @@ fn read_model(r: &mut In) -> Result<ModelSpec> {
         subs.push((name, co));
     }
     let limit_damping = r.i32()? != 0;
-    let need = |(name, co): &(String, Vec<f64>), n: usize| -> Result<Vec<f64>> {
-        if co.len() != n {
+    // a sub-model through its names↔coefficients table: None for a name lmp-rs does not
+    // implement; a wrong coefficient count is a corrupt file; `null` maps a stored value
+    // to the spec's (LAMMPS stores NULL as -1)
+    fn sub_model<T>(
+        (name, co): &(String, Vec<f64>),
+        num: fn(&str) -> Option<usize>,
+        from: fn(&str, &[Option<f64>]) -> Option<T>,
+        null: impl Fn(usize, f64) -> Option<f64>,
+    ) -> Result<Option<T>> {
+        let Some(n) = num(name) else {
+            return Ok(None);
+        };
+        if from(name, &vec![None; n]).is_none() {
+            return Ok(None);
+        }
+        if n > 0 && co.len() != n {
             bail!("Incomplete or corrupted LAMMPS restart file");
         }
-        let _ = name;
-        Ok(co.clone())
-    };
-    let normal = match subs[0].0.as_str() {
-        "hooke" => {
-            let c = need(&subs[0], 2)?;
-            NormalSpec::Hooke {
-                k: Some(c[0]),
-                damp: Some(c[1]),
-            }
-        }
-        "hertz" => {
-            let c = need(&subs[0], 2)?;
-            NormalSpec::Hertz {
-                k: Some(c[0]),
-                damp: Some(c[1]),
-            }
-        }
-        "hertz/material" => {
-            let c = need(&subs[0], 3)?;
-            NormalSpec::HertzMaterial {
-                e: Some(c[0]),
-                damp: Some(c[1]),
-                nu: Some(c[2]),
-                e_is_effective: false,
-            }
-        }
-        n => bail!(
+        let co: Vec<Option<f64>> = co.iter().enumerate().map(|(m, &v)| null(m, v)).collect();
+        Ok(from(name, &co))
+    }
+    let normal = sub_model(
+        &subs[0],
+        NormalSpec::num_coeffs,
+        NormalSpec::from_name,
+        |_, v| Some(v),
+    )?
+    .ok_or_else(|| {
+        err!(
             "Normal model {} (from restart file) is not yet implemented in lmp-rs",
-            n
-        ),
-    };
+            subs[0].0
+        )
+    })?;
     let damping = DampingSpec::from_name(&subs[1].0).ok_or_else(|| {
         err!(
             "Damping model {} (from restart file) is not yet implemented in lmp-rs",
@@ -268,57 +265,49 @@ fn read_model(r: &mut In) -> Result<ModelSpec> {
         )
     })?;
     let tname = subs[2].0.as_str();
-    let nt = TangentialSpec::num_coeffs(tname).ok_or_else(|| {
-        err!(
-            "Tangential model {} (from restart file) is not yet implemented in lmp-rs",
-            tname
-        )
-    })?;
-    let tc = need(&subs[2], nt)?;
     let mindlin = tname.starts_with("mindlin") && tname != "mindlin_classic";
-    let tco: Vec<Option<f64>> = tc
-        .iter()
-        .enumerate()
-        .map(|(m, &v)| {
+    let tangential = sub_model(
+        &subs[2],
+        TangentialSpec::num_coeffs,
+        TangentialSpec::from_name,
+        |m, v| {
             if mindlin && m == 0 && v == -1.0 {
                 None
             } else {
                 Some(v)
             }
-        })
-        .collect();
-    let tangential = TangentialSpec::from_name(tname, &tco).ok_or_else(corrupt)?;
-    let rolling = match subs[3].0.as_str() {
-        "none" => RollingSpec::None,
-        "sds" => {
-            let c = need(&subs[3], 3)?;
-            RollingSpec::Sds {
-                k: Some(c[0]),
-                gamma: Some(c[1]),
-                mu: Some(c[2]),
-            }
-        }
-        n => bail!(
+        },
+    )?
+    .ok_or_else(|| {
+        err!(
+            "Tangential model {} (from restart file) is not yet implemented in lmp-rs",
+            tname
+        )
+    })?;
+    let rolling = sub_model(
+        &subs[3],
+        RollingSpec::num_coeffs,
+        RollingSpec::from_name,
+        |_, v| Some(v),
+    )?
+    .ok_or_else(|| {
+        err!(
             "Rolling model {} (from restart file) is not yet implemented in lmp-rs",
-            n
-        ),
-    };
-    let twisting = match subs[4].0.as_str() {
-        "none" => TwistingSpec::None,
-        "marshall" => TwistingSpec::Marshall,
-        "sds" => {
-            let c = need(&subs[4], 3)?;
-            TwistingSpec::Sds {
-                k: Some(c[0]),
-                damp: Some(c[1]),
-                mu: Some(c[2]),
-            }
-        }
-        n => bail!(
+            subs[3].0
+        )
+    })?;
+    let twisting = sub_model(
+        &subs[4],
+        TwistingSpec::num_coeffs,
+        TwistingSpec::from_name,
+        |_, v| Some(v),
+    )?
+    .ok_or_else(|| {
+        err!(
             "Twisting model {} (from restart file) is not yet implemented in lmp-rs",
-            n
-        ),
-    };
+            subs[4].0
+        )
+    })?;
     if subs[5].0 != "none" {
         bail!("Heat models are not yet implemented in lmp-rs");
     }

@@ -4,10 +4,6 @@ use crate::atom::AtomStyle;
 use crate::bail;
 use crate::domain::Face;
 use crate::error::Result;
-use crate::force::granular::normal::NormalSpec;
-use crate::force::granular::rolling::RollingSpec;
-use crate::force::granular::tangential::TangentialSpec;
-use crate::force::granular::twisting::TwistingSpec;
 use crate::force::granular::ModelSpec;
 use crate::force::pair::Style;
 use crate::lammps::Lammps;
@@ -77,43 +73,17 @@ impl Out {
 /// The raw (name, coefficients) of each of the six sub-models, as LAMMPS's
 /// `GranularModel::write_restart` stores them (NULL is -1).
 fn submodels(spec: &ModelSpec) -> Result<Vec<(&'static str, Vec<f64>)>> {
-    let c = |v: Option<f64>| v.unwrap_or(-1.0);
-    let normal = match spec.normal {
-        NormalSpec::Hooke { k, damp } => ("hooke", vec![c(k), c(damp)]),
-        NormalSpec::Hertz { k, damp } => ("hertz", vec![c(k), c(damp)]),
-        NormalSpec::HertzMaterial { e, damp, nu, .. } => {
-            ("hertz/material", vec![c(e), c(damp), c(nu)])
-        }
-    };
-    let damping = (spec.damping.name(), vec![]);
-    let tangential = match spec.tangential {
-        Some(t) => {
-            let co = match t {
-                TangentialSpec::LinearNoHistory { xt, mu } => vec![c(xt), c(mu)],
-                TangentialSpec::LinearHistory { kt, xt, mu }
-                | TangentialSpec::LinearHistoryClassic { kt, xt, mu }
-                | TangentialSpec::MindlinClassic { kt, xt, mu }
-                | TangentialSpec::Mindlin { kt, xt, mu, .. } => vec![c(kt), c(xt), c(mu)],
-            };
-            (t.name(), co)
-        }
-        None => bail!("write_restart: a pair granular model without a tangential model"),
-    };
-    let rolling = match spec.rolling {
-        RollingSpec::None => ("none", vec![]),
-        RollingSpec::Sds { k, gamma, mu } => ("sds", vec![c(k), c(gamma), c(mu)]),
-    };
-    let twisting = match spec.twisting {
-        TwistingSpec::None => ("none", vec![]),
-        TwistingSpec::Marshall => ("marshall", vec![]),
-        TwistingSpec::Sds { k, damp, mu } => ("sds", vec![c(k), c(damp), c(mu)]),
+    // NULL is written as -1, as LAMMPS stores it
+    let c = |co: Vec<Option<f64>>| co.into_iter().map(|v| v.unwrap_or(-1.0)).collect();
+    let Some(t) = spec.tangential else {
+        bail!("write_restart: a pair granular model without a tangential model");
     };
     Ok(vec![
-        normal,
-        damping,
-        tangential,
-        rolling,
-        twisting,
+        (spec.normal.name(), c(spec.normal.coeffs())),
+        (spec.damping.name(), vec![]),
+        (t.name(), c(t.coeffs())),
+        (spec.rolling.name(), c(spec.rolling.coeffs())),
+        (spec.twisting.name(), c(spec.twisting.coeffs())),
         ("none", vec![]),
     ])
 }

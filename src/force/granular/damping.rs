@@ -58,6 +58,15 @@ fn powint(x: f64, n: u32) -> f64 {
 }
 
 impl DampingSpec {
+    /// LAMMPS's coefficient count of a damping model (`mdr` is known by its count only);
+    /// with [`DampingSpec::from_name`], the damping models' names table.
+    pub fn num_coeffs(name: &str) -> Option<usize> {
+        match name {
+            "mdr" => Some(1),
+            n => DampingSpec::from_name(n).map(|_| 0),
+        }
+    }
+
     pub fn name(&self) -> &'static str {
         match self {
             DampingSpec::None => "none",

@@ -137,33 +137,11 @@ fn take_coeffs<'a>(
 /// Shared parser. `wall` stops at `cutoff`/`synchronized_verlet` too (the wall fix does not
 /// know them in 22Jul2025, spec §8.4).
 fn parse_words(words: &[&str], wall: bool) -> Result<(ModelSpec, usize), String> {
-    let (name, co, mut i) = take_coeffs(words, 0, |n| match n {
-        "hooke" | "hertz" => Some(2),
-        "hertz/material" => Some(3),
-        "dmt" | "jkr" => Some(4),
-        "mdr" => Some(6),
-        _ => None,
-    })?;
-    let normal = match name {
-        "hooke" => NormalSpec::Hooke {
-            k: co[0],
-            damp: co[1],
-        },
-        "hertz" => NormalSpec::Hertz {
-            k: co[0],
-            damp: co[1],
-        },
-        "hertz/material" => NormalSpec::HertzMaterial {
-            e: co[0],
-            damp: co[1],
-            nu: co[2],
-            e_is_effective: false,
-        },
-        other => {
-            return Err(format!(
-                "Normal model {other} is not yet implemented in lmp-rs"
-            ))
-        }
+    let (name, co, mut i) = take_coeffs(words, 0, NormalSpec::num_coeffs)?;
+    let Some(normal) = NormalSpec::from_name(name, &co) else {
+        return Err(format!(
+            "Normal model {name} is not yet implemented in lmp-rs"
+        ));
     };
     normal.validate()?;
     let mut spec = ModelSpec {
@@ -187,47 +165,21 @@ fn parse_words(words: &[&str], wall: bool) -> Result<(ModelSpec, usize), String>
                 i = next;
             }
             "damping" => {
-                let (name, _, next) = take_coeffs(words, i + 1, |n| match n {
-                    "mdr" => Some(1),
-                    n => DampingSpec::from_name(n).map(|_| 0),
-                })?;
+                let (name, _, next) = take_coeffs(words, i + 1, DampingSpec::num_coeffs)?;
                 spec.damping = DampingSpec::from_name(name).ok_or_else(|| {
                     format!("Damping model {name} is not yet implemented in lmp-rs")
                 })?;
                 i = next;
             }
             "rolling" => {
-                let (name, co, next) = take_coeffs(words, i + 1, |n| match n {
-                    "none" => Some(0),
-                    "sds" => Some(3),
-                    _ => None,
-                })?;
-                spec.rolling = match name {
-                    "none" => RollingSpec::None,
-                    _ => RollingSpec::Sds {
-                        k: co[0],
-                        gamma: co[1],
-                        mu: co[2],
-                    },
-                };
+                let (name, co, next) = take_coeffs(words, i + 1, RollingSpec::num_coeffs)?;
+                spec.rolling = RollingSpec::from_name(name, &co).expect("invariant: known name");
                 spec.rolling.derive()?;
                 i = next;
             }
             "twisting" => {
-                let (name, co, next) = take_coeffs(words, i + 1, |n| match n {
-                    "none" | "marshall" => Some(0),
-                    "sds" => Some(3),
-                    _ => None,
-                })?;
-                spec.twisting = match name {
-                    "none" => TwistingSpec::None,
-                    "marshall" => TwistingSpec::Marshall,
-                    _ => TwistingSpec::Sds {
-                        k: co[0],
-                        damp: co[1],
-                        mu: co[2],
-                    },
-                };
+                let (name, co, next) = take_coeffs(words, i + 1, TwistingSpec::num_coeffs)?;
+                spec.twisting = TwistingSpec::from_name(name, &co).expect("invariant: known name");
                 spec.twisting.derive(0.0, 0.0)?;
                 i = next;
             }

@@ -65,6 +65,49 @@ pub fn mix_geom(a: f64, b: f64) -> f64 {
 }
 
 impl NormalSpec {
+    /// LAMMPS's coefficient count of a normal model: with [`NormalSpec::from_name`] and
+    /// [`NormalSpec::coeffs`], the one names↔coefficients table for `pair_coeff`, restart
+    /// writing and reading. `dmt`, `jkr` and `mdr` are known by their counts only.
+    pub fn num_coeffs(name: &str) -> Option<usize> {
+        match name {
+            "hooke" | "hertz" => Some(2),
+            "hertz/material" => Some(3),
+            "dmt" | "jkr" => Some(4),
+            "mdr" => Some(6),
+            _ => None,
+        }
+    }
+
+    /// The model of `name` with its coefficients (`None` is `NULL`); `None` for a name lmp-rs
+    /// does not implement.
+    pub fn from_name(name: &str, co: &[Option<f64>]) -> Option<Self> {
+        Some(match name {
+            "hooke" => NormalSpec::Hooke {
+                k: co[0],
+                damp: co[1],
+            },
+            "hertz" => NormalSpec::Hertz {
+                k: co[0],
+                damp: co[1],
+            },
+            "hertz/material" => NormalSpec::HertzMaterial {
+                e: co[0],
+                damp: co[1],
+                nu: co[2],
+                e_is_effective: false,
+            },
+            _ => return None,
+        })
+    }
+
+    /// The coefficients in LAMMPS's order (its restart `coeffs`).
+    pub fn coeffs(&self) -> Vec<Option<f64>> {
+        match *self {
+            NormalSpec::Hooke { k, damp } | NormalSpec::Hertz { k, damp } => vec![k, damp],
+            NormalSpec::HertzMaterial { e, damp, nu, .. } => vec![e, damp, nu],
+        }
+    }
+
     pub fn name(&self) -> &'static str {
         match self {
             NormalSpec::Hooke { .. } => "hooke",

@@ -26,6 +26,38 @@ pub enum RollingLaw {
 }
 
 impl RollingSpec {
+    /// LAMMPS's coefficient count of a rolling model: with [`RollingSpec::from_name`] and
+    /// [`RollingSpec::coeffs`], the one names↔coefficients table for `pair_coeff`, restart
+    /// writing and reading.
+    pub fn num_coeffs(name: &str) -> Option<usize> {
+        match name {
+            "none" => Some(0),
+            "sds" => Some(3),
+            _ => None,
+        }
+    }
+
+    /// The model of `name` with its coefficients (`None` is `NULL`).
+    pub fn from_name(name: &str, co: &[Option<f64>]) -> Option<Self> {
+        Some(match name {
+            "none" => RollingSpec::None,
+            "sds" => RollingSpec::Sds {
+                k: co[0],
+                gamma: co[1],
+                mu: co[2],
+            },
+            _ => return None,
+        })
+    }
+
+    /// The coefficients in LAMMPS's order (its restart `coeffs`).
+    pub fn coeffs(&self) -> Vec<Option<f64>> {
+        match *self {
+            RollingSpec::None => vec![],
+            RollingSpec::Sds { k, gamma, mu } => vec![k, gamma, mu],
+        }
+    }
+
     pub fn name(&self) -> &'static str {
         match self {
             RollingSpec::None => "none",

@@ -107,6 +107,19 @@ impl TangentialSpec {
         })
     }
 
+    /// The coefficients in LAMMPS's order (its restart `coeffs`); with
+    /// [`TangentialSpec::num_coeffs`] and [`TangentialSpec::from_name`], the one
+    /// names↔coefficients table for `pair_coeff`, restart writing and reading.
+    pub fn coeffs(&self) -> Vec<Option<f64>> {
+        match *self {
+            TangentialSpec::LinearNoHistory { xt, mu } => vec![xt, mu],
+            TangentialSpec::LinearHistory { kt, xt, mu }
+            | TangentialSpec::LinearHistoryClassic { kt, xt, mu }
+            | TangentialSpec::MindlinClassic { kt, xt, mu }
+            | TangentialSpec::Mindlin { kt, xt, mu, .. } => vec![kt, xt, mu],
+        }
+    }
+
     /// Builds the spec from a known name and its coefficients.
     pub fn from_name(name: &str, co: &[Option<f64>]) -> Option<Self> {
         let m = |variant| TangentialSpec::Mindlin {

@@ -27,6 +27,39 @@ pub enum TwistingLaw {
 }
 
 impl TwistingSpec {
+    /// LAMMPS's coefficient count of a twisting model: with [`TwistingSpec::from_name`] and
+    /// [`TwistingSpec::coeffs`], the one names↔coefficients table for `pair_coeff`, restart
+    /// writing and reading.
+    pub fn num_coeffs(name: &str) -> Option<usize> {
+        match name {
+            "none" | "marshall" => Some(0),
+            "sds" => Some(3),
+            _ => None,
+        }
+    }
+
+    /// The model of `name` with its coefficients (`None` is `NULL`).
+    pub fn from_name(name: &str, co: &[Option<f64>]) -> Option<Self> {
+        Some(match name {
+            "none" => TwistingSpec::None,
+            "marshall" => TwistingSpec::Marshall,
+            "sds" => TwistingSpec::Sds {
+                k: co[0],
+                damp: co[1],
+                mu: co[2],
+            },
+            _ => return None,
+        })
+    }
+
+    /// The coefficients in LAMMPS's order (its restart `coeffs`).
+    pub fn coeffs(&self) -> Vec<Option<f64>> {
+        match *self {
+            TwistingSpec::None | TwistingSpec::Marshall => vec![],
+            TwistingSpec::Sds { k, damp, mu } => vec![k, damp, mu],
+        }
+    }
+
     pub fn name(&self) -> &'static str {
         match self {
             TwistingSpec::None => "none",
