@@ -29,6 +29,9 @@ pub mod tangential;
 pub mod twisting;
 pub mod vec3;
 
+#[cfg(test)]
+mod tests;
+
 pub use classic::{classic_model, ClassicPair, ClassicStyle};
 pub use contact::{compute_contact, ContactInput, ContactOutput};
 pub use model::{
