@@ -533,13 +533,7 @@ pub fn minimize(lmp: &mut Lammps, words: &[String]) -> Result<()> {
     lmp.neighbor.every = saved.0;
     lmp.neighbor.delay = saved.1;
     lmp.neighbor.check = saved.2;
-    lmp.update.run_active = false;
-    let u = &mut lmp.update;
-    u.firststep = 0;
-    u.laststep = 0;
-    u.beginstep = 0;
-    u.endstep = 0;
-    lmp.neighbor.mobile_bits = u32::MAX;
+    crate::run::end_run(lmp);
     r
 }
 
@@ -579,9 +573,8 @@ fn minimize_body(
         "Setting up {} style minimization ...\n  Unit style    : {}\n  Current step  : {}\n",
         p.style, lmp.units.style, lmp.update.ntimestep
     ));
-    lmp.update.run_active = true;
     // every atom moves during minimization
-    lmp.neighbor.mobile_bits = u32::MAX;
+    crate::run::begin_run(lmp, crate::run::Moving::All);
     crate::run::reneighbor(lmp, true)?;
     lmp.neighbor.ncalls = 0;
     lmp.neighbor.ndanger = 0;
@@ -617,9 +610,7 @@ fn minimize_body(
     };
 
     // Min::cleanup
-    for f in &m.fixes {
-        f.borrow_mut().post_run(lmp)?;
-    }
+    crate::run::post_run(lmp)?;
     let efinal = m.ecurrent;
     let fnorm2_final = m.fnorm_sqr(lmp).sqrt();
     let fnorminf_final = m.fnorm_inf(lmp).sqrt();

@@ -362,14 +362,8 @@ pub fn setup(lmp: &mut Lammps) -> Result<()> {
         lmp.update.ntimestep,
         crate::fmt::fmt_g(lmp.update.dt, 6)
     ));
-    lmp.update.run_active = true;
     // atoms outside every integrator's group keep their positions during the run
-    lmp.neighbor.mobile_bits = lmp
-        .modify
-        .fixes
-        .iter()
-        .filter(|f| f.borrow().mask() & modify::INITIAL_INTEGRATE != 0)
-        .fold(0, |m, f| m | f.borrow().base().groupbit);
+    begin_run(lmp, Moving::Integrated);
     reneighbor(lmp, true)?;
     lmp.neighbor.ncalls = 0;
     lmp.neighbor.ndanger = 0;
@@ -561,10 +555,7 @@ pub fn run_command(
         let done = r?;
         lmp.update.nsteps = done;
         // Verlet::cleanup
-        let fixes = lmp.modify.fixes.clone();
-        for f in fixes {
-            f.borrow_mut().post_run(lmp)?;
-        }
+        post_run(lmp)?;
         let u = &mut lmp.update;
         u.atime += (u.ntimestep - u.atimestep) as f64 * u.dt;
         u.atimestep = u.ntimestep;
@@ -583,12 +574,63 @@ pub fn run_command(
         nleft -= n;
         iter += 1;
     }
+    end_run(lmp);
+    Ok(())
+}
+
+// The run lifecycle the drivers share: `run` (here), `minimize` (min.rs) and `rerun`
+// (commands/rerun.rs) begin their setup with `begin_run`, call the fixes' `post_run` with
+// `post_run` and end with `end_run`, so what a run sets and restores (the active flag,
+// which atoms may move, the clock's run bounds) is written once, beside `init`.
+
+/// Which atoms may move during a run: the neighbor list tracks only them
+/// (`neighbor.mobile_bits`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Moving {
+    /// A run: the atoms in the group of a time integrator (a fix with initial_integrate);
+    /// the others keep their positions for the whole run.
+    Integrated,
+    /// Minimization and rerun: every atom.
+    All,
+}
+
+/// The group bits of the atoms that may move.
+pub fn mobile_bits(lmp: &Lammps, moving: Moving) -> u32 {
+    match moving {
+        Moving::Integrated => lmp
+            .modify
+            .fixes
+            .iter()
+            .filter(|f| f.borrow().mask() & modify::INITIAL_INTEGRATE != 0)
+            .fold(0, |m, f| m | f.borrow().base().groupbit),
+        Moving::All => u32::MAX,
+    }
+}
+
+/// The start of a driver's setup: the run is active and the moving atoms are known.
+pub fn begin_run(lmp: &mut Lammps, moving: Moving) {
+    lmp.update.run_active = true;
+    lmp.neighbor.mobile_bits = mobile_bits(lmp, moving);
+}
+
+/// The fixes' `post_run`, in definition order (LAMMPS `Modify::post_run` from each
+/// driver's cleanup).
+pub fn post_run(lmp: &mut Lammps) -> Result<()> {
+    let fixes = lmp.modify.fixes.clone();
+    for f in fixes {
+        f.borrow_mut().post_run(lmp)?;
+    }
+    Ok(())
+}
+
+/// The end of a driver: no run is active, the clock's run bounds are cleared, and outside
+/// a run (rerun, delete_atoms overlap ...) every atom may have moved.
+pub fn end_run(lmp: &mut Lammps) {
+    lmp.update.run_active = false;
     let u = &mut lmp.update;
     u.firststep = 0;
     u.laststep = 0;
     u.beginstep = 0;
     u.endstep = 0;
-    // outside a run (rerun, delete_atoms overlap ...) every atom may have moved
-    lmp.neighbor.mobile_bits = u32::MAX;
-    Ok(())
+    lmp.neighbor.mobile_bits = mobile_bits(lmp, Moving::All);
 }

@@ -142,7 +142,7 @@ pub fn rerun(lmp: &mut Lammps, w: &[String]) -> Result<()> {
     let history = lmp.neighbor.list.clone();
     let mut ndump = 0i64;
     let mut firstflag = true;
-    lmp.update.run_active = true;
+    crate::run::begin_run(lmp, crate::run::Moving::All);
     let r = (|| -> Result<()> {
         loop {
             ndump += 1;
@@ -196,19 +196,12 @@ pub fn rerun(lmp: &mut Lammps, w: &[String]) -> Result<()> {
     })();
     lmp.update.run_active = false;
     r?;
-    let fixes = lmp.modify.fixes.clone();
-    for f in fixes {
-        f.borrow_mut().post_run(lmp)?;
-    }
+    crate::run::post_run(lmp)?;
     let timing = crate::run::Timing {
         total: t0.elapsed().as_secs_f64(),
         ..Default::default()
     };
     crate::output::finish(lmp, ndump, &timing, post)?;
-    let u = &mut lmp.update;
-    u.firststep = 0;
-    u.laststep = 0;
-    u.beginstep = 0;
-    u.endstep = 0;
+    crate::run::end_run(lmp);
     Ok(())
 }
