@@ -364,3 +364,33 @@ pub fn sort(
     // pair history is keyed by tags at the rebuild that follows every sort
     Ok(())
 }
+
+/// `domain->pbc()`, `reset_box()` and a serial `comm->exchange()`: atoms outside the box in
+/// a dimension are dropped, one dimension after the other, the last atom filling each hole.
+pub fn wrap_and_exchange(a: &mut Atom, d: &mut crate::domain::Domain) {
+    if d.triclinic {
+        // the same in lamda coordinates, between x2lamda and lamda2x
+        d.x2lamda_all(&mut a.x);
+        d.pbc_lamda(&mut a.x, &mut a.image);
+        d.reset_box_lamda(&mut a.x, &mut a.image);
+        for k in 0..3 {
+            let out: Vec<bool> = a.x.iter().map(|l| l[k] < 0.0 || l[k] >= 1.0).collect();
+            if out.iter().any(|&b| b) {
+                a.delete_where(&out);
+            }
+        }
+        d.lamda2x_all(&mut a.x);
+        return;
+    }
+    d.pbc(&mut a.x, &mut a.image);
+    if d.shrinkwrap_any() {
+        d.shrink_wrap(&a.x);
+    }
+    for k in 0..3 {
+        let (lo, hi) = (d.boxlo[k], d.boxhi[k]);
+        let out: Vec<bool> = a.x.iter().map(|x| x[k] < lo || x[k] >= hi).collect();
+        if out.iter().any(|&b| b) {
+            a.delete_where(&out);
+        }
+    }
+}

@@ -10,7 +10,6 @@ pub mod comm_modify;
 pub mod compute;
 pub mod create_atoms;
 pub mod create_box;
-pub mod data;
 pub mod delete_atoms;
 pub mod dimension;
 pub mod displace_atoms;
@@ -21,6 +20,7 @@ pub mod mass;
 pub mod neigh_modify;
 pub mod neighbor;
 pub mod newton;
+pub mod read_data;
 pub mod read_dump;
 pub mod region;
 pub mod rerun;
@@ -32,6 +32,7 @@ pub mod thermo_style;
 pub mod timestep;
 pub mod units;
 pub mod velocity;
+pub mod write_data;
 pub mod write_dump;
 
 use crate::error::Result;
@@ -156,10 +157,10 @@ pub static COMMANDS: &[Command] = &[
     ),
     cmd!(
         "read_data",
-        data::read_data,
+        read_data::read_data,
         "read a data file (atom_style sphere)"
     ),
-    cmd!("write_data", data::write_data, "write a data file"),
+    cmd!("write_data", write_data::write_data, "write a data file"),
     cmd!(
         "read_dump",
         read_dump::read_dump,

@@ -635,7 +635,7 @@ pub(crate) fn process(lmp: &mut Lammps, rd: &ReadDump, f: &Frame, lay: &Layout) 
         a.rebuild_map();
         a.natoms_total = a.nlocal() as u64;
     }
-    crate::commands::data::tag_check(lmp)?;
+    crate::commands::read_data::tag_check(lmp)?;
     let mut small = None;
     if rd.boxflag {
         let b = f.box_lo_hi();
@@ -656,7 +656,7 @@ pub(crate) fn process(lmp: &mut Lammps, rd: &ReadDump, f: &Frame, lay: &Layout) 
         if (0..3).any(|k| !(d.boxlo[k] < d.boxhi[k])) {
             return Err(crate::err_one!("Box bounds are invalid or missing"));
         }
-        small = Some(crate::commands::data::set_initial_box(d));
+        small = Some(crate::commands::read_data::set_initial_box(d));
         d.set_global_box();
     }
     // migrate_atoms_by_coords: remap every atom into the periodic box, shrink-wrap
@@ -676,7 +676,7 @@ pub(crate) fn process(lmp: &mut Lammps, rd: &ReadDump, f: &Frame, lay: &Layout) 
         return Ok(c);
     }
     match small {
-        Some(s) => crate::commands::data::reset_box(lmp, s),
+        Some(s) => crate::commands::read_data::reset_box(lmp, s),
         None => {
             if lmp.domain.shrinkwrap_any() {
                 lmp.domain.shrink_wrap(&a.x);

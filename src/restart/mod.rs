@@ -212,7 +212,7 @@ fn write_file(lmp: &Lammps, file: &str) -> Result<()> {
         crate::lineio::WriteError::Open(e) | crate::lineio::WriteError::Write(e) => err_one!(
             "Cannot open restart file {}: {}",
             file,
-            crate::commands::data::sys_error(&e)
+            crate::error::sys_error(&e)
         ),
     })
 }
@@ -269,7 +269,7 @@ pub fn write_restart(lmp: &mut Lammps, w: &[String]) -> Result<()> {
         // the history goes by tags, so it survives the wrap (and any lost atom)
         let keep_list = lmp.neighbor.list.clone();
         let n = lmp.atom.nlocal();
-        crate::commands::data::wrap_and_exchange(lmp);
+        crate::atom::wrap_and_exchange(&mut lmp.atom, &mut lmp.domain);
         if lmp.atom.nlocal() != n {
             // atoms were dropped: the list no longer matches; its history is read by tags
             lmp.neighbor.list = keep_list;

@@ -351,7 +351,7 @@ pub fn read_restart(lmp: &mut Lammps, w: &[String]) -> Result<()> {
         err_one!(
             "Cannot open restart file {}: {}",
             file,
-            crate::commands::data::sys_error(&e)
+            crate::error::sys_error(&e)
         )
     })?;
     if bytes.len() < MAGIC.len() || &bytes[..MAGIC.len()] != MAGIC {

@@ -1,4 +1,4 @@
-//! The `atom_style atomic` parts of `read_data` / `write_data` (LAMMPS `AtomVecAtomic`:
+//! The `atom_style atomic` parts of `read_data` (LAMMPS `AtomVecAtomic`:
 //! Atoms columns `id type x y z [ix iy iz]`, Velocities `id vx vy vz`, per-type masses in a
 //! `Masses` section).
 //!
@@ -6,7 +6,6 @@
 //! counting around the sections stay in the parent module.
 use super::{is_type, nwords_before_comment, words, Header, Lines, Opts};
 use crate::error::Result;
-use crate::fmt::write_shortest;
 use crate::lammps::Lammps;
 use crate::{args, bail, err, err_one};
 
@@ -97,40 +96,4 @@ pub(super) fn velocities(lmp: &mut Lammps, lines: &mut Lines, o: &Opts, h: &Head
     super::read_velocities(lmp, lines, o, h, NWORDS_VEL, |a, m, v| {
         a.v[m] = [v[0], v[1], v[2]];
     })
-}
-
-/// `Masses` (LAMMPS `WriteData::type_arrays`: every type, `{:.16g}`; unset masses are 0).
-pub(super) fn write_masses(lmp: &Lammps, s: &mut String) {
-    let a = &lmp.atom;
-    s.push_str("\nMasses\n\n");
-    for t in 1..=a.ntypes {
-        let m = a.type_mass.get(t).copied().unwrap_or(0.0);
-        s.push_str(&format!("{} ", t));
-        crate::fmt::write_g(s, m, 16);
-        s.push('\n');
-    }
-}
-
-/// `Atoms # atomic` and `Velocities` (coordinates and velocities in shortest round trip).
-pub(super) fn write_atoms(lmp: &Lammps, s: &mut String) {
-    let a = &lmp.atom;
-    s.push_str("\nAtoms # atomic\n\n");
-    for i in 0..a.nlocal() {
-        s.push_str(&format!("{} {}", a.tag[i], a.type_[i]));
-        for k in 0..3 {
-            s.push(' ');
-            write_shortest(s, a.x[i][k]);
-        }
-        let im = a.image[i];
-        s.push_str(&format!(" {} {} {}\n", im[0], im[1], im[2]));
-    }
-    s.push_str("\nVelocities\n\n");
-    for i in 0..a.nlocal() {
-        s.push_str(&a.tag[i].to_string());
-        for k in 0..3 {
-            s.push(' ');
-            write_shortest(s, a.v[i][k]);
-        }
-        s.push('\n');
-    }
 }

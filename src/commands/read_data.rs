@@ -1,16 +1,13 @@
-//! `read_data` and `write_data` for `atom_style sphere` (spec formats.md §4).
+//! `read_data` for `atom_style sphere` and `atomic` (spec formats.md §4; `write_data` is
+//! `super::write_data`).
 //!
-//! Room: the data-file text format, both directions. Reading follows LAMMPS's `ReadData` and
+//! Room: reading the data-file text format, following LAMMPS's `ReadData` and
 //! `Atom::data_atoms`/`data_vels` line by line (header keywords, section keywords with the
 //! one line after each keyword skipped, per-chunk column counts, box ownership of atoms,
-//! the warnings and counts it prints); writing follows `WriteData` (init, wrap, exchange,
-//! then header, optional pair coefficients, `Atoms # sphere`, `Velocities`, every float in
-//! shortest round-trip form). Errors name the data file and line; nothing here panics on
-//! input.
+//! the warnings and counts it prints). Errors name the data file and line; nothing here
+//! panics on input.
 #![allow(clippy::needless_range_loop)]
-
-use crate::error::Result;
-use crate::fmt::write_shortest;
+use crate::error::{sys_error, Result};
 use crate::lammps::Lammps;
 use crate::{args, bail, err, err_one};
 use std::io::{BufRead, BufReader};
@@ -19,21 +16,29 @@ use std::time::Instant;
 mod atomic;
 
 /// LAMMPS `MY_4PI3` (`4.0 * MY_PI / 3.0`, as computed, not the rounded literal).
-const MY_4PI3: f64 = 4.0 * std::f64::consts::PI / 3.0;
+pub(crate) const MY_4PI3: f64 = 4.0 * std::f64::consts::PI / 3.0;
+
 /// Lines per chunk of `read_lines_from_file`; the column count is taken per chunk.
 const CHUNK: usize = 1024;
+
 /// `size_data_atom` and `size_data_vel` of atom_style sphere.
 const NWORDS_ATOM: usize = 7;
+
 const NWORDS_VEL: usize = 7;
+
 /// Relative slack of the periodic ownership test (`Atom::data_atoms` EPSILON).
 const EPSILON: f64 = 1.0e-6;
+
 /// Version string written in the data file header.
-const VERSION: &str = "22 Jul 2025";
+pub(crate) const VERSION: &str = "22 Jul 2025";
 
 // LAMMPS's explanation links are added by `crate::error` from the message text.
 const URL_SECTION: &str = "";
+
 const URL_FORMAT: &str = "";
+
 const URL_ASSIGN: &str = "";
+
 const URL_BOX: &str = "";
 
 #[derive(Clone, Copy, PartialEq, Eq, Debug)]
@@ -114,21 +119,6 @@ impl Lines {
             " (data file {}, end of file after line {})",
             self.file, self.line
         )
-    }
-}
-
-/// `strerror` text for the common cases, as LAMMPS prints it.
-pub(crate) fn sys_error(e: &std::io::Error) -> String {
-    match e.kind() {
-        std::io::ErrorKind::NotFound => "No such file or directory".to_string(),
-        std::io::ErrorKind::PermissionDenied => "Permission denied".to_string(),
-        _ => {
-            let s = e.to_string();
-            match s.find(" (os error") {
-                Some(p) => s[..p].to_string(),
-                None => s,
-            }
-        }
     }
 }
 
@@ -1147,239 +1137,6 @@ fn read_velocities(
     })?;
     lmp.console.println(&format!("  {} velocities", natoms));
     Ok(())
-}
-
-/// Which pair coefficient table `write_data` writes (`pair ii` or `pair ij`).
-#[derive(Clone, Copy, PartialEq, Eq, Debug)]
-pub enum PairFlag {
-    II,
-    IJ,
-}
-
-/// `write_data file [nocoeff] [nofix] [nolabelmap] [pair ii|ij] [types numeric|labels]`.
-pub fn write_data(lmp: &mut Lammps, w: &[String]) -> Result<()> {
-    if !lmp.domain.box_exist {
-        bail!("Write_data command before simulation box is defined");
-    }
-    if w.is_empty() {
-        bail!("Illegal write_data command: missing argument(s)");
-    }
-    let file = match w[0].find('*') {
-        Some(_) => w[0].replacen('*', &lmp.update.ntimestep.to_string(), 1),
-        None => w[0].clone(),
-    };
-    let mut pairflag = PairFlag::II;
-    let mut coeff = true;
-    let mut noinit = false;
-    let mut i = 1;
-    while i < w.len() {
-        match w[i].as_str() {
-            "pair" => {
-                match w.get(i + 1).map(|s| s.as_str()) {
-                    Some("ii") => pairflag = PairFlag::II,
-                    Some("ij") => pairflag = PairFlag::IJ,
-                    Some(s) => bail!("Unknown write_data pair option: {}", s),
-                    None => bail!("Illegal write_data pair command: missing argument(s)"),
-                }
-                i += 2;
-            }
-            "noinit" => {
-                noinit = true;
-                i += 1;
-            }
-            "nocoeff" => {
-                coeff = false;
-                i += 1;
-            }
-            "nofix" | "nolabelmap" => i += 1,
-            "types" => {
-                match w.get(i + 1).map(|s| s.as_str()) {
-                    Some("numeric") => {}
-                    Some("labels") => {
-                        bail!("write_data types labels (type labels) is not yet implemented in lmp-rs")
-                    }
-                    Some(s) => bail!("Unknown write_data types option: {}", s),
-                    None => bail!("Illegal write_data types command: missing argument(s)"),
-                }
-                i += 2;
-            }
-            "triclinic/general" => {
-                bail!("write_data triclinic/general is not yet implemented in lmp-rs")
-            }
-            k => bail!("Unknown write_data keyword: {}", k),
-        }
-    }
-    if !noinit {
-        lmp.console.println("System init for write_data ...");
-        crate::run::init(lmp)?;
-        if lmp.neighbor.cutneighmax == 0.0 && lmp.comm.cutghostuser == 0.0 {
-            crate::warning!(
-                lmp.console,
-                "Communication cutoff is 0.0. No ghost atoms will be generated. Energies and forces may be wrong and atoms may get lost."
-            );
-        }
-        wrap_and_exchange(lmp);
-    }
-    let (text, warnings) = data_text(lmp, pairflag, coeff)?;
-    for w in warnings {
-        crate::warning!(lmp.console, "{}", w);
-    }
-    // whole or not at all: a kill during the write leaves the previous file
-    crate::lineio::write_whole(&file, text.as_bytes()).map_err(|e| match e {
-        crate::lineio::WriteError::Open(e) => {
-            err_one!("Cannot open data file {}: {}", file, sys_error(&e))
-        }
-        crate::lineio::WriteError::Write(e) => {
-            err_one!("Error writing data file {}: {}", file, sys_error(&e))
-        }
-    })?;
-    Ok(())
-}
-
-/// `domain->pbc()`, `reset_box()` and a serial `comm->exchange()`: atoms outside the box in
-/// a dimension are dropped, one dimension after the other, the last atom filling each hole.
-pub fn wrap_and_exchange(lmp: &mut Lammps) {
-    let a = &mut lmp.atom;
-    if lmp.domain.triclinic {
-        // the same in lamda coordinates, between x2lamda and lamda2x
-        lmp.domain.x2lamda_all(&mut a.x);
-        lmp.domain.pbc_lamda(&mut a.x, &mut a.image);
-        lmp.domain.reset_box_lamda(&mut a.x, &mut a.image);
-        for k in 0..3 {
-            let out: Vec<bool> = a.x.iter().map(|l| l[k] < 0.0 || l[k] >= 1.0).collect();
-            if out.iter().any(|&b| b) {
-                a.delete_where(&out);
-            }
-        }
-        lmp.domain.lamda2x_all(&mut a.x);
-        return;
-    }
-    lmp.domain.pbc(&mut a.x, &mut a.image);
-    if lmp.domain.shrinkwrap_any() {
-        lmp.domain.shrink_wrap(&a.x);
-    }
-    for k in 0..3 {
-        let (lo, hi) = (lmp.domain.boxlo[k], lmp.domain.boxhi[k]);
-        let out: Vec<bool> = a.x.iter().map(|x| x[k] < lo || x[k] >= hi).collect();
-        if out.iter().any(|&b| b) {
-            a.delete_where(&out);
-        }
-    }
-}
-
-/// The whole data file as text.
-/// The whole data file as text, and the warnings LAMMPS prints while writing it.
-pub fn data_text(
-    lmp: &Lammps,
-    pairflag: PairFlag,
-    coeff: bool,
-) -> Result<(String, Vec<&'static str>)> {
-    let mut warnings: Vec<&'static str> = vec![];
-    let a = &lmp.atom;
-    let nlocal = a.nlocal();
-    if nlocal as u64 != a.natoms_total
-        && lmp.output.thermo.lost == crate::output::thermo::Lost::Error
-    {
-        bail!("Atom count is inconsistent, cannot write data file");
-    }
-    let d = &lmp.domain;
-    let mut s = String::with_capacity(256 + nlocal * 200);
-    s.push_str(&format!(
-        "LAMMPS data file via write_data, version {}, timestep = {}, units = {}\n\n",
-        VERSION, lmp.update.ntimestep, lmp.units.style
-    ));
-    s.push_str(&format!(
-        "{} atoms\n{} atom types\n\n",
-        a.natoms_total, a.ntypes
-    ));
-    for (k, name) in ["x", "y", "z"].iter().enumerate() {
-        write_shortest(&mut s, d.boxlo[k]);
-        s.push(' ');
-        write_shortest(&mut s, d.boxhi[k]);
-        s.push_str(&format!(" {}lo {}hi\n", name, name));
-    }
-    if d.triclinic {
-        write_shortest(&mut s, d.xy);
-        s.push(' ');
-        write_shortest(&mut s, d.xz);
-        s.push(' ');
-        write_shortest(&mut s, d.yz);
-        s.push_str(" xy xz yz\n");
-    }
-    let is_atomic = a.style == Some(crate::atom::AtomStyle::Atomic);
-    if is_atomic {
-        atomic::write_masses(lmp, &mut s);
-    }
-    if coeff {
-        if let Some(p) = &lmp.pair {
-            if p.style == crate::force::pair::Style::Zero {
-                let nt = a.ntypes;
-                let cut = p.global_cutoff.unwrap_or(0.0);
-                match pairflag {
-                    PairFlag::II => {
-                        // LAMMPS Pair::mixed_flag: an explicitly set I != J pair means the
-                        // Pair Coeffs (I I only) section cannot reproduce every pair
-                        let explicit_ij =
-                            (1..=nt).any(|t| (t + 1..=nt).any(|u| p.set[t * (nt + 1) + u]));
-                        if explicit_ij {
-                            warnings.push("Not all mixed pair coeffs generated from mixing. Use write_data with 'pair ij' option to store all pair coeffs.");
-                        }
-                        s.push_str("\nPair Coeffs # zero\n\n");
-                        for t in 1..=nt {
-                            s.push_str(&format!("{}\n", t));
-                        }
-                    }
-                    PairFlag::IJ => {
-                        s.push_str("\nPairIJ Coeffs # zero\n\n");
-                        for t in 1..=nt {
-                            for u in t..=nt {
-                                s.push_str(&format!("{} {} {}\n", t, u, crate::fmt::fmt_g(cut, 6)));
-                            }
-                        }
-                    }
-                }
-            }
-        }
-    }
-    if nlocal > 0 && is_atomic {
-        atomic::write_atoms(lmp, &mut s);
-    } else if nlocal > 0 {
-        s.push_str("\nAtoms # sphere\n\n");
-        for i in 0..nlocal {
-            let r = a.radius[i];
-            let density = if r != 0.0 {
-                a.rmass[i] / (MY_4PI3 * r * r * r)
-            } else {
-                a.rmass[i]
-            };
-            // LAMMPS AtomVec::write_data: per-atom scalars (diameter, density) with {:.16},
-            // per-atom vectors (x) with {} (shortest round trip)
-            s.push_str(&format!("{} {} ", a.tag[i], a.type_[i]));
-            crate::fmt::write_g(&mut s, r * 2.0, 16);
-            s.push(' ');
-            crate::fmt::write_g(&mut s, density, 16);
-            for k in 0..3 {
-                s.push(' ');
-                write_shortest(&mut s, a.x[i][k]);
-            }
-            let im = a.image[i];
-            s.push_str(&format!(" {} {} {}\n", im[0], im[1], im[2]));
-        }
-        s.push_str("\nVelocities\n\n");
-        for i in 0..nlocal {
-            s.push_str(&a.tag[i].to_string());
-            for k in 0..3 {
-                s.push(' ');
-                write_shortest(&mut s, a.v[i][k]);
-            }
-            for k in 0..3 {
-                s.push(' ');
-                write_shortest(&mut s, a.omega[i][k]);
-            }
-            s.push('\n');
-        }
-    }
-    Ok((s, warnings))
 }
 
 #[cfg(test)]
