@@ -96,7 +96,6 @@ pub fn write_data(lmp: &mut Lammps, w: &[String]) -> Result<()> {
     Ok(())
 }
 
-/// The whole data file as text.
 /// The whole data file as text, and the warnings LAMMPS prints while writing it.
 pub fn data_text(
     lmp: &Lammps,
