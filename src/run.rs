@@ -161,7 +161,12 @@ pub fn init(lmp: &mut Lammps) -> Result<()> {
         bail!("Run command before simulation box is defined");
     }
     if lmp.neighbor.style == crate::neighbor::NeighStyle::Multi && lmp.pair.is_some() {
-        crate::output::cite::cite(lmp, "neighbor multi");
+        crate::output::cite::cite(
+            lmp.output.nocite,
+            &mut lmp.output.cited,
+            &mut lmp.console,
+            "neighbor multi",
+        );
     }
     for c in &lmp.modify.computes {
         c.clear_cache();

@@ -15,7 +15,7 @@ use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
 
 /// The largest strongly connected component of the file import graph may not grow.
-const LARGEST_CYCLE: usize = 24;
+const LARGEST_CYCLE: usize = 23;
 
 /// Utilities: modules that may be imported from anywhere and import no layer above them.
 const UTIL: &[&str] = &[

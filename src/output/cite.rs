@@ -1,7 +1,7 @@
 //! Citation reminders (LAMMPS `CiteMe`): once per process for each feature that asks for it,
 //! unless `-nocite`. The screen gets the short notice, the log the BibTeX entries; the texts
 //! are those LAMMPS 22 Jul 2025 prints.
-use crate::lammps::Lammps;
+use crate::console::Console;
 
 const RULE: &str = "CITE-CITE-CITE-CITE-CITE-CITE-CITE-CITE-CITE-CITE-CITE-CITE-CITE";
 
@@ -37,20 +37,21 @@ const MULTI_ENTRIES: &str = r#"@Article{Intveld08,
 }
 "#;
 
-/// Print the reminder for `key` the first time it is asked for.
-pub fn cite(lmp: &mut Lammps, key: &'static str) {
-    if lmp.output.nocite || lmp.output.cited.contains(&key) {
+/// Print the reminder for `key` the first time it is asked for (`nocite` and `cited` are
+/// `Output`'s `-nocite` flag and the reminders already printed).
+pub fn cite(nocite: bool, cited: &mut Vec<&'static str>, console: &mut Console, key: &'static str) {
+    if nocite || cited.contains(&key) {
         return;
     }
-    lmp.output.cited.push(key);
+    cited.push(key);
     let (line, bib) = match key {
         "neighbor multi" => (MULTI_LINE, MULTI_ENTRIES),
         _ => return,
     };
-    lmp.console.screen(&format!(
+    console.screen(&format!(
         "\n{RULE}\n\nYour simulation uses code contributions which should be cited:\n{line}\nThe log file lists these citations in BibTeX format.\n\n{RULE}\n\n"
     ));
-    lmp.console.log(&format!(
+    console.log(&format!(
         "\n{RULE}\n\nYour simulation uses code contributions which should be cited:\n\n{line}\n\n{bib}\n{RULE}\n\n"
     ));
 }
