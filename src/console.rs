@@ -11,9 +11,9 @@ pub struct Console {
     pub echo_screen: bool,
     pub echo_log: bool,
     pub nonbuf: bool,
-    /// The terminal progress line of long runs (`output::progress`; off unless the program
+    /// The terminal progress line of long runs (`crate::progress`; off unless the program
     /// turns it on for a terminal screen).
-    pub progress: crate::output::progress::Progress,
+    pub progress: crate::progress::Progress,
 }
 
 impl Default for Console {

@@ -226,8 +226,9 @@ impl LmpError {
         if self.kind == ErrorKind::One || self.last == LastLine::Hide {
             return false;
         }
-        // formula evaluation and the formatting of immediate `$(...:fmt)` values
-        if self.location.ends_with("input/formula.rs") || self.location.ends_with("input/cfmt.rs") {
+        // formula evaluation (input/formula/) and the formatting of immediate `$(...:fmt)`
+        // values (by the raising file: a move of that code must keep this test true)
+        if self.location.contains("input/formula/") || self.location.ends_with("input/cfmt.rs") {
             return false;
         }
         // messages LAMMPS raises without its input line (checked against its output)
@@ -357,6 +358,21 @@ macro_rules! bail {
     ($($arg:tt)*) => {
         return Err($crate::err!($($arg)*))
     };
+}
+
+/// `strerror` text for the common cases, as LAMMPS prints it.
+pub fn sys_error(e: &std::io::Error) -> String {
+    match e.kind() {
+        std::io::ErrorKind::NotFound => "No such file or directory".to_string(),
+        std::io::ErrorKind::PermissionDenied => "Permission denied".to_string(),
+        _ => {
+            let s = e.to_string();
+            match s.find(" (os error") {
+                Some(p) => s[..p].to_string(),
+                None => s,
+            }
+        }
+    }
 }
 
 #[cfg(test)]

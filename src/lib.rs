@@ -27,6 +27,7 @@ pub mod modify;
 pub mod neighbor;
 pub mod output;
 pub mod physics;
+pub mod progress;
 pub mod random;
 pub mod region;
 pub mod restart;

@@ -33,7 +33,7 @@ pub struct CmdLine {
     /// `-engine auto|exact|frozen_bed` (lmp-rs only): which engine runs the runs.
     pub engine: crate::engine::Choice,
     /// `-progress yes|no` (lmp-rs only): the terminal progress line of long runs
-    /// (`output::progress`; default yes, drawn only on an interactive terminal).
+    /// (`crate::progress`; default yes, drawn only on an interactive terminal).
     pub progress: bool,
     /// `-cite none|screen|log|both|FILE`.
     pub cite: Option<String>,

@@ -2,7 +2,6 @@
 //! and the end-of-run summary (`Finish`).
 pub mod cite;
 pub mod dump;
-pub mod progress;
 pub mod runinfo;
 pub mod thermo;
 

@@ -852,7 +852,12 @@ impl Engine {
             }
             let keep = lmp.update.ntimestep;
             lmp.update.ntimestep = m;
-            let sorted = crate::commands::atoms::sort(lmp);
+            let sorted = crate::atom::sort(
+                &mut lmp.atom,
+                &lmp.domain,
+                lmp.update.ntimestep,
+                lmp.neighbor.cutneighmax,
+            );
             lmp.update.ntimestep = keep;
             sorted?;
             let a = &lmp.atom;
@@ -1094,7 +1099,7 @@ pub fn run(lmp: &mut Lammps, plan: Plan, n: i64, timing: &mut Timing) -> Result<
                 crate::output::write(lmp)?;
                 timing.output += t1.elapsed().as_secs_f64();
             }
-            crate::output::progress::tick(lmp);
+            crate::progress::tick(&mut lmp.console.progress, lmp.update.firststep, lmp.update.laststep, lmp.update.ntimestep);
         }
         Ok(())
     })();

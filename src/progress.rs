@@ -8,7 +8,6 @@
 //!
 //! Off with `-progress no` on the command line or `LMP_RS_PROGRESS=off` (also `no`, `0`,
 //! `none`, `false`) in the environment.
-use crate::lammps::Lammps;
 use std::io::Write;
 use std::time::{Duration, Instant};
 
@@ -112,16 +111,15 @@ fn clock(s: f64) -> String {
     format!("{}:{:02}:{:02}", s / 3600, (s / 60) % 60, s % 60)
 }
 
-/// Called by the engines after each step (or window of steps): redraws the line when due.
+/// Called by the engines after each step (or window of steps) with the run's first and
+/// last step and the current one: redraws the line when due.
 #[inline]
-pub fn tick(lmp: &mut Lammps) {
-    if !lmp.console.progress.enabled {
+pub fn tick(p: &mut Progress, firststep: i64, laststep: i64, ntimestep: i64) {
+    if !p.enabled {
         return;
     }
-    let p = &mut lmp.console.progress;
     p.calls = p.calls.wrapping_add(1);
-    let u = &lmp.update;
-    let run = (u.firststep, u.laststep);
+    let run = (firststep, laststep);
     if p.run != Some(run) {
         p.run = Some(run);
         p.start = Some(Instant::now());
@@ -130,7 +128,7 @@ pub fn tick(lmp: &mut Lammps) {
     }
     // the clock is read every 16th step of the exact engine (a window of the frozen-bed
     // engine is one call)
-    if p.calls % 16 != 0 && u.ntimestep != u.laststep {
+    if p.calls % 16 != 0 && ntimestep != laststep {
         return;
     }
     let now = Instant::now();
@@ -142,7 +140,7 @@ pub fn tick(lmp: &mut Lammps) {
         return;
     }
     p.last_draw = Some(now);
-    let text = render(run.0, run.1, u.ntimestep, now - start);
+    let text = render(run.0, run.1, ntimestep, now - start);
     p.shown = true;
     let out = std::io::stdout();
     let mut o = out.lock();
