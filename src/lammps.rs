@@ -93,6 +93,8 @@ pub struct Comm {
     /// `comm_modify cutoff/multi`: per-collection user ghost cutoffs (-1 = unset), LAMMPS
     /// `cutusermulti`; dropped when the number of collections changes.
     pub cutusermulti: Option<Vec<f64>>,
+    /// `processors Px Py Pz`: the user's processor grid, 0 for `*` (LAMMPS `user_procgrid`).
+    pub user_procgrid: [usize; 3],
 }
 
 pub struct Lammps {

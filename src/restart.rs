@@ -1197,7 +1197,7 @@ pub fn read_restart(lmp: &mut Lammps, w: &[String]) -> Result<()> {
     lmp.domain.set_initial_box(false);
     lmp.domain.set_global_box();
     lmp.domain.box_exist = true;
-    let grid = crate::output::runinfo::procgrid_line(lmp);
+    let grid = crate::output::runinfo::procgrid_line(lmp)?;
     lmp.console.println(&grid);
     // groups
     let ngroup = r.count()?;

@@ -365,6 +365,7 @@ pub fn setup(lmp: &mut Lammps) -> Result<()> {
         .iter()
         .filter(|f| f.borrow().mask() & modify::INITIAL_INTEGRATE != 0)
         .fold(0, |m, f| m | f.borrow().base().groupbit);
+    modify::call_hook(lmp, modify::PRE_EXCHANGE, |f, l| f.setup_pre_exchange(l))?;
     reneighbor(lmp, true)?;
     lmp.neighbor.ncalls = 0;
     lmp.neighbor.ndanger = 0;

@@ -132,7 +132,7 @@ pub fn create_box(lmp: &mut Lammps, w: &[String]) -> Result<()> {
         return Err(crate::err_one!("Box bounds are invalid or missing"));
     }
     check_tilt(lmp)?;
-    let grid = crate::output::runinfo::procgrid_line(lmp);
+    let grid = crate::output::runinfo::procgrid_line(lmp)?;
     lmp.console.println(&grid);
     Ok(())
 }

@@ -861,7 +861,7 @@ fn setup_box(lmp: &mut Lammps, h: &Header, o: &Opts) -> Result<[f64; 3]> {
     let d = &mut lmp.domain;
     let small = set_initial_box(d);
     d.set_global_box();
-    let grid = crate::output::runinfo::procgrid_line(lmp);
+    let grid = crate::output::runinfo::procgrid_line(lmp)?;
     lmp.console.println(&grid);
     Ok(small)
 }

@@ -3,10 +3,14 @@
 //! Flow-control commands (`variable`, `next`, `jump`, `label`, `include`, `if`, `print`,
 //! `quit`, `clear`, `log`, `echo`, `shell`) are the input reader's and live in `input`.
 pub mod atoms;
+pub mod balance;
 pub mod boxcmd;
+pub mod comm_style;
 pub mod data;
 pub mod engine;
+pub mod processors;
 pub mod readdump;
+pub mod run_style;
 pub mod setup;
 
 use crate::error::Result;
@@ -34,6 +38,22 @@ pub static COMMANDS: &[Command] = &[
     cmd!("units", setup::units, "unit style"),
     cmd!("dimension", setup::dimension, "2d or 3d"),
     cmd!("newton", setup::newton, "newton pair flag"),
+    cmd!(
+        "processors",
+        processors::processors,
+        "processor grid (one rank per world)"
+    ),
+    cmd!(
+        "comm_style",
+        comm_style::comm_style,
+        "communication layout (brick)"
+    ),
+    cmd!("run_style", run_style::run_style, "integrator (verlet)"),
+    cmd!(
+        "balance",
+        balance::balance,
+        "load balance (one rank: no-op)"
+    ),
     cmd!("boundary", setup::boundary, "boundary conditions per face"),
     cmd!("atom_style", setup::atom_style, "atom style (sphere)"),
     cmd!("atom_modify", setup::atom_modify, "atom map and sorting"),

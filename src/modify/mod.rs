@@ -43,6 +43,11 @@ pub trait Fix {
             Ok(())
         }
     }
+    /// Run setup, before the setup's wrap and neighbor build (LAMMPS `setup_pre_exchange`;
+    /// called for fixes with the PRE_EXCHANGE bit).
+    fn setup_pre_exchange(&mut self, _lmp: &mut Lammps) -> Result<()> {
+        Ok(())
+    }
     fn setup_pre_force(&mut self, _lmp: &mut Lammps) -> Result<()> {
         Ok(())
     }

@@ -376,7 +376,8 @@ fn threads_used(lmp: &mut Lammps) -> usize {
 /// `read_restart` print: LAMMPS's choice (`ProcMap::onelevel_grid`) of the grid over this
 /// world's ranks that has the least inter-processor surface for the box (first best in
 /// LAMMPS's factor order; pz = 1 in 2d). Every world of the exact engine has one rank.
-pub fn procgrid_line(lmp: &Lammps) -> String {
+/// A `processors` grid that does not fit the world's ranks is LAMMPS's error here.
+pub fn procgrid_line(lmp: &Lammps) -> crate::error::Result<String> {
     let n = lmp.vars.place().world.size().max(1);
     let d = &lmp.domain;
     let (lx, ly, lz) = (
@@ -384,25 +385,41 @@ pub fn procgrid_line(lmp: &Lammps) -> String {
         d.boxhi[1] - d.boxlo[1],
         d.boxhi[2] - d.boxlo[2],
     );
-    let (px, py, pz) = procgrid(n, [lx * ly, lx * lz, ly * lz], d.dimension == 2);
-    format!("  {} by {} by {} MPI processor grid", px, py, pz)
+    let user = lmp.comm.user_procgrid;
+    let Some((px, py, pz)) = procgrid_user(n, [lx * ly, lx * lz, ly * lz], d.dimension == 2, user)
+    else {
+        crate::bail!("Could not create 3d grid of processors");
+    };
+    Ok(format!("  {} by {} by {} MPI processor grid", px, py, pz))
 }
 
+#[cfg(test)]
 fn procgrid(n: usize, area: [f64; 3], two_d: bool) -> (usize, usize, usize) {
-    let mut best = (1, 1, n);
+    procgrid_user(n, area, two_d, [0; 3]).expect("a free grid always fits")
+}
+
+/// The best grid among those that match the user's `processors` values (0 = any).
+fn procgrid_user(
+    n: usize,
+    area: [f64; 3],
+    two_d: bool,
+    user: [usize; 3],
+) -> Option<(usize, usize, usize)> {
+    let fits = |v: usize, u: usize| u == 0 || v == u;
+    let mut best = None;
     let mut bestsurf = f64::INFINITY;
     for i in (1..=n).filter(|i| n % i == 0) {
         let nyz = n / i;
         for j in (1..=nyz).filter(|j| nyz % j == 0) {
             let k = nyz / j;
-            if two_d && k != 1 {
+            if (two_d && k != 1) || !fits(i, user[0]) || !fits(j, user[1]) || !fits(k, user[2]) {
                 continue;
             }
             let surf =
                 area[0] / (i * j) as f64 + area[1] / (i * k) as f64 + area[2] / (j * k) as f64;
-            if surf < bestsurf {
+            if best.is_none() || surf < bestsurf {
                 bestsurf = surf;
-                best = (i, j, k);
+                best = Some((i, j, k));
             }
         }
     }

@@ -639,7 +639,7 @@ impl Deform {
                 self.flipyz = fyz;
                 self.flip_pending = fxy != 0 || fxz != 0 || fyz != 0;
                 if self.flip_pending {
-                    lmp.neighbor.forced = vec![lmp.update.ntimestep + 1];
+                    lmp.neighbor.forced.push(lmp.update.ntimestep + 1);
                 }
             }
         }
@@ -749,7 +749,9 @@ impl Fix for Deform {
             *x = d.lamda2x(&d.x2lamda(x));
         }
         self.flip_pending = false;
-        lmp.neighbor.forced.clear();
+        // only this step's entry: other fixes (fix balance) schedule theirs too
+        let ts = lmp.update.ntimestep;
+        lmp.neighbor.forced.retain(|&s| s != ts);
         lmp.neighbor.box_changed_domain(&lmp.domain);
         Ok(())
     }

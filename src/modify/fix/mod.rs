@@ -3,6 +3,7 @@ pub mod adapt;
 pub mod ave_chunk;
 pub mod ave_common;
 pub mod ave_time;
+pub mod balance;
 pub mod deform;
 pub mod freeze;
 pub mod gravity;
@@ -104,6 +105,11 @@ pub static FIX_STYLES: &[FixStyle] = &[
         name: "deform",
         summary: "change the box size every N steps",
         create: ctor!(deform::Deform),
+    },
+    FixStyle {
+        name: "balance",
+        summary: "load balancing (one rank: forced rebuilds every N steps, imbalance 1)",
+        create: ctor!(balance::Balance),
     },
     FixStyle {
         name: "halt",
