@@ -463,8 +463,10 @@ pub fn set(lmp: &mut Lammps, w: &[String]) -> Result<()> {
         };
         let mut count = 0;
         let n = lmp.atom.nlocal();
-        if matches!(kw.as_str(), "diameter" | "density" | "mass" | "omega")
-            && !lmp.atom.has_attr("radius")
+        if matches!(
+            kw.as_str(),
+            "diameter" | "density" | "density/disc" | "mass" | "omega"
+        ) && !lmp.atom.has_attr("radius")
         {
             bail!(
                 "Cannot set attribute {} for atom style {}",
@@ -530,7 +532,11 @@ pub fn set(lmp: &mut Lammps, w: &[String]) -> Result<()> {
                 }
                 i += 2;
             }
-            "density" => {
+            "density" | "density/disc" => {
+                let disc = kw == "density/disc";
+                if disc && lmp.domain.dimension != 2 {
+                    bail!("Set density/disc requires 2d simulation");
+                }
                 let v = set_values(lmp, &need(1)?)?;
                 for k in 0..n {
                     if sel[k] {
@@ -538,7 +544,9 @@ pub fn set(lmp: &mut Lammps, w: &[String]) -> Result<()> {
                             bail!("Invalid density in set command");
                         }
                         let r = lmp.atom.radius[k];
-                        lmp.atom.rmass[k] = if r > 0.0 {
+                        lmp.atom.rmass[k] = if r > 0.0 && disc {
+                            std::f64::consts::PI * r * r * v[k]
+                        } else if r > 0.0 {
                             4.0 * std::f64::consts::PI / 3.0 * r * r * r * v[k]
                         } else {
                             v[k]
@@ -874,6 +882,14 @@ pub fn velocity(lmp: &mut Lammps, w: &[String]) -> Result<()> {
                             let f = 1.0 / a.rmass[k].sqrt();
                             a.v[k] = [tr[0] * f, tr[1] * f, tr[2] * f];
                         }
+                    }
+                }
+            }
+            // LAMMPS Velocity::create draws vz but sets it to 0 in 2d
+            if lmp.domain.dimension == 2 {
+                for k in 0..n {
+                    if in_group[k] {
+                        lmp.atom.v[k][2] = 0.0;
                     }
                 }
             }

@@ -1,17 +1,22 @@
 //! Fix styles and their registry (name → constructor).
 pub mod adapt;
+pub mod addforce;
 pub mod ave_chunk;
 pub mod ave_common;
 pub mod ave_time;
+pub mod aveforce;
 pub mod balance;
 pub mod deform;
+pub mod enforce2d;
 pub mod freeze;
 pub mod gravity;
 pub mod halt;
 pub mod langevin;
+pub mod momentum;
 pub mod nve;
 pub mod nve_sphere;
 pub mod print;
+pub mod setforce;
 pub mod viscous;
 pub mod wall_gran;
 
@@ -110,6 +115,31 @@ pub static FIX_STYLES: &[FixStyle] = &[
         name: "balance",
         summary: "load balancing (one rank: forced rebuilds every N steps, imbalance 1)",
         create: ctor!(balance::Balance),
+    },
+    FixStyle {
+        name: "setforce",
+        summary: "set force components of a group",
+        create: ctor!(setforce::SetForce),
+    },
+    FixStyle {
+        name: "addforce",
+        summary: "add a force to each atom of a group",
+        create: ctor!(addforce::AddForce),
+    },
+    FixStyle {
+        name: "aveforce",
+        summary: "the group's average force (plus a force) on each of its atoms",
+        create: ctor!(aveforce::AveForce),
+    },
+    FixStyle {
+        name: "momentum",
+        summary: "zero the group's linear and/or angular momentum every N steps",
+        create: ctor!(momentum::Momentum),
+    },
+    FixStyle {
+        name: "enforce2d",
+        summary: "zero z motion (and x, y rotation) in 2d",
+        create: ctor!(enforce2d::Enforce2d),
     },
     FixStyle {
         name: "halt",
