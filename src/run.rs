@@ -192,7 +192,12 @@ pub fn init(lmp: &mut Lammps) -> Result<()> {
     // LAMMPS Modify::init: an atom in the groups of two time-integrating fixes
     let bits: Vec<u32> = fixes
         .iter()
-        .filter(|f| matches!(f.borrow().base().style.as_str(), "nve" | "nve/sphere"))
+        .filter(|f| {
+            matches!(
+                f.borrow().base().style.as_str(),
+                "nve" | "nve/sphere" | "move"
+            )
+        })
         .map(|f| f.borrow().base().groupbit)
         .collect();
     if bits.len() > 1

@@ -13,6 +13,8 @@ pub mod gravity;
 pub mod halt;
 pub mod langevin;
 pub mod momentum;
+#[path = "move.rs"]
+pub mod move_;
 pub mod nve;
 pub mod nve_sphere;
 pub mod print;
@@ -140,6 +142,11 @@ pub static FIX_STYLES: &[FixStyle] = &[
         name: "enforce2d",
         summary: "zero z motion (and x, y rotation) in 2d",
         create: ctor!(enforce2d::Enforce2d),
+    },
+    FixStyle {
+        name: "move",
+        summary: "prescribed motion: linear, wiggle, rotate, variable",
+        create: ctor!(move_::Move),
     },
     FixStyle {
         name: "halt",
