@@ -21,7 +21,6 @@ fn new_fixes_fall_back_to_the_exact_engine_with_a_reason() {
         ("x fine aveforce NULL NULL 0.0", "aveforce"),
         ("x fine momentum 5 linear 1 1 1", "momentum"),
         ("x all balance 5 1.1 shift xyz 5 1.1", "balance"),
-        ("x bed move linear 0 0 0", "move"),
     ];
     for (fix, style) in cases {
         let script = format!("{SHAPE}fix {fix}\ntimestep 1e-7\nrun 10\n");
@@ -33,4 +32,16 @@ fn new_fixes_fall_back_to_the_exact_engine_with_a_reason() {
         );
         assert!(r.stdout.contains(&want), "{style}: {}", r.stdout);
     }
+    // a second time integrator (fix move) takes the run out of the frozen-bed shape: no
+    // engine line, and the exact engine runs
+    let script = format!("{SHAPE}fix x bed move linear 0 0 0\ntimestep 1e-7\nrun 10\n");
+    std::fs::write(dir.join("in.fallback"), script).unwrap();
+    let r = common::run_lmp(&dir, &["-in", "in.fallback", "-log", "none"]);
+    assert_eq!(r.code, 0, "{}", r.stdout);
+    assert!(!r.stdout.contains("lmp-rs engine: frozen-bed"), "{}", r.stdout);
+    let r = common::run_lmp(
+        &dir,
+        &["-in", "in.fallback", "-log", "none", "-engine", "frozen_bed"],
+    );
+    assert_ne!(r.code, 0, "{}", r.stdout);
 }
