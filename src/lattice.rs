@@ -28,8 +28,8 @@ impl Default for Lattice {
 }
 
 impl Lattice {
-    /// `lattice` command arguments (style scale [keywords]). `lj` units (reduced density) not
-    /// supported: the scale is the lattice constant, as for every other unit style.
+    /// `lattice` command arguments (style scale [keywords]). With `lj` units the scale is the
+    /// reduced density (style `none`: the spacing itself), otherwise the lattice constant.
     pub fn parse(words: &[String], units_lj: bool, dimension: usize) -> Result<Lattice> {
         if words.len() < 2 {
             bail!("Illegal lattice command: missing argument(s)");
@@ -61,9 +61,15 @@ impl Lattice {
             "sq2" if dimension == 2 => vec![[0.0, 0.0, 0.0], [0.5, 0.5, 0.0]],
             _ => bail!("lattice style '{}' is not yet implemented in lmp-rs", style),
         };
-        if units_lj {
-            bail!("lattice with units lj (reduced density) is not yet implemented in lmp-rs");
-        }
+        // units lj: the scale is a reduced density; the lattice constant follows from the
+        // basis atoms per unit cell (volume 1 for the cubic and square cells here), LAMMPS's
+        // pow(nbasis/volume/scale, 1/dimension)
+        let scale = if units_lj {
+            let volume = 1.0;
+            (basis.len() as f64 / volume / scale).powf(1.0 / dimension as f64)
+        } else {
+            scale
+        };
         let mut lat = Lattice {
             style: style.into(),
             spacing: [scale; 3],

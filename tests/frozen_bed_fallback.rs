@@ -38,10 +38,21 @@ fn new_fixes_fall_back_to_the_exact_engine_with_a_reason() {
     std::fs::write(dir.join("in.fallback"), script).unwrap();
     let r = common::run_lmp(&dir, &["-in", "in.fallback", "-log", "none"]);
     assert_eq!(r.code, 0, "{}", r.stdout);
-    assert!(!r.stdout.contains("lmp-rs engine: frozen-bed"), "{}", r.stdout);
+    assert!(
+        !r.stdout.contains("lmp-rs engine: frozen-bed"),
+        "{}",
+        r.stdout
+    );
     let r = common::run_lmp(
         &dir,
-        &["-in", "in.fallback", "-log", "none", "-engine", "frozen_bed"],
+        &[
+            "-in",
+            "in.fallback",
+            "-log",
+            "none",
+            "-engine",
+            "frozen_bed",
+        ],
     );
     assert_ne!(r.code, 0, "{}", r.stdout);
 }
