@@ -21,6 +21,10 @@ fn new_fixes_fall_back_to_the_exact_engine_with_a_reason() {
         ("x fine aveforce NULL NULL 0.0", "aveforce"),
         ("x fine momentum 5 linear 1 1 1", "momentum"),
         ("x all balance 5 1.1 shift xyz 5 1.1", "balance"),
+        (
+            "x fine wall/gran/region hooke 1000 NULL 10 NULL 0.5 0 region b",
+            "wall/gran/region",
+        ),
     ];
     for (fix, style) in cases {
         let script = format!("{SHAPE}fix {fix}\ntimestep 1e-7\nrun 10\n");

@@ -63,8 +63,31 @@ pub fn compute_contact(
     c: &ContactInput,
     history: &mut [f64],
 ) -> Option<ContactOutput> {
+    compute_contact_at(m, c, dot(c.dx, c.dx), None, history)
+}
+
+/// A contact with a region surface (`fix wall/gran/region`, LAMMPS's WALLREGION contact
+/// type): the region gives the distance `r` to its surface, and LAMMPS tests the touch with
+/// r·r and then uses `r` itself, not the length of `dx`.
+#[inline(always)]
+pub fn compute_contact_region(
+    m: &GranularModel,
+    c: &ContactInput,
+    r: f64,
+    history: &mut [f64],
+) -> Option<ContactOutput> {
+    compute_contact_at(m, c, r * r, Some(r), history)
+}
+
+#[inline(always)]
+fn compute_contact_at(
+    m: &GranularModel,
+    c: &ContactInput,
+    rsq: f64,
+    r_given: Option<f64>,
+    history: &mut [f64],
+) -> Option<ContactOutput> {
     let wall = m.kind == ContactKind::Wall;
-    let rsq = dot(c.dx, c.dx);
     let (radsum, reff) = if wall {
         (
             c.ri,
@@ -84,7 +107,10 @@ pub fn compute_contact(
         history.iter_mut().for_each(|h| *h = 0.0);
         return None;
     }
-    let r = rsq.sqrt();
+    let r = match r_given {
+        Some(r) => r,
+        None => rsq.sqrt(),
+    };
     let rinv = 1.0 / r;
     let delta = radsum - r;
     let dr = delta * reff;

@@ -30,7 +30,7 @@ pub mod twisting;
 pub mod vec3;
 
 pub use classic::{classic_model, ClassicPair, ClassicStyle};
-pub use contact::{compute_contact, ContactInput, ContactOutput};
+pub use contact::{compute_contact, compute_contact_region, ContactInput, ContactOutput};
 pub use model::{
     mix, parse_model, parse_pair_coeff, parse_wall_model, ContactKind, GranularModel,
     HistoryLayout, ModelSpec, MAX_HISTORY,

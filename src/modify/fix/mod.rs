@@ -21,6 +21,7 @@ pub mod print;
 pub mod setforce;
 pub mod viscous;
 pub mod wall_gran;
+pub mod wall_gran_region;
 
 use crate::bail;
 use crate::error::Result;
@@ -82,6 +83,11 @@ pub static FIX_STYLES: &[FixStyle] = &[
         name: "wall/gran",
         summary: "granular planar or cylindrical wall",
         create: ctor!(wall_gran::WallGran),
+    },
+    FixStyle {
+        name: "wall/gran/region",
+        summary: "granular wall on a region's surface",
+        create: ctor!(wall_gran_region::WallGranRegion),
     },
     FixStyle {
         name: "viscous",

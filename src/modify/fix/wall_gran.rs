@@ -79,6 +79,36 @@ fn bound(w: &str, null: f64) -> Result<f64> {
     }
 }
 
+/// The contact model words of `fix wall/gran` and `fix wall/gran/region` (`granular ...` or
+/// a classic style with its six numbers and `limit_damping`): the derived wall model and the
+/// index of the first word after them.
+pub fn parse_model(words: &[&str]) -> Result<(GranularModel, usize)> {
+    let (spec, iarg) = if words[0] == "granular" {
+        let (spec, n) = parse_wall_model(&words[1..]).map_err(|e| err!("{}", e))?;
+        let iarg = 1 + n;
+        if let Some(w) = words.get(iarg) {
+            if !matches!(*w, "xplane" | "yplane" | "zplane" | "zcylinder" | "region") {
+                bail!("Unknown fix wall/gran keyword {}", w);
+            }
+        }
+        (spec, iarg)
+    } else {
+        if words.len() < 7 {
+            bail!("Illegal fix wall/gran command");
+        }
+        let mut cargs: Vec<&str> = words[1..7].to_vec();
+        let mut iarg = 7;
+        if words.get(7) == Some(&"limit_damping") {
+            cargs.push("limit_damping");
+            iarg = 8;
+        }
+        let spec = classic_model(words[0], &cargs).map_err(|e| err!("{}", e))?;
+        (spec, iarg)
+    };
+    let model = spec.derive(ContactKind::Wall).map_err(|e| err!("{}", e))?;
+    Ok((model, iarg))
+}
+
 impl WallGran {
     pub fn new(lmp: &mut Lammps, base: FixBase, a: &[String]) -> Result<Self> {
         if !lmp.atom.has_attr("omega") {
@@ -88,29 +118,7 @@ impl WallGran {
             bail!("Illegal fix wall/gran command: missing argument(s)");
         }
         let words: Vec<&str> = a.iter().map(|s| s.as_str()).collect();
-        let (spec, mut iarg) = if words[0] == "granular" {
-            let (spec, n) = parse_wall_model(&words[1..]).map_err(|e| err!("{}", e))?;
-            let iarg = 1 + n;
-            if let Some(w) = words.get(iarg) {
-                if !matches!(*w, "xplane" | "yplane" | "zplane" | "zcylinder" | "region") {
-                    bail!("Unknown fix wall/gran keyword {}", w);
-                }
-            }
-            (spec, iarg)
-        } else {
-            if words.len() < 7 {
-                bail!("Illegal fix wall/gran command");
-            }
-            let mut cargs: Vec<&str> = words[1..7].to_vec();
-            let mut iarg = 7;
-            if words.get(7) == Some(&"limit_damping") {
-                cargs.push("limit_damping");
-                iarg = 8;
-            }
-            let spec = classic_model(words[0], &cargs).map_err(|e| err!("{}", e))?;
-            (spec, iarg)
-        };
-        let model = spec.derive(ContactKind::Wall).map_err(|e| err!("{}", e))?;
+        let (model, mut iarg) = parse_model(&words)?;
         if iarg >= words.len() {
             bail!("Illegal fix wall/gran command");
         }
@@ -133,7 +141,7 @@ impl WallGran {
                 iarg += 2;
                 (WallStyle::ZCylinder(r), 0.0, 0.0)
             }
-            "region" => bail!("fix wall/gran region is not yet implemented in lmp-rs"),
+            "region" => bail!("Region option only compatible with fix wall/gran/region"),
             _ => bail!("Illegal fix wall/gran command"),
         };
         let mut motion = Motion::None;
