@@ -48,6 +48,10 @@ pub struct Update {
     pub vflag_global: i64,
     /// What the commands so far could read during a run ([`crate::force::vflag`]).
     pub virial_readers: crate::force::vflag::VirialReaders,
+    /// Atoms per group for temperature degrees of freedom, counted once per run setup
+    /// (LAMMPS's `dof_compute` at setup: atoms inserted or lost during a run do not change
+    /// it until the next run).
+    pub dof_counts: std::cell::RefCell<std::collections::HashMap<u32, u64>>,
 }
 
 impl Default for Update {
@@ -71,6 +75,7 @@ impl Default for Update {
             eflag_fix: true,
             vflag_global: -1,
             virial_readers: Default::default(),
+            dof_counts: Default::default(),
         }
     }
 }

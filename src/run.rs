@@ -166,6 +166,8 @@ pub fn init(lmp: &mut Lammps) -> Result<()> {
     for c in &lmp.modify.computes {
         c.clear_cache();
     }
+    // the computes count their degrees of freedom again (ComputeTemp::init, dof_compute)
+    lmp.update.dof_counts.borrow_mut().clear();
     // LAMMPS Neighbor::init
     if lmp.neighbor.page < 10 * lmp.neighbor.one {
         bail!("Neighbor page size must be >= 10x the one atom setting");

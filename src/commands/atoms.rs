@@ -825,7 +825,7 @@ pub fn velocity(lmp: &mut Lammps, w: &[String]) -> Result<()> {
         },
         "scale" => {
             let t_new = args::numeric(&w[2])?;
-            let (t, _) = crate::modify::compute::temperature(lmp, bit);
+            let (t, _) = crate::modify::compute::temperature_fresh(lmp, bit);
             rescale(lmp, bit, t, t_new);
         }
         "create" => {
@@ -899,7 +899,7 @@ pub fn velocity(lmp: &mut Lammps, w: &[String]) -> Result<()> {
             if rot {
                 zero_rotation(lmp, bit);
             }
-            let (t, _) = crate::modify::compute::temperature(lmp, bit);
+            let (t, _) = crate::modify::compute::temperature_fresh(lmp, bit);
             rescale(lmp, bit, t, t_desired);
             if sum {
                 for k in 0..n {

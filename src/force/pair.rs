@@ -331,6 +331,21 @@ pub fn init(lmp: &mut Lammps) -> Result<()> {
     // per-type maximum radii, dynamic and frozen (LAMMPS init_style)
     let mut maxrad_dyn = vec![0.0f64; nt + 1];
     let mut maxrad_frz = vec![0.0f64; nt + 1];
+    // fix pour's largest radius counts for the type it inserts (LAMMPS extract("radius"))
+    for f in &lmp.modify.fixes {
+        if let Some(pour) = f
+            .borrow()
+            .as_any()
+            .downcast_ref::<crate::modify::fix::pour::Pour>()
+        {
+            for (t, r) in maxrad_dyn.iter_mut().enumerate() {
+                let maxrad = pour.extract_radius(t);
+                if maxrad > 0.0 {
+                    *r = maxrad;
+                }
+            }
+        }
+    }
     for i in 0..lmp.atom.nlocal() {
         let t = lmp.atom.type_[i];
         if lmp.atom.mask[i] & freeze_bit != 0 {

@@ -8,8 +8,19 @@ use crate::modify::Compute;
 use crate::{bail, err};
 
 /// Temperature of a group (LAMMPS `ComputeTemp` with the default extra dof = dimension):
-/// returns (T, dof).
+/// returns (T, dof). The atom count behind dof is the one of the last run setup
+/// (`Update::dof_counts`), as LAMMPS's computes keep theirs.
 pub fn temperature(lmp: &Lammps, groupbit: u32) -> (f64, f64) {
+    temperature_with(lmp, groupbit, true)
+}
+
+/// Temperature with dof from the atoms now (a compute that is initialised on the spot, as
+/// `velocity` makes its own).
+pub fn temperature_fresh(lmp: &Lammps, groupbit: u32) -> (f64, f64) {
+    temperature_with(lmp, groupbit, false)
+}
+
+fn temperature_with(lmp: &Lammps, groupbit: u32, frozen: bool) -> (f64, f64) {
     let a = &lmp.atom;
     let mut t = 0.0;
     let mut count = 0u64;
@@ -19,6 +30,14 @@ pub fn temperature(lmp: &Lammps, groupbit: u32) -> (f64, f64) {
             t += (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]) * a.rmass[i];
             count += 1;
         }
+    }
+    if frozen {
+        count = *lmp
+            .update
+            .dof_counts
+            .borrow_mut()
+            .entry(groupbit)
+            .or_insert(count);
     }
     let dim = lmp.domain.dimension as f64;
     let dof = dim * count as f64 - dim;

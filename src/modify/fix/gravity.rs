@@ -121,6 +121,30 @@ impl Gravity {
     }
 }
 
+impl Gravity {
+    /// The magnitude and the unit direction (LAMMPS `magnitude`, `xgrav ygrav zgrav`), for
+    /// fix pour.
+    pub fn magnitude_direction(&self, lmp: &Lammps) -> Result<(f64, [f64; 3])> {
+        let mag = Self::value(lmp, &self.mag)?;
+        let unit = Gravity {
+            mag: Num::C(1.0),
+            ..self.clone_config()
+        };
+        Ok((mag, unit.acceleration(lmp)?))
+    }
+    fn clone_config(&self) -> Gravity {
+        Gravity {
+            base: self.base.clone(),
+            mag: self.mag.clone(),
+            style: self.style,
+            p: self.p.clone(),
+            egrav: 0.0,
+            egrav_step: -1,
+            members: Default::default(),
+        }
+    }
+}
+
 impl Fix for Gravity {
     fn base(&self) -> &FixBase {
         &self.base

@@ -17,6 +17,7 @@ pub mod momentum;
 pub mod move_;
 pub mod nve;
 pub mod nve_sphere;
+pub mod pour;
 pub mod print;
 pub mod setforce;
 pub mod viscous;
@@ -153,6 +154,11 @@ pub static FIX_STYLES: &[FixStyle] = &[
         name: "move",
         summary: "prescribed motion: linear, wiggle, rotate, variable",
         create: ctor!(move_::Move),
+    },
+    FixStyle {
+        name: "pour",
+        summary: "pour spheres into a region under gravity",
+        create: ctor!(pour::Pour),
     },
     FixStyle {
         name: "halt",
