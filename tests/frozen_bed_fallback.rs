@@ -21,7 +21,10 @@ fn new_fixes_fall_back_to_the_exact_engine_with_a_reason() {
         ("x fine aveforce NULL NULL 0.0", "aveforce"),
         ("x fine momentum 5 linear 1 1 1", "momentum"),
         ("x all balance 5 1.1 shift xyz 5 1.1", "balance"),
-        ("x fine pour 1 2 123 region b diam one 0.0005", "pour"),
+        (
+            "g fine gravity 9.81 vector 0 0 -1\nfix x fine pour 1 2 123 region b diam one 0.0005",
+            "pour",
+        ),
         (
             "x fine wall/gran/region hooke 1000 NULL 10 NULL 0.5 0 region b",
             "wall/gran/region",
