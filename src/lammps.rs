@@ -52,6 +52,8 @@ pub struct Update {
     /// (LAMMPS's `dof_compute` at setup: atoms inserted or lost during a run do not change
     /// it until the next run).
     pub dof_counts: std::cell::RefCell<std::collections::HashMap<u32, u64>>,
+    /// `compute_modify` of temperature computes, by their group: (dynamic/dof, extra/dof).
+    pub dof_settings: std::collections::HashMap<u32, (bool, f64)>,
 }
 
 impl Default for Update {
@@ -76,6 +78,7 @@ impl Default for Update {
             vflag_global: -1,
             virial_readers: Default::default(),
             dof_counts: Default::default(),
+            dof_settings: Default::default(),
         }
     }
 }

@@ -6,6 +6,7 @@ pub mod atoms;
 pub mod balance;
 pub mod boxcmd;
 pub mod comm_style;
+pub mod compute_modify;
 pub mod data;
 pub mod engine;
 pub mod processors;
@@ -113,6 +114,11 @@ pub static COMMANDS: &[Command] = &[
     cmd!("unfix", crate::modify::fix::unfix, "delete a fix"),
     cmd!("compute", setup::compute, "define a compute"),
     cmd!("uncompute", setup::uncompute, "delete a compute"),
+    cmd!(
+        "compute_modify",
+        compute_modify::compute_modify,
+        "temperature dof options (extra/dof, dynamic/dof)"
+    ),
     cmd!("thermo", setup::thermo, "thermo output frequency"),
     cmd!("thermo_style", setup::thermo_style, "thermo columns"),
     cmd!("thermo_modify", setup::thermo_modify, "thermo options"),

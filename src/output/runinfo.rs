@@ -236,7 +236,9 @@ pub fn neighbor_info(lmp: &mut Lammps, command: Option<&str>) {
         let stencil = if n.style == NeighStyle::Nsq {
             "none".to_string()
         } else {
-            format!("{}/{}/{}{}", half, method, dim, tri)
+            // a half list with newton off is built from a full stencil (LAMMPS's NStencil choice)
+            let st = if r.full || !newton { "full" } else { half };
+            format!("{}/{}/{}{}", st, method, dim, tri)
         };
         s.push_str(&format!(
             "  ({}) {}, {}\n      attributes: {}\n      pair build: {}{}/{}{}{}{}\n      stencil: {}\n      bin: {}\n",

@@ -31,7 +31,14 @@ fn temperature_with(lmp: &Lammps, groupbit: u32, frozen: bool) -> (f64, f64) {
             count += 1;
         }
     }
-    if frozen {
+    let dim = lmp.domain.dimension as f64;
+    let (dynamic, extra) = lmp
+        .update
+        .dof_settings
+        .get(&groupbit)
+        .copied()
+        .unwrap_or((false, dim));
+    if frozen && !dynamic {
         count = *lmp
             .update
             .dof_counts
@@ -39,8 +46,7 @@ fn temperature_with(lmp: &Lammps, groupbit: u32, frozen: bool) -> (f64, f64) {
             .entry(groupbit)
             .or_insert(count);
     }
-    let dim = lmp.domain.dimension as f64;
-    let dof = dim * count as f64 - dim;
+    let dof = dim * count as f64 - extra;
     let tfactor = if dof > 0.0 {
         lmp.units.mvv2e / (dof * lmp.units.boltz)
     } else {

@@ -612,7 +612,7 @@ impl Fix for Pour {
         let ninserted_atoms = xnear.len() as i64 - nprevious;
         self.ninserted += ninserted_atoms;
         if ninserted_atoms < nnew {
-            crate::warning!(lmp.console, "Less insertions than requested");
+            crate::warning!(lmp.console, "Fewer insertions than requested");
         }
         if ninserted_atoms > 0 {
             lmp.atom.natoms_total += ninserted_atoms as u64;
