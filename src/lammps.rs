@@ -48,6 +48,12 @@ pub struct Update {
     pub vflag_global: i64,
     /// What the commands so far could read during a run ([`crate::force::vflag`]).
     pub virial_readers: crate::force::vflag::VirialReaders,
+    /// Atoms per group for temperature degrees of freedom, counted once per run setup
+    /// (LAMMPS's `dof_compute` at setup: atoms inserted or lost during a run do not change
+    /// it until the next run).
+    pub dof_counts: std::cell::RefCell<std::collections::HashMap<u32, u64>>,
+    /// `compute_modify` of temperature computes, by their group: (dynamic/dof, extra/dof).
+    pub dof_settings: std::collections::HashMap<u32, (bool, f64)>,
 }
 
 impl Default for Update {
@@ -71,6 +77,8 @@ impl Default for Update {
             eflag_fix: true,
             vflag_global: -1,
             virial_readers: Default::default(),
+            dof_counts: Default::default(),
+            dof_settings: Default::default(),
         }
     }
 }
@@ -93,6 +101,8 @@ pub struct Comm {
     /// `comm_modify cutoff/multi`: per-collection user ghost cutoffs (-1 = unset), LAMMPS
     /// `cutusermulti`; dropped when the number of collections changes.
     pub cutusermulti: Option<Vec<f64>>,
+    /// `processors Px Py Pz`: the user's processor grid, 0 for `*` (LAMMPS `user_procgrid`).
+    pub user_procgrid: [usize; 3],
 }
 
 pub struct Lammps {

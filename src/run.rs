@@ -171,6 +171,8 @@ pub fn init(lmp: &mut Lammps) -> Result<()> {
     for c in &lmp.modify.computes {
         c.clear_cache();
     }
+    // the computes count their degrees of freedom again (ComputeTemp::init, dof_compute)
+    lmp.update.dof_counts.borrow_mut().clear();
     // LAMMPS Neighbor::init
     if lmp.neighbor.page < 10 * lmp.neighbor.one {
         bail!("Neighbor page size must be >= 10x the one atom setting");
@@ -197,7 +199,12 @@ pub fn init(lmp: &mut Lammps) -> Result<()> {
     // LAMMPS Modify::init: an atom in the groups of two time-integrating fixes
     let bits: Vec<u32> = fixes
         .iter()
-        .filter(|f| matches!(f.borrow().base().style.as_str(), "nve" | "nve/sphere"))
+        .filter(|f| {
+            matches!(
+                f.borrow().base().style.as_str(),
+                "nve" | "nve/sphere" | "move"
+            )
+        })
         .map(|f| f.borrow().base().groupbit)
         .collect();
     if bits.len() > 1
@@ -369,6 +376,14 @@ pub fn setup(lmp: &mut Lammps) -> Result<()> {
     ));
     // atoms outside every integrator's group keep their positions during the run
     begin_run(lmp, Moving::Integrated);
+    let pre: Vec<FixRef> = lmp
+        .modify
+        .fixes
+        .iter()
+        .filter(|f| f.borrow().mask() & modify::PRE_EXCHANGE != 0)
+        .cloned()
+        .collect();
+    run_hook(&pre, lmp, |f, l| f.setup_pre_exchange(l))?;
     reneighbor(lmp, true)?;
     lmp.neighbor.ncalls = 0;
     lmp.neighbor.ndanger = 0;

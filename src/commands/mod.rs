@@ -4,10 +4,13 @@
 //! `quit`, `clear`, `log`, `echo`, `shell`) are the input reader's and live in `input`.
 pub mod atom_modify;
 pub mod atom_style;
+pub mod balance;
 pub mod boundary;
 pub mod change_box;
 pub mod comm_modify;
+pub mod comm_style;
 pub mod compute;
+pub mod compute_modify;
 pub mod create_atoms;
 pub mod create_box;
 pub mod delete_atoms;
@@ -20,11 +23,13 @@ pub mod mass;
 pub mod neigh_modify;
 pub mod neighbor;
 pub mod newton;
+pub mod processors;
 pub mod read_data;
 pub mod read_dump;
 pub mod region;
 pub mod rerun;
 pub mod reset_timestep;
+pub mod run_style;
 pub mod set;
 pub mod thermo;
 pub mod thermo_modify;
@@ -60,6 +65,22 @@ pub static COMMANDS: &[Command] = &[
     cmd!("units", units::units, "unit style"),
     cmd!("dimension", dimension::dimension, "2d or 3d"),
     cmd!("newton", newton::newton, "newton pair flag"),
+    cmd!(
+        "processors",
+        processors::processors,
+        "processor grid (one rank per world)"
+    ),
+    cmd!(
+        "comm_style",
+        comm_style::comm_style,
+        "communication layout (brick)"
+    ),
+    cmd!("run_style", run_style::run_style, "integrator (verlet)"),
+    cmd!(
+        "balance",
+        balance::balance,
+        "load balance (one rank: no-op)"
+    ),
     cmd!(
         "boundary",
         boundary::boundary,
@@ -135,6 +156,11 @@ pub static COMMANDS: &[Command] = &[
     cmd!("unfix", crate::modify::fix::unfix, "delete a fix"),
     cmd!("compute", compute::compute, "define a compute"),
     cmd!("uncompute", compute::uncompute, "delete a compute"),
+    cmd!(
+        "compute_modify",
+        compute_modify::compute_modify,
+        "temperature dof options (extra/dof, dynamic/dof)"
+    ),
     cmd!("thermo", thermo::thermo, "thermo output frequency"),
     cmd!("thermo_style", thermo_style::thermo_style, "thermo columns"),
     cmd!(

@@ -158,7 +158,7 @@ pub fn velocity(lmp: &mut Lammps, w: &[String]) -> Result<()> {
         },
         "scale" => {
             let t_new = args::numeric(&w[2])?;
-            let (t, _) = crate::modify::compute::temperature(lmp, bit);
+            let (t, _) = crate::modify::compute::temperature_fresh(lmp, bit);
             rescale(lmp, bit, t, t_new);
         }
         "create" => {
@@ -218,13 +218,21 @@ pub fn velocity(lmp: &mut Lammps, w: &[String]) -> Result<()> {
                     }
                 }
             }
+            // LAMMPS Velocity::create draws vz but sets it to 0 in 2d
+            if lmp.domain.dimension == 2 {
+                for k in 0..n {
+                    if in_group[k] {
+                        lmp.atom.v[k][2] = 0.0;
+                    }
+                }
+            }
             if mom {
                 zero_momentum(lmp, bit);
             }
             if rot {
                 zero_rotation(lmp, bit);
             }
-            let (t, _) = crate::modify::compute::temperature(lmp, bit);
+            let (t, _) = crate::modify::compute::temperature_fresh(lmp, bit);
             rescale(lmp, bit, t, t_desired);
             if sum {
                 for k in 0..n {

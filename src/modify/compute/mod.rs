@@ -18,7 +18,7 @@ pub use com::xcm;
 pub use pressure::{pressure_scalar, pressure_tensor};
 pub use property_atom::{atom_attr, sphere_attr_ok};
 pub use reduce::{atom_input_values, parse_atom_input, AtomInput};
-pub use temp::{ke_tensor, temperature};
+pub use temp::{ke_tensor, temperature, temperature_fresh};
 
 use crate::error::Result;
 use crate::lammps::Lammps;

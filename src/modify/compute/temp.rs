@@ -5,8 +5,19 @@ use crate::modify::compute::Base;
 use crate::modify::Compute;
 
 /// Temperature of a group (LAMMPS `ComputeTemp` with the default extra dof = dimension):
-/// returns (T, dof).
+/// returns (T, dof). The atom count behind dof is the one of the last run setup
+/// (`Update::dof_counts`), as LAMMPS's computes keep theirs.
 pub fn temperature(lmp: &Lammps, groupbit: u32) -> (f64, f64) {
+    temperature_with(lmp, groupbit, true)
+}
+
+/// Temperature with dof from the atoms now (a compute that is initialised on the spot, as
+/// `velocity` makes its own).
+pub fn temperature_fresh(lmp: &Lammps, groupbit: u32) -> (f64, f64) {
+    temperature_with(lmp, groupbit, false)
+}
+
+fn temperature_with(lmp: &Lammps, groupbit: u32, frozen: bool) -> (f64, f64) {
     let a = &lmp.atom;
     let mut t = 0.0;
     let mut count = 0u64;
@@ -18,7 +29,21 @@ pub fn temperature(lmp: &Lammps, groupbit: u32) -> (f64, f64) {
         }
     }
     let dim = lmp.domain.dimension as f64;
-    let dof = dim * count as f64 - dim;
+    let (dynamic, extra) = lmp
+        .update
+        .dof_settings
+        .get(&groupbit)
+        .copied()
+        .unwrap_or((false, dim));
+    if frozen && !dynamic {
+        count = *lmp
+            .update
+            .dof_counts
+            .borrow_mut()
+            .entry(groupbit)
+            .or_insert(count);
+    }
+    let dof = dim * count as f64 - extra;
     let tfactor = if dof > 0.0 {
         lmp.units.mvv2e / (dof * lmp.units.boltz)
     } else {

@@ -1,18 +1,28 @@
 //! Fix styles and their registry (name → constructor).
 pub mod adapt;
+pub mod addforce;
 pub mod ave_chunk;
 pub mod ave_common;
 pub mod ave_time;
+pub mod aveforce;
+pub mod balance;
 pub mod deform;
+pub mod enforce2d;
 pub mod freeze;
 pub mod gravity;
 pub mod halt;
 pub mod langevin;
+pub mod momentum;
+#[path = "move.rs"]
+pub mod move_;
 pub mod nve;
 pub mod nve_sphere;
+pub mod pour;
 pub mod print;
+pub mod setforce;
 pub mod viscous;
 pub mod wall_gran;
+pub mod wall_gran_region;
 
 use crate::bail;
 use crate::error::Result;
@@ -70,6 +80,11 @@ pub static FIX_STYLES: &[FixStyle] = &[
         create: ctor!(wall_gran::WallGran),
     },
     FixStyle {
+        name: "wall/gran/region",
+        summary: "granular wall on a region's surface",
+        create: ctor!(wall_gran_region::WallGranRegion),
+    },
+    FixStyle {
         name: "viscous",
         summary: "viscous drag F = -gamma v",
         create: ctor!(viscous::Viscous),
@@ -98,6 +113,46 @@ pub static FIX_STYLES: &[FixStyle] = &[
         name: "deform",
         summary: "change the box size every N steps",
         create: ctor!(deform::Deform),
+    },
+    FixStyle {
+        name: "balance",
+        summary: "load balancing (one rank: forced rebuilds every N steps, imbalance 1)",
+        create: ctor!(balance::Balance),
+    },
+    FixStyle {
+        name: "setforce",
+        summary: "set force components of a group",
+        create: ctor!(setforce::SetForce),
+    },
+    FixStyle {
+        name: "addforce",
+        summary: "add a force to each atom of a group",
+        create: ctor!(addforce::AddForce),
+    },
+    FixStyle {
+        name: "aveforce",
+        summary: "the group's average force (plus a force) on each of its atoms",
+        create: ctor!(aveforce::AveForce),
+    },
+    FixStyle {
+        name: "momentum",
+        summary: "zero the group's linear and/or angular momentum every N steps",
+        create: ctor!(momentum::Momentum),
+    },
+    FixStyle {
+        name: "enforce2d",
+        summary: "zero z motion (and x, y rotation) in 2d",
+        create: ctor!(enforce2d::Enforce2d),
+    },
+    FixStyle {
+        name: "move",
+        summary: "prescribed motion: linear, wiggle, rotate, variable",
+        create: ctor!(move_::Move),
+    },
+    FixStyle {
+        name: "pour",
+        summary: "pour spheres into a region under gravity",
+        create: ctor!(pour::Pour),
     },
     FixStyle {
         name: "halt",
