@@ -470,7 +470,12 @@ fn verlet_steps(lmp: &mut Lammps, n: i64, timing: &mut Timing, vir_every: bool) 
             crate::output::write(lmp)?;
             timing.output += t4.elapsed().as_secs_f64();
         }
-        crate::progress::tick(&mut lmp.console.progress, lmp.update.firststep, lmp.update.laststep, lmp.update.ntimestep);
+        crate::progress::tick(
+            &mut lmp.console.progress,
+            lmp.update.firststep,
+            lmp.update.laststep,
+            lmp.update.ntimestep,
+        );
     }
     timing.total += t_start.elapsed().as_secs_f64();
     Ok(done)

@@ -179,7 +179,10 @@ fn threads_windows_and_vector_width_change_nothing() {
         // windows that never / always record positions (replay all, or only the changed)
         ("inv_rec0", vec![("LMP_RS_RECORD", "0")]),
         ("inv_rec1", vec![("LMP_RS_RECORD", "1")]),
-        ("inv_rec0_w7", vec![("LMP_RS_RECORD", "0"), ("LMP_RS_WINDOW", "7")]),
+        (
+            "inv_rec0_w7",
+            vec![("LMP_RS_RECORD", "0"), ("LMP_RS_WINDOW", "7")],
+        ),
     ] {
         let (d, _) = run(tag, PERIODIC, &["-var", "steps", "1500"], &envs);
         let got = std::fs::read(d.join("dump.fines")).unwrap();

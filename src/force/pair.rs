@@ -331,16 +331,11 @@ pub fn init(lmp: &mut Lammps) -> Result<()> {
     let mut maxrad_frz = vec![0.0f64; nt + 1];
     // fix pour's largest radius counts for the type it inserts (LAMMPS extract("radius"))
     for f in &lmp.modify.fixes {
-        if let Some(pour) = f
-            .borrow()
-            .as_any()
-            .downcast_ref::<crate::modify::fix::pour::Pour>()
-        {
-            for (t, r) in maxrad_dyn.iter_mut().enumerate() {
-                let maxrad = pour.extract_radius(t);
-                if maxrad > 0.0 {
-                    *r = maxrad;
-                }
+        let f = f.borrow();
+        for (t, r) in maxrad_dyn.iter_mut().enumerate() {
+            let maxrad = f.extract_radius(t);
+            if maxrad > 0.0 {
+                *r = maxrad;
             }
         }
     }

@@ -151,6 +151,11 @@ pub trait Fix {
     /// The frozen-bed engine wrote the atoms back at a synchronisation step: bring derived
     /// per-step values (fix gravity's energy) up to date as the fix's own step would have.
     fn frozen_bed_sync(&mut self, _lmp: &Lammps) {}
+    /// LAMMPS `Fix::extract("radius", itype)`: the largest radius the fix gives atoms of
+    /// type `itype` (fix pour's insertions), 0 when it gives none.
+    fn extract_radius(&self, _itype: usize) -> f64 {
+        0.0
+    }
     /// The fix is a wall/gran wall (for `limit_damping` and history bookkeeping only).
     fn as_any(&self) -> &dyn std::any::Any;
 }

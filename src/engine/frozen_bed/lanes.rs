@@ -165,7 +165,6 @@ impl Lanes {
             kick_lanes(&mut self.w[d], &self.dtirot, &self.t[d]);
         }
     }
-
 }
 
 /// Bit j: lane j of `x` is farther than `lim` (squared) from `r[j]`
@@ -387,7 +386,11 @@ fn run_lanes(
     let mut first: Option<i64> = None;
     let mut triggered = 0u32;
     let mut buf = Vec::with_capacity(64);
-    let all: u32 = if n == LANES { u32::MAX } else { (1u32 << n) - 1 };
+    let all: u32 = if n == LANES {
+        u32::MAX
+    } else {
+        (1u32 << n) - 1
+    };
     // per action: the lanes in its group (all of them, usually)
     let groups: Vec<Option<[bool; LANES]>> = st
         .actions
@@ -412,7 +415,10 @@ fn run_lanes(
         let last = t == span.last;
         if !(span.resume && t == span.first) {
             ln.first_half(st.dtv);
-            if let Some(r) = usize::try_from(t - rec_first).ok().and_then(|i| rec.get_mut(i)) {
+            if let Some(r) = usize::try_from(t - rec_first)
+                .ok()
+                .and_then(|i| rec.get_mut(i))
+            {
                 // the live lanes only (the others hold a replay's stale values)
                 let live = ln.live;
                 if live == all {

@@ -66,7 +66,8 @@ fn fixed_window() -> Option<i64> {
 // the passes, of the replays, useful ones, windows, rebuilds; why fines were replayed: wrap,
 // a refresh whose list order changed, a pair order changed; candidate refreshes, skin
 // halvings, candidates gathered). Diagnostics only.
-static STATS: [std::sync::atomic::AtomicI64; 11] = [const { std::sync::atomic::AtomicI64::new(0) }; 11];
+static STATS: [std::sync::atomic::AtomicI64; 11] =
+    [const { std::sync::atomic::AtomicI64::new(0) }; 11];
 fn stats_on() -> bool {
     static ON: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
     *ON.get_or_init(|| std::env::var_os("LMP_RS_ENGINE_STATS").is_some())
@@ -586,7 +587,11 @@ impl Engine {
         let half = 0.5 * self.ctx.triggersq.sqrt();
         let travel = 2.0 * w as f64 * self.ctx.dt;
         self.cur.iter().any(|p| {
-            let d = [p.x[0] - p.xhold[0], p.x[1] - p.xhold[1], p.x[2] - p.xhold[2]];
+            let d = [
+                p.x[0] - p.xhold[0],
+                p.x[1] - p.xhold[1],
+                p.x[2] - p.xhold[2],
+            ];
             let v = (p.v[0] * p.v[0] + p.v[1] * p.v[1] + p.v[2] * p.v[2]).sqrt();
             (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt() + travel * v > half
         })
@@ -1099,7 +1104,12 @@ pub fn run(lmp: &mut Lammps, plan: Plan, n: i64, timing: &mut Timing) -> Result<
                 crate::output::write(lmp)?;
                 timing.output += t1.elapsed().as_secs_f64();
             }
-            crate::progress::tick(&mut lmp.console.progress, lmp.update.firststep, lmp.update.laststep, lmp.update.ntimestep);
+            crate::progress::tick(
+                &mut lmp.console.progress,
+                lmp.update.firststep,
+                lmp.update.laststep,
+                lmp.update.ntimestep,
+            );
         }
         Ok(())
     })();

@@ -313,15 +313,6 @@ impl Pour {
         })
     }
 
-    /// LAMMPS `extract("radius", itype)`: the largest radius this fix inserts, for its type.
-    pub fn extract_radius(&self, itype: usize) -> f64 {
-        if itype == self.ntype {
-            self.radius_max
-        } else {
-            0.0
-        }
-    }
-
     fn radius_sample(&mut self) -> f64 {
         match &self.diam {
             Diam::One(r) => *r,
@@ -420,6 +411,14 @@ impl Pour {
 }
 
 impl Fix for Pour {
+    /// LAMMPS `extract("radius", itype)`: the largest radius this fix inserts, for its type.
+    fn extract_radius(&self, itype: usize) -> f64 {
+        if itype == self.ntype {
+            self.radius_max
+        } else {
+            0.0
+        }
+    }
     fn base(&self) -> &FixBase {
         &self.base
     }
