@@ -293,9 +293,9 @@ pub struct Span<'a> {
 /// first eligible step on which a fine triggers the exact engine's rebuild goes to
 /// `Fine::trig` (the fine goes on); returns the earliest such step.
 ///
-/// The lane loops are compiled three times (AVX-512, AVX2, the baseline) and the widest the
-/// processor has is used: only the vector width differs, never the arithmetic (no fused
-/// multiply-add is ever formed), so every variant gives the same bits.
+/// The lane loops are compiled three times (AVX-512, AVX2, the baseline); AVX2 is used when
+/// the processor has it (see `simd_level`): only the vector width differs, never the
+/// arithmetic (no fused multiply-add is ever formed), so every variant gives the same bits.
 #[allow(clippy::too_many_arguments)]
 pub fn run(
     st: &Stepper,
@@ -322,7 +322,9 @@ pub fn run(
     run_lanes(st, work, k0, span, live, vir, rec, rec_first, log)
 }
 
-/// 2: AVX-512F, 1: AVX2, 0: baseline; `LMP_RS_SIMD=0|1|2` caps it (for tests).
+/// 2: AVX-512F, 1: AVX2, 0: baseline. AVX2 unless `LMP_RS_SIMD=0|1|2` says otherwise
+/// (AVX-512 only when asked: on the Xeon of BENCHMARKS.md its lane loops ran ~1.6x slower
+/// than AVX2's, the wider registers lowering the clock more than they gain).
 #[cfg(target_arch = "x86_64")]
 fn simd_level() -> u8 {
     static L: std::sync::OnceLock<u8> = std::sync::OnceLock::new();
@@ -337,7 +339,7 @@ fn simd_level() -> u8 {
         let cap = std::env::var("LMP_RS_SIMD")
             .ok()
             .and_then(|v| v.parse::<u8>().ok())
-            .unwrap_or(2);
+            .unwrap_or(1);
         have.min(cap)
     })
 }
