@@ -160,8 +160,9 @@ struct Engine {
     rlog: Vec<RefreshLog>,
     /// The current window records positions (after its first rebuild, it always does).
     recorded: bool,
-    /// The last window had a rebuild (the next one records).
-    had_rebuild: bool,
+    /// The step of the last rebuild, and the steps between the last two.
+    last_rebuild: Option<i64>,
+    last_epoch: Option<i64>,
 }
 
 fn overflow_error(o: Overflow) -> crate::error::LmpError {
@@ -351,7 +352,8 @@ impl Engine {
             base: vec![],
             rlog: vec![],
             recorded: false,
-            had_rebuild: true,
+            last_rebuild: None,
+            last_epoch: None,
         })
     }
 
@@ -408,7 +410,9 @@ impl Engine {
             let t0 = Instant::now();
             let record = match forced_record() {
                 Some(r) => r,
-                None => self.had_rebuild || self.trigger_likely(w_end - s),
+                // rebuilds come often (the last two within two windows): a replay of every
+                // fine to each costs more than the records (24 bytes per fine and step)
+                None => self.last_epoch.is_some_and(|e| e < 2 * MAX_WINDOW),
             };
             let mut next = self.pass(s, w_end, rebuild_at_end, tally, record)?;
             self.base.clear();
@@ -450,7 +454,12 @@ impl Engine {
                 timing.neigh += t2.elapsed().as_secs_f64();
             }
             std::mem::swap(&mut self.cur, &mut self.work);
-            self.had_rebuild = last_rb.is_some();
+            if let Some(r) = last_rb {
+                if let Some(p) = self.last_rebuild {
+                    self.last_epoch = Some(r - p);
+                }
+                self.last_rebuild = Some(r);
+            }
             self.ago = match last_rb {
                 Some(r) => w_end - r,
                 None => self.ago + (w_end - s),
@@ -577,24 +586,6 @@ impl Engine {
         };
         let wlen = if record { (end - s) as usize } else { 0 };
         self.blocks_from(&span, &|_| true, true, wlen, s + 1)
-    }
-
-    /// Whether a fine may reach the rebuild trigger within `w` steps: its distance from
-    /// its trigger reference plus twice its speed's travel, against half the trigger
-    /// distance. Only chooses whether a window records positions (a window that does not
-    /// and meets a trigger replays every fine to it): never changes a result.
-    fn trigger_likely(&self, w: i64) -> bool {
-        let half = 0.5 * self.ctx.triggersq.sqrt();
-        let travel = 2.0 * w as f64 * self.ctx.dt;
-        self.cur.iter().any(|p| {
-            let d = [
-                p.x[0] - p.xhold[0],
-                p.x[1] - p.xhold[1],
-                p.x[2] - p.xhold[2],
-            ];
-            let v = (p.v[0] * p.v[0] + p.v[1] * p.v[1] + p.v[2] * p.v[2]).sqrt();
-            (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt() + travel * v > half
-        })
     }
 
     /// The exact engine's rebuild at step `m` inside the window `s..w_end` (every fine has
