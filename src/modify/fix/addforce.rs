@@ -5,7 +5,7 @@
 //! the atom-style `energy` variable's sum when given); vector = the group's force before the
 //! addition. Neither enters thermo energy or virial (LAMMPS's `fix_modify` defaults; lmp-rs
 //! has no `fix_modify`). Also acts in minimization.
-use super::setforce::{region_arg, selected, Value, Values};
+use super::setforce::{region_arg, region_exists, selected, Value, Values};
 use crate::error::Result;
 use crate::lammps::Lammps;
 use crate::modify::fix::{var_kind, VarKind};
@@ -96,11 +96,7 @@ impl Fix for AddForce {
                 Some(_) => bail!("Variable {} for fix addforce is invalid style", name),
             }
         }
-        if let Some(id) = &self.region {
-            if lmp.find_region(id).is_none() {
-                bail!("Region {} for fix addforce does not exist", id);
-            }
-        }
+        region_exists(lmp, self.region.as_deref(), "addforce")?;
         if self.values.constant() && self.energy.is_some() {
             bail!("Cannot use variable energy with constant force in fix addforce");
         }

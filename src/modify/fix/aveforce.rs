@@ -2,7 +2,7 @@
 //! group (in the region) gets the group's average force plus the given component; `NULL`
 //! leaves a component alone, `v_name` is an equal-style variable. Vector = the group's total
 //! force before the change. Also acts in minimization.
-use super::setforce::{selected, Value, Values};
+use super::setforce::{region_exists, selected, Value, Values};
 use crate::bail;
 use crate::error::Result;
 use crate::lammps::Lammps;
@@ -63,11 +63,7 @@ impl Fix for AveForce {
     }
     fn init(&mut self, lmp: &mut Lammps) -> Result<()> {
         self.values.init(lmp, "aveforce", false, false)?;
-        if let Some(id) = &self.region {
-            if lmp.find_region(id).is_none() {
-                bail!("Region {} for fix aveforce does not exist", id);
-            }
-        }
+        region_exists(lmp, self.region.as_deref(), "aveforce")?;
         Ok(())
     }
     fn min_setup(&mut self, lmp: &mut Lammps) -> Result<()> {

@@ -125,6 +125,16 @@ pub fn region_arg(lmp: &Lammps, style: &str, a: &[String], i: usize) -> Result<S
     Ok(id.clone())
 }
 
+/// The `init` check of the force fixes' region (it may have been deleted since).
+pub fn region_exists(lmp: &Lammps, region: Option<&str>, style: &str) -> Result<()> {
+    if let Some(id) = region {
+        if lmp.find_region(id).is_none() {
+            bail!("Region {} for fix {} does not exist", id, style);
+        }
+    }
+    Ok(())
+}
+
 /// The atoms a force fix acts on this step: in the group and, with `region`, inside it.
 pub fn selected(
     lmp: &Lammps,
@@ -194,11 +204,7 @@ impl Fix for SetForce {
     }
     fn init(&mut self, lmp: &mut Lammps) -> Result<()> {
         self.values.init(lmp, "setforce", true, true)?;
-        if let Some(id) = &self.region {
-            if lmp.find_region(id).is_none() {
-                bail!("Region {} for fix setforce does not exist", id);
-            }
-        }
+        region_exists(lmp, self.region.as_deref(), "setforce")?;
         Ok(())
     }
     fn min_setup(&mut self, lmp: &mut Lammps) -> Result<()> {
