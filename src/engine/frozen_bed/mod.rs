@@ -380,7 +380,8 @@ impl Engine {
     /// refresh from `m` on — keeps its trajectory (only its trigger reference moves to its
     /// position at `m`); the others are replayed from their window-start copy to `m`, take
     /// the rebuild, and run again to the window's end. Then the next trigger is looked for
-    /// from `m`, and so on.
+    /// from `m`, and so on. A window that does not record (rebuilds are rare) replays every
+    /// fine to `m` and ends there.
     fn advance(
         &mut self,
         lmp: &mut Lammps,
@@ -448,6 +449,27 @@ impl Engine {
                     let t3 = Instant::now();
                     self.finish_step(m, tally)?;
                     timing.pair += t3.elapsed().as_secs_f64();
+                    break;
+                }
+                if !self.recorded {
+                    // nothing recorded: every fine back to the window start and up to the
+                    // initial half of m, the rebuild, the rest of step m; the window ends there
+                    let wlen = (w_end - s) as usize;
+                    for p in self.work.iter_mut() {
+                        p.mark = true;
+                    }
+                    stat_add(1, self.work.len() as i64 * (m - s));
+                    self.replay_marked(s, m, wlen, &[s])?;
+                    for p in self.work.iter_mut() {
+                        p.mark = false;
+                    }
+                    self.rebuild_all(lmp, m)?;
+                    timing.neigh += t2.elapsed().as_secs_f64();
+                    let t3 = Instant::now();
+                    self.finish_step(m, tally)?;
+                    timing.pair += t3.elapsed().as_secs_f64();
+                    stat_add(2, -(self.work.len() as i64) * (w_end - m));
+                    w_end = m;
                     break;
                 }
                 next = self.rebuild_within(lmp, s, m, w_end, rebuild_at_end, tally, timing)?;
@@ -609,19 +631,8 @@ impl Engine {
             let j = f % LANES;
             [r[0][j], r[1][j], r[2][j]]
         };
-        let all = !self.recorded;
-        if all {
-            // nothing recorded: every fine replayed to m, positions from the replay
-            for p in self.work.iter_mut() {
-                p.mark = true;
-            }
-            self.replay_marked(s, m, wlen, &[s])?;
-        }
-        let xm: Vec<[f64; 3]> = if all {
-            self.work.iter().map(|p| p.x).collect()
-        } else {
-            (0..nf).map(|f| at(&self.rec, f, m)).collect()
-        };
+        debug_assert!(self.recorded, "rebuild_within reads the window's records");
+        let xm: Vec<[f64; 3]> = (0..nf).map(|f| at(&self.rec, f, m)).collect();
         let ims: Vec<[i32; 3]> = self.work.iter().map(|p| p.image).collect();
         let (wx, wim) = self.wrap_sort(lmp, m, xm.clone(), ims)?;
         // which fines the rebuild changes
@@ -629,10 +640,6 @@ impl Engine {
         let mut nmarked = 0usize;
         let mut bases: Vec<i64> = vec![];
         for (f, p) in self.work.iter_mut().enumerate() {
-            if all {
-                nmarked += 1;
-                continue;
-            }
             p.xhold = xm[f];
             // the list order of every candidate set used from m on, from the rebuild's
             // reference (a refresh from m on assumed the old one)
@@ -660,10 +667,8 @@ impl Engine {
         stat_add(1, nmarked as i64 * (w_end - s));
         let t1 = Instant::now();
         if nmarked > 0 {
-            if !all {
-                bases.sort_unstable();
-                self.replay_marked(s, m, wlen, &bases)?;
-            }
+            bases.sort_unstable();
+            self.replay_marked(s, m, wlen, &bases)?;
             // the rebuild, for them; the new window-start copy is there
             let stepper = self.ctx.stepper();
             for (f, p) in self.work.iter_mut().enumerate() {
@@ -700,7 +705,6 @@ impl Engine {
                 tally,
             };
             self.blocks_from(&span, &|p: &Fine| p.mark, false, wlen, s + 1)?;
-            self.recorded = true;
         }
         timing.pair += t1.elapsed().as_secs_f64();
         // the next trigger of the others, from the records (block by block)
