@@ -324,10 +324,10 @@ impl Stepper<'_> {
                 });
             }
             skin *= 0.5;
-            super::stat_add(9, 1);
+            super::stat_add(super::Stat::Halvings, 1);
         }
-        super::stat_add(8, 1);
-        super::stat_add(10, buf.len() as i64);
+        super::stat_add(super::Stat::Refreshes, 1);
+        super::stat_add(super::Stat::Cands, buf.len() as i64);
         p.ncand = buf.len() as u8;
         p.cand[..buf.len()].copy_from_slice(buf);
         for (c, &img) in buf.iter().enumerate() {

@@ -272,6 +272,18 @@ pub fn first_triggers(
     out
 }
 
+/// One block's fines and what a run writes for them: the fines (starting at fine `k0`), their
+/// pair virials (empty: not tallied), the recorded positions (`rec[t - rec_first]`, empty:
+/// not recorded) and their refresh logs.
+pub struct Block<'a> {
+    pub work: &'a mut [Fine],
+    pub k0: usize,
+    pub vir: &'a mut [[f64; 6]],
+    pub rec: &'a mut [Comp],
+    pub rec_first: i64,
+    pub log: &'a mut [RefreshLog],
+}
+
 /// How a block run starts and stops.
 pub struct Span<'a> {
     /// The steps run: `first..=last`.
@@ -287,7 +299,7 @@ pub struct Span<'a> {
     pub tally: Option<i64>,
 }
 
-/// Advances the fines of `work` (block starting at fine `k0`) over `span`; fines for which
+/// Advances the fines of block `b` over `span`; fines for which
 /// `live` is false are left as they are. Each fine's position after the initial half of
 /// step `t` is recorded in `rec[t - rec_first]` (steps outside `rec` are not recorded); the
 /// first eligible step on which a fine triggers the exact engine's rebuild goes to
@@ -296,30 +308,24 @@ pub struct Span<'a> {
 /// The lane loops are compiled three times (AVX-512, AVX2, the baseline); AVX2 is used when
 /// the processor has it (see `simd_level`): only the vector width differs, never the
 /// arithmetic (no fused multiply-add is ever formed), so every variant gives the same bits.
-#[allow(clippy::too_many_arguments)]
 pub fn run(
     st: &Stepper,
-    work: &mut [Fine],
-    k0: usize,
+    b: Block,
     span: &Span,
     live: &dyn Fn(&Fine) -> bool,
-    vir: &mut [[f64; 6]],
-    rec: &mut [Comp],
-    rec_first: i64,
-    log: &mut [RefreshLog],
 ) -> Result<Option<i64>, Overflow> {
     #[cfg(target_arch = "x86_64")]
     {
         if simd_level() >= 2 {
             // SAFETY: the processor has AVX-512F (checked at run time by simd_level)
-            return unsafe { run_avx512(st, work, k0, span, live, vir, rec, rec_first, log) };
+            return unsafe { run_avx512(st, b, span, live) };
         }
         if simd_level() == 1 {
             // SAFETY: the processor has AVX2 (checked at run time by simd_level)
-            return unsafe { run_avx2(st, work, k0, span, live, vir, rec, rec_first, log) };
+            return unsafe { run_avx2(st, b, span, live) };
         }
     }
-    run_lanes(st, work, k0, span, live, vir, rec, rec_first, log)
+    run_lanes(st, b, span, live)
 }
 
 /// 2: AVX-512F, 1: AVX2, 0: baseline. AVX2 unless `LMP_RS_SIMD=0|1|2` says otherwise
@@ -349,19 +355,13 @@ macro_rules! with_feature {
     ($name:ident, $feature:literal) => {
         #[cfg(target_arch = "x86_64")]
         #[target_feature(enable = $feature)]
-        #[allow(clippy::too_many_arguments)]
         unsafe fn $name(
             st: &Stepper,
-            work: &mut [Fine],
-            k0: usize,
+            b: Block,
             span: &Span,
             live: &dyn Fn(&Fine) -> bool,
-            vir: &mut [[f64; 6]],
-            rec: &mut [Comp],
-            rec_first: i64,
-            log: &mut [RefreshLog],
         ) -> Result<Option<i64>, Overflow> {
-            run_lanes(st, work, k0, span, live, vir, rec, rec_first, log)
+            run_lanes(st, b, span, live)
         }
     };
 }
@@ -369,18 +369,20 @@ with_feature!(run_avx512, "avx512f");
 with_feature!(run_avx2, "avx2");
 
 #[inline(always)]
-#[allow(clippy::too_many_arguments)]
 fn run_lanes(
     st: &Stepper,
-    work: &mut [Fine],
-    k0: usize,
+    b: Block,
     span: &Span,
     live: &dyn Fn(&Fine) -> bool,
-    vir: &mut [[f64; 6]],
-    rec: &mut [Comp],
-    rec_first: i64,
-    log: &mut [RefreshLog],
 ) -> Result<Option<i64>, Overflow> {
+    let Block {
+        work,
+        k0,
+        vir,
+        rec,
+        rec_first,
+        log,
+    } = b;
     debug_assert!(work.len() <= LANES);
     let mut ln = Lanes::load(work, k0, st, live);
     let n = ln.n;

@@ -66,24 +66,55 @@ fn fixed_window() -> Option<i64> {
 // the passes, of the replays, useful ones, windows, rebuilds; why fines were replayed: wrap,
 // a refresh whose list order changed, a pair order changed; candidate refreshes, skin
 // halvings, candidates gathered). Diagnostics only.
+#[derive(Clone, Copy)]
+pub(super) enum Stat {
+    Pass,
+    Replay,
+    Useful,
+    Windows,
+    Rebuilds,
+    Wrap,
+    Refresh,
+    Rep,
+    Refreshes,
+    Halvings,
+    Cands,
+}
+const STAT_NAMES: [&str; 11] = [
+    "pass fine-steps",
+    "replay",
+    "useful",
+    "windows",
+    "rebuilds",
+    "wrap",
+    "refresh",
+    "rep",
+    "refreshes",
+    "halvings",
+    "cands",
+];
 static STATS: [std::sync::atomic::AtomicI64; 11] =
     [const { std::sync::atomic::AtomicI64::new(0) }; 11];
 fn stats_on() -> bool {
     static ON: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
     *ON.get_or_init(|| std::env::var_os("LMP_RS_ENGINE_STATS").is_some())
 }
-pub(super) fn stat_add(k: usize, v: i64) {
+pub(super) fn stat_add(k: Stat, v: i64) {
     if stats_on() {
-        STATS[k].fetch_add(v, std::sync::atomic::Ordering::Relaxed);
+        STATS[k as usize].fetch_add(v, std::sync::atomic::Ordering::Relaxed);
     }
 }
 fn stats_print() {
     if stats_on() {
-        let g = |k: usize| STATS[k].load(std::sync::atomic::Ordering::Relaxed);
-        eprintln!(
-            "engine stats: pass fine-steps {} replay {} useful {} windows {} rebuilds {} wrap {} refresh {} rep {}; refreshes {} halvings {} cands {}",
-            g(0), g(1), g(2), g(3), g(4), g(5), g(6), g(7), g(8), g(9), g(10)
-        );
+        let mut line = String::from("engine stats:");
+        for (name, v) in STAT_NAMES.iter().zip(&STATS) {
+            line.push_str(&format!(
+                " {} {}",
+                name,
+                v.load(std::sync::atomic::Ordering::Relaxed)
+            ));
+        }
+        eprintln!("{line}");
     }
 }
 
@@ -149,13 +180,9 @@ struct Engine {
     every: i64,
     check: bool,
     once: bool,
-    window: i64,
     vir: Vec<[f64; 6]>,
     /// Positions after each initial half of the current window, per block and step.
     rec: Vec<Comp>,
-    /// Per fine: the step its copy in `cur` is at (the window start, or a rebuild step
-    /// inside the window after which it was replayed).
-    base: Vec<i64>,
     /// Per fine: its candidate refreshes in the current window.
     rlog: Vec<RefreshLog>,
     /// The current window records positions (after its first rebuild, it always does).
@@ -346,10 +373,8 @@ impl Engine {
             every: nb.every.max(1),
             check: nb.check,
             once: nb.once,
-            window: MAX_WINDOW,
             vir: vec![],
             rec: vec![],
-            base: vec![],
             rlog: vec![],
             recorded: false,
             last_rebuild: None,
@@ -394,7 +419,7 @@ impl Engine {
         while s < end {
             // the window: up to `window` steps, cut at a step the exact engine rebuilds on
             // whatever the atoms do (forced, or `check no`)
-            let window = fixed_window().unwrap_or(self.window);
+            let window = fixed_window().unwrap_or(MAX_WINDOW);
             let mut w_end = end.min(s + window);
             let mut rebuild_at_end = false;
             // a periodic restart step forces the rebuild (LAMMPS `Neighbor::decide`)
@@ -416,13 +441,14 @@ impl Engine {
                 None => self.last_epoch.is_some_and(|e| e < 2 * MAX_WINDOW),
             };
             let mut next = self.pass(s, w_end, rebuild_at_end, tally, record)?;
-            self.base.clear();
-            self.base.resize(self.work.len(), s);
+            for c in self.cur.iter_mut() {
+                c.base = s;
+            }
             timing.pair += t0.elapsed().as_secs_f64();
             let nf = self.work.len() as i64;
-            stat_add(0, nf * (w_end - s));
-            stat_add(2, nf * (w_end - s));
-            stat_add(3, 1);
+            stat_add(Stat::Pass, nf * (w_end - s));
+            stat_add(Stat::Useful, nf * (w_end - s));
+            stat_add(Stat::Windows, 1);
             let mut last_rb: Option<i64> = None;
             loop {
                 let m = match next {
@@ -430,7 +456,7 @@ impl Engine {
                     None if rebuild_at_end => w_end,
                     None => break,
                 };
-                stat_add(4, 1);
+                stat_add(Stat::Rebuilds, 1);
                 let t2 = Instant::now();
                 let forced =
                     lmp.neighbor.forced_at(m) || crate::restart::output_next(lmp) == Some(m);
@@ -458,7 +484,7 @@ impl Engine {
                     for p in self.work.iter_mut() {
                         p.mark = true;
                     }
-                    stat_add(1, self.work.len() as i64 * (m - s));
+                    stat_add(Stat::Replay, self.work.len() as i64 * (m - s));
                     self.replay_marked(s, m, wlen, &[s])?;
                     for p in self.work.iter_mut() {
                         p.mark = false;
@@ -468,7 +494,7 @@ impl Engine {
                     let t3 = Instant::now();
                     self.finish_step(m, tally)?;
                     timing.pair += t3.elapsed().as_secs_f64();
-                    stat_add(2, -(self.work.len() as i64) * (w_end - m));
+                    stat_add(Stat::Useful, -(self.work.len() as i64) * (w_end - m));
                     w_end = m;
                     break;
                 }
@@ -543,7 +569,15 @@ impl Engine {
                     p.base = base;
                 }
             }
-            lanes::run(&stepper, w, b * LANES, span, live, v, r, rec_first, lg)
+            let blk = lanes::Block {
+                work: w,
+                k0: b * LANES,
+                vir: v,
+                rec: r,
+                rec_first,
+                log: lg,
+            };
+            lanes::run(&stepper, blk, span, live)
         };
         let cur = &self.cur;
         // wlen 0: nothing recorded
@@ -651,20 +685,20 @@ impl Engine {
                     }));
             let (c1, c3) = (wx[f] != xm[f], stepper.reps(f, p) != p.rep);
             if stats_on() {
-                stat_add(5, c1 as i64);
-                stat_add(6, c2 as i64);
-                stat_add(7, c3 as i64);
+                stat_add(Stat::Wrap, c1 as i64);
+                stat_add(Stat::Refresh, c2 as i64);
+                stat_add(Stat::Rep, c3 as i64);
             }
             let changed = c1 || c2 || c3;
             p.mark = changed;
             if changed {
                 nmarked += 1;
-                if !bases.contains(&self.base[f]) {
-                    bases.push(self.base[f]);
+                if !bases.contains(&self.cur[f].base) {
+                    bases.push(self.cur[f].base);
                 }
             }
         }
-        stat_add(1, nmarked as i64 * (w_end - s));
+        stat_add(Stat::Replay, nmarked as i64 * (w_end - s));
         let t1 = Instant::now();
         if nmarked > 0 {
             bases.sort_unstable();
@@ -691,7 +725,6 @@ impl Engine {
                 p.stopped = -1;
                 p.trig = -1;
                 p.base = m;
-                self.base[f] = m;
                 self.cur[f] = p.clone();
             }
             // the rest of the window from m, recorded
@@ -755,7 +788,7 @@ impl Engine {
         Ok(next)
     }
 
-    /// The marked fines back to their window-start copies (step `self.base`, one of
+    /// The marked fines back to their window-start copies (at step `Fine::base`, one of
     /// `bases`), then up to the initial half of step `m`.
     fn replay_marked(&mut self, s: i64, m: i64, wlen: usize, bases: &[i64]) -> Result<()> {
         for (f, (p, c)) in self.work.iter_mut().zip(&self.cur).enumerate() {
@@ -763,7 +796,6 @@ impl Engine {
                 *p = c.clone();
                 p.mark = true;
                 p.stopped = -1;
-                p.base = self.base[f];
                 self.rlog[f].n = 0;
             }
         }
