@@ -9,8 +9,10 @@
 //! arithmetic depends only on itself and the static bed.
 use super::bed::Bed;
 use super::plan::{Action, NWALL};
+use crate::force::granular::real::{F4, W};
 use crate::force::granular::{
-    compute_contact, pair_contact, ClassicPair, ContactInput, GranularModel, MAX_HISTORY,
+    compute_contact, compute_contacts, pair_contact, ClassicPair, ContactInput, GranularModel,
+    MAX_HISTORY,
 };
 use crate::modify::fix::wall_gran::wall_input;
 use crate::neighbor::ghost_rule::{GhostRule, Site};
@@ -249,11 +251,68 @@ pub struct Overflow {
 }
 
 /// The read-only context of a step.
+/// Who holds a queued contact in the exact engine's list: the fine (as i), or the frozen
+/// atom (the fine is j: it receives −F and the torque on j), through a ghost image
+/// (`UnderShifted`: added as `0 − F` from the ghost's buffers).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum How {
+    Own,
+    Under,
+    UnderShifted,
+}
+
+/// A touching contact queued for [`Stepper::evaluate`]: its fine's lane and record, and
+/// the kernel's inputs in the list's order (i, j).
+#[derive(Debug, Clone, Copy)]
+pub struct Job {
+    pub lane: u8,
+    pub slot: u8,
+    pub how: How,
+    pub model: u32,
+    pub tag: i64,
+    pub dx: [f64; 3],
+    pub vi: [f64; 3],
+    pub vj: [f64; 3],
+    pub wi: [f64; 3],
+    pub wj: [f64; 3],
+    pub ri: f64,
+    pub rj: f64,
+    pub meff: f64,
+}
+
+impl Job {
+    fn input(&self, dt: f64) -> ContactInput {
+        ContactInput {
+            dx: self.dx,
+            vi: self.vi,
+            vj: self.vj,
+            omegai: self.wi,
+            omegaj: self.wj,
+            ri: self.ri,
+            rj: self.rj,
+            meff: self.meff,
+            dt,
+            history_update: true,
+        }
+    }
+}
+
+/// A queued contact's result (zero force where it did not touch).
+#[derive(Debug, Clone, Copy, Default)]
+pub struct JobOut {
+    pub touch: bool,
+    pub f: [f64; 3],
+    pub ti: [f64; 3],
+    pub tj: [f64; 3],
+}
+
 pub struct Stepper<'a> {
     pub bed: &'a Bed,
     pub st: &'a FineStatic,
     /// Pair models per ordered type pair (`ti * nt1 + tj`).
     pub models: &'a [Option<GranularModel>],
+    /// Per type pair, the first with an equal model (`models[same[i]] == models[i]`).
+    pub same: &'a [u32],
     pub nt1: usize,
     pub actions: &'a [Action],
     pub dt: f64,
@@ -522,6 +581,187 @@ impl Stepper<'_> {
             *out = vir_acc;
         }
         Ok((f, t))
+    }
+
+    /// The first half of [`Self::contacts`] for the lanes' kernel: walks fine `k`'s
+    /// candidates in order as `contacts` does (separations drop their records, touches get
+    /// one, in the list's order) and queues each touching contact in `jobs` for
+    /// [`Self::evaluate`]; lane `lane` receives its force.
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
+    pub fn gather(
+        &self,
+        k: usize,
+        p: &mut Fine,
+        lane: usize,
+        x: [f64; 3],
+        v: [f64; 3],
+        w: [f64; 3],
+        jobs: &mut Vec<Job>,
+    ) -> Result<(), Overflow> {
+        let st = self.st;
+        let bed = self.bed;
+        let (ri, mi, ti) = (st.radius[k], st.rmass[k], st.type_[k]);
+        let first = jobs.len();
+        for c in 0..p.ncand as usize {
+            let img = p.cand[c] as usize;
+            let tag = bed.tag[img];
+            let under = p.rep & (1 << c) != 0;
+            let (dx, rsq, cut2) = if under {
+                let sh = bed.shift[img];
+                let g = [x[0] + -sh[0], x[1] + -sh[1], x[2] + -sh[2]];
+                let xb = bed.base[img];
+                let dx = [xb[0] - g[0], xb[1] - g[1], xb[2] - g[2]];
+                let rsq = dx[0] * dx[0] + dx[1] * dx[1] + dx[2] * dx[2];
+                let radsum = bed.radius[img] + ri;
+                (dx, rsq, radsum * radsum)
+            } else {
+                let q = p.cx[c];
+                let dx = [x[0] - q[0], x[1] - q[1], x[2] - q[2]];
+                let rsq = dx[0] * dx[0] + dx[1] * dx[1] + dx[2] * dx[2];
+                (dx, rsq, p.ccut2[c])
+            };
+            if rsq >= cut2 {
+                if p.ntouch > 0 {
+                    p.drop_contact(tag);
+                }
+                continue;
+            }
+            p.slot(tag, st.tag[k], under, self.transfer)?;
+            let (rb, tb) = (bed.radius[img], bed.type_[img]);
+            let (model, how, input) = if under {
+                let how = if bed.shifted[img] {
+                    How::UnderShifted
+                } else {
+                    How::Under
+                };
+                (tb * self.nt1 + ti, how, [bed.v[img], v, bed.omega[img], w])
+            } else {
+                (ti * self.nt1 + tb, How::Own, [v, bed.v[img], w, bed.omega[img]])
+            };
+            let (r_i, r_j) = if under { (rb, ri) } else { (ri, rb) };
+            jobs.push(Job {
+                lane: lane as u8,
+                slot: 0,
+                how,
+                model: self.same[model],
+                tag,
+                dx,
+                vi: input[0],
+                vj: input[1],
+                wi: input[2],
+                wj: input[3],
+                ri: r_i,
+                rj: r_j,
+                meff: mi,
+            });
+        }
+        // the records' places, now that this step's separations have been dropped
+        for jb in &mut jobs[first..] {
+            jb.slot = p.touch[..p.ntouch as usize]
+                .iter()
+                .position(|c| c.tag == jb.tag)
+                .expect("invariant: a queued contact has its record") as u8;
+        }
+        if p.ntouch >= 3 {
+            p.multi += 1;
+        }
+        Ok(())
+    }
+
+    /// Evaluates the queued contacts of a block's fines (`work[lane]`), four at a time in
+    /// lanes where consecutive ones share a model (the kernel's arithmetic in each lane,
+    /// bit for bit), editing their histories; `out[i]` receives job `i`'s result.
+    #[inline(always)]
+    pub fn evaluate(&self, jobs: &[Job], work: &mut [Fine], out: &mut Vec<JobOut>) {
+        out.clear();
+        out.resize(jobs.len(), JobOut::default());
+        super::stat_add(super::Stat::Contacts, jobs.len() as i64);
+        let mut i = 0;
+        while i < jobs.len() {
+            let model = jobs[i].model;
+            let mut n = 1;
+            // (two contacts on one record, two images of one frozen atom in a tiny box,
+            // stay in order: the second sees the first's history)
+            while n < W
+                && i + n < jobs.len()
+                && jobs[i + n].model == model
+                && !jobs[i..i + n]
+                    .iter()
+                    .any(|o| o.lane == jobs[i + n].lane && o.slot == jobs[i + n].slot)
+            {
+                n += 1;
+            }
+            let m = self.models[model as usize]
+                .as_ref()
+                .expect("models derived at init");
+            let hs = m.history_size();
+            super::stat_add(super::Stat::Packets, 1);
+            if n == 1 {
+                let jb = &jobs[i];
+                let inp = jb.input(self.dt);
+                let h = &mut work[jb.lane as usize].touch[jb.slot as usize].hist[..hs];
+                if let Some(o) = compute_contact(m, &inp, h) {
+                    out[i] = JobOut {
+                        touch: true,
+                        f: o.f,
+                        ti: o.torque_i,
+                        tj: o.torque_j,
+                    };
+                }
+                i += 1;
+                continue;
+            }
+            // lanes beyond n repeat the first contact (their results are not used)
+            let mut inp = ContactInput::<F4> {
+                dx: [F4([0.0; W]); 3],
+                vi: [F4([0.0; W]); 3],
+                vj: [F4([0.0; W]); 3],
+                omegai: [F4([0.0; W]); 3],
+                omegaj: [F4([0.0; W]); 3],
+                ri: F4([0.0; W]),
+                rj: F4([0.0; W]),
+                meff: F4([0.0; W]),
+                dt: self.dt,
+                history_update: true,
+            };
+            let mut h = [F4([0.0; W]); H];
+            for l in 0..W {
+                let jb = &jobs[i + if l < n { l } else { 0 }];
+                for d in 0..3 {
+                    inp.dx[d].0[l] = jb.dx[d];
+                    inp.vi[d].0[l] = jb.vi[d];
+                    inp.vj[d].0[l] = jb.vj[d];
+                    inp.omegai[d].0[l] = jb.wi[d];
+                    inp.omegaj[d].0[l] = jb.wj[d];
+                }
+                inp.ri.0[l] = jb.ri;
+                inp.rj.0[l] = jb.rj;
+                inp.meff.0[l] = jb.meff;
+                let rec = &work[jb.lane as usize].touch[jb.slot as usize].hist;
+                for s in 0..hs {
+                    h[s].0[l] = rec[s];
+                }
+            }
+            let (touch, o) = compute_contacts(m, &inp, &mut h[..hs]);
+            for l in 0..n {
+                let jb = &jobs[i + l];
+                let rec = &mut work[jb.lane as usize].touch[jb.slot as usize].hist;
+                for s in 0..hs {
+                    rec[s] = h[s].0[l];
+                }
+                if touch.0[l] != 0 {
+                    let g = |v: &[F4; 3]| [v[0].0[l], v[1].0[l], v[2].0[l]];
+                    out[i + l] = JobOut {
+                        touch: true,
+                        f: g(&o.f),
+                        ti: g(&o.torque_i),
+                        tj: g(&o.torque_j),
+                    };
+                }
+            }
+            i += n;
+        }
     }
 
     /// Fix wall/gran's flat wall `slot` on fine `k`: adds its force and torque.

@@ -6,7 +6,7 @@
 //! arithmetic is exactly the scalar expression of `crate::physics` (no fused operations), so
 //! the results are the same bits for any block size or instruction set. Contacts,
 //! candidate refreshes and walls run per lane, on the fine's own records.
-use super::fines::{Fine, Overflow, RefreshLog, Stepper};
+use super::fines::{Fine, How, Job, JobOut, Overflow, RefreshLog, Stepper};
 use super::plan::Action;
 use crate::physics::{gravity_force, viscous_force};
 
@@ -390,6 +390,8 @@ fn run_lanes(
     let mut first: Option<i64> = None;
     let mut triggered = 0u32;
     let mut buf = Vec::with_capacity(64);
+    let mut jobs: Vec<Job> = Vec::with_capacity(LANES * 2);
+    let mut outs: Vec<JobOut> = Vec::with_capacity(LANES * 2);
     let all: u32 = if n == LANES {
         u32::MAX
     } else {
@@ -498,6 +500,44 @@ fn run_lanes(
                     }
                 }
             }
+        }
+        if !tally && st.classic.is_none() {
+            // the touching contacts of all lanes, through the kernel four at a time, then
+            // each lane's sum in its list order
+            jobs.clear();
+            for j in bits(go) {
+                let p = &mut work[j];
+                st.gather(k0 + j, p, j, get(&ln.x, j), get(&ln.v, j), get(&ln.w, j), &mut jobs)?;
+                if p.ntouch > 0 {
+                    ln.touch |= 1 << j;
+                } else {
+                    ln.touch &= !(1 << j);
+                }
+            }
+            st.evaluate(&jobs, work, &mut outs);
+            for (jb, o) in jobs.iter().zip(&outs) {
+                if !o.touch {
+                    continue;
+                }
+                let l = jb.lane as usize;
+                for d in 0..3 {
+                    match jb.how {
+                        How::Own => {
+                            ln.f[d][l] += o.f[d];
+                            ln.t[d][l] += o.ti[d];
+                        }
+                        How::Under => {
+                            ln.f[d][l] -= o.f[d];
+                            ln.t[d][l] += o.tj[d];
+                        }
+                        How::UnderShifted => {
+                            ln.f[d][l] += 0.0 - o.f[d];
+                            ln.t[d][l] += 0.0 + o.tj[d];
+                        }
+                    }
+                }
+            }
+            go = 0;
         }
         for j in bits(go) {
             let vj = if tally { vir.get_mut(j) } else { None };

@@ -79,8 +79,10 @@ pub(super) enum Stat {
     Refreshes,
     Halvings,
     Cands,
+    Contacts,
+    Packets,
 }
-const STAT_NAMES: [&str; 11] = [
+const STAT_NAMES: [&str; 13] = [
     "pass fine-steps",
     "replay",
     "useful",
@@ -92,9 +94,11 @@ const STAT_NAMES: [&str; 11] = [
     "refreshes",
     "halvings",
     "cands",
+    "contacts",
+    "packets",
 ];
-static STATS: [std::sync::atomic::AtomicI64; 11] =
-    [const { std::sync::atomic::AtomicI64::new(0) }; 11];
+static STATS: [std::sync::atomic::AtomicI64; 13] =
+    [const { std::sync::atomic::AtomicI64::new(0) }; 13];
 fn stats_on() -> bool {
     static ON: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
     *ON.get_or_init(|| std::env::var_os("LMP_RS_ENGINE_STATS").is_some())
@@ -135,6 +139,9 @@ struct Ctx {
     bed: Bed,
     st: FineStatic,
     models: Vec<Option<crate::force::granular::GranularModel>>,
+    /// Per type pair, the first type pair with the same model (contacts of equal models
+    /// share the kernel's lanes).
+    same: Vec<u32>,
     nt1: usize,
     hsize: usize,
     dt: f64,
@@ -153,6 +160,7 @@ impl Ctx {
             bed: &self.bed,
             st: &self.st,
             models: &self.models,
+            same: &self.same,
             nt1: self.nt1,
             actions: &self.plan.actions,
             dt: self.dt,
@@ -355,6 +363,9 @@ impl Engine {
                 plan,
                 bed,
                 st,
+                same: (0..models.len())
+                    .map(|i| models.iter().position(|m| *m == models[i]).unwrap_or(i) as u32)
+                    .collect(),
                 models,
                 nt1,
                 hsize,

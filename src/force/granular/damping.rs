@@ -5,6 +5,7 @@
 //! with a coefficient computed once from e.
 
 use super::normal::NormalLaw;
+use super::real::{k, Real};
 
 /// `damping <name>`; omitted means `Viscoelastic` (spec §1.1, §15.5).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -124,33 +125,27 @@ impl DampingSpec {
 }
 
 /// The damping prefactor of one contact.
-#[inline]
-pub fn damp_prefactor(
+#[inline(always)]
+pub fn damp_prefactor<T: Real>(
     law: DampingLaw,
     damp: f64,
-    meff: f64,
-    a: f64,
-    fnormal: f64,
-    delta: f64,
-) -> f64 {
+    meff: T,
+    a: T,
+    fnormal: T,
+    delta: T,
+) -> T {
+    let d = k::<T>(damp);
     match law {
-        DampingLaw::None => 0.0,
-        DampingLaw::Velocity => damp,
-        DampingLaw::MassVelocity => damp * meff,
-        DampingLaw::Viscoelastic => damp * meff * a,
+        DampingLaw::None => k(0.0),
+        DampingLaw::Velocity => d,
+        DampingLaw::MassVelocity => d * meff,
+        DampingLaw::Viscoelastic => d * meff * a,
         DampingLaw::Tsuji => {
-            let q = if delta > 0.0 {
-                let x = meff * fnormal / delta;
-                // C's MAX(0, x)
-                if 0.0 > x {
-                    0.0
-                } else {
-                    x
-                }
-            } else {
-                0.0
-            };
-            damp * q.sqrt()
+            let z = k::<T>(0.0);
+            let x = meff * fnormal / delta;
+            // C's MAX(0, x) where delta > 0, else 0
+            let q = T::select(delta.gt(z), T::select(z.gt(x), z, x), z);
+            d * q.sqrt()
         }
     }
 }

@@ -24,6 +24,7 @@ pub mod contact;
 pub mod damping;
 pub mod model;
 pub mod normal;
+pub mod real;
 pub mod rolling;
 pub mod tangential;
 pub mod twisting;
@@ -33,7 +34,9 @@ pub mod vec3;
 mod tests;
 
 pub use classic::{classic_model, ClassicPair, ClassicStyle};
-pub use contact::{compute_contact, compute_contact_region, ContactInput, ContactOutput};
+pub use contact::{
+    compute_contact, compute_contact_region, compute_contacts, ContactInput, ContactOutput,
+};
 pub use model::{
     mix, parse_model, parse_pair_coeff, parse_wall_model, ContactKind, GranularModel,
     HistoryLayout, ModelSpec, MAX_HISTORY,

@@ -2,6 +2,7 @@
 //!
 //! Room: `hooke`, `hertz`, `hertz/material`. The damping coefficient `damp` is stored
 //! here because LAMMPS reads it from the normal model (spec §1.1, §5.1).
+use super::real::{k, Real};
 
 /// `FOURTHIRDS` of LAMMPS; the same double as `4.0/3.0`.
 pub const FOUR_THIRDS: f64 = 4.0 / 3.0;
@@ -216,10 +217,10 @@ impl NormalSpec {
 }
 
 /// Elastic normal force from overlap `delta` and contact radius `a`.
-#[inline]
-pub fn normal_force(law: NormalLaw, kn: f64, a: f64, delta: f64) -> f64 {
+#[inline(always)]
+pub fn normal_force<T: Real>(law: NormalLaw, kn: f64, a: T, delta: T) -> T {
     match law {
-        NormalLaw::Hooke => kn * delta,
-        NormalLaw::Hertz => kn * a * delta,
+        NormalLaw::Hooke => k::<T>(kn) * delta,
+        NormalLaw::Hertz => k::<T>(kn) * a * delta,
     }
 }

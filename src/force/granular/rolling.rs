@@ -6,6 +6,7 @@
 
 use super::normal::{c, mix_geom};
 use super::tangential::EPSILON;
+use super::real::{k, when, Blend, Mask, Real};
 use super::vec3::*;
 
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -104,48 +105,51 @@ impl RollingSpec {
 
 /// Rolling resistance force `fr` (the torque is `Reff*cross(n, fr)`).
 #[allow(clippy::too_many_arguments)]
-pub(crate) fn rolling_force(
-    k: f64,
+#[inline(always)]
+pub(crate) fn rolling_force<T: Real>(
+    kr: f64,
     gamma: f64,
     mu: f64,
-    n: V3,
-    n_full: V3,
-    vrl: V3,
+    n: V3<T>,
+    n_full: V3<T>,
+    vrl: V3<T>,
     dt: f64,
-    fncrit: f64,
+    fncrit: T,
     sync: bool,
     history_update: bool,
-    h: &mut [f64],
-) -> V3 {
-    let frcrit = mu * fncrit;
+    h: &mut [T],
+) -> V3<T> {
+    let frcrit = k::<T>(mu) * fncrit;
+    let eps = k::<T>(EPSILON) * frcrit;
     let mut ht = [h[0], h[1], h[2]];
     if history_update {
-        if dot(ht, n).abs() * k > EPSILON * frcrit {
-            ht = keep_length_projection(ht, n);
-        }
-        ht = add(ht, scale(dt, vrl));
-        if sync && dot(ht, n_full).abs() * k > EPSILON * frcrit {
-            ht = keep_length_projection(ht, n_full);
+        let frame = (dot(ht, n).abs() * k(kr)).gt(eps);
+        ht = when!(frame, keep_length_projection(ht, n), ht);
+        ht = add(ht, scale(k(dt), vrl));
+        if sync {
+            let frame = (dot(ht, n_full).abs() * k(kr)).gt(eps);
+            ht = when!(frame, keep_length_projection(ht, n_full), ht);
         }
     }
+    let (nk, ng) = (k::<T>(-kr), k::<T>(-gamma));
     let mut fr = [
-        (-k) * ht[0] + (-gamma) * vrl[0],
-        (-k) * ht[1] + (-gamma) * vrl[1],
-        (-k) * ht[2] + (-gamma) * vrl[2],
+        nk * ht[0] + ng * vrl[0],
+        nk * ht[1] + ng * vrl[1],
+        nk * ht[2] + ng * vrl[2],
     ];
     let magfr = len(fr);
-    if magfr > frcrit {
-        if len(ht) != 0.0 {
-            let k_inv = 1.0 / k;
-            let magfr_inv = 1.0 / magfr;
-            ht = add(
-                scale(-frcrit * k_inv * magfr_inv, fr),
-                scale(-gamma * k_inv, vrl),
-            );
-            fr = scale(frcrit * magfr_inv, fr);
-        } else {
-            fr = [0.0; 3];
-        }
+    let over = magfr.gt(frcrit);
+    if over.any() {
+        let nz = len(ht).ne(k(0.0));
+        let k_inv = k::<T>(1.0) / k(kr);
+        let magfr_inv = k::<T>(1.0) / magfr;
+        let hnew = add(
+            scale(-frcrit * k_inv * magfr_inv, fr),
+            scale(ng * k_inv, vrl),
+        );
+        let frs = scale(frcrit * magfr_inv, fr);
+        ht = Blend::blend(over & nz, hnew, ht);
+        fr = Blend::blend(over, Blend::blend(nz, frs, zero()), fr);
     }
     if history_update {
         h[0] = ht[0];

@@ -5,6 +5,7 @@
 //! rescale variants).
 
 use super::normal::{c, mix_geom, mix_stiffness_g, mix_stiffness_g_wall, NormalSpec};
+use super::real::{k, when, Blend, Mask, Real};
 use super::vec3::*;
 
 /// Frame-update threshold.
@@ -312,42 +313,40 @@ impl TangentialSpec {
 }
 
 /// Per-contact inputs of the tangential models.
-pub(crate) struct TangentialInput {
+pub(crate) struct TangentialInput<T: Real> {
     /// Normal used for decomposition (half-step normal with sync).
-    pub n: V3,
+    pub n: V3<T>,
     /// Full-step normal dx/r.
-    pub n_full: V3,
-    pub vtr: V3,
+    pub n_full: V3<T>,
+    pub vtr: V3<T>,
     pub dt: f64,
     /// Contact radius a.
-    pub a: f64,
-    pub dpre: f64,
-    pub fncrit: f64,
+    pub a: T,
+    pub dpre: T,
+    pub fncrit: T,
     pub sync: bool,
     pub history_update: bool,
 }
 
 /// Returns (fs, damp_t). `h` is the tangential part of the history.
-#[inline]
-pub(crate) fn tangential_force(
+#[inline(always)]
+pub(crate) fn tangential_force<T: Real>(
     law: TangentialLaw,
     kt: f64,
     xt: f64,
     mu: f64,
-    s: &TangentialInput,
-    h: &mut [f64],
-) -> (V3, f64) {
-    let damp = xt * s.dpre;
+    s: &TangentialInput<T>,
+    h: &mut [T],
+) -> (V3<T>, T) {
+    let damp = k::<T>(xt) * s.dpre;
     match law {
         TangentialLaw::LinearNoHistory => {
-            let fscrit = mu * s.fncrit;
+            let z = k::<T>(0.0);
+            let fscrit = k::<T>(mu) * s.fncrit;
             let vrel = len(s.vtr);
             let fsmag = damp * vrel;
-            let ft = if vrel != 0.0 {
-                (if fscrit < fsmag { fscrit } else { fsmag }) / vrel
-            } else {
-                0.0
-            };
+            let lim = T::select(fscrit.lt(fsmag), fscrit, fsmag);
+            let ft = T::select(vrel.ne(z), lim / vrel, z);
             (scale(-ft, s.vtr), damp)
         }
         TangentialLaw::LinearHistory => (linear_history(kt, mu, damp, s, h), damp),
@@ -358,55 +357,84 @@ pub(crate) fn tangential_force(
     }
 }
 
-fn get3(h: &[f64]) -> V3 {
+#[inline(always)]
+fn get3<T: Real>(h: &[T]) -> V3<T> {
     [h[0], h[1], h[2]]
 }
 
-fn set3(h: &mut [f64], v: V3) {
+#[inline(always)]
+fn set3<T: Real>(h: &mut [T], v: V3<T>) {
     h[0] = v[0];
     h[1] = v[1];
     h[2] = v[2];
 }
 
+/// The slip rule shared by the history models: where `|fs| > fscrit`, the history `hv`
+/// becomes `hh(fscrit/|fs|)` and the force `fs·fscrit/|fs|` — or, where the history is
+/// zero (`nz` false), the whole tangential force is dropped (spec §15.6).
+#[inline(always)]
+fn slip<T: Real>(
+    fs: V3<T>,
+    hv: V3<T>,
+    fscrit: T,
+    nz: impl FnOnce(V3<T>) -> T::M,
+    hh: impl FnOnce(T, V3<T>) -> V3<T>,
+) -> (V3<T>, V3<T>) {
+    let m = len(fs);
+    let over = m.gt(fscrit);
+    if !over.any() {
+        return (fs, hv);
+    }
+    let nz = nz(hv);
+    let inv = k::<T>(1.0) / m;
+    let hnew = hh(inv, fs);
+    let fsc = scale(fscrit * inv, fs);
+    let hv = Blend::blend(over & nz, hnew, hv);
+    let fs = Blend::blend(over, Blend::blend(nz, fsc, zero()), fs);
+    (fs, hv)
+}
+
 /// spec §5.2, in the 22Jul2025 form (slip branch rebuilt from the unrotated vtr).
 #[inline(always)]
-fn mindlin(
+fn mindlin<T: Real>(
     kt: f64,
     mu: f64,
-    damp: f64,
+    damp: T,
     force: bool,
     rescale: bool,
-    s: &TangentialInput,
-    h: &mut [f64],
-) -> V3 {
-    let fscrit = s.fncrit * mu;
-    let ks = kt * s.a;
-    if rescale && s.a < h[3] {
+    s: &TangentialInput<T>,
+    h: &mut [T],
+) -> V3<T> {
+    let fscrit = s.fncrit * k(mu);
+    let ks = k::<T>(kt) * s.a;
+    if rescale {
         // shrink on unloading; applied even at setup (spec §5.2)
-        let f = s.a / h[3];
-        h[0] *= f;
-        h[1] *= f;
-        h[2] *= f;
+        let shrink = s.a.lt(h[3]);
+        if shrink.any() {
+            let f = s.a / h[3];
+            for v in h.iter_mut().take(3) {
+                *v = T::select(shrink, *v * f, *v);
+            }
+        }
     }
-    let big = |hv: V3, m: V3| {
+    let eps = k::<T>(EPSILON) * fscrit;
+    let big = |hv: V3<T>, m: V3<T>| {
         let r = dot(hv, m).abs();
         if force {
-            r > EPSILON * fscrit
+            r.gt(eps)
         } else {
-            r * ks > EPSILON * fscrit
+            (r * ks).gt(eps)
         }
     };
     let mut hv = get3(h);
-    let mut frame = false;
+    let mut frame = T::M::from(false);
     if s.history_update {
         frame = big(hv, s.n);
-        if frame {
-            hv = keep_length_projection(hv, s.n);
-        }
+        hv = when!(frame, keep_length_projection(hv, s.n), hv);
         let inc = if force {
-            scale((-ks) * s.dt, s.vtr)
+            scale((-ks) * k(s.dt), s.vtr)
         } else {
-            scale(s.dt, s.vtr)
+            scale(k(s.dt), s.vtr)
         };
         hv = add(hv, inc);
         if rescale {
@@ -414,13 +442,11 @@ fn mindlin(
         }
         if s.sync {
             frame = big(hv, s.n_full);
-            if frame {
-                hv = keep_length_projection(hv, s.n_full);
-            }
+            hv = when!(frame, keep_length_projection(hv, s.n_full), hv);
         }
     }
-    let vd = if s.sync && frame {
-        keep_length_projection(s.vtr, s.n_full)
+    let vd = if s.sync {
+        when!(frame, keep_length_projection(s.vtr, s.n_full), s.vtr)
     } else {
         s.vtr
     };
@@ -430,63 +456,65 @@ fn mindlin(
     } else {
         sub(fs, scale(ks, hv))
     };
-    let m = len(fs);
-    if m > fscrit {
-        if len(hv) != 0.0 {
-            let inv = 1.0 / m;
-            let mut hh = add(scale(fscrit * inv, fs), scale(damp, s.vtr));
-            if !force {
-                hh = scale(-1.0 / ks, hh);
+    let (fs, hv) = slip(
+        fs,
+        hv,
+        fscrit,
+        |hv| len(hv).ne(k(0.0)),
+        |inv, fs| {
+            let hh = add(scale(fscrit * inv, fs), scale(damp, s.vtr));
+            if force {
+                hh
+            } else {
+                scale(k::<T>(-1.0) / ks, hh)
             }
-            hv = hh;
-            fs = scale(fscrit * inv, fs);
-        } else {
-            // zero history: the whole tangential force is dropped (spec §15.6)
-            fs = [0.0; 3];
-        }
-    }
+        },
+    );
     set3(h, hv);
     fs
 }
 
 /// `linear_history`: Mindlin's update without the contact-radius scaling
 /// (source only; force assembled as `(-k)*H - damp*vtr`).
-fn linear_history(k: f64, mu: f64, damp: f64, s: &TangentialInput, h: &mut [f64]) -> V3 {
-    let fscrit = s.fncrit * mu;
-    let big = |hv: V3, m: V3| dot(hv, m).abs() * k > EPSILON * fscrit;
+#[inline(always)]
+fn linear_history<T: Real>(
+    kl: f64,
+    mu: f64,
+    damp: T,
+    s: &TangentialInput<T>,
+    h: &mut [T],
+) -> V3<T> {
+    let fscrit = s.fncrit * k(mu);
+    let eps = k::<T>(EPSILON) * fscrit;
+    let big = |hv: V3<T>, m: V3<T>| (dot(hv, m).abs() * k(kl)).gt(eps);
     let mut hv = get3(h);
-    let mut frame = false;
+    let mut frame = T::M::from(false);
     if s.history_update {
         frame = big(hv, s.n);
-        if frame {
-            hv = keep_length_projection(hv, s.n);
-        }
-        hv = add(hv, scale(s.dt, s.vtr));
+        hv = when!(frame, keep_length_projection(hv, s.n), hv);
+        hv = add(hv, scale(k(s.dt), s.vtr));
         if s.sync {
             frame = big(hv, s.n_full);
-            if frame {
-                hv = keep_length_projection(hv, s.n_full);
-            }
+            hv = when!(frame, keep_length_projection(hv, s.n_full), hv);
         }
     }
-    let vd = if s.sync && frame {
-        keep_length_projection(s.vtr, s.n_full)
+    let vd = if s.sync {
+        when!(frame, keep_length_projection(s.vtr, s.n_full), s.vtr)
     } else {
         s.vtr
     };
-    let mut fs = scale(-k, hv);
+    let mut fs = scale(k(-kl), hv);
     fs = sub(fs, scale(damp, vd));
-    let m = len(fs);
-    if m > fscrit {
-        if len(hv) != 0.0 {
-            let inv = 1.0 / m;
-            hv = add(scale(fscrit * inv, fs), scale(damp, s.vtr));
-            hv = scale(-1.0 / k, hv);
-            fs = scale(fscrit * inv, fs);
-        } else {
-            fs = [0.0; 3];
-        }
-    }
+    let (fs, hv) = slip(
+        fs,
+        hv,
+        fscrit,
+        |hv| len(hv).ne(k(0.0)),
+        |inv, fs| {
+            let hh = add(scale(fscrit * inv, fs), scale(damp, s.vtr));
+            scale(k::<T>(-1.0) / k(kl), hh)
+        },
+    );
     set3(h, hv);
     fs
 }
@@ -494,30 +522,30 @@ fn linear_history(k: f64, mu: f64, damp: f64, s: &TangentialInput, h: &mut [f64]
 /// Classic order (verified bitwise, two_hooke_history_classic and
 /// two_hertz_mindlin_classic): increment, measure |H|, project without rescaling; the
 /// force uses k·a but the slip branch rebuilds H with the unscaled k, as 22Jul2025 does.
-fn classic(k: f64, mu: f64, damp: f64, s: &TangentialInput, h: &mut [f64]) -> V3 {
-    let fscrit = s.fncrit * mu;
+#[inline(always)]
+fn classic<T: Real>(kl: f64, mu: f64, damp: T, s: &TangentialInput<T>, h: &mut [T]) -> V3<T> {
+    let fscrit = s.fncrit * k(mu);
     let mut hv = get3(h);
     if s.history_update {
-        hv = add(hv, scale(s.dt, s.vtr));
+        hv = add(hv, scale(k(s.dt), s.vtr));
     }
     let shrmag = len(hv);
     if s.history_update {
         let rsht = dot(hv, s.n);
         hv = sub(hv, scale(rsht, s.n));
     }
-    let mut fs = scale(-k * s.a, hv);
+    let mut fs = scale(k::<T>(-kl) * s.a, hv);
     fs = sub(fs, scale(damp, s.vtr));
-    let m = len(fs);
-    if m > fscrit {
-        if shrmag != 0.0 {
-            let inv = 1.0 / m;
-            hv = add(scale(fscrit * inv, fs), scale(damp, s.vtr));
-            hv = scale(-1.0 / k, hv);
-            fs = scale(fscrit * inv, fs);
-        } else {
-            fs = [0.0; 3];
-        }
-    }
+    let (fs, hv) = slip(
+        fs,
+        hv,
+        fscrit,
+        |_| shrmag.ne(k(0.0)),
+        |inv, fs| {
+            let hh = add(scale(fscrit * inv, fs), scale(damp, s.vtr));
+            scale(k::<T>(-1.0) / k(kl), hh)
+        },
+    );
     set3(h, hv);
     fs
 }

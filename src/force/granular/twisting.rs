@@ -6,6 +6,7 @@
 //! is present (spec §6, §7.2).
 
 use super::normal::{c, mix_geom};
+use super::real::{k, Mask, Real};
 
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum TwistingSpec {
@@ -108,59 +109,65 @@ impl TwistingSpec {
 
 /// Shared core of both models (Marshall 2009 eqs. 30, 34, 44): returns Mt.
 #[allow(clippy::too_many_arguments)]
-#[inline]
-pub(crate) fn twist_core(
-    k: f64,
-    damp: f64,
-    mu: f64,
-    magtwist: f64,
+#[inline(always)]
+pub(crate) fn twist_core<T: Real>(
+    kk: T,
+    damp: T,
+    mu: T,
+    magtwist: T,
     dt: f64,
-    fncrit: f64,
+    fncrit: T,
     history_update: bool,
-    ht: &mut f64,
-) -> f64 {
+    ht: &mut T,
+) -> T {
     if history_update {
-        *ht += magtwist * dt;
+        *ht = *ht + magtwist * k(dt);
     }
-    let mut mt = (-k) * *ht - damp * magtwist;
-    let sg = if magtwist > 0.0 {
-        1.0
-    } else if magtwist < 0.0 {
-        -1.0
-    } else {
-        0.0
-    };
+    let mt = (-kk) * *ht - damp * magtwist;
+    let z = k::<T>(0.0);
+    let sg = T::select(
+        magtwist.gt(z),
+        k(1.0),
+        T::select(magtwist.lt(z), k(-1.0), z),
+    );
     let mc = mu * fncrit;
-    if mt.abs() > mc {
-        *ht = (mc * sg - damp * magtwist) / k;
-        mt = (-mc) * sg;
+    let over = mt.abs().gt(mc);
+    if !over.any() {
+        return mt;
     }
-    mt
+    *ht = T::select(over, (mc * sg - damp * magtwist) / kk, *ht);
+    T::select(over, (-mc) * sg, mt)
 }
 
-/// Twisting torque magnitude for one contact; `damp_t` is the tangential damping.
 #[allow(clippy::too_many_arguments)]
-#[inline]
-pub(crate) fn twisting_torque(
+#[inline(always)]
+pub(crate) fn twisting_torque<T: Real>(
     law: TwistingLaw,
-    magtwist: f64,
+    magtwist: T,
     dt: f64,
-    a: f64,
-    fncrit: f64,
-    damp_t: f64,
+    a: T,
+    fncrit: T,
+    damp_t: T,
     history_update: bool,
-    ht: &mut f64,
-) -> f64 {
+    ht: &mut T,
+) -> T {
     match law {
-        TwistingLaw::None => 0.0,
+        TwistingLaw::None => k(0.0),
         TwistingLaw::Marshall { kt_tang, mu_tang } => {
-            let k = 0.5 * kt_tang * a * a;
-            let dmp = 0.5 * damp_t * a * a;
-            let mut_ = (2.0 / 3.0) * mu_tang * a;
-            twist_core(k, dmp, mut_, magtwist, dt, fncrit, history_update, ht)
+            let kk = k::<T>(0.5 * kt_tang) * a * a;
+            let dmp = k::<T>(0.5) * damp_t * a * a;
+            let mut_ = k::<T>((2.0 / 3.0) * mu_tang) * a;
+            twist_core(kk, dmp, mut_, magtwist, dt, fncrit, history_update, ht)
         }
-        TwistingLaw::Sds { k, damp, mu } => {
-            twist_core(k, damp, mu, magtwist, dt, fncrit, history_update, ht)
-        }
+        TwistingLaw::Sds { k: kk, damp, mu } => twist_core(
+            k(kk),
+            k(damp),
+            k(mu),
+            magtwist,
+            dt,
+            fncrit,
+            history_update,
+            ht,
+        ),
     }
 }
