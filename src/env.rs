@@ -14,6 +14,29 @@ pub fn equal_variable(lmp: &Lammps, name: &str) -> Result<f64> {
     lmp.vars.compute_equal(name, lmp)
 }
 
+/// LAMMPS `Region::prematch`: a copy of region `id` at its current displacement and angle
+/// (its move/rotate variables, and its sub-regions', evaluated now); None if there is no
+/// such region.
+pub fn region_now(lmp: &Lammps, id: &str) -> Result<Option<crate::region::Region>> {
+    let Some(r) = lmp.find_region(id) else {
+        return Ok(None);
+    };
+    let mut r = r.clone();
+    if r.dynamic {
+        let (style, rid) = (r.style.clone(), r.id.clone());
+        r.pretransform(&mut |n: &str| {
+            use crate::modify::fix::{var_kind, VarKind};
+            match var_kind(lmp, n) {
+                None => bail!("Variable {} for region {} {} does not exist", n, style, rid),
+                Some(VarKind::Equal) => {}
+                Some(_) => bail!("Variable {} for region {} {} is invalid style", n, style, rid),
+            }
+            equal_variable(lmp, n)
+        })?;
+    }
+    Ok(Some(r))
+}
+
 /// Per-atom values of an atom-style variable (zero outside `mask`).
 pub fn atom_variable(lmp: &Lammps, name: &str) -> Result<Vec<f64>> {
     lmp.vars.compute_atom(name, lmp, None)
@@ -22,7 +45,7 @@ pub fn atom_variable(lmp: &Lammps, name: &str) -> Result<Vec<f64>> {
 struct Sel<'a> {
     lmp: &'a Lammps,
     bit: u32,
-    region: Option<&'a crate::region::Region>,
+    region: Option<crate::region::Region>,
 }
 
 impl<'a> Sel<'a> {
@@ -33,7 +56,7 @@ impl<'a> Sel<'a> {
             .map_err(|_| err!("Group {} in variable formula does not exist", group))?;
         let region = match region {
             Some(r) => Some(
-                lmp.find_region(r)
+                region_now(lmp, r)?
                     .ok_or_else(|| err!("Region {} in variable formula does not exist", r))?,
             ),
             None => None,
@@ -42,7 +65,7 @@ impl<'a> Sel<'a> {
     }
     fn has(&self, i: usize) -> bool {
         let a = &self.lmp.atom;
-        a.mask[i] & self.bit != 0 && self.region.map(|r| r.contains(&a.x[i])).unwrap_or(true)
+        a.mask[i] & self.bit != 0 && self.region.as_ref().map(|r| r.contains(&a.x[i])).unwrap_or(true)
     }
     fn iter(&self) -> impl Iterator<Item = usize> + '_ {
         (0..self.lmp.atom.nlocal()).filter(move |&i| self.has(i))
@@ -375,8 +398,7 @@ impl Env for Lammps {
     }
 
     fn region_mask(&self, region: &str) -> Result<Vec<bool>> {
-        let r = self
-            .find_region(region)
+        let r = region_now(self, region)?
             .ok_or_else(|| err!("Region {} in variable formula does not exist", region))?;
         Ok(self.atom.x.iter().map(|x| r.contains(x)).collect())
     }

@@ -183,6 +183,10 @@ pub fn init(lmp: &mut Lammps) -> Result<()> {
     // Domain::init: fix deform sets remap v (and the box rates) in its init
     lmp.domain.deform_vremap = false;
     lmp.domain.deform_groupbit = 0;
+    // Domain::init: every region's init (velocity differencing starts again)
+    for r in &mut lmp.regions {
+        r.init();
+    }
     lmp.output.neigh_bbox = Some(crate::output::runinfo::bbox(lmp));
     lmp.atom.check_mass()?;
     // LAMMPS Comm::init

@@ -124,9 +124,8 @@ pub fn create_atoms(lmp: &mut Lammps, w: &[String]) -> Result<()> {
                 None
             } else {
                 Some(
-                    lmp.find_region(&rest[2])
-                        .ok_or_else(|| err!("Create_atoms region {} does not exist", rest[2]))?
-                        .clone(),
+                    crate::env::region_now(lmp, &rest[2])?
+                        .ok_or_else(|| err!("Create_atoms region {} does not exist", rest[2]))?,
                 )
             };
             let mut rng = RanPark::new(seed as i32).map_err(|e| err!("{}", e))?;
@@ -245,11 +244,9 @@ pub fn create_atoms(lmp: &mut Lammps, w: &[String]) -> Result<()> {
         "box" | "region" => {
             let region = if style == "region" {
                 Some(
-                    lmp.find_region(&rest[0])
-                        .ok_or_else(|| {
-                            err!("Create_atoms region {} does not exist", rest[0]).at_arg(2)
-                        })?
-                        .clone(),
+                    crate::env::region_now(lmp, &rest[0])?.ok_or_else(|| {
+                        err!("Create_atoms region {} does not exist", rest[0]).at_arg(2)
+                    })?,
                 )
             } else {
                 None

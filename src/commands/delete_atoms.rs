@@ -22,8 +22,7 @@ pub fn delete_atoms(lmp: &mut Lammps, w: &[String]) -> Result<()> {
             (lmp.atom.mask.iter().map(|&m| m & bit != 0).collect(), 2)
         }
         "region" => {
-            let r = lmp
-                .find_region(&w[1])
+            let r = crate::env::region_now(lmp, &w[1])?
                 .ok_or_else(|| err!("Could not find delete_atoms region ID {}", w[1]))?;
             (lmp.atom.x.iter().map(|x| r.contains(x)).collect(), 2)
         }
@@ -236,9 +235,8 @@ fn delete_random(lmp: &mut Lammps, w: &[String]) -> Result<Vec<bool>> {
         None
     } else {
         Some(
-            lmp.find_region(&w[5])
-                .ok_or_else(|| err!("Could not find delete_atoms random region ID {}", w[5]))?
-                .clone(),
+            crate::env::region_now(lmp, &w[5])?
+                .ok_or_else(|| err!("Could not find delete_atoms random region ID {}", w[5]))?,
         )
     };
     let seed = args::inumeric(&w[6])?;

@@ -53,8 +53,7 @@ pub fn group(lmp: &mut Lammps, w: &[String]) -> Result<()> {
             if w.len() != 3 {
                 bail!("Illegal group region command");
             }
-            let r = lmp
-                .find_region(&w[2])
+            let r = crate::env::region_now(lmp, &w[2])?
                 .ok_or_else(|| err!("Region {} for group region does not exist", w[2]))?;
             a.x.iter().map(|x| r.contains(x)).collect()
         }

@@ -26,11 +26,9 @@ pub fn region(lmp: &mut Lammps, w: &[String]) -> Result<()> {
         boxlo: lmp.domain.boxlo,
         boxhi: lmp.domain.boxhi,
         lattice: lmp.lattice.spacing,
+        regions: &lmp.regions,
     };
     let r = parse_region(id, &w[1..], &ctx)?;
-    if lmp.lattice.style == "none" && lmp.lattice.spacing == [1.0; 3] {
-        // lattice units with the default lattice are box units (commands.md)
-    }
     lmp.regions.push(r);
     Ok(())
 }

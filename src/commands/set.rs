@@ -28,8 +28,7 @@ fn select(lmp: &Lammps, style: &str, id: &str) -> Result<Vec<bool>> {
             a.mask.iter().map(|&m| m & bit != 0).collect()
         }
         "region" => {
-            let r = lmp
-                .find_region(id)
+            let r = crate::env::region_now(lmp, id)?
                 .ok_or_else(|| err!("Set region {} does not exist", id))?;
             a.x.iter().map(|x| r.contains(x)).collect()
         }

@@ -819,7 +819,7 @@ impl ChunkAtom {
         let n = a.nlocal();
         let region = match &self.region {
             Some(r) => Some(
-                lmp.find_region(r)
+                crate::env::region_now(lmp, r)?
                     .ok_or_else(|| err!("Region {} for compute chunk/atom does not exist", r))?,
             ),
             None => None,
@@ -834,7 +834,7 @@ impl ChunkAtom {
         st.exclude = (0..n)
             .map(|i| {
                 !(a.mask[i] & self.base.groupbit != 0
-                    && region.map(|r| r.contains(&a.x[i])).unwrap_or(true))
+                    && region.as_ref().map(|r| r.contains(&a.x[i])).unwrap_or(true))
             })
             .collect();
         match &self.style {

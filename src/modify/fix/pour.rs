@@ -209,6 +209,9 @@ impl Pour {
             bail!("Must specify a region in fix pour");
         };
         let reg = lmp.find_region(&rid).expect("checked above");
+        if reg.dynamic {
+            bail!("Fix pour region cannot be dynamic");
+        }
         let d = &lmp.domain;
         let (geom, lo, hi) = match (&reg.shape, reg.inside) {
             (Shape::Block { lo, hi }, true) => {

@@ -143,7 +143,7 @@ pub fn selected(
     style: &str,
 ) -> Result<Vec<usize>> {
     let reg = match region {
-        Some(id) => match lmp.find_region(id) {
+        Some(id) => match crate::env::region_now(lmp, id)? {
             Some(r) => Some(r),
             None => bail!("Region {} for fix {} does not exist", id, style),
         },
@@ -151,7 +151,7 @@ pub fn selected(
     };
     let a = &lmp.atom;
     Ok((0..a.nlocal())
-        .filter(|&i| a.mask[i] & groupbit != 0 && reg.is_none_or(|r| r.contains(&a.x[i])))
+        .filter(|&i| a.mask[i] & groupbit != 0 && reg.as_ref().is_none_or(|r| r.contains(&a.x[i])))
         .collect())
 }
 

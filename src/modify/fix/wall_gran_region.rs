@@ -15,18 +15,9 @@ use crate::error::Result;
 use crate::force::granular::{compute_contact_region, GranularModel};
 use crate::lammps::Lammps;
 use crate::modify::{Fix, FixBase, POST_FORCE};
-use crate::region::Shape;
+use crate::region::Contact;
 use crate::{bail, err};
 use std::collections::HashMap;
-
-/// One point of contact with the region surface (LAMMPS `Region::Contact`).
-#[derive(Clone, Copy, Default, Debug)]
-struct Contact {
-    r: f64,
-    del: [f64; 3],
-    radius: f64,
-    iwall: i32,
-}
 
 /// Per-atom history: the surfaces in contact and one record per surface.
 #[derive(Clone, Default)]
@@ -44,162 +35,18 @@ pub struct WallGranRegion {
     /// LAMMPS's `c2r`, kept across atoms as LAMMPS keeps it.
     c2r: [usize; 6],
     contacts: Option<Vec<[f64; 8]>>,
+    /// the region definition this fix last saw (LAMMPS compares the region pointer)
+    serial: u64,
+    /// LAMMPS `tmax`: the most contacts one particle may touch
+    tmax: usize,
 }
 
-/// The region surfaces within `cutoff` of `x` (LAMMPS `Region::surface` of a static region),
-/// after the region's own membership test; None when `x` is not in the region.
-fn surface(shape: &Shape, inside: bool, x: &[f64; 3], cutoff: f64, out: &mut Vec<Contact>) -> bool {
-    out.clear();
-    match shape {
-        Shape::Block { lo, hi } => {
-            let ins = (0..3).all(|d| x[d] >= lo[d] && x[d] <= hi[d]);
-            if ins != inside {
-                return false;
-            }
-            // surface_interior: one contact per face closer than the cutoff
-            for d in 0..3 {
-                let delta = x[d] - lo[d];
-                if delta < cutoff {
-                    let mut del = [0.0; 3];
-                    del[d] = delta;
-                    out.push(Contact {
-                        r: delta,
-                        del,
-                        radius: 0.0,
-                        iwall: 2 * d as i32,
-                    });
-                }
-                let delta = hi[d] - x[d];
-                if delta < cutoff {
-                    let mut del = [0.0; 3];
-                    del[d] = -delta;
-                    out.push(Contact {
-                        r: delta,
-                        del,
-                        radius: 0.0,
-                        iwall: 2 * d as i32 + 1,
-                    });
-                }
-            }
-        }
-        Shape::Sphere { c, r: radius } => {
-            let delx = x[0] - c[0];
-            let dely = x[1] - c[1];
-            let delz = x[2] - c[2];
-            let r = (delx * delx + dely * dely + delz * delz).sqrt();
-            if (r <= *radius) != inside {
-                return false;
-            }
-            if inside {
-                if r > *radius || r == 0.0 {
-                    return true;
-                }
-                let delta = radius - r;
-                if delta < cutoff {
-                    let k = 1.0 - radius / r;
-                    out.push(Contact {
-                        r: delta,
-                        del: [delx * k, dely * k, delz * k],
-                        radius: -radius,
-                        iwall: 0,
-                    });
-                }
-            } else {
-                if r < *radius {
-                    return true;
-                }
-                let delta = r - radius;
-                if delta < cutoff {
-                    let k = 1.0 - radius / r;
-                    out.push(Contact {
-                        r: delta,
-                        del: [delx * k, dely * k, delz * k],
-                        radius: *radius,
-                        iwall: 0,
-                    });
-                }
-            }
-        }
-        Shape::Cylinder {
-            axis,
-            c1,
-            c2,
-            r: radius,
-            lo,
-            hi,
-        } => {
-            let (o1, o2) = match axis {
-                0 => (1, 2),
-                1 => (0, 2),
-                _ => (0, 1),
-            };
-            let ax = *axis;
-            let del1 = x[o1] - c1;
-            let del2 = x[o2] - c2;
-            let r = (del1 * del1 + del2 * del2).sqrt();
-            let ins = r <= *radius && x[ax] >= *lo && x[ax] <= *hi;
-            if ins != inside {
-                return false;
-            }
-            if r > *radius || x[ax] < *lo || x[ax] > *hi {
-                return true;
-            }
-            let delta = radius - r;
-            if delta < cutoff && r > 0.0 {
-                let k = 1.0 - radius / r;
-                let mut del = [0.0; 3];
-                del[o1] = del1 * k;
-                del[o2] = del2 * k;
-                out.push(Contact {
-                    r: delta,
-                    del,
-                    radius: -2.0 * radius,
-                    iwall: 2,
-                });
-            }
-            let delta = x[ax] - lo;
-            if delta < cutoff {
-                let mut del = [0.0; 3];
-                del[ax] = delta;
-                out.push(Contact {
-                    r: delta,
-                    del,
-                    radius: 0.0,
-                    iwall: 0,
-                });
-            }
-            let delta = hi - x[ax];
-            if delta < cutoff {
-                let mut del = [0.0; 3];
-                del[ax] = -delta;
-                out.push(Contact {
-                    r: delta,
-                    del,
-                    radius: 0.0,
-                    iwall: 1,
-                });
-            }
-        }
-        Shape::Prism { .. } => unreachable!("checked at definition"),
-    }
-    true
-}
-
-/// Which regions lmp-rs can use as a wall, with LAMMPS's error for the others.
+/// Whether lmp-rs can use the region as a wall (LAMMPS's error when it does not exist).
 fn check_region(lmp: &Lammps, id: &str) -> Result<()> {
     let Some(r) = lmp.find_region(id) else {
         bail!("Region {} for fix wall/gran/region does not exist", id);
     };
-    match (&r.shape, r.inside) {
-        (Shape::Block { .. } | Shape::Cylinder { .. }, true) | (Shape::Sphere { .. }, _) => Ok(()),
-        (Shape::Prism { .. }, _) => {
-            bail!("fix wall/gran/region with region style prism is not yet implemented in lmp-rs")
-        }
-        _ => bail!(
-            "fix wall/gran/region with region style {} side out is not yet implemented in lmp-rs",
-            r.style
-        ),
-    }
+    r.surface_supported().map_err(|m| err!("{}", m))
 }
 
 impl WallGranRegion {
@@ -235,7 +82,11 @@ impl WallGranRegion {
             }
         }
         check_region(lmp, &region)?;
+        let r = lmp.find_region(&region).expect("checked");
+        let (serial, tmax) = (r.serial, r.tmax);
         Ok(WallGranRegion {
+            serial,
+            tmax,
             base,
             model,
             region,
@@ -275,15 +126,25 @@ impl WallGranRegion {
     }
 
     fn compute(&mut self, lmp: &mut Lammps, history_update: bool) -> Result<()> {
-        let region = lmp
-            .find_region(&self.region)
+        let k = lmp
+            .regions
+            .iter()
+            .position(|r| r.id == self.region)
             .ok_or_else(|| {
                 err!(
                     "Region {} for fix wall/gran/region does not exist",
                     self.region
                 )
-            })?
-            .clone();
+            })?;
+        // LAMMPS prematch + set_velocity of a moving region, once per call
+        let region = if lmp.regions[k].dynamic {
+            let mut r = crate::env::region_now(lmp, &self.region)?.expect("found above");
+            r.set_velocity(lmp.update.ntimestep, lmp.update.dt);
+            lmp.regions[k] = r.clone();
+            r
+        } else {
+            lmp.regions[k].clone()
+        };
         let dt = lmp.update.dt;
         let use_history = self.hsize > 0;
         let nlocal = lmp.atom.nlocal();
@@ -299,8 +160,14 @@ impl WallGranRegion {
                 continue;
             }
             let x = a.x[i];
-            if !surface(&region.shape, region.inside, &x, a.radius[i], &mut nc) {
+            if !region.contains(&x) {
                 continue;
+            }
+            region.surface(&x, a.radius[i], &mut nc);
+            if nc.len() > self.tmax {
+                return Err(crate::err_one!(
+                    "Too many wallgran/region contacts for one particle"
+                ));
             }
             let tag = a.tag[i];
             let mut h = if use_history {
@@ -333,7 +200,7 @@ impl WallGranRegion {
                 let inp = super::wall_gran::wall_input(
                     c.del,
                     c.radius,
-                    [0.0; 3],
+                    c.vwall,
                     a.v[i],
                     a.omega[i],
                     a.radius[i],
@@ -383,6 +250,28 @@ impl Fix for WallGranRegion {
         self
     }
     fn init(&mut self, lmp: &mut Lammps) -> Result<()> {
+        if lmp.find_region(&self.region).is_none() {
+            bail!(
+                "Region {} for fix wall/gran/region does not exist",
+                self.region
+            );
+        }
+        let r = lmp
+            .regions
+            .iter_mut()
+            .find(|r| r.id == self.region)
+            .expect("checked");
+        if r.serial != self.serial {
+            // LAMMPS: a redefined region (a new Region object) restarts the motion
+            r.reset_vel();
+            self.serial = r.serial;
+            self.tmax = r.tmax;
+            crate::warning!(
+                lmp.console,
+                "Region properties for region {} changed between runs, resetting its motion",
+                self.region
+            );
+        }
         check_region(lmp, &self.region)
     }
     /// Setup: the same pass without history updates.
