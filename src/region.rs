@@ -549,7 +549,7 @@ impl Region {
     }
 
     /// Region space to moved space: rotate (around the original point), then displace.
-    pub(crate) fn forward_transform(&self, x: &mut [f64; 3]) {
+    fn forward_transform(&self, x: &mut [f64; 3]) {
         if self.rotate.is_some() {
             self.rotate_point(x, self.theta);
         }
@@ -682,34 +682,8 @@ impl Region {
     }
 
     /// `surface` with the side flipped when `flip` (`out` cleared first).
-    fn surface_side(&self, x: &[f64; 3], cutoff: f64, out: &mut Vec<Contact>, flip: bool) {
-        self.surface_full(x, cutoff, out, flip, true);
-    }
-
-    /// A union/intersect's call of a sub-region's surface (LAMMPS 22 Jul 2025): the
-    /// contacts stay in the sub-region's own frame (the caller transforms them), their
-    /// wall velocity taken at `x` minus that frame's offset; returns the point in that
-    /// frame.
-    pub(crate) fn surface_sub(
-        &self,
-        x: &[f64; 3],
-        cutoff: f64,
-        out: &mut Vec<Contact>,
-        flip: bool,
-    ) -> [f64; 3] {
-        self.surface_full(x, cutoff, out, flip, false)
-    }
-
-    fn surface_full(
-        &self,
-        x: &[f64; 3],
-        cutoff: f64,
-        out: &mut Vec<Contact>,
-        flip: bool,
-        forward: bool,
-    ) -> [f64; 3] {
+    pub(crate) fn surface_side(&self, x: &[f64; 3], cutoff: f64, out: &mut Vec<Contact>, flip: bool) {
         out.clear();
-        let n0 = out.len();
         let composite = matches!(self.shape, Shape::Union(_) | Shape::Intersect(_));
         let mut xnear = *x;
         if self.dynamic && !composite {
@@ -726,17 +700,17 @@ impl Region {
             self.surface_interior(&xnear, cutoff, out);
         }
         if composite {
-            return xnear;
+            return;
         }
-        if forward && self.rotate.is_some() {
-            for c in &mut out[n0..] {
+        if self.rotate.is_some() {
+            for c in out.iter_mut() {
                 let mut xs = [xnear[0] - c.del[0], xnear[1] - c.del[1], xnear[2] - c.del[2]];
                 self.forward_transform(&mut xs);
                 c.del = [x[0] - xs[0], x[1] - xs[1], x[2] - xs[2]];
             }
         }
         // LAMMPS velocity_contact: wall velocity at the contact point x - del
-        for c in &mut out[n0..] {
+        for c in out.iter_mut() {
             c.vwall = [0.0; 3];
             if self.move_vars.is_some() {
                 c.vwall = self.v;
@@ -749,7 +723,6 @@ impl Region {
                 c.vwall[2] += w[0] * (xc[1] - rp[1]) - w[1] * (xc[0] - rp[0]);
             }
         }
-        xnear
     }
 
     /// Bounding box of a bounded region with `side in`; None if unbounded.

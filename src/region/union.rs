@@ -6,11 +6,13 @@
 //! here). Wall contacts: each sub-region's surface points, kept where no other sub-region
 //! (union) / every other sub-region (intersect) holds the point; wall ids offset by the
 //! earlier sub-regions' `cmax`; on the exterior side the sub-regions' sides are flipped.
+//!
+//! Measured against LAMMPS 22 Jul 2025 (bitwise, `granregion_mixer`): the sub-regions'
+//! contacts are used as their own `surface` gives them (moved and rotated), and the wall
+//! velocity at a union/intersect contact is zero even when a sub-region moves or rotates.
 use super::{Contact, Region, Shape, StyleArgs};
 use crate::error::Result;
 use crate::{bail, err};
-
-const DOUBLE: bool = true;
 
 fn subs(s: &StyleArgs, style: &str) -> Result<Vec<Region>> {
     let n = crate::args::inumeric(&s.a[0])? as usize;
@@ -65,29 +67,19 @@ fn combine(
     let mut walloffset = 0i32;
     let mut mine = Vec::with_capacity(6);
     for (i, reg) in subs.iter().enumerate() {
-        let xnear = reg.surface_sub(x, cutoff, &mut mine, flip);
-        let ncontacts = mine.len();
+        reg.surface_side(x, cutoff, &mut mine, flip);
         for c in &mine {
-            let xs = [xnear[0] - c.del[0], xnear[1] - c.del[1], xnear[2] - c.del[2]];
+            let xs = [x[0] - c.del[0], x[1] - c.del[1], x[2] - c.del[2]];
             let kept = subs
                 .iter()
                 .enumerate()
                 .all(|(j, o)| j == i || keep(o, &xs));
             if kept {
                 let mut k = *c;
+                // LAMMPS 22 Jul 2025 moves a union/intersect wall with zero velocity
+                k.vwall = [0.0; 3];
                 k.iwall = if exterior { i as i32 } else { c.iwall + walloffset };
                 out.push(k);
-            }
-        }
-        // LAMMPS 22 Jul 2025 transforms the last `ncontacts` kept contacts again with a
-        // rotating sub-region's rotation and displacement
-        if DOUBLE && reg.rotate.is_some() && ncontacts > 0 {
-            let n = out.len();
-            let start = n.saturating_sub(ncontacts);
-            for c in &mut out[start..n] {
-                let mut xs = [xnear[0] - c.del[0], xnear[1] - c.del[1], xnear[2] - c.del[2]];
-                reg.forward_transform(&mut xs);
-                c.del = [x[0] - xs[0], x[1] - xs[1], x[2] - xs[2]];
             }
         }
         walloffset += reg.cmax as i32;
