@@ -615,7 +615,6 @@ impl Region {
         let need_int = self.inside || self.openflag;
         let what = match &self.shape {
             Shape::Prism { .. } => Some("prism"),
-            Shape::Cylinder { .. } if need_ext => Some("cylinder side out (or with open faces)"),
             Shape::Block { .. } if need_ext && self.openflag => {
                 Some("block side out with open faces")
             }
@@ -669,9 +668,15 @@ impl Region {
             Shape::Cone { .. } => cone::surface_exterior(&self.shape, &self.open_faces, x, cutoff, out),
             Shape::Union(s) => union::union_exterior(s, x, cutoff, out),
             Shape::Intersect(s) => union::intersect_exterior(s, x, cutoff, out),
-            Shape::Cylinder { .. } | Shape::Prism { .. } => {
-                unreachable!("checked by surface_supported")
-            }
+            Shape::Cylinder { .. } => cylinder::surface_exterior(
+                &self.shape,
+                self.openflag,
+                &self.open_faces,
+                x,
+                cutoff,
+                out,
+            ),
+            Shape::Prism { .. } => unreachable!("checked by surface_supported"),
         }
     }
 

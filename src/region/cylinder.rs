@@ -115,3 +115,97 @@ pub fn surface_interior(shape: &Shape, open: &[bool; 6], x: &[f64; 3], cutoff: f
         });
     }
 }
+
+/// The nearest point of the cylinder's closed surface (curved wall, end caps, their
+/// edges) within the cutoff of a point outside or on it. With open faces LAMMPS takes the
+/// nearest of the closed faces and gives the contact no curvature radius.
+pub fn surface_exterior(
+    shape: &Shape,
+    openflag: bool,
+    open: &[bool; 6],
+    x: &[f64; 3],
+    cutoff: f64,
+    out: &mut Vec<Contact>,
+) {
+    let Shape::Cylinder {
+        axis,
+        c1,
+        c2,
+        r: radius,
+        lo,
+        hi,
+    } = *shape
+    else {
+        unreachable!()
+    };
+    let ax = axis;
+    let (o1, o2) = across(ax);
+    let del1 = x[o1] - c1;
+    let del2 = x[o2] - c2;
+    let r = (del1 * del1 + del2 * del2).sqrt();
+    if r >= radius + cutoff || x[ax] <= lo - cutoff || x[ax] >= hi + cutoff {
+        return;
+    }
+    if r < radius && x[ax] > lo && x[ax] < hi {
+        return;
+    }
+    let mut crad = 0.0;
+    let mut p = [0.0; 3];
+    if !openflag {
+        if r > radius {
+            p[o1] = c1 + del1 * radius / r;
+            p[o2] = c2 + del2 * radius / r;
+            crad = 2.0 * radius;
+        } else {
+            p[o1] = x[o1];
+            p[o2] = x[o2];
+        }
+        p[ax] = if x[ax] < lo {
+            lo
+        } else if x[ax] > hi {
+            hi
+        } else {
+            x[ax]
+        };
+    } else {
+        let mut d2prev = 1.0e20;
+        let dr = r - radius;
+        let dr2 = dr * dr;
+        if !open[2] {
+            p[o1] = c1 + del1 * radius / r;
+            p[o2] = c2 + del2 * radius / r;
+            let dx;
+            if x[ax] < lo {
+                dx = lo - x[ax];
+                p[ax] = lo;
+            } else if x[ax] > hi {
+                dx = x[ax] - hi;
+                p[ax] = hi;
+            } else {
+                dx = 0.0;
+                p[ax] = x[ax];
+            }
+            d2prev = dr2 + dx * dx;
+        }
+        for (face, h) in [(0, lo), (1, hi)] {
+            if open[face] {
+                continue;
+            }
+            let dx = h - x[ax];
+            let d2 = if r < radius { dx * dx } else { dr2 + dx * dx };
+            if d2 < d2prev {
+                p[ax] = h;
+                if r < radius {
+                    p[o1] = x[o1];
+                    p[o2] = x[o2];
+                }
+                d2prev = d2;
+            }
+        }
+    }
+    let mut c = super::block::add_contact(x, &p);
+    c.radius = crad;
+    if c.r < cutoff {
+        out.push(c);
+    }
+}
