@@ -255,6 +255,33 @@ pub(crate) fn axis_index(w: &str, style: &str) -> Result<usize> {
     }
 }
 
+/// LAMMPS `Domain::init` of the regions: every region's `init`; a union/intersect looks
+/// its sub-regions up again by ID (a sub-region redefined since is used from now on).
+pub fn init_all(regions: &mut [Region]) -> Result<()> {
+    for i in 0..regions.len() {
+        regions[i].init();
+        let ids: Vec<String> = match &regions[i].shape {
+            Shape::Union(s) | Shape::Intersect(s) => s.iter().map(|r| r.id.clone()).collect(),
+            _ => continue,
+        };
+        let style = regions[i].style.clone();
+        let mut subs = Vec::with_capacity(ids.len());
+        for id in ids {
+            let r = regions
+                .iter()
+                .find(|r| r.id == id)
+                .ok_or_else(|| err!("Region {} region {} does not exist", style, id))?;
+            let mut r = r.clone();
+            r.init();
+            subs.push(r);
+        }
+        if let Shape::Union(s) | Shape::Intersect(s) = &mut regions[i].shape {
+            *s = subs;
+        }
+    }
+    Ok(())
+}
+
 /// Build a region from `region ID style args...` (args after ID).
 pub fn parse_region(id: &str, args: &[String], ctx: &RegionCtx) -> Result<Region> {
     if args.is_empty() {

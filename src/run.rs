@@ -184,9 +184,7 @@ pub fn init(lmp: &mut Lammps) -> Result<()> {
     lmp.domain.deform_vremap = false;
     lmp.domain.deform_groupbit = 0;
     // Domain::init: every region's init (velocity differencing starts again)
-    for r in &mut lmp.regions {
-        r.init();
-    }
+    crate::region::init_all(&mut lmp.regions)?;
     lmp.output.neigh_bbox = Some(crate::output::runinfo::bbox(lmp));
     lmp.atom.check_mass()?;
     // LAMMPS Comm::init
