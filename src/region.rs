@@ -757,6 +757,20 @@ impl Region {
         }
     }
 
+    /// LAMMPS `bboxflag`: whether the region has a bounding box (a bounded shape, side in,
+    /// not moving; a union when all its sub-regions have one, an intersect when any has).
+    pub fn bboxflag(&self) -> bool {
+        if !self.inside {
+            return false;
+        }
+        match &self.shape {
+            Shape::Plane { .. } => false,
+            Shape::Union(s) => s.iter().all(|r| r.bboxflag()),
+            Shape::Intersect(s) => s.iter().any(|r| r.bboxflag()),
+            _ => !self.dynamic,
+        }
+    }
+
     /// Bounding box of a bounded region with `side in`; None if unbounded.
     pub fn extent(&self) -> Option<([f64; 3], [f64; 3])> {
         if !self.inside {

@@ -102,8 +102,13 @@ impl Pour {
             match a[i].as_str() {
                 "region" => {
                     need(1)?;
-                    if lmp.find_region(&a[i + 1]).is_none() {
-                        bail!("Fix pour region {} does not exist", a[i + 1]);
+                    match lmp.find_region(&a[i + 1]) {
+                        None => bail!("Fix pour region {} does not exist", a[i + 1]),
+                        Some(r) if !r.bboxflag() => bail!(
+                            "Fix pour region {} does not support a bounding box",
+                            a[i + 1]
+                        ),
+                        Some(_) => {}
                     }
                     region = Some(a[i + 1].clone());
                     i += 2;
@@ -209,9 +214,6 @@ impl Pour {
             bail!("Must specify a region in fix pour");
         };
         let reg = lmp.find_region(&rid).expect("checked above");
-        if reg.dynamic {
-            bail!("Fix pour region cannot be dynamic");
-        }
         let d = &lmp.domain;
         let (geom, lo, hi) = match (&reg.shape, reg.inside) {
             (Shape::Block { lo, hi }, true) => {
@@ -271,9 +273,6 @@ impl Pour {
                     *lo,
                     *hi,
                 )
-            }
-            (Shape::Block { .. } | Shape::Cylinder { .. }, false) => {
-                bail!("fix pour with a side out region is not yet implemented in lmp-rs")
             }
             _ => bail!("Must use a block or cylinder region with fix pour"),
         };
