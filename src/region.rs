@@ -642,9 +642,6 @@ impl Region {
         let need_int = self.inside || self.openflag;
         let what = match &self.shape {
             Shape::Prism { .. } => Some("prism"),
-            Shape::Block { .. } if need_ext && self.openflag => {
-                Some("block side out with open faces")
-            }
             Shape::Union(s) | Shape::Intersect(s) => {
                 for r in s {
                     // a union/intersect flips its sub-regions' sides for its exterior
@@ -689,7 +686,9 @@ impl Region {
 
     fn surface_exterior(&self, x: &[f64; 3], cutoff: f64, out: &mut Vec<Contact>) {
         match &self.shape {
-            Shape::Block { lo, hi } => block::surface_exterior(lo, hi, x, cutoff, out),
+            Shape::Block { lo, hi } => {
+                block::surface_exterior(lo, hi, self.openflag, &self.open_faces, x, cutoff, out)
+            }
             Shape::Sphere { c, r } => sphere::surface_exterior(c, *r, x, cutoff, out),
             Shape::Plane { p, normal } => plane::surface_exterior(p, normal, x, cutoff, out),
             Shape::Cone { .. } => cone::surface_exterior(&self.shape, &self.open_faces, x, cutoff, out),
