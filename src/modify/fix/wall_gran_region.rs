@@ -1,8 +1,9 @@
 //! `fix ID group wall/gran/region <model words> region R [contacts]` (LAMMPS
 //! `FixWallGranRegion`): the surface of a region as a granular wall, with the contact models
-//! of `fix wall/gran` (granular or classic). Regions: block, sphere and cylinder with
-//! `side in` (the particles inside), sphere also `side out`; static (lmp-rs regions have no
-//! `move`/`rotate`), so the wall never moves.
+//! of `fix wall/gran` (granular or classic). Regions: every style but prism, either side,
+//! open faces, moving and rotating (`crate::region::Region::surface` gives the contact
+//! points and the wall velocity at each; a moving region's displacement and velocity are
+//! updated once per call, LAMMPS's `prematch` + `set_velocity`).
 //!
 //! LAMMPS 22 Jul 2025's behaviour kept on purpose, for bitwise agreement:
 //! - an atom outside the region keeps its contact history untouched;
