@@ -337,8 +337,8 @@ pub fn parse_region(id: &str, args: &[String], ctx: &RegionCtx) -> Result<Region
     }
     let sc = if lattice_units { ctx.lattice } else { [1.0; 3] };
     if let Some(rot) = r.rotate.as_mut() {
-        for d in 0..3 {
-            rot.point[d] *= sc[d];
+        for (p, s) in rot.point.iter_mut().zip(sc) {
+            *p *= s;
         }
         let a = rot.axis;
         let len = (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt();
@@ -482,9 +482,9 @@ impl Region {
             return Ok(());
         }
         if let Some(m) = &self.move_vars {
-            for k in 0..3 {
-                if let Some(n) = &m[k] {
-                    self.disp[k] = value(n)?;
+            for (d, n) in self.disp.iter_mut().zip(m) {
+                if let Some(n) = n {
+                    *d = value(n)?;
                 }
             }
         }
@@ -581,8 +581,8 @@ impl Region {
             self.rotate_point(x, self.theta);
         }
         if self.move_vars.is_some() {
-            for k in 0..3 {
-                x[k] += self.disp[k];
+            for (x, d) in x.iter_mut().zip(self.disp) {
+                *x += d;
             }
         }
     }
@@ -590,8 +590,8 @@ impl Region {
     /// Moved space back to region space: undisplace, then unrotate.
     fn inverse_transform(&self, x: &mut [f64; 3]) {
         if self.move_vars.is_some() {
-            for k in 0..3 {
-                x[k] -= self.disp[k];
+            for (x, d) in x.iter_mut().zip(self.disp) {
+                *x -= d;
             }
         }
         if self.rotate.is_some() {

@@ -93,7 +93,7 @@ pub fn union_interior(subs: &[Region], x: &[f64; 3], cutoff: f64, out: &mut Vec<
         cutoff,
         false,
         out,
-        &|o, xs| !(o.contains(xs) && !o.openflag),
+        &|o, xs| !o.contains(xs) || o.openflag,
         false,
     );
 }
