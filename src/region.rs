@@ -636,39 +636,6 @@ impl Region {
         self.inside_shape(&y) == inside
     }
 
-    /// Whether `surface` knows this region's shape and side (else the caller errors).
-    pub fn surface_supported(&self) -> std::result::Result<(), String> {
-        let need_ext = !self.inside || self.openflag;
-        let need_int = self.inside || self.openflag;
-        let what = match &self.shape {
-            Shape::Prism { .. } => Some("prism"),
-            Shape::Union(s) | Shape::Intersect(s) => {
-                for r in s {
-                    // a union/intersect flips its sub-regions' sides for its exterior
-                    let mut f = r.clone();
-                    if need_ext {
-                        f.inside = !f.inside;
-                        f.surface_supported()?;
-                        f.inside = !f.inside;
-                    }
-                    if need_int {
-                        f.surface_supported()?;
-                    }
-                }
-                None
-            }
-            _ => None,
-        };
-        let _ = need_int;
-        match what {
-            Some(w) => Err(format!(
-                "fix wall/gran/region with region style {} is not yet implemented in lmp-rs",
-                w
-            )),
-            None => Ok(()),
-        }
-    }
-
     fn surface_interior(&self, x: &[f64; 3], cutoff: f64, out: &mut Vec<Contact>) {
         match &self.shape {
             Shape::Block { lo, hi } => block::surface_interior(lo, hi, &self.open_faces, x, cutoff, out),
@@ -680,7 +647,7 @@ impl Region {
             Shape::Cone { .. } => cone::surface_interior(&self.shape, &self.open_faces, x, cutoff, out),
             Shape::Union(s) => union::union_interior(s, x, cutoff, out),
             Shape::Intersect(s) => union::intersect_interior(s, x, cutoff, out),
-            Shape::Prism { .. } => unreachable!("checked by surface_supported"),
+            Shape::Prism { .. } => prism::surface_interior(&self.shape, &self.open_faces, x, cutoff, out),
         }
     }
 
@@ -702,7 +669,7 @@ impl Region {
                 cutoff,
                 out,
             ),
-            Shape::Prism { .. } => unreachable!("checked by surface_supported"),
+            Shape::Prism { .. } => prism::surface_exterior(&self.shape, &self.open_faces, x, cutoff, out),
         }
     }
 

@@ -452,8 +452,11 @@ fn help_lists_the_styles() {
                 .lines()
                 .find(|l| l.starts_with("ERROR"))
                 .unwrap_or("");
+            // (a style whose arguments the fixed text does not fill reads a keyword where
+            // LAMMPS does: "Unknown region command argument")
             assert!(
-                !err.contains("Unrecognized") && !err.contains("Unknown"),
+                !err.contains("Unrecognized")
+                    && !(err.contains("Unknown") && !err.contains("command argument")),
                 "{} {}: {}",
                 title,
                 style,

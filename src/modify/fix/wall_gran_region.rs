@@ -1,6 +1,6 @@
 //! `fix ID group wall/gran/region <model words> region R [contacts]` (LAMMPS
 //! `FixWallGranRegion`): the surface of a region as a granular wall, with the contact models
-//! of `fix wall/gran` (granular or classic). Regions: every style but prism, either side,
+//! of `fix wall/gran` (granular or classic). Regions: every style, either side,
 //! open faces, moving and rotating (`crate::region::Region::surface` gives the contact
 //! points and the wall velocity at each; a moving region's displacement and velocity are
 //! updated once per call, LAMMPS's `prematch` + `set_velocity`).
@@ -42,12 +42,12 @@ pub struct WallGranRegion {
     tmax: usize,
 }
 
-/// Whether lmp-rs can use the region as a wall (LAMMPS's error when it does not exist).
+/// LAMMPS's error when the region does not exist.
 fn check_region(lmp: &Lammps, id: &str) -> Result<()> {
-    let Some(r) = lmp.find_region(id) else {
+    if lmp.find_region(id).is_none() {
         bail!("Region {} for fix wall/gran/region does not exist", id);
-    };
-    r.surface_supported().map_err(|m| err!("{}", m))
+    }
+    Ok(())
 }
 
 impl WallGranRegion {
