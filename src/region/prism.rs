@@ -172,9 +172,8 @@ pub fn surface_interior(
     if (0..6).any(|i| g.dot(i, x) < 0.0) {
         return;
     }
-    let open = faces_open(open);
-    for i in 0..6 {
-        if open[i] {
+    for (i, open) in faces_open(open).into_iter().enumerate() {
+        if open {
             continue;
         }
         let d = g.dot(i, x);
