@@ -92,7 +92,7 @@ impl Console {
 
     pub fn open_log(&mut self, path: &str, append: bool) -> std::io::Result<()> {
         self.flush();
-        if path == "none" {
+        if path == "none" || !crate::lineio::writes_files() {
             self.log = None;
             return Ok(());
         }

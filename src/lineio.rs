@@ -52,6 +52,27 @@ pub fn too_long(max: usize) -> String {
     format!("line longer than {} bytes", max)
 }
 
+static WRITES_FILES: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(true);
+
+/// Whether this process writes output files (log, dumps, restart and data files, fix and
+/// `print` files, `shell` file commands): false only on the ranks other than 0 of a
+/// simulation spread over several MPI ranks, whose rank 0 writes every file once, as
+/// LAMMPS's does. Every rank holds the whole state, so what rank 0 writes is the whole.
+pub fn writes_files() -> bool {
+    WRITES_FILES.load(std::sync::atomic::Ordering::Relaxed)
+}
+
+/// Set once at the start of this process's world (see [`writes_files`]).
+pub fn set_writes_files(on: bool) {
+    WRITES_FILES.store(on, std::sync::atomic::Ordering::Relaxed)
+}
+
+/// A file handle that discards what is written: the output files of a rank that
+/// [does not write files](writes_files).
+pub fn discard_file() -> Result<std::fs::File> {
+    std::fs::OpenOptions::new().write(true).open("/dev/null")
+}
+
 /// Why [`write_whole`] failed: creating the file, or writing it.
 #[derive(Debug)]
 pub enum WriteError {
@@ -64,6 +85,9 @@ pub enum WriteError {
 /// that exists but is not a regular file (`/dev/null`, a FIFO, a symbolic link) is written in
 /// place, as is any path whose folder refuses the temporary file.
 pub fn write_whole(path: &str, bytes: &[u8]) -> std::result::Result<(), WriteError> {
+    if !writes_files() {
+        return Ok(());
+    }
     let p = std::path::Path::new(path);
     let in_place = match std::fs::symlink_metadata(p) {
         Ok(m) => !m.file_type().is_file(),

@@ -232,6 +232,37 @@ fn main() {
     }
 }
 
+/// An ERROR in a world of several MPI ranks (each runs the same script on the same state).
+/// One that every rank raises (LAMMPS's `error->all`): rank 0 reports it, the ranks meet,
+/// and end with status 1 (with partitions, the universe aborts, as LAMMPS's). One that a
+/// single rank may raise alone (`error->one`, e.g. a file that only rank 0 writes): rank 0
+/// reports it and aborts every rank; another rank first gives rank 0 time to do that (if it
+/// failed too), then reports it as its own and aborts.
+fn world_error(lmp: &mut Lammps, e: &LmpError, place: &lmp_rs::universe::Place) -> i32 {
+    let rank = place.world.rank();
+    if rank == 0 {
+        lmp.console.print(&e.report(&lmp.last_line));
+        lmp.console.flush();
+        let _ = std::io::stdout().flush();
+    }
+    if e.kind != ErrorKind::One {
+        place.world.barrier();
+        if place.partitioned() {
+            place.abort_universe();
+        }
+        return 1;
+    }
+    if rank != 0 {
+        std::thread::sleep(std::time::Duration::from_secs(2));
+        println!(
+            "{}",
+            e.to_string()
+                .replacen("ERROR on proc 0:", &format!("ERROR on proc {}:", rank), 1)
+        );
+    }
+    place.abort_universe()
+}
+
 /// Open a screen or log file of a world: the error LAMMPS reports (an `error->one`).
 fn open_for(what: &str, path: &str) -> Result<std::fs::File, LmpError> {
     std::fs::File::create(path).map_err(|e| {
@@ -247,7 +278,22 @@ fn open_for(what: &str, path: &str) -> Result<std::fs::File, LmpError> {
 /// Run one world: the whole program without `-partition` (`spec` = None), one partition's
 /// thread with it. Returns the exit status.
 fn run_world(cl: &CmdLine, start: Instant, spec: Option<WorldSpec>) -> i32 {
+    // one world of several MPI ranks without -partition: the program's own screen and log,
+    // written by its rank 0 (as every file: the other ranks write none)
+    let (spec, solo) = match spec {
+        Some(s) if !s.place.partitioned() => (None, Some(s.place)),
+        s => (s, None),
+    };
+    let world_rank = spec
+        .as_ref()
+        .map(|s| &s.place)
+        .or(solo.as_ref())
+        .map_or(0, |p| p.world.rank());
+    lmp_rs::lineio::set_writes_files(world_rank == 0);
     let mut lmp = Lammps::new();
+    if let Some(place) = &solo {
+        lmp.vars.set_place(place.clone());
+    }
     let partition = spec.as_ref().map(|s| s.place.iworld);
     // an error of one world before its script runs: error->one, the universe aborts
     let world_fail = |e: &LmpError, place: &lmp_rs::universe::Place| -> ! {
@@ -258,7 +304,7 @@ fn run_world(cl: &CmdLine, start: Instant, spec: Option<WorldSpec>) -> i32 {
         // a partition's screen and log come first, then its input (LAMMPS's order)
         lmp.vars.set_place(spec.place.clone());
         lmp.console.screen = None;
-        if let Some(f) = &spec.screen {
+        if let Some(f) = spec.screen.as_ref().filter(|_| world_rank == 0) {
             match open_for("screen file", f) {
                 Ok(h) => lmp.console.screen = Some(Box::new(std::io::BufWriter::new(h))),
                 Err(e) => world_fail(&e, &spec.place),
@@ -304,6 +350,9 @@ fn run_world(cl: &CmdLine, start: Instant, spec: Option<WorldSpec>) -> i32 {
             },
             Dest::Default => {}
         }
+        if world_rank != 0 {
+            lmp.console.screen = None;
+        }
         let log = match &cl.log {
             Dest::None => None,
             Dest::File(f) => Some(f.clone()),
@@ -323,7 +372,9 @@ fn run_world(cl: &CmdLine, start: Instant, spec: Option<WorldSpec>) -> i32 {
     if spec.is_none() {
         // the progress line: only on the program's own screen (standard output)
         lmp.console.progress =
-            lmp_rs::progress::Progress::for_program(cl.screen == Dest::Default && cl.progress);
+            lmp_rs::progress::Progress::for_program(
+                cl.screen == Dest::Default && cl.progress && world_rank == 0,
+            );
     }
     lmp.console.println(BANNER);
     if let Some(p) = partition {
@@ -362,6 +413,11 @@ fn run_world(cl: &CmdLine, start: Instant, spec: Option<WorldSpec>) -> i32 {
         }
         Err(Stop::Quit(n)) => n,
         Err(Stop::Error(e)) => {
+            if let Some(place) = spec.as_ref().map(|s| &s.place).or(solo.as_ref()) {
+                if place.world.size() > 1 {
+                    return world_error(&mut lmp, &e, place);
+                }
+            }
             if let Some(spec) = &spec {
                 // with partitions LAMMPS aborts the whole universe on any error
                 let rank = spec.place.universe_rank;

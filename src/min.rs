@@ -574,6 +574,7 @@ fn minimize_body(
         p.style, lmp.units.style, lmp.update.ntimestep
     ));
     // every atom moves during minimization
+    crate::run::exact_on_one_rank(lmp, "minimize runs on the exact engine")?;
     crate::run::begin_run(lmp, crate::run::Moving::All);
     crate::run::reneighbor(lmp, true)?;
     lmp.neighbor.ncalls = 0;

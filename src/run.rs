@@ -489,6 +489,7 @@ fn engine_plan(lmp: &mut Lammps) -> Result<Option<crate::engine::frozen_bed::pla
     let choice = lmp.engine;
     let shaped = crate::engine::frozen_bed::plan::shaped(lmp);
     if choice == Choice::Exact {
+        exact_on_one_rank(lmp, "the exact engine was requested (-engine exact)")?;
         if shaped {
             lmp.console.println("lmp-rs engine: exact (requested)");
         }
@@ -508,6 +509,10 @@ fn engine_plan(lmp: &mut Lammps) -> Result<Option<crate::engine::frozen_bed::pla
             if choice == Choice::FrozenBed {
                 bail!("The frozen-bed engine cannot take this run: {}", why);
             }
+            exact_on_one_rank(
+                lmp,
+                &format!("this run does not qualify for the frozen-bed engine: {why}"),
+            )?;
             if shaped {
                 lmp.console.println(&format!(
                     "lmp-rs engine: exact (frozen-bed engine not used: {why})"
@@ -631,6 +636,25 @@ pub fn mobile_bits(lmp: &Lammps, moving: Moving) -> u32 {
             .fold(0, |m, f| m | f.borrow().base().groupbit),
         Moving::All => u32::MAX,
     }
+}
+
+/// The exact engine (and minimize, rerun) runs a simulation on one MPI rank: on a world of
+/// several ranks (`mpiexec -np 2 lmp-rs` without `-partition`) only the frozen-bed engine
+/// spreads a run over them, so anything else is this ERROR, before its setup (every rank
+/// finds it alike). `why`: what the exact engine would have run.
+pub fn exact_on_one_rank(lmp: &Lammps, why: &str) -> Result<()> {
+    let place = lmp.vars.place();
+    let n = place.world.size();
+    if n > 1 {
+        bail!(
+            "lmp-rs runs the exact engine on one MPI rank per partition, and this partition \
+             has {} ranks: {}; use -partition {}x1",
+            n,
+            why,
+            place.universe_size
+        );
+    }
+    Ok(())
 }
 
 /// The start of a driver's setup: the run is active and the moving atoms are known.

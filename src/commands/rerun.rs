@@ -142,6 +142,7 @@ pub fn rerun(lmp: &mut Lammps, w: &[String]) -> Result<()> {
     let history = lmp.neighbor.list.clone();
     let mut ndump = 0i64;
     let mut firstflag = true;
+    crate::run::exact_on_one_rank(lmp, "rerun runs on the exact engine")?;
     crate::run::begin_run(lmp, crate::run::Moving::All);
     let r = (|| -> Result<()> {
         loop {

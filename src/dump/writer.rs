@@ -143,6 +143,9 @@ pub struct DumpWriter {
 impl DumpWriter {
     /// Creates (truncates) `path`; a name ending in `.gz` is gzip-compressed.
     pub fn create(path: &str) -> std::io::Result<DumpWriter> {
+        if !crate::lineio::writes_files() {
+            return Ok(Self::with_sink(Sink::Dyn(Box::new(std::io::sink()))));
+        }
         let f = BufWriter::with_capacity(1 << 16, File::create(path)?);
         let sink = if path.ends_with(".gz") {
             Sink::Gz(GzEncoder::new(f, Compression::default()))
@@ -154,6 +157,9 @@ impl DumpWriter {
 
     /// Opens `path` for appending (`dump_modify append yes`); plain files only.
     pub fn append(path: &str) -> std::io::Result<DumpWriter> {
+        if !crate::lineio::writes_files() {
+            return Ok(Self::with_sink(Sink::Dyn(Box::new(std::io::sink()))));
+        }
         let f = std::fs::OpenOptions::new()
             .append(true)
             .create(true)

@@ -176,6 +176,11 @@ impl Lammps {
             "mkdir" | "rmdir" | "putenv" | "rm" if narg < 2 => {
                 crate::bail!("Illegal shell {} command: missing argument(s)", args[0]);
             }
+            // as LAMMPS: file commands and other programs on rank 0 only
+            "mkdir" | "rmdir" | "rm" if !crate::lineio::writes_files() => {}
+            "mv" if narg == 3 && !crate::lineio::writes_files() => {}
+            c if !matches!(c, "cd" | "putenv" | "mkdir" | "rmdir" | "rm" | "mv")
+                && !crate::lineio::writes_files() => {}
             "mkdir" => {
                 for a in &args[1..] {
                     if std::path::Path::new(a).is_dir() {
@@ -528,7 +533,7 @@ impl Lammps {
             }
             k += 2;
         }
-        if let Some((path, append)) = file {
+        if let Some((path, append)) = file.filter(|_| crate::lineio::writes_files()) {
             use std::io::Write;
             let f = std::fs::OpenOptions::new()
                 .write(true)

@@ -6,9 +6,8 @@
 //!
 //! An engine finds its world's communicator at `lmp.vars.place().world` (and the universe's
 //! at `.universe`); it survives `clear`. How an engine that spreads one run over the ranks of a
-//! world is meant to use it (the frozen-bed engine, to come; today every world has one rank and
-//! `universe::mpi_world_of` refuses more, so that refusal moves to the engine's `run` once it
-//! takes such runs):
+//! world uses it (the frozen-bed engine, `engine::frozen_bed::ranks`; the exact engine refuses
+//! a world of several ranks, `run::exact_on_one_rank`):
 //! - the share of the fines: rank `r` of `n` owns the contiguous block
 //!   [`block(nfines, r, n)`](block) of the fines in their serial order, the frozen bed is
 //!   replicated on every rank;
@@ -18,9 +17,11 @@
 //!   of contiguous blocks *is* the serial order, so 1, 2 and 3 ranks give the same bits.
 //!   [`Comm::sum_f64`] (MPI_Allreduce) is only for sums whose rounding does not matter, or
 //!   integers ([`Comm::sum_i64`]); [`Comm::max_f64`] / [`Comm::min_f64`] are exact anyway;
-//! - dumps, restart and data files: [`Comm::gather_bytes`] each rank's rows (already formatted,
-//!   or packed values) to world rank 0, which sorts/concatenates in LAMMPS's order and writes
-//!   the one file; screen and log are written by world rank 0 only;
+//! - dumps, restart and data files: the frozen-bed engine replicates the whole state on every
+//!   rank at each synchronisation, so world rank 0 writes each file from its own copy and the
+//!   others write nothing (`lineio::writes_files`); an engine that keeps only a share of the
+//!   atoms would [`Comm::gather_bytes`] the rows to rank 0 instead. Screen and log are world
+//!   rank 0's;
 //! - input-side decisions taken on one rank (a `next` of a universe variable, a random seed read
 //!   from a file): world rank 0 decides, [`Comm::bcast_bytes`] tells the others.
 use std::ops::Range;

@@ -14,9 +14,12 @@
 //!   The contact loop's own threads (rayon) are shared by all worlds.
 //! - [`run_mpi`] (feature `mpi`, started by an MPI launcher on several ranks): LAMMPS's
 //!   universe — `-partition` sizes must add up to the ranks, rank `r` runs the world its
-//!   place in the list gives, every world on its own communicator ([`Place::world`]). The
-//!   exact engine runs a world on one rank, so a world of several ranks is an ERROR (a future
-//!   engine that spreads a run over a world's ranks will take them: see [`comm`]).
+//!   place in the list gives, every world on its own communicator ([`Place::world`]); without
+//!   `-partition`, one world of every rank. A world of several ranks runs its script on each
+//!   of them with the whole state replicated; its rank 0 alone writes files
+//!   (`lineio::writes_files`), the frozen-bed engine spreads its runs over the ranks
+//!   (`engine::frozen_bed::ranks`), and a run the exact engine would take there is an ERROR
+//!   (`run::exact_on_one_rank`).
 //!
 //! [`comm`] holds the [`Comm`] trait both go through; [`mpi`] (feature `mpi`) its MPI
 //! implementation. Without the feature, a start under an MPI launcher with several ranks
@@ -261,6 +264,37 @@ fn atoi(s: &str) -> i64 {
 /// lock is held, so the lines of all worlds come in counter order; for a single world the
 /// line is returned for the caller to print on its console.
 pub fn counter_next(place: &Place, which: usize) -> Result<(usize, Option<String>)> {
+    let world = &place.world;
+    if world.size() <= 1 {
+        return counter_next_here(place, which);
+    }
+    // a world of several ranks: its rank 0 takes the value and tells the others (LAMMPS)
+    let mut buf = vec![];
+    let mut mine = None;
+    if world.rank() == 0 {
+        let r = counter_next_here(place, which);
+        buf = match &r {
+            Ok((n, _)) => [vec![0u8], (*n as u64).to_le_bytes().to_vec()].concat(),
+            Err(e) => [vec![1u8], e.msg.as_bytes().to_vec()].concat(),
+        };
+        mine = Some(r);
+    }
+    world.bcast_bytes(0, &mut buf);
+    if let Some(r) = mine {
+        return r;
+    }
+    match buf.split_first() {
+        Some((0, v)) if v.len() == 8 => {
+            let n = u64::from_le_bytes(v.try_into().unwrap_or([0; 8]));
+            Ok((n as usize, None))
+        }
+        Some((_, m)) => Err(crate::err_one!("{}", String::from_utf8_lossy(m))),
+        None => Err(crate::err_one!("invariant: world rank 0 sent the next index")),
+    }
+}
+
+/// [`counter_next`] on this process (one rank of its world, or its rank 0).
+fn counter_next_here(place: &Place, which: usize) -> Result<(usize, Option<String>)> {
     let seed = 12345 + place.universe_rank as i64 + which as i64;
     let mut rng = crate::random::RanMars::new(seed).map_err(|e| crate::err_one!("{}", e))?;
     let pause = |rng: &mut crate::random::RanMars| {
@@ -483,37 +517,16 @@ pub fn run_partitions(
 
 /// The world of each rank under MPI and the errors LAMMPS gives for `-partition` sizes that do
 /// not fit the ranks: `procs` = ranks each world asks for (empty: no `-partition`, one world
-/// of all ranks). Returns the world of universe rank `rank`. lmp-rs's exact engine runs a
-/// world on one rank, so a world of several ranks is an ERROR here.
+/// of all ranks). Returns the world of universe rank `rank`. A world of several ranks runs
+/// its script on every one of them; the frozen-bed engine spreads its runs over them, and
+/// anything the exact engine would run there is an ERROR (`run::exact_on_one_rank`).
 pub fn mpi_world_of(procs: &[usize], size: usize, rank: usize) -> Result<usize> {
     if procs.is_empty() {
-        if size > 1 {
-            return Err(crate::err!(
-                "lmp-rs runs each simulation on one MPI rank (the exact engine): {} ranks \
-                 without -partition would be one world of {} ranks; use -partition {}x1 to run \
-                 {} partitions (spreading one run over the ranks of a partition is for the \
-                 frozen-bed engine, not yet in lmp-rs)",
-                size,
-                size,
-                size,
-                size
-            ));
-        }
         return Ok(0);
     }
     if procs.iter().sum::<usize>() != size {
         return Err(crate::err!(
             "Processor partitions do not match number of allocated processors"
-        ));
-    }
-    if let Some((i, n)) = procs.iter().enumerate().find(|(_, &n)| n > 1) {
-        return Err(crate::err!(
-            "Partition {} has {} MPI ranks, but lmp-rs's exact engine runs each partition on \
-             one rank: use -partition {}x1 (spreading one run over the ranks of a partition is \
-             for the frozen-bed engine, not yet in lmp-rs)",
-            i,
-            n,
-            size
         ));
     }
     let mut end = 0;
@@ -544,6 +557,31 @@ pub fn run_mpi(
 ) -> Result<i32> {
     let (rank, size) = (universe.rank(), universe.size());
     let iworld = mpi_world_of(procs, size, rank)?;
+    if procs.is_empty() {
+        // one world of every rank, without partitions: its screen and log are rank 0's
+        if cl.input.is_none() {
+            return Err(crate::err!(
+                "lmp-rs on several MPI ranks reads its input script with -in"
+            ));
+        }
+        let universe: Arc<dyn Comm> = Arc::new(universe);
+        let spec = WorldSpec {
+            place: Place {
+                nworlds: 1,
+                iworld: 0,
+                universe_rank: rank,
+                universe_size: size,
+                streams: None,
+                world: universe.clone(),
+                universe: universe.clone(),
+            },
+            screen: None,
+            log: None,
+        };
+        let code = world(spec);
+        universe.barrier();
+        return Ok(code);
+    }
     if cl.input.is_none() {
         return Err(crate::err!("Must use -in switch with multiple partitions"));
     }
@@ -597,20 +635,15 @@ mod tests {
     #[test]
     fn mpi_worlds() {
         assert_eq!(mpi_world_of(&[], 1, 0).unwrap(), 0);
-        assert!(mpi_world_of(&[], 2, 1)
-            .unwrap_err()
-            .msg
-            .contains("use -partition 2x1"));
+        assert_eq!(mpi_world_of(&[], 2, 1).unwrap(), 0);
         assert_eq!(mpi_world_of(&[1, 1, 1], 3, 2).unwrap(), 2);
         assert_eq!(mpi_world_of(&[1, 1], 2, 0).unwrap(), 0);
         assert_eq!(
             mpi_world_of(&[1, 1], 3, 0).unwrap_err().msg,
             "Processor partitions do not match number of allocated processors"
         );
-        assert!(mpi_world_of(&[1, 2], 3, 0)
-            .unwrap_err()
-            .msg
-            .starts_with("Partition 1 has 2 MPI ranks"));
+        assert_eq!(mpi_world_of(&[1, 2], 3, 2).unwrap(), 1);
+        assert_eq!(mpi_world_of(&[2, 2], 4, 1).unwrap(), 0);
     }
 
     #[test]

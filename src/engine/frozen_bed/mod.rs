@@ -33,6 +33,7 @@ pub mod bed;
 pub mod fines;
 pub mod lanes;
 pub mod plan;
+pub mod ranks;
 
 use crate::error::Result;
 use crate::lammps::Lammps;
@@ -42,6 +43,7 @@ use bed::Bed;
 use fines::{Fine, FineStatic, Overflow, RefreshLog, Stepper};
 use lanes::{Comp, Span, LANES};
 use plan::{Action, Plan};
+use ranks::{Local, Ranks};
 use rayon::prelude::*;
 use std::time::Instant;
 
@@ -190,6 +192,18 @@ struct Engine {
     /// The step of the last rebuild, and the steps between the last two.
     last_rebuild: Option<i64>,
     last_epoch: Option<i64>,
+    /// The partition's ranks and this one's share of the blocks (all of them on one rank).
+    ranks: Ranks,
+}
+
+fn local_error(l: Local) -> crate::error::LmpError {
+    match l {
+        Local::Overflow(o) => overflow_error(o),
+        Local::Replay(tag) => crate::err!(
+            "invariant: a replay reproduces the recorded position (atom {})",
+            tag
+        ),
+    }
 }
 
 fn overflow_error(o: Overflow) -> crate::error::LmpError {
@@ -350,6 +364,7 @@ impl Engine {
         }
         let nb = &lmp.neighbor;
         let work = cur.clone();
+        let ranks = Ranks::new(lmp.vars.place().world.clone(), cur.len(), LANES);
         Ok(Engine {
             ctx: Ctx {
                 plan,
@@ -379,6 +394,7 @@ impl Engine {
             recorded: false,
             last_rebuild: None,
             last_epoch: None,
+            ranks,
         })
     }
 
@@ -440,7 +456,8 @@ impl Engine {
                 // fine to each costs more than the records (24 bytes per fine and step)
                 None => self.last_epoch.is_some_and(|e| e < 2 * MAX_WINDOW),
             };
-            let mut next = self.pass(s, w_end, rebuild_at_end, tally, record)?;
+            let passed = self.pass(s, w_end, rebuild_at_end, tally, record);
+            let mut next = self.agree(passed)?;
             for c in self.cur.iter_mut() {
                 c.base = s;
             }
@@ -473,7 +490,8 @@ impl Engine {
                     self.rebuild_all(lmp, m)?;
                     timing.neigh += t2.elapsed().as_secs_f64();
                     let t3 = Instant::now();
-                    self.finish_step(m, tally)?;
+                    let r = self.finish_step(m, tally);
+                    self.agree(r.map(|_| None))?;
                     timing.pair += t3.elapsed().as_secs_f64();
                     break;
                 }
@@ -481,18 +499,21 @@ impl Engine {
                     // nothing recorded: every fine back to the window start and up to the
                     // initial half of m, the rebuild, the rest of step m; the window ends there
                     let wlen = (w_end - s) as usize;
-                    for p in self.work.iter_mut() {
+                    let own = self.ranks.fines.clone();
+                    for p in self.work[own.clone()].iter_mut() {
                         p.mark = true;
                     }
-                    stat_add(Stat::Replay, self.work.len() as i64 * (m - s));
-                    self.replay_marked(s, m, wlen, &[s])?;
-                    for p in self.work.iter_mut() {
+                    stat_add(Stat::Replay, own.len() as i64 * (m - s));
+                    let r = self.replay_marked(s, m, wlen, &[s]);
+                    self.agree(r.map(|_| None))?;
+                    for p in self.work[own].iter_mut() {
                         p.mark = false;
                     }
                     self.rebuild_all(lmp, m)?;
                     timing.neigh += t2.elapsed().as_secs_f64();
                     let t3 = Instant::now();
-                    self.finish_step(m, tally)?;
+                    let r = self.finish_step(m, tally);
+                    self.agree(r.map(|_| None))?;
                     timing.pair += t3.elapsed().as_secs_f64();
                     stat_add(Stat::Useful, -(self.work.len() as i64) * (w_end - m));
                     w_end = m;
@@ -529,8 +550,9 @@ impl Engine {
         fresh: bool,
         wlen: usize,
         rec_first: i64,
-    ) -> Result<Option<i64>> {
+    ) -> std::result::Result<Option<i64>, Local> {
         let stepper = self.ctx.stepper();
+        let own = self.ranks.blocks.clone();
         let nf = self.work.len();
         let want_vir = span
             .tally
@@ -595,6 +617,7 @@ impl Engine {
                     .zip(recs)
                     .zip(self.rlog.chunks_mut(LANES))
                     .enumerate()
+                    .filter(|(b, _)| own.contains(b))
                     .map(|(b, ((((w, c), v), r), lg))| run_one(b, w, c, v, r, lg))
                     .collect()
             } else {
@@ -605,12 +628,13 @@ impl Engine {
                     .zip(recs.into_par_iter())
                     .zip(self.rlog.par_chunks_mut(LANES))
                     .enumerate()
+                    .filter(|(b, _)| own.contains(b))
                     .map(|(b, ((((w, c), v), r), lg))| run_one(b, w, c, v, r, lg))
                     .collect()
             };
         let mut first: Option<i64> = None;
         for r in results {
-            if let Some(t) = r.map_err(overflow_error)? {
+            if let Some(t) = r? {
                 first = Some(first.map_or(t, |f| f.min(t)));
             }
         }
@@ -627,7 +651,7 @@ impl Engine {
         stop_at_end: bool,
         tally: Option<i64>,
         record: bool,
-    ) -> Result<Option<i64>> {
+    ) -> std::result::Result<Option<i64>, Local> {
         let eligible: Vec<bool> = (s + 1..=end)
             .map(|t| self.eligible_at(t, s, self.ago))
             .collect();
@@ -647,6 +671,9 @@ impl Engine {
     /// The exact engine's rebuild at step `m` inside the window `s..w_end` (every fine has
     /// run the whole window): positions at `m` from the records, wrapped and sorted; the
     /// fines the rebuild changes replayed and run again. Returns the next trigger after `m`.
+    /// Over several ranks: the positions at `m` are gathered (the sort needs all), each
+    /// rank marks, replays and scans its own fines, the replay bases are their union, and
+    /// the next trigger (or the first failure) is agreed at the end.
     #[allow(clippy::too_many_arguments)]
     fn rebuild_within(
         &mut self,
@@ -666,14 +693,19 @@ impl Engine {
             [r[0][j], r[1][j], r[2][j]]
         };
         debug_assert!(self.recorded, "rebuild_within reads the window's records");
-        let xm: Vec<[f64; 3]> = (0..nf).map(|f| at(&self.rec, f, m)).collect();
-        let ims: Vec<[i32; 3]> = self.work.iter().map(|p| p.image).collect();
+        let (rec, work) = (&self.rec, &self.work);
+        let (xm, ims) = self.positions(&|f| (at(rec, f, m), work[f].image));
         let (wx, wim) = self.wrap_sort(lmp, m, xm.clone(), ims)?;
         // which fines the rebuild changes
         let stepper = self.ctx.stepper();
+        let own = self.ranks.fines.clone();
         let mut nmarked = 0usize;
         let mut bases: Vec<i64> = vec![];
         for (f, p) in self.work.iter_mut().enumerate() {
+            if !own.contains(&f) {
+                p.mark = false;
+                continue;
+            }
             p.xhold = xm[f];
             // the list order of every candidate set used from m on, from the rebuild's
             // reference (a refresh from m on assumed the old one)
@@ -700,20 +732,20 @@ impl Engine {
         }
         stat_add(Stat::Replay, nmarked as i64 * (w_end - s));
         let t1 = Instant::now();
-        if nmarked > 0 {
-            bases.sort_unstable();
-            self.replay_marked(s, m, wlen, &bases)?;
+        // every rank replays from every base any rank needs (the same calls on all ranks)
+        let bases = self.ranks.union(&bases);
+        let mut local: std::result::Result<(), Local> = Ok(());
+        if !bases.is_empty() {
+            local = self.replay_marked(s, m, wlen, &bases);
             // the rebuild, for them; the new window-start copy is there
             let stepper = self.ctx.stepper();
             for (f, p) in self.work.iter_mut().enumerate() {
-                if !p.mark {
+                if !p.mark || local.is_err() {
                     continue;
                 }
                 if p.x != xm[f] {
-                    crate::bail!(
-                        "invariant: a replay reproduces the recorded position (atom {})",
-                        self.ctx.st.tag[f]
-                    );
+                    local = Err(Local::Replay(self.ctx.st.tag[f]));
+                    continue;
                 }
                 if wx[f] != p.x {
                     p.refresh = true;
@@ -727,19 +759,27 @@ impl Engine {
                 p.base = m;
                 self.cur[f] = p.clone();
             }
-            // the rest of the window from m, recorded
-            let eligible: Vec<bool> = (m..=w_end).map(|t| self.eligible_at(t, m, 0)).collect();
-            let span = Span {
-                first: m,
-                last: w_end,
-                eligible: &eligible,
-                stop_at_last: stop_end,
-                resume: true,
-                tally,
-            };
-            self.blocks_from(&span, &|p: &Fine| p.mark, false, wlen, s + 1)?;
+            if local.is_ok() {
+                // the rest of the window from m, recorded
+                let eligible: Vec<bool> =
+                    (m..=w_end).map(|t| self.eligible_at(t, m, 0)).collect();
+                let span = Span {
+                    first: m,
+                    last: w_end,
+                    eligible: &eligible,
+                    stop_at_last: stop_end,
+                    resume: true,
+                    tally,
+                };
+                local = self
+                    .blocks_from(&span, &|p: &Fine| p.mark, false, wlen, s + 1)
+                    .map(|_| ());
+            }
         }
         timing.pair += t1.elapsed().as_secs_f64();
+        if let Err(e) = local {
+            return self.agree(Err(e));
+        }
         // the next trigger of the others, from the records (block by block)
         let last = if stop_end { w_end - 1 } else { w_end };
         let elig: Vec<bool> = (m + 1..=last).map(|t| self.eligible_at(t, m, 0)).collect();
@@ -769,28 +809,65 @@ impl Engine {
             next
         };
         let nblocks = nf.div_ceil(LANES);
+        let ob = self.ranks.blocks.clone();
         let recs = &self.rec[..nblocks * wlen];
         let next = if nblocks <= 1 || rayon::current_num_threads() == 1 {
             self.work
                 .chunks_mut(LANES)
                 .zip(recs.chunks(wlen))
-                .map(scan)
+                .enumerate()
+                .filter(|(b, _)| ob.contains(b))
+                .map(|(_, wr)| scan(wr))
                 .min_by_key(|n| n.unwrap_or(i64::MAX))
                 .flatten()
         } else {
             self.work
                 .par_chunks_mut(LANES)
                 .zip(recs.par_chunks(wlen))
-                .map(scan)
+                .enumerate()
+                .filter(|(b, _)| ob.contains(b))
+                .map(|(_, wr)| scan(wr))
                 .min_by_key(|n| n.unwrap_or(i64::MAX))
                 .flatten()
         };
-        Ok(next)
+        self.agree(Ok(next))
+    }
+
+    /// The ranks agree on their local results (see [`ranks::Ranks::agree`]).
+    fn agree(&self, local: std::result::Result<Option<i64>, Local>) -> Result<Option<i64>> {
+        self.ranks.agree(local).map_err(local_error)
+    }
+
+    /// Position and image of every fine (`of(f)`: fine `f`'s, asked for own fines only),
+    /// gathered from the ranks.
+    #[allow(clippy::type_complexity)]
+    fn positions(
+        &self,
+        of: &dyn Fn(usize) -> ([f64; 3], [i32; 3]),
+    ) -> (Vec<[f64; 3]>, Vec<[i32; 3]>) {
+        let nf = self.work.len();
+        let all = self.ranks.all_fines(nf, 6, &|f, out| {
+            let (x, im) = of(f);
+            out.extend(x);
+            out.extend(im.map(f64::from));
+        });
+        let xs = all.chunks(6).map(|c| [c[0], c[1], c[2]]).collect();
+        let ims = all
+            .chunks(6)
+            .map(|c| [c[3] as i32, c[4] as i32, c[5] as i32])
+            .collect();
+        (xs, ims)
     }
 
     /// The marked fines back to their window-start copies (at step `Fine::base`, one of
     /// `bases`), then up to the initial half of step `m`.
-    fn replay_marked(&mut self, s: i64, m: i64, wlen: usize, bases: &[i64]) -> Result<()> {
+    fn replay_marked(
+        &mut self,
+        s: i64,
+        m: i64,
+        wlen: usize,
+        bases: &[i64],
+    ) -> std::result::Result<(), Local> {
         for (f, (p, c)) in self.work.iter_mut().zip(&self.cur).enumerate() {
             if p.mark {
                 *p = c.clone();
@@ -817,7 +894,7 @@ impl Engine {
     }
 
     /// The rest of step `m` for every fine (after the rebuild).
-    fn finish_step(&mut self, m: i64, tally: Option<i64>) -> Result<()> {
+    fn finish_step(&mut self, m: i64, tally: Option<i64>) -> std::result::Result<(), Local> {
         let eligible = [false];
         let span = Span {
             first: m,
@@ -837,10 +914,14 @@ impl Engine {
     /// The exact engine's reneighboring at step `m` when every fine stopped after its
     /// initial half there: wrap, sort, trigger references reset, pair orders.
     fn rebuild_all(&mut self, lmp: &mut Lammps, m: i64) -> Result<()> {
-        let xs: Vec<[f64; 3]> = self.work.iter().map(|p| p.x).collect();
-        let ims: Vec<[i32; 3]> = self.work.iter().map(|p| p.image).collect();
+        let work = &self.work;
+        let (xs, ims) = self.positions(&|f| (work[f].x, work[f].image));
         let (xs, ims) = self.wrap_sort(lmp, m, xs, ims)?;
-        for (p, (x, im)) in self.work.iter_mut().zip(xs.into_iter().zip(ims)) {
+        let own = self.ranks.fines.clone();
+        for (f, (p, (x, im))) in self.work.iter_mut().zip(xs.into_iter().zip(ims)).enumerate() {
+            if !own.contains(&f) {
+                continue;
+            }
             if x != p.x {
                 p.refresh = true;
             }
@@ -851,7 +932,9 @@ impl Engine {
         // the list's order of each pair follows the new build (positions, local order)
         let stepper = self.ctx.stepper();
         for (k, p) in self.work.iter_mut().enumerate() {
-            p.rep = stepper.reps(k, p);
+            if own.contains(&k) {
+                p.rep = stepper.reps(k, p);
+            }
         }
         Ok(())
     }
@@ -908,6 +991,84 @@ impl Engine {
         Ok((xs, ims))
     }
 
+    /// Every rank's own fines' state into the other ranks' copies (nothing on one rank):
+    /// what the atom arrays and the wall fixes get at a synchronisation; `full` adds what
+    /// `materialize` and `report_multi` read (trigger references, contact histories,
+    /// multi-contact counts), at the end of a run and before a restart file. The other
+    /// ranks' fines are never advanced here, so their copies only carry these values.
+    fn replicate(&mut self, full: bool) {
+        if self.ranks.alone() {
+            return;
+        }
+        const H: usize = crate::force::granular::MAX_HISTORY;
+        let nw = self.ctx.plan.walls.len();
+        let per = 18 + nw * H + if full { 5 + fines::TCAP * (2 + H) } else { 0 };
+        let cur = &self.cur;
+        let all = self.ranks.all_fines(cur.len(), per, &|f, out| {
+            let p = &cur[f];
+            for a in [p.x, p.v, p.omega, p.f, p.torque] {
+                out.extend(a);
+            }
+            out.extend(p.image.map(f64::from));
+            for w in &p.wall[..nw] {
+                out.extend(w);
+            }
+            if full {
+                out.extend(p.xhold);
+                out.push(f64::from(p.multi));
+                out.push(f64::from(p.ntouch));
+                for c in &p.touch {
+                    out.push(c.tag as f64);
+                    out.push(f64::from(u8::from(c.under_bed)));
+                    out.extend(c.hist);
+                }
+            }
+        });
+        let own = self.ranks.fines.clone();
+        for (f, (p, v)) in self.cur.iter_mut().zip(all.chunks(per)).enumerate() {
+            if own.contains(&f) {
+                continue;
+            }
+            let v3 = |k: usize| [v[k], v[k + 1], v[k + 2]];
+            (p.x, p.v, p.omega, p.f, p.torque) = (v3(0), v3(3), v3(6), v3(9), v3(12));
+            p.image = [v[15] as i32, v[16] as i32, v[17] as i32];
+            let mut k = 18;
+            for w in p.wall[..nw].iter_mut() {
+                w.copy_from_slice(&v[k..k + H]);
+                k += H;
+            }
+            if full {
+                p.xhold = v3(k);
+                p.multi = v[k + 3] as u32;
+                p.ntouch = v[k + 4] as u8;
+                k += 5;
+                for c in p.touch.iter_mut() {
+                    c.tag = v[k] as i64;
+                    c.under_bed = v[k + 1] != 0.0;
+                    c.hist.copy_from_slice(&v[k + 2..k + 2 + H]);
+                    k += 2 + H;
+                }
+            }
+        }
+    }
+
+    /// The pair virial of the tally step: the fines' terms summed in fine order (gathered
+    /// from the ranks), as one rank sums them.
+    fn virial(&self) -> [f64; 6] {
+        let vir = &self.vir;
+        let nf = self.work.len();
+        let all = self.ranks.all_fines(nf, 6, &|f, out| {
+            out.extend(vir.get(f).copied().unwrap_or([0.0; 6]))
+        });
+        let mut sum = [0.0; 6];
+        for v in all.chunks(6) {
+            for k in 0..6 {
+                sum[k] += v[k];
+            }
+        }
+        sum
+    }
+
     /// With `LMP_RS_MULTI_CONTACT=FILE`: appends `tag steps` for every fine that touched
     /// three or more frozen atoms at once during the run (steps: how many such steps), the
     /// fines whose results may differ from the exact engine's (see the module doc).
@@ -915,6 +1076,9 @@ impl Engine {
         let Ok(path) = std::env::var("LMP_RS_MULTI_CONTACT") else {
             return;
         };
+        if !crate::lineio::writes_files() {
+            return;
+        }
         let mut s = String::new();
         for (k, p) in self.cur.iter().enumerate() {
             if p.multi > 0 {
@@ -1097,14 +1261,14 @@ pub fn run(lmp: &mut Lammps, plan: Plan, n: i64, timing: &mut Timing) -> Result<
             }
             lmp.update.vflag = vir_due;
             lmp.update.eflag_fix = thermo_step;
+            let restart_due = sync == lmp.output.next && {
+                let p = &lmp.restart.periodic;
+                p.every > 0 && p.next == sync
+            };
+            eng.replicate(restart_due);
             eng.write_back(lmp);
             if vir_due {
-                let mut vir = [0.0; 6];
-                for v in &eng.vir {
-                    for k in 0..6 {
-                        vir[k] += v[k];
-                    }
-                }
+                let vir = eng.virial();
                 if let Some(p) = lmp.pair.as_mut() {
                     p.virial = vir;
                 }
@@ -1124,8 +1288,7 @@ pub fn run(lmp: &mut Lammps, plan: Plan, n: i64, timing: &mut Timing) -> Result<
             let t1 = Instant::now();
             timing.modify += (t1 - t0).as_secs_f64();
             if sync == lmp.output.next {
-                let p = &lmp.restart.periodic;
-                if p.every > 0 && p.next == sync {
+                if restart_due {
                     eng.materialize(lmp)?;
                 }
                 crate::output::write(lmp)?;
@@ -1141,6 +1304,7 @@ pub fn run(lmp: &mut Lammps, plan: Plan, n: i64, timing: &mut Timing) -> Result<
         Ok(())
     })();
     let t_end = Instant::now();
+    eng.replicate(true);
     eng.write_back(lmp);
     eng.report_multi(ts);
     stats_print();

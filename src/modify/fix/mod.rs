@@ -251,7 +251,9 @@ pub fn var_kind(lmp: &Lammps, name: &str) -> Option<VarKind> {
 
 /// Opens a fix output file (`file` truncates, `append` appends), with LAMMPS's message.
 pub fn open_output(path: &str, append: bool, what: &str) -> Result<std::fs::File> {
-    let r = if append {
+    let r = if !crate::lineio::writes_files() {
+        crate::lineio::discard_file()
+    } else if append {
         std::fs::OpenOptions::new()
             .create(true)
             .append(true)
