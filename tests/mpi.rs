@@ -442,7 +442,7 @@ fn frozen_bed_partition_of_two_ranks() {
     );
     std::fs::write(dir.join("in.two"), script).unwrap();
     let mut a = vec!["-partition", "2", "1", "-in", "in.two", "-nocite"];
-    let bed = args[3].clone();
+    let bed = args[4].clone();
     a.extend(["-var", "bed", &bed, "-var", "steps", "1200"]);
     let r = mpirun_env(&dir, 3, &a, &[]);
     assert_eq!(r.code, 0, "{}\n{}", r.stdout, r.stderr);
