@@ -203,6 +203,7 @@ fn local_error(l: Local) -> crate::error::LmpError {
             "invariant: a replay reproduces the recorded position (atom {})",
             tag
         ),
+        Local::Lost(n, lost) => crate::err!("Lost atoms: original {} current {}", n, n - lost),
     }
 }
 
@@ -487,11 +488,13 @@ impl Engine {
                 last_rb = Some(m);
                 if rebuild_at_end && m == w_end {
                     // every fine stopped after the initial half of m
-                    self.rebuild_all(lmp, m)?;
+                    let mut local = self.rebuild_all(lmp, m)?;
                     timing.neigh += t2.elapsed().as_secs_f64();
                     let t3 = Instant::now();
-                    let r = self.finish_step(m, tally);
-                    self.agree(r.map(|_| None))?;
+                    if local.is_ok() {
+                        local = self.finish_step(m, tally);
+                    }
+                    self.agree(local.map(|_| None))?;
                     timing.pair += t3.elapsed().as_secs_f64();
                     break;
                 }
@@ -504,16 +507,24 @@ impl Engine {
                         p.mark = true;
                     }
                     stat_add(Stat::Replay, own.len() as i64 * (m - s));
-                    let r = self.replay_marked(s, m, wlen, &[s]);
-                    self.agree(r.map(|_| None))?;
+                    let mut local = self.replay_marked(s, m, wlen, &[s]);
                     for p in self.work[own].iter_mut() {
                         p.mark = false;
                     }
-                    self.rebuild_all(lmp, m)?;
+                    if self.sort_due(lmp, m) && !self.ranks.alone() {
+                        // the sort gathers every position: agree on the replays first
+                        let l = std::mem::replace(&mut local, Ok(()));
+                        self.agree(l.map(|_| None))?;
+                    }
+                    if local.is_ok() {
+                        local = self.rebuild_all(lmp, m)?;
+                    }
                     timing.neigh += t2.elapsed().as_secs_f64();
                     let t3 = Instant::now();
-                    let r = self.finish_step(m, tally);
-                    self.agree(r.map(|_| None))?;
+                    if local.is_ok() {
+                        local = self.finish_step(m, tally);
+                    }
+                    self.agree(local.map(|_| None))?;
                     timing.pair += t3.elapsed().as_secs_f64();
                     stat_add(Stat::Useful, -(self.work.len() as i64) * (w_end - m));
                     w_end = m;
@@ -694,8 +705,11 @@ impl Engine {
         };
         debug_assert!(self.recorded, "rebuild_within reads the window's records");
         let (rec, work) = (&self.rec, &self.work);
-        let (xm, ims) = self.positions(&|f| (at(rec, f, m), work[f].image));
-        let (wx, wim) = self.wrap_sort(lmp, m, xm.clone(), ims)?;
+        let (xm, ims) = self.positions(lmp, m, &|f| (at(rec, f, m), work[f].image));
+        let (wx, wim, lost) = self.wrap_sort(lmp, m, xm.clone(), ims)?;
+        if lost.is_err() {
+            return self.agree(lost.map(|_| None));
+        }
         // which fines the rebuild changes
         let stepper = self.ctx.stepper();
         let own = self.ranks.fines.clone();
@@ -732,10 +746,9 @@ impl Engine {
         }
         stat_add(Stat::Replay, nmarked as i64 * (w_end - s));
         let t1 = Instant::now();
-        // every rank replays from every base any rank needs (the same calls on all ranks)
-        let bases = self.ranks.union(&bases);
         let mut local: std::result::Result<(), Local> = Ok(());
-        if !bases.is_empty() {
+        if nmarked > 0 {
+            bases.sort_unstable();
             local = self.replay_marked(s, m, wlen, &bases);
             // the rebuild, for them; the new window-start copy is there
             let stepper = self.ctx.stepper();
@@ -838,14 +851,20 @@ impl Engine {
         self.ranks.agree(local).map_err(local_error)
     }
 
-    /// Position and image of every fine (`of(f)`: fine `f`'s, asked for own fines only),
-    /// gathered from the ranks.
+    /// Position and image of every fine at the rebuild of step `m` (`of(f)`: fine `f`'s):
+    /// gathered from the ranks when the atoms are sorted there, else this rank's values
+    /// (only its own fines' are used).
     #[allow(clippy::type_complexity)]
     fn positions(
         &self,
+        lmp: &Lammps,
+        m: i64,
         of: &dyn Fn(usize) -> ([f64; 3], [i32; 3]),
     ) -> (Vec<[f64; 3]>, Vec<[i32; 3]>) {
         let nf = self.work.len();
+        if !self.sort_due(lmp, m) || self.ranks.alone() {
+            return (0..nf).map(of).unzip();
+        }
         let all = self.ranks.all_fines(nf, 6, &|f, out| {
             let (x, im) = of(f);
             out.extend(x);
@@ -913,10 +932,17 @@ impl Engine {
 
     /// The exact engine's reneighboring at step `m` when every fine stopped after its
     /// initial half there: wrap, sort, trigger references reset, pair orders.
-    fn rebuild_all(&mut self, lmp: &mut Lammps, m: i64) -> Result<()> {
+    fn rebuild_all(
+        &mut self,
+        lmp: &mut Lammps,
+        m: i64,
+    ) -> Result<std::result::Result<(), Local>> {
         let work = &self.work;
-        let (xs, ims) = self.positions(&|f| (work[f].x, work[f].image));
-        let (xs, ims) = self.wrap_sort(lmp, m, xs, ims)?;
+        let (xs, ims) = self.positions(lmp, m, &|f| (work[f].x, work[f].image));
+        let (xs, ims, lost) = self.wrap_sort(lmp, m, xs, ims)?;
+        if lost.is_err() {
+            return Ok(lost);
+        }
         let own = self.ranks.fines.clone();
         for (f, (p, (x, im))) in self.work.iter_mut().zip(xs.into_iter().zip(ims)).enumerate() {
             if !own.contains(&f) {
@@ -936,7 +962,7 @@ impl Engine {
                 p.rep = stepper.reps(k, p);
             }
         }
-        Ok(())
+        Ok(Ok(()))
     }
 
     /// The exact engine's reneighboring at step `m`, for what it does to atoms: the
@@ -949,15 +975,22 @@ impl Engine {
         m: i64,
         mut xs: Vec<[f64; 3]>,
         mut ims: Vec<[i32; 3]>,
-    ) -> Result<(Vec<[f64; 3]>, Vec<[i32; 3]>)> {
+    ) -> Result<(Vec<[f64; 3]>, Vec<[i32; 3]>, std::result::Result<(), Local>)> {
         lmp.neighbor.ncalls += 1;
         lmp.domain.pbc(&mut xs, &mut ims);
         // an atom still outside after the wrap (beyond a non-periodic face, or more than a
-        // period away) is lost, as in the exact engine's exchange
-        let lost = xs.iter().filter(|x| !lmp.domain.inside(x)).count();
+        // period away) is lost, as in the exact engine's exchange; over several ranks each
+        // counts its own fines and the ranks agree later, unless the positions are gathered
+        // for the sort
+        let gathered = self.sort_due(lmp, m);
+        let own = if gathered { 0..xs.len() } else { self.ranks.fines.clone() };
+        let lost = xs[own].iter().filter(|x| !lmp.domain.inside(x)).count();
         if lost > 0 {
             let n = lmp.atom.natoms_total;
-            crate::bail!("Lost atoms: original {} current {}", n, n - lost as u64);
+            if gathered || self.ranks.alone() {
+                crate::bail!("Lost atoms: original {} current {}", n, n - lost as u64);
+            }
+            return Ok((xs, ims, Err(Local::Lost(n, lost as u64))));
         }
         let a = &mut lmp.atom;
         if a.sortfreq > 0 && m >= a.nextsort {
@@ -988,7 +1021,14 @@ impl Engine {
                     as u32;
             }
         }
-        Ok((xs, ims))
+        Ok((xs, ims, Ok(())))
+    }
+
+    /// The exact engine sorts the atoms at the rebuild of step `m`: the one rebuild that
+    /// needs every fine's position on every rank (gathered; on other rebuilds each rank
+    /// wraps its own fines).
+    fn sort_due(&self, lmp: &Lammps, m: i64) -> bool {
+        lmp.atom.sortfreq > 0 && m >= lmp.atom.nextsort
     }
 
     /// Every rank's own fines' state into the other ranks' copies (nothing on one rank):

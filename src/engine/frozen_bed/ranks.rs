@@ -6,10 +6,13 @@
 //! [`block(nblocks, r, n)`](crate::universe::comm::block) of the blocks of fines. A fine's
 //! arithmetic depends only on itself and the static bed, so the share never changes a bit.
 //! What the serial engine decides from all fines is agreed here, at the points where the
-//! threaded engine combines its blocks: the earliest rebuild trigger (the minimum), the first
-//! error in fine order (the lowest rank's), the replay bases (their union). Per-fine values
-//! that other code reads (positions at a rebuild, the atoms' state at a synchronisation, the
-//! virial terms, the contact histories at the end) are gathered in fine order: the
+//! threaded engine combines its blocks: the earliest rebuild trigger (the minimum), lost
+//! atoms (their sum; first, as the serial engine checks them before it replays), else the
+//! first error in fine order (the lowest rank's). One collective per window pass and one per
+//! rebuild: every rank wraps and replays its own fines, and only a rebuild that sorts the
+//! atoms gathers every position. Per-fine values that other code reads (positions for the
+//! sort, the atoms' state at a synchronisation, the virial terms, the contact histories at
+//! the end) are gathered in fine order: the
 //! concatenation of the ranks' contiguous shares is the serial order, so sums over it give
 //! the serial bits.
 use super::fines::Overflow;
@@ -23,6 +26,8 @@ pub enum Local {
     Overflow(Overflow),
     /// A replay did not reproduce a fine's recorded position (an invariant; the atom's tag).
     Replay(i64),
+    /// Fines outside the box after a rebuild's wrap: (atoms in the system, how many lost).
+    Lost(u64, u64),
 }
 
 impl From<Overflow> for Local {
@@ -84,10 +89,16 @@ impl Ranks {
         }
         let mine = match local {
             Ok(t) => [0.0, 0.0, 0.0, t.map_or(-1.0, |t| t as f64)],
+            Err(Local::Lost(n, lost)) => [3.0, n as f64, lost as f64, -1.0],
             Err(Local::Overflow(o)) => [1.0, o.tag as f64, f64::from(u8::from(o.touching)), -1.0],
             Err(Local::Replay(tag)) => [2.0, tag as f64, 0.0, -1.0],
         };
         let all = self.comm.allgatherv_f64(&mine);
+        let lost: Vec<&[f64]> = all.chunks(4).filter(|r| r[0] == 3.0).collect();
+        if let Some(r) = lost.first() {
+            let n = lost.iter().map(|r| r[2] as u64).sum();
+            return Err(Local::Lost(r[1] as u64, n));
+        }
         let mut first: Option<i64> = None;
         for r in all.chunks(4) {
             match r[0] as i64 {
@@ -107,23 +118,6 @@ impl Ranks {
         }
         Ok(first)
     }
-
-    /// The union of the ranks' step lists, ascending.
-    pub fn union(&self, mine: &[i64]) -> Vec<i64> {
-        let mut all: Vec<i64> = if self.alone() {
-            mine.to_vec()
-        } else {
-            let v: Vec<f64> = mine.iter().map(|&b| b as f64).collect();
-            self.comm
-                .allgatherv_f64(&v)
-                .into_iter()
-                .map(|b| b as i64)
-                .collect()
-        };
-        all.sort_unstable();
-        all.dedup();
-        all
-    }
 }
 
 #[cfg(test)]
@@ -139,6 +133,5 @@ mod tests {
         let v = r.all_fines(3, 2, &|f, out| out.extend([f as f64, -(f as f64)]));
         assert_eq!(v, vec![0.0, -0.0, 1.0, -1.0, 2.0, -2.0]);
         assert_eq!(r.agree(Ok(Some(5))).unwrap(), Some(5));
-        assert_eq!(r.union(&[4, 2, 4]), vec![2, 4]);
     }
 }
