@@ -34,7 +34,8 @@ fi
 
 if [ "${SKIP_CARGO:-0}" != 1 ] && [ "${SKIP_MPI:-0}" != 1 ]; then
   # the MPI build (feature mpi; tools/setup_env.sh installs MPICH): partitions over
-  # mpiexec -np 2 and -np 3, and the threaded partitions of its one-rank start
+  # mpiexec -np 2 and -np 3, one frozen-bed run over 1/2/3 ranks, and the threaded
+  # partitions of its one-rank start
   if command -v mpicc.mpich >/dev/null 2>&1 && command -v mpiexec.mpich >/dev/null 2>&1; then
     echo "== cargo test --release --features mpi (target/mpi)"
     if MPICC=$(command -v mpicc.mpich) LMP_RS_MPIEXEC=$(command -v mpiexec.mpich) \

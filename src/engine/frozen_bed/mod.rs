@@ -29,6 +29,10 @@
 //! At the end of a run the exact engine's neighbor state is rebuilt as it would be (the
 //! list of the last rebuild, with every contact's history), so a later run, a restart file
 //! or the run summary see what the exact engine would have left.
+//!
+//! **Ranks.** On a world of several MPI ranks every rank runs this driver on the whole,
+//! identical state and advances only its share of the blocks ([`ranks`]); the ranks agree
+//! where the threaded engine combines its blocks, so the rank count never changes a bit.
 pub mod bed;
 pub mod fines;
 pub mod lanes;

@@ -141,7 +141,14 @@ impl Halt {
 
     /// LAMMPS `tlimit`: elapsed time; re-estimates the next step to check.
     fn tlimit(&mut self, lmp: &Lammps) -> f64 {
-        let cpu = self.started.elapsed().as_secs_f64();
+        let mut cpu = self.started.elapsed().as_secs_f64();
+        // world rank 0's clock for every rank (LAMMPS's MPI_Bcast), so they halt together
+        let world = &lmp.vars.place().world;
+        if world.size() > 1 {
+            let mut b = cpu.to_le_bytes().to_vec();
+            world.bcast_bytes(0, &mut b);
+            cpu = f64::from_le_bytes(b.try_into().unwrap_or([0; 8]));
+        }
         if cpu < self.value {
             let elapsed = lmp.update.ntimestep - lmp.update.firststep;
             let fin =
