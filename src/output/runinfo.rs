@@ -482,22 +482,34 @@ pub fn finish(lmp: &mut Lammps, nsteps: i64, t: &Timing, full: bool, cpu_pct: f6
             0.0
         }
     };
-    for (name, v) in [
-        ("Pair", t.pair),
-        ("Neigh", t.neigh),
-        ("Comm", t.comm),
-        ("Output", t.output),
-        ("Modify", t.modify),
-    ] {
-        let g = g10(v);
+    // over the ranks of the world (every rank calls this): min, average, max, and the
+    // spread about the average in percent (LAMMPS's %varavg)
+    let world = lmp.vars.place().world.clone();
+    let secs = [t.pair, t.neigh, t.comm, t.output, t.modify];
+    let (mut lo, mut hi, mut sum) = (secs.to_vec(), secs.to_vec(), secs.to_vec());
+    let mut sq: Vec<f64> = secs.iter().map(|v| v * v).collect();
+    if world.size() > 1 {
+        world.min_f64(&mut lo);
+        world.max_f64(&mut hi);
+        world.sum_f64(&mut sum);
+        world.sum_f64(&mut sq);
+    }
+    let nr = world.size().max(1) as f64;
+    for (k, name) in ["Pair", "Neigh", "Comm", "Output", "Modify"].iter().enumerate() {
+        let (avg, avg_sq) = (sum[k] / nr, sq[k] / nr);
+        let var = if avg > 0.0 && avg_sq > avg * avg {
+            100.0 * (avg_sq - avg * avg).sqrt() / avg
+        } else {
+            0.0
+        };
         s.push_str(&format!(
             "{:<8}| {} | {} | {} |{:>6} |{:>6}\n",
             name,
-            g,
-            g,
-            g,
-            fmt::fmt_f(0.0, 1),
-            fmt::fmt_f(pct(v), 2)
+            g10(lo[k]),
+            g10(avg),
+            g10(hi[k]),
+            fmt::fmt_f(var, 1),
+            fmt::fmt_f(pct(avg), 2)
         ));
     }
     s.push_str(&format!(

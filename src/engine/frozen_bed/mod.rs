@@ -686,9 +686,9 @@ impl Engine {
     /// The exact engine's rebuild at step `m` inside the window `s..w_end` (every fine has
     /// run the whole window): positions at `m` from the records, wrapped and sorted; the
     /// fines the rebuild changes replayed and run again. Returns the next trigger after `m`.
-    /// Over several ranks: the positions at `m` are gathered (the sort needs all), each
-    /// rank marks, replays and scans its own fines, the replay bases are their union, and
-    /// the next trigger (or the first failure) is agreed at the end.
+    /// Over several ranks each rank wraps, marks, replays and scans its own fines (the
+    /// positions of all are gathered only when the atoms are sorted at `m`), and the next
+    /// trigger (or the first failure) is agreed at the end: one collective.
     #[allow(clippy::too_many_arguments)]
     fn rebuild_within(
         &mut self,
