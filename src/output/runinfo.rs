@@ -377,7 +377,8 @@ fn threads_used(lmp: &mut Lammps) -> usize {
 /// `  PX by PY by PZ MPI processor grid`, the line `create_box`, `read_data` and
 /// `read_restart` print: LAMMPS's choice (`ProcMap::onelevel_grid`) of the grid over this
 /// world's ranks that has the least inter-processor surface for the box (first best in
-/// LAMMPS's factor order; pz = 1 in 2d). Every world of the exact engine has one rank.
+/// LAMMPS's factor order; pz = 1 in 2d); the ranks of a world the frozen-bed engine spreads
+/// its runs over count (`mpiexec -np 2 lmp-rs`: 2).
 /// A `processors` grid that does not fit the world's ranks is LAMMPS's error here.
 pub fn procgrid_line(lmp: &Lammps) -> crate::error::Result<String> {
     let n = lmp.vars.place().world.size().max(1);

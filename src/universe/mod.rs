@@ -72,7 +72,7 @@ pub struct Place {
     pub iworld: usize,
     /// Universe rank of this world's process (LAMMPS `universe->me`).
     pub universe_rank: usize,
-    /// Processes in the universe (one per world in lmp-rs).
+    /// Processes in the universe (all ranks of all worlds).
     pub universe_size: usize,
     /// `None`: a single world without `-partition`, whose universe streams are its console.
     streams: Option<Arc<Streams>>,
