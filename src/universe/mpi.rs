@@ -90,6 +90,28 @@ impl MpiComm {
         MpiComm::new(c)
     }
 
+    /// Returns once every rank has come here, giving the processor away while it waits: a
+    /// blocking MPI collective polls at full speed, and on a machine with more busy processes
+    /// than cores that polling takes the time of the very rank being waited for. Called before
+    /// the gathers an engine makes between its compute phases (rank-independent results do
+    /// not depend on it; only the waiting does).
+    fn arrive(&self) {
+        let mut req = self.comm.immediate_barrier();
+        let mut polls = 0u32;
+        loop {
+            match req.test() {
+                Ok(_) => return,
+                Err(r) => req = r,
+            }
+            polls += 1;
+            if polls < 20 {
+                std::hint::spin_loop();
+            } else {
+                std::thread::sleep(std::time::Duration::from_micros(20));
+            }
+        }
+    }
+
     fn all_sizes(&self, n: usize) -> Vec<usize> {
         let mut all = vec![0u64; self.size];
         self.comm.all_gather_into(&(n as u64), &mut all[..]);
@@ -168,6 +190,7 @@ impl Comm for MpiComm {
     }
     fn allgatherv_f64(&self, mine: &[f64]) -> Vec<f64> {
         own();
+        self.arrive();
         let sizes = self.all_sizes(mine.len());
         let (c, d) = counts(&sizes);
         let mut all = vec![0f64; sizes.iter().sum()];

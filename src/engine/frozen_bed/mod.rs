@@ -467,7 +467,7 @@ impl Engine {
                 c.base = s;
             }
             timing.pair += t0.elapsed().as_secs_f64();
-            let nf = self.work.len() as i64;
+            let nf = self.ranks.fines.len() as i64; // this rank's share
             stat_add(Stat::Pass, nf * (w_end - s));
             stat_add(Stat::Useful, nf * (w_end - s));
             stat_add(Stat::Windows, 1);
@@ -530,7 +530,7 @@ impl Engine {
                     }
                     self.agree(local.map(|_| None))?;
                     timing.pair += t3.elapsed().as_secs_f64();
-                    stat_add(Stat::Useful, -(self.work.len() as i64) * (w_end - m));
+                    stat_add(Stat::Useful, -(self.ranks.fines.len() as i64) * (w_end - m));
                     w_end = m;
                     break;
                 }
