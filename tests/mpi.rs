@@ -545,3 +545,37 @@ fn several_ranks_of_one_world_print_once() {
     assert_eq!(read(&dir.join("screen.0")).matches("\nhello 1\n").count(), 1);
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// An ERROR found inside a frozen-bed run by the ranks together (here atoms lost through a
+/// non-periodic floor, counted on each rank and summed) is the same on 1, 2 and 3 ranks,
+/// reported once, and ends every rank.
+#[test]
+fn frozen_bed_error_is_the_same_on_any_rank_count() {
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    let dir = scratch("mpi-fb-lost");
+    let script = read(&root.join("tests/inputs/frozen_bed/in.periodic"))
+        .replace("boundary        p p p", "boundary        p p f")
+        .replace(
+            "velocity        fine create 1e-7 4321 dist gaussian",
+            "velocity        fine set 0 0 -2",
+        );
+    assert!(script.contains("p p f") && script.contains("set 0 0 -2"));
+    std::fs::write(dir.join("in.lost"), script).unwrap();
+    let bed = root.join("inputs/data/bed_small.data");
+    let bed = bed.to_string_lossy();
+    let args = ["-in", "in.lost", "-var", "bed", &bed, "-log", "none"];
+    let mut first: Option<String> = None;
+    for np in 1..=3 {
+        let r = mpirun_env(&dir, np, &args, &[]);
+        assert_eq!(r.code, 1, "np {}: {}\n{}", np, r.stdout, r.stderr);
+        assert!(r.stdout.contains("lmp-rs engine: frozen-bed"), "{}", r.stdout);
+        let errors: Vec<&str> = r.stdout.lines().filter(|l| l.starts_with("ERROR")).collect();
+        assert_eq!(errors.len(), 1, "np {}: {}", np, r.stdout);
+        assert!(errors[0].starts_with("ERROR: Lost atoms: original 441 current "));
+        match &first {
+            None => first = Some(errors[0].to_string()),
+            Some(f) => assert_eq!(errors[0], f, "np {}", np),
+        }
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
