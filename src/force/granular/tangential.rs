@@ -394,6 +394,46 @@ fn slip<T: Real>(
     (fs, hv)
 }
 
+/// The history models' update (spec §5.2): with `history_update`, the history `hv` is
+/// turned into the contact's plane when its normal part is big — `|hv·n|` (times `stiff`,
+/// the history's stiffness, unless it stores a force) above `EPSILON·fscrit` — then
+/// incremented by `inc`, and with `sync` turned again into the full-step normal's plane.
+/// Returns the history and the velocity the damping acts on (`vtr`, turned as well where
+/// that last turn happened).
+#[inline(always)]
+fn update_history<T: Real>(
+    mut hv: V3<T>,
+    inc: V3<T>,
+    stiff: Option<T>,
+    fscrit: T,
+    s: &TangentialInput<T>,
+) -> (V3<T>, V3<T>) {
+    let eps = k::<T>(EPSILON) * fscrit;
+    let big = |hv: V3<T>, m: V3<T>| {
+        let r = dot(hv, m).abs();
+        match stiff {
+            Some(ks) => (r * ks).gt(eps),
+            None => r.gt(eps),
+        }
+    };
+    let mut frame = T::M::from(false);
+    if s.history_update {
+        frame = big(hv, s.n);
+        hv = when!(frame, keep_length_projection(hv, s.n), hv);
+        hv = add(hv, inc);
+        if s.sync {
+            frame = big(hv, s.n_full);
+            hv = when!(frame, keep_length_projection(hv, s.n_full), hv);
+        }
+    }
+    let vd = if s.sync {
+        when!(frame, keep_length_projection(s.vtr, s.n_full), s.vtr)
+    } else {
+        s.vtr
+    };
+    (hv, vd)
+}
+
 /// spec §5.2, in the 22Jul2025 form (slip branch rebuilt from the unrotated vtr).
 #[inline(always)]
 fn mindlin<T: Real>(
@@ -417,39 +457,15 @@ fn mindlin<T: Real>(
             }
         }
     }
-    let eps = k::<T>(EPSILON) * fscrit;
-    let big = |hv: V3<T>, m: V3<T>| {
-        let r = dot(hv, m).abs();
-        if force {
-            r.gt(eps)
-        } else {
-            (r * ks).gt(eps)
-        }
-    };
-    let mut hv = get3(h);
-    let mut frame = T::M::from(false);
-    if s.history_update {
-        frame = big(hv, s.n);
-        hv = when!(frame, keep_length_projection(hv, s.n), hv);
-        let inc = if force {
-            scale((-ks) * k(s.dt), s.vtr)
-        } else {
-            scale(k(s.dt), s.vtr)
-        };
-        hv = add(hv, inc);
-        if rescale {
-            h[3] = s.a;
-        }
-        if s.sync {
-            frame = big(hv, s.n_full);
-            hv = when!(frame, keep_length_projection(hv, s.n_full), hv);
-        }
-    }
-    let vd = if s.sync {
-        when!(frame, keep_length_projection(s.vtr, s.n_full), s.vtr)
+    let inc = if force {
+        scale((-ks) * k(s.dt), s.vtr)
     } else {
-        s.vtr
+        scale(k(s.dt), s.vtr)
     };
+    let (hv, vd) = update_history(get3(h), inc, (!force).then_some(ks), fscrit, s);
+    if rescale && s.history_update {
+        h[3] = s.a;
+    }
     let mut fs = scale(-damp, vd);
     fs = if force {
         add(fs, hv)
@@ -485,24 +501,8 @@ fn linear_history<T: Real>(
     h: &mut [T],
 ) -> V3<T> {
     let fscrit = s.fncrit * k(mu);
-    let eps = k::<T>(EPSILON) * fscrit;
-    let big = |hv: V3<T>, m: V3<T>| (dot(hv, m).abs() * k(kl)).gt(eps);
-    let mut hv = get3(h);
-    let mut frame = T::M::from(false);
-    if s.history_update {
-        frame = big(hv, s.n);
-        hv = when!(frame, keep_length_projection(hv, s.n), hv);
-        hv = add(hv, scale(k(s.dt), s.vtr));
-        if s.sync {
-            frame = big(hv, s.n_full);
-            hv = when!(frame, keep_length_projection(hv, s.n_full), hv);
-        }
-    }
-    let vd = if s.sync {
-        when!(frame, keep_length_projection(s.vtr, s.n_full), s.vtr)
-    } else {
-        s.vtr
-    };
+    let inc = scale(k(s.dt), s.vtr);
+    let (hv, vd) = update_history(get3(h), inc, Some(k(kl)), fscrit, s);
     let mut fs = scale(k(-kl), hv);
     fs = sub(fs, scale(damp, vd));
     let (fs, hv) = slip(
