@@ -17,6 +17,7 @@ pub mod delete_atoms;
 pub mod dimension;
 pub mod displace_atoms;
 pub mod engine;
+pub mod fix_modify;
 pub mod group;
 pub mod lattice;
 pub mod mass;
@@ -160,6 +161,11 @@ pub static COMMANDS: &[Command] = &[
         "compute_modify",
         compute_modify::compute_modify,
         "temperature dof options (extra/dof, dynamic/dof)"
+    ),
+    cmd!(
+        "fix_modify",
+        fix_modify::fix_modify,
+        "fix options (energy, virial, respa)"
     ),
     cmd!("thermo", thermo::thermo, "thermo output frequency"),
     cmd!("thermo_style", thermo_style::thermo_style, "thermo columns"),

@@ -101,6 +101,22 @@ pub trait Fix {
     fn vector_len(&self) -> usize {
         0
     }
+    /// Whether the global scalar is extensive (divided by the atom count in thermo with
+    /// `thermo_modify norm yes`; LAMMPS `extscalar`).
+    fn extscalar(&self) -> bool {
+        false
+    }
+    /// The fix has a global energy that `fix_modify ID energy yes` adds to the potential
+    /// energy (LAMMPS `energy_global_flag`); its scalar is that energy.
+    fn energy_global(&self) -> bool {
+        false
+    }
+    /// `fix_modify ID energy yes` is in effect (LAMMPS `thermo_energy`).
+    fn thermo_energy(&self) -> bool {
+        false
+    }
+    /// `fix_modify ID energy yes|no`, for fixes with [`Fix::energy_global`].
+    fn set_thermo_energy(&mut self, _on: bool) {}
     /// Global array element, 1-based (`f_ID[i][j]`).
     fn array(&self, _lmp: &Lammps, _i: usize, _j: usize) -> Option<Result<f64>> {
         None
@@ -189,6 +205,10 @@ pub trait Compute {
     }
     /// Whether the scalar is extensive (divided by atoms with `thermo_modify norm yes`).
     fn extscalar(&self) -> bool {
+        false
+    }
+    /// Whether the global vector is extensive (LAMMPS `extvector`).
+    fn extvector(&self) -> bool {
         false
     }
     /// Forget cached values (LAMMPS `Modify::init` resets the `invoked_*` steps).
@@ -328,6 +348,9 @@ impl Compute for Cached {
     }
     fn extscalar(&self) -> bool {
         self.inner.extscalar()
+    }
+    fn extvector(&self) -> bool {
+        self.inner.extvector()
     }
     fn init(&self, lmp: &Lammps) -> Result<()> {
         self.inner.init(lmp)

@@ -123,9 +123,11 @@ pub fn keyword_value(lmp: &Lammps, kw: &str) -> Option<Result<Val>> {
             Err(e) => return Some(Err(e)),
         },
         "ke" | "etotal" | "econserve" => {
+            let mut pe = 0.0;
             if kw != "ke" {
-                if let Err(e) = thermo_pe(lmp, kw) {
-                    return Some(Err(e));
+                match thermo_pe(lmp, kw) {
+                    Ok(v) => pe = v,
+                    Err(e) => return Some(Err(e)),
                 }
             }
             // Thermo::compute_ke: T * dof/2 * kB of the thermo temperature compute; etotal
@@ -135,11 +137,16 @@ pub fn keyword_value(lmp: &Lammps, kw: &str) -> Option<Result<Val>> {
                 Err(e) => return Some(Err(e)),
             };
             let ke = t * (0.5 * dof * lmp.units.boltz);
-            Val::F(ext(if kw == "ke" { ke } else { 0.0 + ke }))
+            // LAMMPS Thermo::compute_etotal: the normalised pe plus the normalised ke
+            Val::F(if kw == "ke" { ext(ke) } else { ext(pe) + ext(ke) })
         }
-        "pe" | "evdwl" | "ecoul" | "epair" | "ebond" | "eangle" | "edihed" | "eimp" | "emol"
+        "pe" => match thermo_pe(lmp, kw) {
+            Ok(v) => Val::F(ext(v)),
+            Err(e) => return Some(Err(e)),
+        },
+        "evdwl" | "ecoul" | "epair" | "ebond" | "eangle" | "edihed" | "eimp" | "emol"
         | "elong" => match thermo_pe(lmp, kw) {
-            Ok(()) => Val::F(0.0),
+            Ok(_) => Val::F(0.0),
             Err(e) => return Some(Err(e)),
         },
         "etail" | "ecouple" => Val::F(0.0),
@@ -289,18 +296,22 @@ fn thermo_pressure(lmp: &Lammps, kw: &str, k: Option<usize>) -> Result<f64> {
     }
 }
 
-/// The energy keywords need the thermo potential-energy compute; every interaction lmp-rs
-/// has tallies no energy, so their value is 0 once it exists.
-fn thermo_pe(lmp: &Lammps, kw: &str) -> Result<()> {
+/// The energy keywords need the thermo potential-energy compute: its scalar (the pair
+/// styles lmp-rs has tally no energy; the fixes with `fix_modify energy yes` add theirs).
+fn thermo_pe(lmp: &Lammps, kw: &str) -> Result<f64> {
     if lmp.update.eflag_global != lmp.update.ntimestep {
         bail!("Energy was not tallied on needed timestep");
     }
-    lmp.output
+    let id = lmp
+        .output
         .thermo
         .init_pe
         .as_ref()
-        .map(|_| ())
-        .ok_or_else(|| needs_init(kw, "potential energy"))
+        .ok_or_else(|| needs_init(kw, "potential energy"))?;
+    match lmp.modify.find_compute(id) {
+        Some(k) => lmp.modify.computes[k].clone().scalar(lmp).unwrap_or(Ok(0.0)),
+        None => Ok(0.0),
+    }
 }
 
 /// LAMMPS `Output::Output`: the computes thermo output uses, created at start-up (and again
@@ -347,7 +358,14 @@ fn item_value(lmp: &Lammps, it: &Item) -> Result<Val> {
             let natoms = lmp.atom.natoms();
             let norm = lmp.output.thermo.norm.unwrap_or(lmp.units.style == "lj");
             Ok(Val::F(
-                if norm && idx.is_none() && c.extscalar() && natoms > 0 {
+                if norm
+                    && natoms > 0
+                    && if idx.is_none() {
+                        c.extscalar()
+                    } else {
+                        c.extvector()
+                    }
+                {
                     v / natoms as f64
                 } else {
                     v
@@ -369,7 +387,13 @@ fn item_value(lmp: &Lammps, it: &Item) -> Result<Val> {
                     .vector(lmp, *i)
                     .ok_or_else(|| err!("Thermo fix {} does not compute vector", id))??,
             };
-            Ok(Val::F(v))
+            let natoms = lmp.atom.natoms();
+            let norm = lmp.output.thermo.norm.unwrap_or(lmp.units.style == "lj");
+            Ok(Val::F(if norm && idx.is_none() && b.extscalar() && natoms > 0 {
+                v / natoms as f64
+            } else {
+                v
+            }))
         }
         Item::FixArray(id, i, j) => {
             let k = lmp

@@ -65,7 +65,7 @@ pub fn requests(lmp: &Lammps, command: Option<&str>) -> Vec<Request> {
                 owner: format!("compute {}", st),
                 perpetual: false,
                 full: st == "coord/atom",
-                size: granular || st == "contact/atom",
+                size: st != "coord/atom" && (granular || st == "contact/atom"),
                 history: false,
             });
         }

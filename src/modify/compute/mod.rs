@@ -4,6 +4,8 @@
 pub mod chunk_atom;
 pub mod com;
 pub mod contact_atom;
+pub mod coord_atom;
+pub mod count_type;
 pub mod erotate_sphere;
 pub mod ke;
 pub mod msd;
@@ -66,6 +68,16 @@ pub static COMPUTE_STYLES: &[ComputeStyle] = &[
         create: ctor!(contact_atom::ContactAtom),
     },
     ComputeStyle {
+        name: "coord/atom",
+        summary: "coordination number within a cutoff, per type range",
+        create: ctor!(coord_atom::CoordAtom),
+    },
+    ComputeStyle {
+        name: "count/type",
+        summary: "number of atoms of each type",
+        create: ctor!(count_type::CountType),
+    },
+    ComputeStyle {
         name: "erotate/sphere",
         summary: "rotational kinetic energy of spheres",
         create: ctor!(erotate_sphere::ERotateSphere),
@@ -88,7 +100,7 @@ pub static COMPUTE_STYLES: &[ComputeStyle] = &[
     ComputeStyle {
         name: "pe",
         summary: "potential energy",
-        create: |_, base, _| Ok(Rc::new(pe::Pe(base))),
+        create: ctor!(pe::Pe),
     },
     ComputeStyle {
         name: "pressure",

@@ -20,6 +20,7 @@ pub mod nve_sphere;
 pub mod pour;
 pub mod print;
 pub mod setforce;
+pub mod spring_self;
 pub mod viscous;
 pub mod wall_gran;
 pub mod wall_gran_region;
@@ -83,6 +84,11 @@ pub static FIX_STYLES: &[FixStyle] = &[
         name: "wall/gran/region",
         summary: "granular wall on a region's surface",
         create: ctor!(wall_gran_region::WallGranRegion),
+    },
+    FixStyle {
+        name: "spring/self",
+        summary: "tether atoms to their initial positions",
+        create: ctor!(spring_self::SpringSelf),
     },
     FixStyle {
         name: "viscous",
