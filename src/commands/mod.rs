@@ -28,6 +28,7 @@ pub mod processors;
 pub mod read_data;
 pub mod read_dump;
 pub mod region;
+pub mod replicate;
 pub mod rerun;
 pub mod reset_timestep;
 pub mod run_style;
@@ -197,6 +198,11 @@ pub static COMMANDS: &[Command] = &[
         "read_dump",
         read_dump::read_dump,
         "read one snapshot of a dump file"
+    ),
+    cmd!(
+        "replicate",
+        replicate::replicate,
+        "copy the system nx ny nz times"
     ),
     cmd!("rerun", rerun::rerun, "re-evaluate dump file snapshots"),
     cmd!("minimize", crate::min::minimize, "energy minimization (cg)"),
