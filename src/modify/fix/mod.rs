@@ -7,6 +7,7 @@ pub mod ave_time;
 pub mod aveforce;
 pub mod balance;
 pub mod deform;
+pub mod deposit;
 pub mod enforce2d;
 pub mod freeze;
 pub mod gravity;
@@ -84,6 +85,11 @@ pub static FIX_STYLES: &[FixStyle] = &[
         name: "wall/gran/region",
         summary: "granular wall on a region's surface",
         create: ctor!(wall_gran_region::WallGranRegion),
+    },
+    FixStyle {
+        name: "deposit",
+        summary: "insert single atoms one at a time",
+        create: ctor!(deposit::Deposit),
     },
     FixStyle {
         name: "spring/self",
