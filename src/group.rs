@@ -7,13 +7,19 @@ pub const MAX_GROUP: usize = 32;
 #[derive(Debug, Clone)]
 pub struct Groups {
     pub names: Vec<Option<String>>,
+    /// `group ID dynamic ...`: the membership is reassigned during runs (by the group's
+    /// `GROUP_ID` fix, `modify::fix::group`).
+    pub dynamic: Vec<bool>,
 }
 
 impl Default for Groups {
     fn default() -> Self {
         let mut names = vec![None; MAX_GROUP];
         names[0] = Some("all".to_string());
-        Groups { names }
+        Groups {
+            names,
+            dynamic: vec![false; MAX_GROUP],
+        }
     }
 }
 

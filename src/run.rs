@@ -33,7 +33,14 @@ impl Hooks {
             initial: pick(modify::INITIAL_INTEGRATE),
             pre_force: pick(modify::PRE_FORCE),
             pre_exchange: pick(modify::PRE_EXCHANGE),
-            post_force: pick(modify::POST_FORCE),
+            // LAMMPS Modify::post_force: the dynamic groups' fixes first, then the others
+            post_force: {
+                let all = pick(modify::POST_FORCE);
+                let (mut first, rest): (Vec<FixRef>, Vec<FixRef>) =
+                    all.into_iter().partition(|f| f.borrow().post_force_group());
+                first.extend(rest);
+                first
+            },
             final_: pick(modify::FINAL_INTEGRATE),
             end: pick(modify::END_OF_STEP),
         }
@@ -195,6 +202,14 @@ pub fn init(lmp: &mut Lammps) -> Result<()> {
     let fixes = lmp.modify.fixes.clone();
     for f in &fixes {
         f.borrow_mut().init(lmp)?;
+    }
+    // LAMMPS Modify::init: fixes that cannot act on a dynamic group
+    for f in &fixes {
+        let b = f.borrow();
+        let g = b.base().groupbit.trailing_zeros() as usize;
+        if lmp.groups.dynamic.get(g).copied().unwrap_or(false) && !b.dynamic_group_allow() {
+            bail!("Fix {} does not allow use with a dynamic group", b.base().style);
+        }
     }
     // LAMMPS Modify::init: an atom in the groups of two time-integrating fixes
     let bits: Vec<u32> = fixes

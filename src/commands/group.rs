@@ -28,8 +28,15 @@ pub fn group(lmp: &mut Lammps, w: &[String]) -> Result<()> {
             *m &= !bit;
         }
         lmp.atom.masks_changed();
+        if lmp.groups.dynamic[g] {
+            remove_group_fix(lmp, &name);
+            lmp.groups.dynamic[g] = false;
+        }
         lmp.groups.names[g] = None;
         return Ok(());
+    }
+    if style == "dynamic" {
+        return dynamic(lmp, &name, &w[2..]);
     }
     let g = lmp.groups.find_or_create(&name).map_err(|e| {
         if e.msg == "Too many groups" {
@@ -158,7 +165,16 @@ pub fn group(lmp: &mut Lammps, w: &[String]) -> Result<()> {
                     .compute_atom(name.strip_prefix("v_").unwrap_or(name), &*lmp, None)?;
             vals.iter().map(|&v| v != 0.0).collect()
         }
-        "dynamic" | "static" => bail!("group {} is not yet implemented in lmp-rs", style),
+        "static" => {
+            if w.len() != 2 {
+                bail!("Illegal group command");
+            }
+            if lmp.groups.dynamic[g] {
+                remove_group_fix(lmp, &name);
+                lmp.groups.dynamic[g] = false;
+            }
+            vec![false; n]
+        }
         s => bail!("Unknown group command keyword: {}", s),
     };
     let a = &mut lmp.atom;
@@ -174,10 +190,64 @@ pub fn group(lmp: &mut Lammps, w: &[String]) -> Result<()> {
     }
     a.masks_changed();
     let count = a.mask.iter().filter(|&&m| m & bit != 0).count();
-    // LAMMPS reports the count for every style except clear
-    if style != "clear" {
+    // LAMMPS reports the count for every style except clear (a dynamic group: that it is)
+    if lmp.groups.dynamic[g] {
+        lmp.console
+            .println(&format!("dynamic group {} defined", name));
+    } else if style != "clear" {
         lmp.console
             .println(&format!("{} atoms in group {}", count, name));
     }
     Ok(())
+}
+
+/// `group ID dynamic parent [region R] [var V] [every N]` (LAMMPS `Group::assign`): the
+/// group is marked dynamic and its membership is left to the fix `GROUP_ID` (defined, or
+/// replaced in place, with the parent group as its group).
+fn dynamic(lmp: &mut Lammps, name: &str, rest: &[String]) -> Result<()> {
+    if rest.len() < 2 {
+        bail!("Illegal group command");
+    }
+    let parent = &rest[0];
+    if parent == name {
+        bail!("Group dynamic cannot reference itself");
+    }
+    if lmp.groups.find(parent).is_none() {
+        bail!("Group dynamic parent group {} does not exist", parent);
+    }
+    let g = lmp.groups.find_or_create(name).map_err(|e| {
+        if e.msg == "Too many groups" {
+            err!("Too many groups (max 32)")
+        } else {
+            e
+        }
+    })?;
+    if g == 0 {
+        bail!("Cannot assign to group all");
+    }
+    let mut words = vec![format!("GROUP_{}", name), parent.clone(), "GROUP".to_string()];
+    words.extend(rest[1..].iter().cloned());
+    // a temperature compute of a dynamic group counts its degrees of freedom at every
+    // evaluation (LAMMPS Compute: `dynamic` is set for a dynamic group)
+    let dim = lmp.domain.dimension as f64;
+    lmp.update
+        .dof_settings
+        .entry(1u32 << g)
+        .or_insert((false, dim))
+        .0 = true;
+    let had = lmp.groups.dynamic[g];
+    lmp.groups.dynamic[g] = true;
+    if let Err(e) = crate::modify::fix::fix_command(lmp, &words) {
+        lmp.groups.dynamic[g] = had;
+        return Err(e);
+    }
+    lmp.console
+        .println(&format!("dynamic group {} defined", name));
+    Ok(())
+}
+
+fn remove_group_fix(lmp: &mut Lammps, name: &str) {
+    if let Some(k) = lmp.modify.find_fix(&format!("GROUP_{}", name)) {
+        lmp.modify.fixes.remove(k);
+    }
 }

@@ -117,6 +117,15 @@ pub trait Fix {
     }
     /// `fix_modify ID energy yes|no`, for fixes with [`Fix::energy_global`].
     fn set_thermo_energy(&mut self, _on: bool) {}
+    /// A dynamic group's fix (LAMMPS `FixGroup`): its post_force runs before every other
+    /// fix's (LAMMPS `Modify::post_force`'s `list_post_force_group`).
+    fn post_force_group(&self) -> bool {
+        false
+    }
+    /// The fix may act on a dynamic group (LAMMPS `dynamic_group_allow`).
+    fn dynamic_group_allow(&self) -> bool {
+        false
+    }
     /// Global array element, 1-based (`f_ID[i][j]`).
     fn array(&self, _lmp: &Lammps, _i: usize, _j: usize) -> Option<Result<f64>> {
         None

@@ -87,6 +87,9 @@ impl Fix for AddForce {
     fn as_any(&self) -> &dyn std::any::Any {
         self
     }
+    fn dynamic_group_allow(&self) -> bool {
+        true
+    }
     fn init(&mut self, lmp: &mut Lammps) -> Result<()> {
         self.values.init(lmp, "addforce", true, true)?;
         if let Some(name) = &self.energy {

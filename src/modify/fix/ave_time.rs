@@ -324,6 +324,9 @@ impl Fix for AveTime {
     fn as_any(&self) -> &dyn std::any::Any {
         self
     }
+    fn dynamic_group_allow(&self) -> bool {
+        true
+    }
 
     fn init(&mut self, lmp: &mut Lammps) -> Result<()> {
         self.check_values(lmp, false)?;

@@ -61,6 +61,9 @@ impl Fix for AveForce {
     fn as_any(&self) -> &dyn std::any::Any {
         self
     }
+    fn dynamic_group_allow(&self) -> bool {
+        true
+    }
     fn init(&mut self, lmp: &mut Lammps) -> Result<()> {
         self.values.init(lmp, "aveforce", false, false)?;
         region_exists(lmp, self.region.as_deref(), "aveforce")?;

@@ -155,6 +155,9 @@ impl Fix for Gravity {
     fn as_any(&self) -> &dyn std::any::Any {
         self
     }
+    fn dynamic_group_allow(&self) -> bool {
+        true
+    }
     fn mobile_form(&self, lmp: &Lammps) -> crate::engine::forms::MobileForm {
         use crate::engine::forms::MobileForm;
         let constant =

@@ -250,6 +250,9 @@ impl Fix for Langevin {
     fn as_any(&self) -> &dyn std::any::Any {
         self
     }
+    fn dynamic_group_allow(&self) -> bool {
+        true
+    }
 
     fn init(&mut self, lmp: &mut Lammps) -> Result<()> {
         if self.ascale != 0.0 {

@@ -11,6 +11,7 @@ pub mod deposit;
 pub mod enforce2d;
 pub mod freeze;
 pub mod gravity;
+pub mod group;
 pub mod halt;
 pub mod langevin;
 pub mod momentum;
@@ -165,6 +166,11 @@ pub static FIX_STYLES: &[FixStyle] = &[
         name: "pour",
         summary: "pour spheres into a region under gravity",
         create: ctor!(pour::Pour),
+    },
+    FixStyle {
+        name: "GROUP",
+        summary: "a dynamic group's membership (created by group dynamic)",
+        create: ctor!(group::FixGroup),
     },
     FixStyle {
         name: "halt",

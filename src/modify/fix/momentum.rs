@@ -96,6 +96,9 @@ impl Fix for Momentum {
     fn as_any(&self) -> &dyn std::any::Any {
         self
     }
+    fn dynamic_group_allow(&self) -> bool {
+        true
+    }
     fn end_of_step(&mut self, lmp: &mut Lammps) -> Result<()> {
         let g = self.base.group.clone();
         let bit = self.base.groupbit;

@@ -60,6 +60,9 @@ impl Fix for Nve {
     fn as_any(&self) -> &dyn std::any::Any {
         self
     }
+    fn dynamic_group_allow(&self) -> bool {
+        true
+    }
     fn initial_integrate(&mut self, lmp: &mut Lammps) -> Result<()> {
         self.half_step::<true>(lmp);
         Ok(())

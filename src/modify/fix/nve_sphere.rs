@@ -132,6 +132,9 @@ impl Fix for NveSphere {
     fn as_any(&self) -> &dyn std::any::Any {
         self
     }
+    fn dynamic_group_allow(&self) -> bool {
+        true
+    }
     fn mobile_form(&self, _lmp: &Lammps) -> crate::engine::forms::MobileForm {
         crate::engine::forms::MobileForm::Integrator {
             inertia: self.inertia,

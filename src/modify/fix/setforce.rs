@@ -202,6 +202,9 @@ impl Fix for SetForce {
     fn as_any(&self) -> &dyn std::any::Any {
         self
     }
+    fn dynamic_group_allow(&self) -> bool {
+        true
+    }
     fn init(&mut self, lmp: &mut Lammps) -> Result<()> {
         self.values.init(lmp, "setforce", true, true)?;
         region_exists(lmp, self.region.as_deref(), "setforce")?;

@@ -52,6 +52,9 @@ impl Fix for Viscous {
     fn as_any(&self) -> &dyn std::any::Any {
         self
     }
+    fn dynamic_group_allow(&self) -> bool {
+        true
+    }
     fn mobile_form(&self, _lmp: &Lammps) -> crate::engine::forms::MobileForm {
         crate::engine::forms::MobileForm::Viscous {
             gamma: self.gamma.clone(),
