@@ -32,6 +32,10 @@ pub struct Pair {
     pub transfer: Vec<f64>,
     pub freeze_bit: u32,
     pub virial: [f64; 6],
+    /// Per-atom virial (LAMMPS `vatom`: ½ of each contact's dx⊗F on both atoms, ghosts
+    /// after the local atoms), tallied while a `compute stress/atom` exists, and its step.
+    pub vatom: Vec<[f64; 6]>,
+    pub vatom_step: i64,
     /// Per-type-pair cutoffs from init (for the master neighbor cutoff).
     pub cut: Vec<f64>,
     /// Classic styles: LAMMPS's own kernel parameters (`models` then only give the
@@ -145,6 +149,8 @@ pub fn pair_style(lmp: &mut Lammps, words: &[String]) -> Result<()> {
         transfer: vec![],
         freeze_bit: 0,
         virial: [0.0; 6],
+        vatom: vec![],
+        vatom_step: -1,
         cut: vec![0.0; n2],
         classic: None,
         scratch: Scratch::default(),
@@ -439,7 +445,20 @@ pub fn compute(lmp: &mut Lammps, history_update: bool) -> Result<()> {
         p.virial = [0.0; 6];
         lmp.update.vflag_global = lmp.update.ntimestep;
     }
+    // the per-atom virial, on every step while a compute stress/atom may read it
+    let vatom_on = lmp
+        .modify
+        .computes
+        .iter()
+        .any(|c| c.style() == "stress/atom");
+    if vatom_on {
+        p.vatom.clear();
+        p.vatom_step = lmp.update.ntimestep;
+    }
     if p.style == Style::Zero {
+        if vatom_on {
+            p.vatom.resize(lmp.atom.nlocal(), [0.0; 6]);
+        }
         return Ok(());
     }
     let dt = lmp.update.dt;
@@ -497,6 +516,10 @@ pub fn compute(lmp: &mut Lammps, history_update: bool) -> Result<()> {
     // phase 2 sums them in the same list order; results are bitwise the same either way.
     let npairs = list.pairs.len();
     let mut vir = [0.0; 6];
+    let mut vatom = std::mem::take(&mut p.vatom);
+    if vatom_on {
+        vatom.resize(nlocal + ng, [0.0; 6]);
+    }
     let ctx = Phase1 {
         x: &atom.x,
         v: &atom.v,
@@ -530,6 +553,7 @@ pub fn compute(lmp: &mut Lammps, history_update: bool) -> Result<()> {
         newton,
         vflag,
         vir: &mut vir,
+        vatom: if vatom_on { Some(&mut vatom) } else { None },
     };
     let nthreads = rayon::current_num_threads().max(1);
     if nthreads == 1 || npairs < parallel_min_pairs() {
@@ -605,6 +629,7 @@ pub fn compute(lmp: &mut Lammps, history_update: bool) -> Result<()> {
     if vflag {
         p.virial = vir;
     }
+    p.vatom = vatom;
     Ok(())
 }
 
@@ -767,6 +792,8 @@ struct Accumulate<'a> {
     /// Tally the virial (LAMMPS `vflag_global`).
     vflag: bool,
     vir: &'a mut [f64; 6],
+    /// Tally the per-atom virial (LAMMPS `vflag_atom`).
+    vatom: Option<&'a mut Vec<[f64; 6]>>,
 }
 
 impl Accumulate<'_> {
@@ -790,6 +817,19 @@ impl Accumulate<'_> {
             if !self.gdirty[g] {
                 self.gdirty[g] = true;
                 self.gdirty_list.push(g as u32);
+            }
+        }
+        if let Some(va) = self.vatom.as_deref_mut() {
+            // LAMMPS ev_tally_xyz: half of dx⊗F on each atom (a ghost's half goes to its
+            // atom through compute stress/atom's reverse communication, with newton on)
+            let v = crate::physics::virial_terms(dx, f);
+            for n in 0..6 {
+                va[i][n] += 0.5 * v[n];
+            }
+            if self.newton || j < self.nlocal {
+                for n in 0..6 {
+                    va[j][n] += 0.5 * v[n];
+                }
             }
         }
         if !self.vflag {

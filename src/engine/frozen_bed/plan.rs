@@ -197,7 +197,10 @@ pub fn plan(lmp: &Lammps) -> Result<Plan, String> {
         return Err(format!("the output of fix {freeze_id} (freeze) is read"));
     }
     for c in &lmp.modify.computes {
-        if matches!(c.style(), "pair/local" | "contact/atom" | "coord/atom") {
+        if matches!(
+            c.style(),
+            "pair/local" | "contact/atom" | "coord/atom" | "stress/atom"
+        ) {
             return Err(format!(
                 "compute {} ({}) reads the neighbor list",
                 c.id(),

@@ -14,6 +14,7 @@ pub mod pe;
 pub mod pressure;
 pub mod property_atom;
 pub mod reduce;
+pub mod stress_atom;
 pub mod temp;
 
 pub use com::xcm;
@@ -116,6 +117,11 @@ pub static COMPUTE_STYLES: &[ComputeStyle] = &[
         name: "reduce",
         summary: "sum, min, max, average of per-atom or local values",
         create: ctor!(reduce::Reduce),
+    },
+    ComputeStyle {
+        name: "stress/atom",
+        summary: "per-atom stress times volume (pair virial and kinetic terms)",
+        create: ctor!(stress_atom::StressAtom),
     },
     ComputeStyle {
         name: "temp",
