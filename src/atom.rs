@@ -37,6 +37,8 @@ pub struct Atom {
     pub type_mass_set: Vec<bool>,
     /// `atom_modify map` was requested (needed for `x[ID]` references in formulas).
     pub map_user: bool,
+    /// The `atom_modify map` style as given (`array`, `hash`, `yes`; `none` without it).
+    pub map_style: &'static str,
     /// `atom_modify sort Nfreq binsize`.
     pub sortfreq: i64,
     pub sortbin: f64,
@@ -70,6 +72,7 @@ impl Default for Atom {
             type_mass: vec![],
             type_mass_set: vec![],
             map_user: false,
+            map_style: "none",
             sortfreq: 1000,
             sortbin: 0.0,
             nextsort: 0,

@@ -15,7 +15,14 @@ pub fn atom_modify(lmp: &mut Lammps, w: &[String]) -> Result<()> {
                     bail!("Atom_modify map command after simulation box is defined");
                 }
                 match w.get(i + 1).map(|s| s.as_str()) {
-                    Some("array" | "hash" | "yes") => lmp.atom.map_user = true,
+                    Some(m @ ("array" | "hash" | "yes")) => {
+                        lmp.atom.map_user = true;
+                        lmp.atom.map_style = match m {
+                            "array" => "array",
+                            "hash" => "hash",
+                            _ => "yes",
+                        };
+                    }
                     _ => bail!("Illegal atom_modify map command"),
                 }
                 i += 2;

@@ -19,6 +19,7 @@ pub mod displace_atoms;
 pub mod engine;
 pub mod fix_modify;
 pub mod group;
+pub mod info;
 pub mod lattice;
 pub mod mass;
 pub mod neigh_modify;
@@ -168,6 +169,7 @@ pub static COMMANDS: &[Command] = &[
         fix_modify::fix_modify,
         "fix options (energy, virial, respa)"
     ),
+    cmd!("info", info::info, "print information about the system"),
     cmd!("thermo", thermo::thermo, "thermo output frequency"),
     cmd!("thermo_style", thermo_style::thermo_style, "thermo columns"),
     cmd!(

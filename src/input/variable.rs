@@ -235,6 +235,43 @@ impl Variables {
         self.find(name).is_some()
     }
 
+    /// `info variables` rows (LAMMPS `Info`): name, style word and the text after `def =`
+    /// (internal: the value with no space; loop: the current value; others: each stored
+    /// string after a space; equal/atom/vector: the formula).
+    pub fn info_rows(&self) -> Vec<(String, &'static str, String)> {
+        let mut rows = vec![];
+        for v in self.vars.iter().filter(|v| !v.gone.get()) {
+            let word = match v.style {
+                Style::Index => "index",
+                Style::Loop => "loop",
+                Style::World => "world",
+                Style::Universe => "universe",
+                Style::ULoop => "uloop",
+                Style::String => "string",
+                Style::Getenv => "getenv",
+                Style::File => "file",
+                Style::AtomFile => "atomfile",
+                Style::Format => "format",
+                Style::Equal => "equal",
+                Style::Atom => "atom",
+                Style::Vector => "vector",
+                Style::Python => "python",
+                Style::Internal => "internal",
+                Style::Timer => "timer",
+            };
+            let def = match v.style {
+                Style::Internal => crate::fmt::fmt_g(v.dvalue, 8),
+                Style::Loop | Style::ULoop => {
+                    let n = v.first + v.which.get() as i64;
+                    format!(" {:0width$}", n, width = v.pad)
+                }
+                _ => v.data.iter().map(|d| format!(" {}", d)).collect(),
+            };
+            rows.push((v.name.clone(), word, def));
+        }
+        rows
+    }
+
     /// Names in definition order.
     pub fn names(&self) -> impl Iterator<Item = &str> {
         self.vars
