@@ -36,18 +36,25 @@ pub fn info(lmp: &mut Lammps, w: &[String]) -> Result<()> {
     while i < w.len() {
         let a = w[i].as_str();
         if a == "out" {
-            match w.get(i + 1).map(|s| s.as_str()) {
-                Some("screen") => out = Out::Screen,
-                Some("log") => out = Out::Log,
-                Some(m @ ("append" | "overwrite")) => {
-                    let f = w.get(i + 2).ok_or_else(|| err!("Illegal info command"))?;
-                    out = Out::File(f.clone(), m == "append");
-                    i += 1;
+            // LAMMPS: an `out` without a valid destination is an unknown flag
+            match (w.get(i + 1).map(|s| s.as_str()), w.get(i + 2)) {
+                (Some("screen"), _) => {
+                    out = Out::Screen;
+                    i += 2;
+                    continue;
                 }
-                _ => bail!("Illegal info command"),
+                (Some("log"), _) => {
+                    out = Out::Log;
+                    i += 2;
+                    continue;
+                }
+                (Some(m @ ("append" | "overwrite")), Some(f)) => {
+                    out = Out::File(f.clone(), m == "append");
+                    i += 3;
+                    continue;
+                }
+                _ => {}
             }
-            i += 2;
-            continue;
         }
         let cat = [
             ("system", SYSTEM),
