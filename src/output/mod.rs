@@ -457,9 +457,12 @@ fn lost_check(lmp: &mut Lammps) -> Result<()> {
             )
             .no_last_line());
         }
-        Lost::Warn => {
+        // LAMMPS Thermo::lost_check: one warning; later losses only update the count
+        Lost::Warn if !lmp.output.thermo.lostbefore => {
             crate::warning!(lmp.console, "Lost atoms: original {} current {}", orig, cur);
+            lmp.output.thermo.lostbefore = true;
         }
+        Lost::Warn => {}
         Lost::Ignore => {}
     }
     lmp.atom.natoms_total = cur;

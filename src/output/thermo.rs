@@ -50,6 +50,8 @@ pub struct Thermo {
     pub line: LineStyle,
     pub norm: Option<bool>,
     pub lost: Lost,
+    /// LAMMPS `lostbefore`: `lost warn` has warned once (reset by thermo_style).
+    pub lostbefore: bool,
     pub flush: bool,
     pub format_line: Option<Vec<CFormat>>,
     pub format_int: Option<CFormat>,
@@ -194,6 +196,7 @@ impl Default for Thermo {
             line: LineStyle::One,
             norm: None,
             lost: Lost::Error,
+            lostbefore: false,
             flush: false,
             format_line: None,
             format_int: None,
@@ -340,6 +343,7 @@ impl Thermo {
         self.format_col.clear();
         self.norm = None;
         self.flush = false;
+        self.lostbefore = false;
         self.modified = false;
         Ok(())
     }
