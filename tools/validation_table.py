@@ -147,7 +147,15 @@ def main():
     ]
     for name, mode, ma, mr, v in rows:
         lines.append(f"| {name} | {mode} | {fmt(ma)} | {fmt(mr)} | {v} | {'●' if name in req else ''} |")
-    Path(a.output).write_text("\n".join(lines) + "\n")
+    # hand-written sections after the table (## headings) are kept
+    tail = ""
+    out = Path(a.output)
+    if out.exists():
+        old = out.read_text()
+        k = old.find("\n## ")
+        if k >= 0:
+            tail = old[k:]
+    out.write_text("\n".join(lines) + "\n" + tail)
     print(f"wrote {a.output}")
     return 0 if n_ok == len(rows) else 1
 
