@@ -343,6 +343,8 @@ impl Thermo {
         self.format_col.clear();
         self.norm = None;
         self.flush = false;
+        // a new Thermo in LAMMPS: lost atoms are an error again
+        self.lost = Lost::Error;
         self.lostbefore = false;
         self.modified = false;
         Ok(())
