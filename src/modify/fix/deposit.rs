@@ -390,8 +390,8 @@ impl Fix for Deposit {
                 continue;
             }
             let mut vnew = [0.0; 3];
-            for k in 0..3 {
-                vnew[k] = self.v[k][0] + self.random.uniform() * (self.v[k][1] - self.v[k][0]);
+            for (vk, range) in vnew.iter_mut().zip(self.v) {
+                *vk = range[0] + self.random.uniform() * (range[1] - range[0]);
             }
             if let Some(t) = self.target {
                 let vel = (vnew[0] * vnew[0] + vnew[1] * vnew[1] + vnew[2] * vnew[2]).sqrt();
