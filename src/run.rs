@@ -208,7 +208,10 @@ pub fn init(lmp: &mut Lammps) -> Result<()> {
         let b = f.borrow();
         let g = b.base().groupbit.trailing_zeros() as usize;
         if lmp.groups.dynamic.get(g).copied().unwrap_or(false) && !b.dynamic_group_allow() {
-            bail!("Fix {} does not allow use with a dynamic group", b.base().style);
+            bail!(
+                "Fix {} does not allow use with a dynamic group",
+                b.base().style
+            );
         }
     }
     // LAMMPS Modify::init: an atom in the groups of two time-integrating fixes

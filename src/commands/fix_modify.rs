@@ -41,7 +41,11 @@ pub fn fix_modify(lmp: &mut Lammps, w: &[String]) -> Result<()> {
                             style
                         );
                     }
-                    bail!("Fix {} {} does not support fix_modify energy command", id, style);
+                    bail!(
+                        "Fix {} {} does not support fix_modify energy command",
+                        id,
+                        style
+                    );
                 }
                 f.set_thermo_energy(on);
                 i += 2;
@@ -54,14 +58,21 @@ pub fn fix_modify(lmp: &mut Lammps, w: &[String]) -> Result<()> {
                             style
                         );
                     }
-                    bail!("Fix {} {} does not support fix_modify virial command", id, style);
+                    bail!(
+                        "Fix {} {} does not support fix_modify virial command",
+                        id,
+                        style
+                    );
                 }
                 i += 2;
             }
             "respa" => {
                 let v = value(1)?;
                 if !RESPA_STYLES.contains(&style.as_str()) {
-                    bail!("fix_modify respa for fix {} is not yet implemented in lmp-rs", style);
+                    bail!(
+                        "fix_modify respa for fix {} is not yet implemented in lmp-rs",
+                        style
+                    );
                 }
                 if args::inumeric(v)? < 0 {
                     bail!("Illegal fix_modify respa command");
@@ -69,7 +80,12 @@ pub fn fix_modify(lmp: &mut Lammps, w: &[String]) -> Result<()> {
                 i += 2;
             }
             "dynamic/dof" => bail!("fix_modify dynamic/dof is not yet implemented in lmp-rs"),
-            _ => bail!("Fix {} {} does not support fix_modify {} command", id, style, kw),
+            _ => bail!(
+                "Fix {} {} does not support fix_modify {} command",
+                id,
+                style,
+                kw
+            ),
         }
     }
     Ok(())

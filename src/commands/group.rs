@@ -225,7 +225,11 @@ fn dynamic(lmp: &mut Lammps, name: &str, rest: &[String]) -> Result<()> {
     if g == 0 {
         bail!("Cannot assign to group all");
     }
-    let mut words = vec![format!("GROUP_{}", name), parent.clone(), "GROUP".to_string()];
+    let mut words = vec![
+        format!("GROUP_{}", name),
+        parent.clone(),
+        "GROUP".to_string(),
+    ];
     words.extend(rest[1..].iter().cloned());
     // a temperature compute of a dynamic group counts its degrees of freedom at every
     // evaluation (LAMMPS Compute: `dynamic` is set for a dynamic group)

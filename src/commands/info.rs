@@ -159,7 +159,11 @@ fn render(lmp: &Lammps, flags: u32) -> String {
             let _ = writeln!(
                 s,
                 "{} box = {} x {} x {}",
-                if d.triclinic { "Triclinic" } else { "Orthogonal" },
+                if d.triclinic {
+                    "Triclinic"
+                } else {
+                    "Orthogonal"
+                },
                 fmt_g(d.prd[0], 8),
                 fmt_g(d.prd[1], 8),
                 fmt_g(d.prd[2], 8)
@@ -260,7 +264,11 @@ fn render(lmp: &Lammps, flags: u32) -> String {
         s.push_str("\nFix information:\n");
         for (i, f) in lmp.modify.fixes.iter().enumerate() {
             let (id, style, bit) = match f.try_borrow() {
-                Ok(b) => (b.base().id.clone(), b.base().style.clone(), b.base().groupbit),
+                Ok(b) => (
+                    b.base().id.clone(),
+                    b.base().style.clone(),
+                    b.base().groupbit,
+                ),
                 Err(_) => continue,
             };
             let _ = writeln!(
@@ -314,5 +322,8 @@ fn now_text() -> String {
     let mon = [
         "Jan", "Feb", "Mar", "Apr", "May", "Jun", "Jul", "Aug", "Sep", "Oct", "Nov", "Dec",
     ][(mm - 1) as usize];
-    format!("{} {} {:02} {:02}:{:02}:{:02} {}", wd, mon, dd, h, m, sec, y)
+    format!(
+        "{} {} {:02} {:02}:{:02}:{:02} {}",
+        wd, mon, dd, h, m, sec, y
+    )
 }

@@ -82,8 +82,7 @@ pub fn replicate(lmp: &mut Lammps, w: &[String]) -> Result<()> {
             d.yz *= n[2] as f64;
         }
     }
-    lmp.console
-        .println(&format!("  {}", lmp.domain.box_line()));
+    lmp.console.println(&format!("  {}", lmp.domain.box_line()));
     lmp.domain.set_initial_box(true);
     lmp.domain.set_global_box();
     let grid = crate::output::runinfo::procgrid_line(lmp)?;
@@ -98,7 +97,11 @@ pub fn replicate(lmp: &mut Lammps, w: &[String]) -> Result<()> {
     };
     for k in 0..3 {
         if d.periodic[k] {
-            let eps = if triclinic { EPSILON } else { d.prd[k] * EPSILON };
+            let eps = if triclinic {
+                EPSILON
+            } else {
+                d.prd[k] * EPSILON
+            };
             sublo[k] -= eps;
             subhi[k] += eps;
         }
@@ -170,10 +173,13 @@ fn stores_peratom(lmp: &Lammps) -> bool {
     let fixes = lmp.modify.fixes.iter().any(|f| {
         let b = f.borrow();
         b.restart_peratom_size() > 0
-            || matches!(b.base().style.as_str(), "move" | "spring/self" | "wall/gran" | "wall/gran/region")
+            || matches!(
+                b.base().style.as_str(),
+                "move" | "spring/self" | "wall/gran" | "wall/gran/region"
+            )
     });
     let computes = lmp.modify.computes.iter().any(|c| c.style() == "msd");
-    let history = lmp.pair.as_ref().is_some_and(|p| p.history_size() > 0)
-        && lmp.neighbor.list.hsize > 0;
+    let history =
+        lmp.pair.as_ref().is_some_and(|p| p.history_size() > 0) && lmp.neighbor.list.hsize > 0;
     fixes || computes || history
 }

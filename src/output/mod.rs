@@ -138,17 +138,22 @@ pub fn keyword_value(lmp: &Lammps, kw: &str) -> Option<Result<Val>> {
             };
             let ke = t * (0.5 * dof * lmp.units.boltz);
             // LAMMPS Thermo::compute_etotal: the normalised pe plus the normalised ke
-            Val::F(if kw == "ke" { ext(ke) } else { ext(pe) + ext(ke) })
+            Val::F(if kw == "ke" {
+                ext(ke)
+            } else {
+                ext(pe) + ext(ke)
+            })
         }
         "pe" => match thermo_pe(lmp, kw) {
             Ok(v) => Val::F(ext(v)),
             Err(e) => return Some(Err(e)),
         },
-        "evdwl" | "ecoul" | "epair" | "ebond" | "eangle" | "edihed" | "eimp" | "emol"
-        | "elong" => match thermo_pe(lmp, kw) {
-            Ok(_) => Val::F(0.0),
-            Err(e) => return Some(Err(e)),
-        },
+        "evdwl" | "ecoul" | "epair" | "ebond" | "eangle" | "edihed" | "eimp" | "emol" | "elong" => {
+            match thermo_pe(lmp, kw) {
+                Ok(_) => Val::F(0.0),
+                Err(e) => return Some(Err(e)),
+            }
+        }
         "etail" | "ecouple" => Val::F(0.0),
         "enthalpy" => {
             return Some(Err(err!(
@@ -309,7 +314,10 @@ fn thermo_pe(lmp: &Lammps, kw: &str) -> Result<f64> {
         .as_ref()
         .ok_or_else(|| needs_init(kw, "potential energy"))?;
     match lmp.modify.find_compute(id) {
-        Some(k) => lmp.modify.computes[k].clone().scalar(lmp).unwrap_or(Ok(0.0)),
+        Some(k) => lmp.modify.computes[k]
+            .clone()
+            .scalar(lmp)
+            .unwrap_or(Ok(0.0)),
         None => Ok(0.0),
     }
 }
@@ -389,11 +397,13 @@ fn item_value(lmp: &Lammps, it: &Item) -> Result<Val> {
             };
             let natoms = lmp.atom.natoms();
             let norm = lmp.output.thermo.norm.unwrap_or(lmp.units.style == "lj");
-            Ok(Val::F(if norm && idx.is_none() && b.extscalar() && natoms > 0 {
-                v / natoms as f64
-            } else {
-                v
-            }))
+            Ok(Val::F(
+                if norm && idx.is_none() && b.extscalar() && natoms > 0 {
+                    v / natoms as f64
+                } else {
+                    v
+                },
+            ))
         }
         Item::FixArray(id, i, j) => {
             let k = lmp

@@ -23,7 +23,9 @@ impl CoordAtom {
         }
         match a[0].as_str() {
             "cutoff" => {}
-            "orientorder" => bail!("compute coord/atom orientorder is not yet implemented in lmp-rs"),
+            "orientorder" => {
+                bail!("compute coord/atom orientorder is not yet implemented in lmp-rs")
+            }
             _ => bail!("Invalid cstyle in compute coord/atom"),
         }
         let cutoff = args::numeric(&a[1])?;
@@ -33,7 +35,10 @@ impl CoordAtom {
         if a.len() > 3 && a[2] == "group" {
             jgroupbit = match lmp.groups.bit(&a[3]) {
                 Ok(b) => b,
-                Err(_) => bail!("Group ID {} requested by compute coord/atom does not exist", a[3]),
+                Err(_) => bail!(
+                    "Group ID {} requested by compute coord/atom does not exist",
+                    a[3]
+                ),
             };
             k = 4;
         }

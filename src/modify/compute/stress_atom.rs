@@ -25,7 +25,10 @@ impl StressAtom {
         }
         if a[0] != "NULL" {
             let Some(k) = lmp.modify.find_compute(&a[0]) else {
-                bail!("Could not find compute stress/atom temperature compute {}", a[0]);
+                bail!(
+                    "Could not find compute stress/atom temperature compute {}",
+                    a[0]
+                );
             };
             if lmp.modify.computes[k].temperature_group().is_none() {
                 bail!(

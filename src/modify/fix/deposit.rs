@@ -399,7 +399,11 @@ impl Fix for Deposit {
                 let rsq = del[0] * del[0] + del[1] * del[1] + del[2] * del[2];
                 if rsq > 0.0 {
                     let rinv = (1.0 / rsq).sqrt();
-                    vnew = [del[0] * rinv * vel, del[1] * rinv * vel, del[2] * rinv * vel];
+                    vnew = [
+                        del[0] * rinv * vel,
+                        del[1] * rinv * vel,
+                        del[2] * rinv * vel,
+                    ];
                 }
             }
             // the one rank owns the box and whatever lies above it in the vertical dimension

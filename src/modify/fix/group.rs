@@ -52,7 +52,11 @@ impl FixGroup {
                     }
                 }
                 "property" => {
-                    bail!("Custom per-atom vector {} for dynamic group {} does not exist", v, name)
+                    bail!(
+                        "Custom per-atom vector {} for dynamic group {} does not exist",
+                        v,
+                        name
+                    )
                 }
                 k => bail!("Unknown keyword {} in dynamic group command", k),
             }
@@ -78,11 +82,13 @@ impl FixGroup {
             None => None,
         };
         let region = match &self.region {
-            Some(r) => Some(
-                lmp.find_region(r)
-                    .cloned()
-                    .ok_or_else(|| crate::err!("Region {} for dynamic group {} does not exist", r, self.name))?,
-            ),
+            Some(r) => Some(lmp.find_region(r).cloned().ok_or_else(|| {
+                crate::err!(
+                    "Region {} for dynamic group {} does not exist",
+                    r,
+                    self.name
+                )
+            })?),
             None => None,
         };
         let a = &mut lmp.atom;

@@ -146,11 +146,16 @@ impl Fix for SpringSelf {
         4
     }
     fn pack_restart(&self, tag: i64) -> Vec<f64> {
-        self.xoriginal.get(&tag).copied().unwrap_or([0.0; 3]).to_vec()
+        self.xoriginal
+            .get(&tag)
+            .copied()
+            .unwrap_or([0.0; 3])
+            .to_vec()
     }
     fn unpack_restart(&mut self, tag: i64, values: &[f64]) {
         if values.len() >= 3 {
-            self.xoriginal.insert(tag, [values[0], values[1], values[2]]);
+            self.xoriginal
+                .insert(tag, [values[0], values[1], values[2]]);
         }
     }
 }
