@@ -17,7 +17,9 @@ pub mod delete_atoms;
 pub mod dimension;
 pub mod displace_atoms;
 pub mod engine;
+pub mod fix_modify;
 pub mod group;
+pub mod info;
 pub mod lattice;
 pub mod mass;
 pub mod neigh_modify;
@@ -27,6 +29,7 @@ pub mod processors;
 pub mod read_data;
 pub mod read_dump;
 pub mod region;
+pub mod replicate;
 pub mod rerun;
 pub mod reset_timestep;
 pub mod run_style;
@@ -161,6 +164,12 @@ pub static COMMANDS: &[Command] = &[
         compute_modify::compute_modify,
         "temperature dof options (extra/dof, dynamic/dof)"
     ),
+    cmd!(
+        "fix_modify",
+        fix_modify::fix_modify,
+        "fix options (energy, virial, respa)"
+    ),
+    cmd!("info", info::info, "print information about the system"),
     cmd!("thermo", thermo::thermo, "thermo output frequency"),
     cmd!("thermo_style", thermo_style::thermo_style, "thermo columns"),
     cmd!(
@@ -191,6 +200,11 @@ pub static COMMANDS: &[Command] = &[
         "read_dump",
         read_dump::read_dump,
         "read one snapshot of a dump file"
+    ),
+    cmd!(
+        "replicate",
+        replicate::replicate,
+        "copy the system nx ny nz times"
     ),
     cmd!("rerun", rerun::rerun, "re-evaluate dump file snapshots"),
     cmd!("minimize", crate::min::minimize, "energy minimization (cg)"),

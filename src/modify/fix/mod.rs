@@ -7,9 +7,11 @@ pub mod ave_time;
 pub mod aveforce;
 pub mod balance;
 pub mod deform;
+pub mod deposit;
 pub mod enforce2d;
 pub mod freeze;
 pub mod gravity;
+pub mod group;
 pub mod halt;
 pub mod langevin;
 pub mod momentum;
@@ -20,6 +22,7 @@ pub mod nve_sphere;
 pub mod pour;
 pub mod print;
 pub mod setforce;
+pub mod spring_self;
 pub mod viscous;
 pub mod wall_gran;
 pub mod wall_gran_region;
@@ -83,6 +86,16 @@ pub static FIX_STYLES: &[FixStyle] = &[
         name: "wall/gran/region",
         summary: "granular wall on a region's surface",
         create: ctor!(wall_gran_region::WallGranRegion),
+    },
+    FixStyle {
+        name: "deposit",
+        summary: "insert single atoms one at a time",
+        create: ctor!(deposit::Deposit),
+    },
+    FixStyle {
+        name: "spring/self",
+        summary: "tether atoms to their initial positions",
+        create: ctor!(spring_self::SpringSelf),
     },
     FixStyle {
         name: "viscous",
@@ -153,6 +166,11 @@ pub static FIX_STYLES: &[FixStyle] = &[
         name: "pour",
         summary: "pour spheres into a region under gravity",
         create: ctor!(pour::Pour),
+    },
+    FixStyle {
+        name: "GROUP",
+        summary: "a dynamic group's membership (created by group dynamic)",
+        create: ctor!(group::FixGroup),
     },
     FixStyle {
         name: "halt",
