@@ -1,4 +1,5 @@
 """Unit tests of the harness: readers on the golden files, comparison logic, statistics."""
+import re
 import copy
 import gzip
 import math
@@ -118,8 +119,11 @@ def test_every_case_header_parses(inp):
     c = lmpio.parse_case(inp)
     if c["mode"] == "stat":
         assert c["obs"]
-    # the script (with the files it includes from the case folder) sets atom_modify
+    # the script (with the files it includes from the case folder) sets atom_modify, unless
+    # it is one of LAMMPS's own examples run as LAMMPS ships it (its header says so)
     text = inp.read_text()
+    if re.search(r"^# LAMMPS('s)? examples/", text, re.M):
+        return
     for line in text.splitlines():
         w = line.split()
         if len(w) == 2 and w[0] == "include":

@@ -104,8 +104,12 @@ impl StressAtom {
                 r[5] += onemass * v[1] * v[2];
             }
         }
+        // the group's atoms only: the others keep +0 (LAMMPS writes 0, not -0, for them)
         let nktv2p = -lmp.units.nktv2p;
-        for r in s.iter_mut() {
+        for (i, r) in s.iter_mut().enumerate() {
+            if a.mask[i] & self.base.groupbit == 0 {
+                continue;
+            }
             for x in r.iter_mut() {
                 *x *= nktv2p;
             }
