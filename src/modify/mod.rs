@@ -106,6 +106,10 @@ pub trait Fix {
     fn extscalar(&self) -> bool {
         false
     }
+    /// Whether every element of the global vector is extensive (LAMMPS `extvector = 1`).
+    fn extvector(&self) -> bool {
+        false
+    }
     /// The fix has a global energy that `fix_modify ID energy yes` adds to the potential
     /// energy (LAMMPS `energy_global_flag`); its scalar is that energy.
     fn energy_global(&self) -> bool {

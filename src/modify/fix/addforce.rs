@@ -78,6 +78,14 @@ impl AddForce {
 }
 
 impl Fix for AddForce {
+    /// LAMMPS `extscalar = 1`: divided by the atom count with `thermo_modify norm yes`.
+    fn extscalar(&self) -> bool {
+        true
+    }
+    /// LAMMPS `extvector = 1`: divided by the atom count with `thermo_modify norm yes`.
+    fn extvector(&self) -> bool {
+        true
+    }
     fn base(&self) -> &FixBase {
         &self.base
     }

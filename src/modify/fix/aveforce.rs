@@ -52,6 +52,10 @@ impl AveForce {
 }
 
 impl Fix for AveForce {
+    /// LAMMPS `extvector = 1`: divided by the atom count with `thermo_modify norm yes`.
+    fn extvector(&self) -> bool {
+        true
+    }
     fn base(&self) -> &FixBase {
         &self.base
     }

@@ -37,6 +37,10 @@ impl Freeze {
 }
 
 impl Fix for Freeze {
+    /// LAMMPS `extvector = 1`: divided by the atom count with `thermo_modify norm yes`.
+    fn extvector(&self) -> bool {
+        true
+    }
     fn base(&self) -> &FixBase {
         &self.base
     }

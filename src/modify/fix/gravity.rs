@@ -146,6 +146,10 @@ impl Gravity {
 }
 
 impl Fix for Gravity {
+    /// LAMMPS `extscalar = 1`: divided by the atom count with `thermo_modify norm yes`.
+    fn extscalar(&self) -> bool {
+        true
+    }
     fn base(&self) -> &FixBase {
         &self.base
     }

@@ -237,6 +237,10 @@ impl Langevin {
 }
 
 impl Fix for Langevin {
+    /// LAMMPS `extscalar = 1`: divided by the atom count with `thermo_modify norm yes`.
+    fn extscalar(&self) -> bool {
+        true
+    }
     fn base(&self) -> &FixBase {
         &self.base
     }

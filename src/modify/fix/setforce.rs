@@ -193,6 +193,10 @@ impl SetForce {
 }
 
 impl Fix for SetForce {
+    /// LAMMPS `extvector = 1`: divided by the atom count with `thermo_modify norm yes`.
+    fn extvector(&self) -> bool {
+        true
+    }
     fn base(&self) -> &FixBase {
         &self.base
     }
