@@ -146,24 +146,52 @@ impl Lanes {
         p.torque = get(&self.t, j);
     }
 
-    /// nve/sphere's initial integrate on every lane (kick, drift, kick).
+    /// nve/sphere's initial integrate on every lane (kick, drift, kick); the spin kick
+    /// only with `spin` (see [`Spin`]).
     #[inline(always)]
-    fn first_half(&mut self, dtv: f64) {
+    fn first_half(&mut self, dtv: f64, spin: bool) {
         let dtv = [dtv; LANES];
         for d in 0..3 {
             kick_lanes(&mut self.v[d], &self.dtfm, &self.f[d]);
             kick_lanes(&mut self.x[d], &dtv, &self.v[d]);
-            kick_lanes(&mut self.w[d], &self.dtirot, &self.t[d]);
+            if spin {
+                kick_lanes(&mut self.w[d], &self.dtirot, &self.t[d]);
+            }
         }
     }
 
-    /// nve/sphere's final integrate on every lane.
+    /// nve/sphere's final integrate on every lane; the spin kick only with `spin`.
     #[inline(always)]
-    fn final_half(&mut self) {
+    fn final_half(&mut self, spin: bool) {
         for d in 0..3 {
             kick_lanes(&mut self.v[d], &self.dtfm, &self.f[d]);
-            kick_lanes(&mut self.w[d], &self.dtirot, &self.t[d]);
+            if spin {
+                kick_lanes(&mut self.w[d], &self.dtirot, &self.t[d]);
+            }
         }
+    }
+}
+
+/// When a block's spin kicks `w + dtirot·t` may be skipped: with every torque `+0.0` the kick
+/// adds `+0.0`, which leaves every `w` as it is except `-0.0` (it becomes `+0.0`), so once
+/// one such kick has been made, the next ones change no bit until a torque is set again.
+#[derive(Default)]
+struct Spin {
+    /// Every lane's torque is `+0.0` (cleared, and nothing added since).
+    tzero: bool,
+    /// The last spin kick added `+0.0` to every lane (no `w` is `-0.0`).
+    clean: bool,
+}
+
+impl Spin {
+    /// Whether this kick must be made (and what it leaves).
+    #[inline(always)]
+    fn kick(&mut self) -> bool {
+        let need = !(self.tzero && self.clean);
+        if need {
+            self.clean = self.tzero;
+        }
+        need
     }
 }
 
@@ -390,6 +418,7 @@ fn run_lanes(
     let mut first: Option<i64> = None;
     let mut triggered = 0u32;
     let mut buf = Vec::with_capacity(64);
+    let mut spin = Spin::default();
     let mut jobs: Vec<Job> = Vec::with_capacity(LANES * 2);
     let mut outs: Vec<JobOut> = Vec::with_capacity(LANES * 2);
     let all: u32 = if n == LANES {
@@ -420,7 +449,8 @@ fn run_lanes(
         }
         let last = t == span.last;
         if !(span.resume && t == span.first) {
-            ln.first_half(st.dtv);
+            let k = spin.kick();
+            ln.first_half(st.dtv, k);
             if let Some(r) = usize::try_from(t - rec_first)
                 .ok()
                 .and_then(|i| rec.get_mut(i))
@@ -473,6 +503,7 @@ fn run_lanes(
         // forces: contacts (per fine), then the post-force fixes in definition order
         ln.f = [[0.0; LANES]; 3];
         ln.t = [[0.0; LANES]; 3];
+        spin.tzero = true;
         let tally = span.tally == Some(t);
         if tally {
             for j in bits(ln.live) {
@@ -515,6 +546,9 @@ fn run_lanes(
                 }
             }
             st.evaluate(&jobs, work, &mut outs);
+            if !jobs.is_empty() {
+                spin.tzero = false;
+            }
             for (jb, o) in jobs.iter().zip(&outs) {
                 if !o.touch {
                     continue;
@@ -538,6 +572,9 @@ fn run_lanes(
                 }
             }
             go = 0;
+        }
+        if go != 0 {
+            spin.tzero = false;
         }
         for j in bits(go) {
             let vj = if tally { vir.get_mut(j) } else { None };
@@ -610,6 +647,7 @@ fn run_lanes(
                             continue;
                         }
                         let (mut f, mut tq) = (get(&ln.f, j), get(&ln.t, j));
+                        spin.tzero = false;
                         st.wall(
                             k0 + j,
                             &mut work[j],
@@ -630,7 +668,8 @@ fn run_lanes(
                 }
             }
         }
-        ln.final_half();
+        let k = spin.kick();
+        ln.final_half(k);
     }
     for j in bits(ln.live) {
         ln.store(j, &mut work[j]);
