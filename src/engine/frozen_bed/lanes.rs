@@ -502,8 +502,10 @@ fn run_lanes(
         }
         // forces: contacts (per fine), then the post-force fixes in definition order
         ln.f = [[0.0; LANES]; 3];
-        ln.t = [[0.0; LANES]; 3];
-        spin.tzero = true;
+        if !spin.tzero {
+            ln.t = [[0.0; LANES]; 3];
+            spin.tzero = true;
+        }
         let tally = span.tally == Some(t);
         if tally {
             for j in bits(ln.live) {
