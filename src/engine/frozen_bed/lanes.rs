@@ -443,6 +443,10 @@ fn run_lanes(
             }
         })
         .collect();
+    // gravity on every fine is the only post-force fix, and (`fgrav`) the block's forces are
+    // gravity's alone, `0.0 + m·g` on every lane
+    let only_gravity = matches!((st.actions, &groups[..]), ([Action::Gravity { .. }], [None]));
+    let mut fgrav = false;
     for t in span.first..=span.last {
         if ln.live == 0 {
             break;
@@ -501,7 +505,13 @@ fn run_lanes(
             ln.sync_refs(j, p);
         }
         // forces: contacts (per fine), then the post-force fixes in definition order
-        ln.f = [[0.0; LANES]; 3];
+        // with gravity the only post-force fix, a block without contacts on this step and
+        // the last one keeps its forces: they are `0.0 + m·g` already, the same bits
+        let mut kept = only_gravity && fgrav;
+        if !kept {
+            ln.f = [[0.0; LANES]; 3];
+        }
+        fgrav = only_gravity;
         if !spin.tzero {
             ln.t = [[0.0; LANES]; 3];
             spin.tzero = true;
@@ -550,6 +560,11 @@ fn run_lanes(
             st.evaluate(&jobs, work, &mut outs);
             if !jobs.is_empty() {
                 spin.tzero = false;
+                fgrav = false;
+                if kept {
+                    ln.f = [[0.0; LANES]; 3];
+                    kept = false;
+                }
             }
             for (jb, o) in jobs.iter().zip(&outs) {
                 if !o.touch {
@@ -577,6 +592,11 @@ fn run_lanes(
         }
         if go != 0 {
             spin.tzero = false;
+            fgrav = false;
+            if kept {
+                ln.f = [[0.0; LANES]; 3];
+                kept = false;
+            }
         }
         for j in bits(go) {
             let vj = if tally { vir.get_mut(j) } else { None };
@@ -600,6 +620,7 @@ fn run_lanes(
             match a {
                 Action::Gravity { acc, .. } => match g {
                     // gravity_force's expression, component by component
+                    None if kept => {}
                     None => {
                         for d in 0..3 {
                             let c = acc[d];
