@@ -160,6 +160,39 @@ fn periodic_bed_same_bits_as_exact_engine() {
     }
 }
 
+const SPINFREE: &str = "tests/inputs/frozen_bed/in.spinfree";
+
+/// Gravity the only post-force fix (the engine keeps a contact-free block's forces and
+/// skips its spin kicks while no torque acts), spins starting at -0.0, fines hitting the
+/// bed: the same bits as the exact engine, -0.0 spins included.
+#[test]
+fn gravity_only_fines_with_negative_zero_spins_same_bits() {
+    let (de, _) = run("spin_exact", SPINFREE, &["-engine", "exact"], &[]);
+    let (df, sf) = run("spin_fast", SPINFREE, &[], &[("LMP_RS_ENGINE_STATS", "1")]);
+    assert!(
+        sf.contains("lmp-rs engine: frozen-bed (291 moving atoms, 143 frozen; fixes frz freeze, integf nve/sphere, gravf gravity)"),
+        "{}",
+        sf.lines().filter(|l| l.contains("engine")).collect::<Vec<_>>().join("\n")
+    );
+    let stats = std::fs::read_to_string(df.join("stderr.txt")).unwrap();
+    let contacts: i64 = stats
+        .split_whitespace()
+        .skip_while(|w| *w != "contacts")
+        .nth(1)
+        .and_then(|v| v.parse().ok())
+        .unwrap_or_else(|| panic!("no contact count in {stats}"));
+    assert!(contacts > 1000, "{contacts} contacts: torques must come and go");
+    let allowed = multi(&df);
+    let n = same_dumps(&de.join("dump.fines"), &df.join("dump.fines"), &allowed);
+    assert!(n > 291 * 90, "compared {n} atom-frames");
+    let first = frames(&df.join("dump.fines"));
+    let step0 = first.values().next().unwrap();
+    assert!(
+        step0.values().all(|l| l.split_whitespace().nth(7) == Some("-0")),
+        "the spins start at -0.0"
+    );
+}
+
 #[test]
 fn threads_windows_and_vector_width_change_nothing() {
     let (base, _) = run(
