@@ -181,14 +181,19 @@ fn gravity_only_fines_with_negative_zero_spins_same_bits() {
         .nth(1)
         .and_then(|v| v.parse().ok())
         .unwrap_or_else(|| panic!("no contact count in {stats}"));
-    assert!(contacts > 1000, "{contacts} contacts: torques must come and go");
+    assert!(
+        contacts > 1000,
+        "{contacts} contacts: torques must come and go"
+    );
     let allowed = multi(&df);
     let n = same_dumps(&de.join("dump.fines"), &df.join("dump.fines"), &allowed);
     assert!(n > 291 * 90, "compared {n} atom-frames");
     let first = frames(&df.join("dump.fines"));
     let step0 = first.values().next().unwrap();
     assert!(
-        step0.values().all(|l| l.split_whitespace().nth(7) == Some("-0")),
+        step0
+            .values()
+            .all(|l| l.split_whitespace().nth(7) == Some("-0")),
         "the spins start at -0.0"
     );
 }

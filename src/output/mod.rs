@@ -398,7 +398,14 @@ fn item_value(lmp: &Lammps, it: &Item) -> Result<Val> {
             let natoms = lmp.atom.natoms();
             let norm = lmp.output.thermo.norm.unwrap_or(lmp.units.style == "lj");
             Ok(Val::F(
-                if norm && natoms > 0 && if idx.is_none() { b.extscalar() } else { b.extvector() } {
+                if norm
+                    && natoms > 0
+                    && if idx.is_none() {
+                        b.extscalar()
+                    } else {
+                        b.extvector()
+                    }
+                {
                     v / natoms as f64
                 } else {
                     v

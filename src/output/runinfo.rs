@@ -496,7 +496,10 @@ pub fn finish(lmp: &mut Lammps, nsteps: i64, t: &Timing, full: bool, cpu_pct: f6
         world.sum_f64(&mut sq);
     }
     let nr = world.size().max(1) as f64;
-    for (k, name) in ["Pair", "Neigh", "Comm", "Output", "Modify"].iter().enumerate() {
+    for (k, name) in ["Pair", "Neigh", "Comm", "Output", "Modify"]
+        .iter()
+        .enumerate()
+    {
         let (avg, avg_sq) = (sum[k] / nr, sq[k] / nr);
         let var = if avg > 0.0 && avg_sq > avg * avg {
             100.0 * (avg_sq - avg * avg).sqrt() / avg

@@ -637,7 +637,11 @@ impl Stepper<'_> {
                 };
                 (tb * self.nt1 + ti, how, [bed.v[img], v, bed.omega[img], w])
             } else {
-                (ti * self.nt1 + tb, How::Own, [v, bed.v[img], w, bed.omega[img]])
+                (
+                    ti * self.nt1 + tb,
+                    How::Own,
+                    [v, bed.v[img], w, bed.omega[img]],
+                )
             };
             let (r_i, r_j) = if under { (rb, ri) } else { (ri, rb) };
             jobs.push(Job {

@@ -445,7 +445,10 @@ fn run_lanes(
         .collect();
     // gravity on every fine is the only post-force fix, and (`fgrav`) the block's forces are
     // gravity's alone, `0.0 + m·g` on every lane
-    let only_gravity = matches!((st.actions, &groups[..]), ([Action::Gravity { .. }], [None]));
+    let only_gravity = matches!(
+        (st.actions, &groups[..]),
+        ([Action::Gravity { .. }], [None])
+    );
     let mut fgrav = false;
     for t in span.first..=span.last {
         if ln.live == 0 {
@@ -550,7 +553,15 @@ fn run_lanes(
             jobs.clear();
             for j in bits(go) {
                 let p = &mut work[j];
-                st.gather(k0 + j, p, j, get(&ln.x, j), get(&ln.v, j), get(&ln.w, j), &mut jobs)?;
+                st.gather(
+                    k0 + j,
+                    p,
+                    j,
+                    get(&ln.x, j),
+                    get(&ln.v, j),
+                    get(&ln.w, j),
+                    &mut jobs,
+                )?;
                 if p.ntouch > 0 {
                     ln.touch |= 1 << j;
                 } else {

@@ -195,7 +195,10 @@ fn contact_kernel<T: Real>(
     let (mut ti, mut tj) = if wall {
         (scale(c.ri, tq), zero())
     } else {
-        (scale(c.ri - half * delta, tq), scale(c.rj - half * delta, tq))
+        (
+            scale(c.ri - half * delta, tq),
+            scale(c.rj - half * delta, tq),
+        )
     };
 
     let relrot = sub(c.omegai, c.omegaj);
@@ -314,7 +317,11 @@ mod tests {
         let at = |l: usize, s: usize| {
             let mut c = input(true);
             let t = s as f64 * (0.7 + 0.45 * l as f64);
-            c.dx = [-0.0021 + 2.2e-5 * t * (1.0 - 0.2 * l as f64), -0.0002 * (l as f64 - 1.5), 0.0003];
+            c.dx = [
+                -0.0021 + 2.2e-5 * t * (1.0 - 0.2 * l as f64),
+                -0.0002 * (l as f64 - 1.5),
+                0.0003,
+            ];
             // lanes 0 and 2 barely slide (they stick), 1 and 3 slide fast (they slip)
             let sl = [1e-6, 1.0, 1e-5, 0.3][l];
             c.vi = [0.01 * t.sin(), sl * (l as f64 - 1.5), 0.005 + sl * t.cos()];
@@ -365,7 +372,11 @@ mod tests {
                         assert_eq!(touch.0[l] != 0, os.is_some(), "{s} step {step} lane {l}");
                         let b = |v: f64| v.to_bits();
                         for (i, h) in hsc[l].iter().enumerate() {
-                            assert_eq!(b(*h), b(hv[i].0[l]), "{s} history {i} step {step} lane {l}");
+                            assert_eq!(
+                                b(*h),
+                                b(hv[i].0[l]),
+                                "{s} history {i} step {step} lane {l}"
+                            );
                         }
                         if let Some(os) = os {
                             let lane = |v: &[F4; 3]| [b(v[0].0[l]), b(v[1].0[l]), b(v[2].0[l])];

@@ -243,7 +243,12 @@ impl Real for F4 {
     #[inline(always)]
     fn lt(self, o: F4) -> M4 {
         let (a, b) = (self.0, o.0);
-        M4([m(a[0] < b[0]), m(a[1] < b[1]), m(a[2] < b[2]), m(a[3] < b[3])])
+        M4([
+            m(a[0] < b[0]),
+            m(a[1] < b[1]),
+            m(a[2] < b[2]),
+            m(a[3] < b[3]),
+        ])
     }
     #[inline(always)]
     fn eq(self, o: F4) -> M4 {

@@ -5,8 +5,8 @@
 //! `history_update` is set (as in LAMMPS).
 
 use super::normal::{c, mix_geom};
-use super::tangential::EPSILON;
 use super::real::{k, when, Blend, Mask, Real};
+use super::tangential::EPSILON;
 use super::vec3::*;
 
 #[derive(Debug, Clone, Copy, PartialEq)]
