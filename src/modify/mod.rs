@@ -110,6 +110,11 @@ pub trait Fix {
     fn extvector(&self) -> bool {
         false
     }
+    /// Whether element `i` of the global vector (numbered as [`Fix::vector`] takes it) is
+    /// extensive (LAMMPS `extvector`, or `extlist[i]` where it varies).
+    fn extvector_at(&self, _i: usize) -> bool {
+        self.extvector()
+    }
     /// The fix has a global energy that `fix_modify ID energy yes` adds to the potential
     /// energy (LAMMPS `energy_global_flag`); its scalar is that energy.
     fn energy_global(&self) -> bool {

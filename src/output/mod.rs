@@ -400,10 +400,9 @@ fn item_value(lmp: &Lammps, it: &Item) -> Result<Val> {
             Ok(Val::F(
                 if norm
                     && natoms > 0
-                    && if idx.is_none() {
-                        b.extscalar()
-                    } else {
-                        b.extvector()
+                    && match idx {
+                        None => b.extscalar(),
+                        Some(i) => b.extvector_at(*i),
                     }
                 {
                     v / natoms as f64

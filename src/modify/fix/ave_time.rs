@@ -36,6 +36,10 @@ pub struct AveTime {
     vector: Vec<f64>,
     vector_total: Vec<f64>,
     vector_list: Vec<Vec<f64>>,
+    /// Per value: extensive (a compute's or fix's `extscalar`/`extvector`; variables are
+    /// intensive), so that `thermo_modify norm yes` divides it (LAMMPS `extscalar` for one
+    /// value, `extlist` for several).
+    ext: Vec<bool>,
 }
 
 /// `c_ID`, `c_ID[i]`, `f_ID[i]`, `v_name` … → Value; None for a word that is not a value.
@@ -52,6 +56,31 @@ fn parse_value(w: &str) -> Result<Option<Value>> {
         argindex,
         word: w.to_string(),
     }))
+}
+
+/// Whether value `v` is extensive: what its compute or fix says of its scalar or vector;
+/// a variable is intensive.
+fn extensive(lmp: &Lammps, v: &Value) -> bool {
+    match v.which {
+        Which::Compute => lmp.modify.find_compute(&v.id).is_some_and(|k| {
+            let c = &lmp.modify.computes[k];
+            if v.argindex == 0 {
+                c.extscalar()
+            } else {
+                c.extvector()
+            }
+        }),
+        Which::Fix => lmp.modify.find_fix(&v.id).is_some_and(|k| {
+            lmp.modify.fixes[k].try_borrow().is_ok_and(|b| {
+                if v.argindex == 0 {
+                    b.extscalar()
+                } else {
+                    b.extvector_at(v.argindex)
+                }
+            })
+        }),
+        _ => false,
+    }
 }
 
 impl AveTime {
@@ -158,6 +187,7 @@ impl AveTime {
                 Ave::Window(m) => vec![vec![0.0; values.len()]; m],
                 _ => vec![],
             },
+            ext: vec![false; values.len()],
             values,
             offcol,
             out: OutputFile::new(output.fp, output.overwrite),
@@ -166,6 +196,7 @@ impl AveTime {
         };
         f.check_values(lmp, true)?;
         let mut f = f;
+        f.ext = f.values.iter().map(|v| extensive(lmp, v)).collect();
         if f.out.is_open() {
             let title = &output.title;
             let mut head = String::new();
@@ -402,6 +433,14 @@ impl Fix for AveTime {
         } else {
             0.0
         }))
+    }
+
+    fn extscalar(&self) -> bool {
+        self.values.len() == 1 && self.ext[0]
+    }
+
+    fn extvector_at(&self, i: usize) -> bool {
+        self.values.len() > 1 && i >= 1 && self.ext.get(i - 1).copied().unwrap_or(false)
     }
 
     fn vector_len(&self) -> usize {
