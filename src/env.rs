@@ -29,7 +29,12 @@ pub fn region_now(lmp: &Lammps, id: &str) -> Result<Option<crate::region::Region
             match var_kind(lmp, n) {
                 None => bail!("Variable {} for region {} {} does not exist", n, style, rid),
                 Some(VarKind::Equal) => {}
-                Some(_) => bail!("Variable {} for region {} {} is invalid style", n, style, rid),
+                Some(_) => bail!(
+                    "Variable {} for region {} {} is invalid style",
+                    n,
+                    style,
+                    rid
+                ),
             }
             equal_variable(lmp, n)
         })?;
@@ -65,7 +70,12 @@ impl<'a> Sel<'a> {
     }
     fn has(&self, i: usize) -> bool {
         let a = &self.lmp.atom;
-        a.mask[i] & self.bit != 0 && self.region.as_ref().map(|r| r.contains(&a.x[i])).unwrap_or(true)
+        a.mask[i] & self.bit != 0
+            && self
+                .region
+                .as_ref()
+                .map(|r| r.contains(&a.x[i]))
+                .unwrap_or(true)
     }
     fn iter(&self) -> impl Iterator<Item = usize> + '_ {
         (0..self.lmp.atom.nlocal()).filter(move |&i| self.has(i))

@@ -371,10 +371,9 @@ fn run_world(cl: &CmdLine, start: Instant, spec: Option<WorldSpec>) -> i32 {
     cl.apply_settings(&mut lmp);
     if spec.is_none() {
         // the progress line: only on the program's own screen (standard output)
-        lmp.console.progress =
-            lmp_rs::progress::Progress::for_program(
-                cl.screen == Dest::Default && cl.progress && world_rank == 0,
-            );
+        lmp.console.progress = lmp_rs::progress::Progress::for_program(
+            cl.screen == Dest::Default && cl.progress && world_rank == 0,
+        );
     }
     lmp.console.println(BANNER);
     if let Some(p) = partition {

@@ -215,7 +215,13 @@ pub const STYLES: &[&str] = &[
 /// Serial numbers of region definitions.
 static SERIAL: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(1);
 
-pub(crate) fn bound(word: &str, dim: usize, is_lo: bool, ctx: &RegionCtx, scale: f64) -> Result<f64> {
+pub(crate) fn bound(
+    word: &str,
+    dim: usize,
+    is_lo: bool,
+    ctx: &RegionCtx,
+    scale: f64,
+) -> Result<f64> {
     match word {
         "INF" | "+INF" if !is_lo => Ok(f64::MAX),
         "INF" | "-INF" if is_lo => Ok(-f64::MAX),
@@ -311,7 +317,10 @@ pub fn parse_region(id: &str, args: &[String], ctx: &RegionCtx) -> Result<Region
     let mut r = Region {
         id: id.to_string(),
         style: style.to_string(),
-        shape: Shape::Sphere { c: [0.0; 3], r: 0.0 },
+        shape: Shape::Sphere {
+            c: [0.0; 3],
+            r: 0.0,
+        },
         inside: true,
         open_faces: [false; 6],
         openflag: false,
@@ -411,11 +420,9 @@ impl Region {
                         if a != "NULL" {
                             match a.strip_prefix("v_") {
                                 Some(n) => vars[k] = Some(n.to_string()),
-                                None => bail!(
-                                    "Illegal region move {} displacement variable: {}",
-                                    c,
-                                    a
-                                ),
+                                None => {
+                                    bail!("Illegal region move {} displacement variable: {}", c, a)
+                                }
                             }
                         }
                     }
@@ -638,16 +645,22 @@ impl Region {
 
     fn surface_interior(&self, x: &[f64; 3], cutoff: f64, out: &mut Vec<Contact>) {
         match &self.shape {
-            Shape::Block { lo, hi } => block::surface_interior(lo, hi, &self.open_faces, x, cutoff, out),
+            Shape::Block { lo, hi } => {
+                block::surface_interior(lo, hi, &self.open_faces, x, cutoff, out)
+            }
             Shape::Sphere { c, r } => sphere::surface_interior(c, *r, x, cutoff, out),
             Shape::Cylinder { .. } => {
                 cylinder::surface_interior(&self.shape, &self.open_faces, x, cutoff, out)
             }
             Shape::Plane { p, normal } => plane::surface_interior(p, normal, x, cutoff, out),
-            Shape::Cone { .. } => cone::surface_interior(&self.shape, &self.open_faces, x, cutoff, out),
+            Shape::Cone { .. } => {
+                cone::surface_interior(&self.shape, &self.open_faces, x, cutoff, out)
+            }
             Shape::Union(s) => union::union_interior(s, x, cutoff, out),
             Shape::Intersect(s) => union::intersect_interior(s, x, cutoff, out),
-            Shape::Prism { .. } => prism::surface_interior(&self.shape, &self.open_faces, x, cutoff, out),
+            Shape::Prism { .. } => {
+                prism::surface_interior(&self.shape, &self.open_faces, x, cutoff, out)
+            }
         }
     }
 
@@ -658,7 +671,9 @@ impl Region {
             }
             Shape::Sphere { c, r } => sphere::surface_exterior(c, *r, x, cutoff, out),
             Shape::Plane { p, normal } => plane::surface_exterior(p, normal, x, cutoff, out),
-            Shape::Cone { .. } => cone::surface_exterior(&self.shape, &self.open_faces, x, cutoff, out),
+            Shape::Cone { .. } => {
+                cone::surface_exterior(&self.shape, &self.open_faces, x, cutoff, out)
+            }
             Shape::Union(s) => union::union_exterior(s, x, cutoff, out),
             Shape::Intersect(s) => union::intersect_exterior(s, x, cutoff, out),
             Shape::Cylinder { .. } => cylinder::surface_exterior(
@@ -669,7 +684,9 @@ impl Region {
                 cutoff,
                 out,
             ),
-            Shape::Prism { .. } => prism::surface_exterior(&self.shape, &self.open_faces, x, cutoff, out),
+            Shape::Prism { .. } => {
+                prism::surface_exterior(&self.shape, &self.open_faces, x, cutoff, out)
+            }
         }
     }
 
@@ -680,7 +697,13 @@ impl Region {
     }
 
     /// `surface` with the side flipped when `flip` (`out` cleared first).
-    pub(crate) fn surface_side(&self, x: &[f64; 3], cutoff: f64, out: &mut Vec<Contact>, flip: bool) {
+    pub(crate) fn surface_side(
+        &self,
+        x: &[f64; 3],
+        cutoff: f64,
+        out: &mut Vec<Contact>,
+        flip: bool,
+    ) {
         out.clear();
         let composite = matches!(self.shape, Shape::Union(_) | Shape::Intersect(_));
         let mut xnear = *x;
@@ -702,7 +725,11 @@ impl Region {
         }
         if self.rotate.is_some() {
             for c in out.iter_mut() {
-                let mut xs = [xnear[0] - c.del[0], xnear[1] - c.del[1], xnear[2] - c.del[2]];
+                let mut xs = [
+                    xnear[0] - c.del[0],
+                    xnear[1] - c.del[1],
+                    xnear[2] - c.del[2],
+                ];
                 self.forward_transform(&mut xs);
                 c.del = [x[0] - xs[0], x[1] - xs[1], x[2] - xs[2]];
             }

@@ -10,16 +10,15 @@
 //! runs two steps and writes it back. The outcome must be a clean `ERROR` (or success):
 //! no panic, no hang (a watchdog), no runaway allocation (the test process runs under an
 //! address-space limit when `prlimit` exists). Deterministic: a fixed seed and case list,
-//! all of it run whatever the machine's speed; `LMP_RS_FUZZ_SECONDS` (unset by default) caps
-//! the time of a long search, `LMP_RS_FUZZ_CASES` (default 600 per reader) lengthens it and
-//! `LMP_RS_FUZZ_SEED` changes the sequence for a longer search (`LMP_RS_FUZZ_CASES=100000 LMP_RS_FUZZ_SECONDS=3600 cargo test --release --test
-//! fuzz_readers`). A failing case is saved under the scratch folder and named in the panic.
+//! all of it run whatever the machine's speed; `LMP_RS_FUZZ_CASES` (default 600 per reader)
+//! lengthens it and `LMP_RS_FUZZ_SEED` changes the sequence for a longer search
+//! (`LMP_RS_FUZZ_CASES=100000 cargo test --release --test fuzz_readers`). A failing case is saved under the scratch folder and named in the panic.
 mod common;
 use lmp_rs::input::Stop;
 use lmp_rs::session::Session;
 use std::path::{Path, PathBuf};
 use std::sync::mpsc;
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
 struct Rng(u64);
 impl Rng {
@@ -40,16 +39,6 @@ fn env_num(name: &str, default: f64) -> f64 {
         .ok()
         .and_then(|v| v.parse().ok())
         .unwrap_or(default)
-}
-
-/// `LMP_RS_FUZZ_SECONDS`: a time cap for long searches (none by default, so the case list
-/// run never depends on the machine's speed).
-fn fuzz_budget() -> Option<Duration> {
-    std::env::var("LMP_RS_FUZZ_SECONDS")
-        .ok()
-        .and_then(|v| v.parse::<f64>().ok())
-        .filter(|s| s.is_finite() && *s > 0.0)
-        .map(Duration::from_secs_f64)
 }
 
 /// One library instance on a script; Ok(true) when it ran through, Ok(false) on an ERROR.
@@ -267,7 +256,6 @@ struct Reader {
 /// Run every case of `reader` on a worker thread under a watchdog; returns (cases, errors).
 fn fuzz(dir: &Path, reader: Reader, salt: u64) -> (usize, usize) {
     let cases = env_num("LMP_RS_FUZZ_CASES", 600.0) as usize;
-    let budget = fuzz_budget();
     let file = dir.join(reader.file);
     let script = reader
         .script
@@ -290,11 +278,7 @@ fn fuzz(dir: &Path, reader: Reader, salt: u64) -> (usize, usize) {
         .stack_size(64 << 20)
         .spawn(move || {
             let mut rng = Rng(0x9E37_79B9_7F4A_7C15 ^ salt ^ extra_seed);
-            let t0 = Instant::now();
             for k in 0..cases {
-                if budget.is_some_and(|b| t0.elapsed() > b) {
-                    break;
-                }
                 let mut b = seed.clone();
                 if binary {
                     mutate_binary(&mut b, &mut rng);
@@ -446,14 +430,9 @@ fn script_reader_target_on_mutated_corpus() {
     }
     assert!(seeds.len() > 100, "corpus missing: {}", seeds.len());
     let cases = 20 * env_num("LMP_RS_FUZZ_CASES", 600.0) as usize;
-    let budget = fuzz_budget();
     let mut rng = Rng(0xC0FF_EE00 ^ env_num("LMP_RS_FUZZ_SEED", 0.0) as u64);
-    let t0 = Instant::now();
     let mut n = 0;
     for k in 0..cases {
-        if budget.is_some_and(|b| t0.elapsed() > b) {
-            break;
-        }
         let mut b = seeds[k % seeds.len()].clone();
         if k >= seeds.len() {
             if rng.below(2) == 0 {

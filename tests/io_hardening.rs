@@ -102,11 +102,11 @@ fn dump_frames_are_whole_when_killed() {
             .stdout(Stdio::null())
             .spawn()
             .unwrap();
-        // wait until frames are being written, then a little more
-        let t0 = std::time::Instant::now();
-        while std::fs::metadata(dir.join("out.dump")).map_or(0, |m| m.len()) < 10_000
-            && t0.elapsed().as_secs() < 60
-        {
+        // wait until frames are being written (at most 3000 polls of 20 ms), then a little more
+        for _ in 0..3000 {
+            if std::fs::metadata(dir.join("out.dump")).map_or(0, |m| m.len()) >= 10_000 {
+                break;
+            }
             std::thread::sleep(std::time::Duration::from_millis(20));
         }
         std::thread::sleep(std::time::Duration::from_millis(wait_ms));

@@ -363,7 +363,11 @@ fn frozen_bed_run_over_one_two_three_ranks_is_bitwise_one_rank() {
     let base = scratch("mpi-fb-plain");
     plain_run(&base, &args, Path::new(env!("CARGO_BIN_EXE_lmp-rs")));
     let base_log = read(&base.join("log.lammps"));
-    assert!(base_log.contains("lmp-rs engine: frozen-bed"), "{}", base_log);
+    assert!(
+        base_log.contains("lmp-rs engine: frozen-bed"),
+        "{}",
+        base_log
+    );
     let base_thermo = thermo_rows(&base_log);
     assert!(base_thermo.len() >= 8, "{:?}", base_thermo);
     // the build without MPI, when it is there (tools/test_all.sh builds it first)
@@ -372,7 +376,11 @@ fn frozen_bed_run_over_one_two_three_ranks_is_bitwise_one_rank() {
         let d = scratch("mpi-fb-nompi");
         plain_run(&d, &args, &plain_bin);
         for f in PERIODIC_FILES {
-            assert!(bytes(&d.join(f)) == bytes(&base.join(f)), "no-MPI build: {}", f);
+            assert!(
+                bytes(&d.join(f)) == bytes(&base.join(f)),
+                "no-MPI build: {}",
+                f
+            );
         }
         assert_eq!(thermo_rows(&read(&d.join("log.lammps"))), base_thermo);
         let _ = std::fs::remove_dir_all(&d);
@@ -404,7 +412,10 @@ fn frozen_bed_run_over_one_two_three_ranks_is_bitwise_one_rank() {
         // rank 0 alone writes: one banner on the screen; the log reports the real ranks
         assert_eq!(r.stdout.matches("LAMMPS (").count(), 1, "{}", r.stdout);
         assert!(
-            log.contains(&format!("% CPU use with {} MPI tasks x 1 OpenMP threads", np)),
+            log.contains(&format!(
+                "% CPU use with {} MPI tasks x 1 OpenMP threads",
+                np
+            )),
             "{}",
             log
         );
@@ -483,7 +494,11 @@ fn exact_engine_on_two_ranks_is_an_error() {
     .unwrap();
     let r = mpirun_env(&dir, 2, &["-in", "in.ex", "-nocite"], &[]);
     assert_eq!(r.code, 1, "{}\n{}", r.stdout, r.stderr);
-    let errors: Vec<&str> = r.stdout.lines().filter(|l| l.starts_with("ERROR")).collect();
+    let errors: Vec<&str> = r
+        .stdout
+        .lines()
+        .filter(|l| l.starts_with("ERROR"))
+        .collect();
     assert_eq!(errors.len(), 1, "{}", r.stdout);
     assert!(
         errors[0].starts_with(
@@ -537,12 +552,21 @@ fn several_ranks_of_one_world_print_once() {
     assert_eq!(r.code, 0, "{}\n{}", r.stdout, r.stderr);
     assert_eq!(r.stdout.matches("\nhello 2\n").count(), 1, "{}", r.stdout);
     assert_eq!(read(&dir.join("p.txt")), "hello 2\n");
-    assert_eq!(read(&dir.join("log.lammps")).matches("\nhello 2\n").count(), 1);
+    assert_eq!(
+        read(&dir.join("log.lammps")).matches("\nhello 2\n").count(),
+        1
+    );
     // -partition 1 2: the second world's screen and log come from its rank 0 only
     let r = mpirun_env(&dir, 3, &["-partition", "1", "2", "-in", "in.p"], &[]);
     assert_eq!(r.code, 0, "{}", r.stdout);
-    assert_eq!(read(&dir.join("screen.1")).matches("\nhello 2\n").count(), 1);
-    assert_eq!(read(&dir.join("screen.0")).matches("\nhello 1\n").count(), 1);
+    assert_eq!(
+        read(&dir.join("screen.1")).matches("\nhello 2\n").count(),
+        1
+    );
+    assert_eq!(
+        read(&dir.join("screen.0")).matches("\nhello 1\n").count(),
+        1
+    );
     let _ = std::fs::remove_dir_all(&dir);
 }
 
@@ -568,8 +592,16 @@ fn frozen_bed_error_is_the_same_on_any_rank_count() {
     for np in 1..=3 {
         let r = mpirun_env(&dir, np, &args, &[]);
         assert_eq!(r.code, 1, "np {}: {}\n{}", np, r.stdout, r.stderr);
-        assert!(r.stdout.contains("lmp-rs engine: frozen-bed"), "{}", r.stdout);
-        let errors: Vec<&str> = r.stdout.lines().filter(|l| l.starts_with("ERROR")).collect();
+        assert!(
+            r.stdout.contains("lmp-rs engine: frozen-bed"),
+            "{}",
+            r.stdout
+        );
+        let errors: Vec<&str> = r
+            .stdout
+            .lines()
+            .filter(|l| l.starts_with("ERROR"))
+            .collect();
         assert_eq!(errors.len(), 1, "np {}: {}", np, r.stdout);
         assert!(errors[0].starts_with("ERROR: Lost atoms: original 441 current "));
         match &first {

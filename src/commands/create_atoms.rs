@@ -243,11 +243,9 @@ pub fn create_atoms(lmp: &mut Lammps, w: &[String]) -> Result<()> {
         }
         "box" | "region" => {
             let region = if style == "region" {
-                Some(
-                    crate::env::region_now(lmp, &rest[0])?.ok_or_else(|| {
-                        err!("Create_atoms region {} does not exist", rest[0]).at_arg(2)
-                    })?,
-                )
+                Some(crate::env::region_now(lmp, &rest[0])?.ok_or_else(|| {
+                    err!("Create_atoms region {} does not exist", rest[0]).at_arg(2)
+                })?)
             } else {
                 None
             };

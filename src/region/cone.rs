@@ -154,7 +154,13 @@ pub fn point_on_line_segment(a: &[f64; 3], b: &[f64; 3], c: &[f64; 3]) -> [f64; 
     }
 }
 
-pub fn surface_interior(shape: &Shape, open: &[bool; 6], x: &[f64; 3], cutoff: f64, out: &mut Vec<Contact>) {
+pub fn surface_interior(
+    shape: &Shape,
+    open: &[bool; 6],
+    x: &[f64; 3],
+    cutoff: f64,
+    out: &mut Vec<Contact>,
+) {
     let c = unpack(shape);
     let ax = c.ax;
     let (del1, del2, r) = c.radial(x);
@@ -215,7 +221,13 @@ fn closest(x: &[f64; 3], near: &[f64; 3], nearest: &mut [f64; 3], dsq: f64) -> f
     rsq
 }
 
-pub fn surface_exterior(shape: &Shape, open: &[bool; 6], x: &[f64; 3], cutoff: f64, out: &mut Vec<Contact>) {
+pub fn surface_exterior(
+    shape: &Shape,
+    open: &[bool; 6],
+    x: &[f64; 3],
+    cutoff: f64,
+    out: &mut Vec<Contact>,
+) {
     let c = unpack(shape);
     let ax = c.ax;
     let (del1, del2, r) = c.radial(x);

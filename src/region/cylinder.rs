@@ -58,7 +58,13 @@ pub fn inside(shape: &Shape, x: &[f64; 3]) -> bool {
 
 /// The curved wall (face 3) and the two ends (faces 1, 2), those not open, closer than
 /// the cutoff; none from outside, no curved-wall contact on the axis.
-pub fn surface_interior(shape: &Shape, open: &[bool; 6], x: &[f64; 3], cutoff: f64, out: &mut Vec<Contact>) {
+pub fn surface_interior(
+    shape: &Shape,
+    open: &[bool; 6],
+    x: &[f64; 3],
+    cutoff: f64,
+    out: &mut Vec<Contact>,
+) {
     let Shape::Cylinder {
         axis,
         c1,

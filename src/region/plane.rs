@@ -16,7 +16,12 @@ pub fn new(s: &StyleArgs) -> Result<(Shape, usize, usize)> {
     }
     let rsq = n[0] * n[0] + n[1] * n[1] + n[2] * n[2];
     if rsq == 0.0 {
-        bail!("Illegal region plane normal vector: {} {} {}", n[0], n[1], n[2]);
+        bail!(
+            "Illegal region plane normal vector: {} {} {}",
+            n[0],
+            n[1],
+            n[2]
+        );
     }
     for v in &mut n {
         *v /= rsq.sqrt();
@@ -32,7 +37,13 @@ pub fn inside(p: &[f64; 3], n: &[f64; 3], x: &[f64; 3]) -> bool {
     dot(p, n, x) >= 0.0
 }
 
-pub fn surface_interior(p: &[f64; 3], n: &[f64; 3], x: &[f64; 3], cutoff: f64, out: &mut Vec<Contact>) {
+pub fn surface_interior(
+    p: &[f64; 3],
+    n: &[f64; 3],
+    x: &[f64; 3],
+    cutoff: f64,
+    out: &mut Vec<Contact>,
+) {
     let d = dot(p, n, x);
     if d < cutoff && d >= 0.0 {
         out.push(Contact {
@@ -43,7 +54,13 @@ pub fn surface_interior(p: &[f64; 3], n: &[f64; 3], x: &[f64; 3], cutoff: f64, o
     }
 }
 
-pub fn surface_exterior(p: &[f64; 3], n: &[f64; 3], x: &[f64; 3], cutoff: f64, out: &mut Vec<Contact>) {
+pub fn surface_exterior(
+    p: &[f64; 3],
+    n: &[f64; 3],
+    x: &[f64; 3],
+    cutoff: f64,
+    out: &mut Vec<Contact>,
+) {
     let d = -dot(p, n, x);
     if d < cutoff && d >= 0.0 {
         out.push(Contact {

@@ -34,7 +34,11 @@ pub fn new(s: &StyleArgs) -> Result<(Shape, usize, usize)> {
     {
         bail!("Illegal region prism command: non-zero tilt with a dimension INF on both ends");
     }
-    Ok((Shape::Prism { lo, hi, xy, xz, yz }, 6, if s.inside { 3 } else { 1 }))
+    Ok((
+        Shape::Prism { lo, hi, xy, xz, yz },
+        6,
+        if s.inside { 3 } else { 1 },
+    ))
 }
 
 pub fn inside(lo: &[f64; 3], hi: &[f64; 3], xy: f64, xz: f64, yz: f64, x: &[f64; 3]) -> bool {

@@ -24,7 +24,13 @@ pub fn inside(c: &[f64; 3], r: f64, x: &[f64; 3]) -> bool {
     dx * dx + dy * dy + dz * dz <= r * r
 }
 
-pub fn surface_interior(c: &[f64; 3], radius: f64, x: &[f64; 3], cutoff: f64, out: &mut Vec<Contact>) {
+pub fn surface_interior(
+    c: &[f64; 3],
+    radius: f64,
+    x: &[f64; 3],
+    cutoff: f64,
+    out: &mut Vec<Contact>,
+) {
     let del = [x[0] - c[0], x[1] - c[1], x[2] - c[2]];
     let r = (del[0] * del[0] + del[1] * del[1] + del[2] * del[2]).sqrt();
     if r > radius || r == 0.0 {
@@ -42,7 +48,13 @@ pub fn surface_interior(c: &[f64; 3], radius: f64, x: &[f64; 3], cutoff: f64, ou
     }
 }
 
-pub fn surface_exterior(c: &[f64; 3], radius: f64, x: &[f64; 3], cutoff: f64, out: &mut Vec<Contact>) {
+pub fn surface_exterior(
+    c: &[f64; 3],
+    radius: f64,
+    x: &[f64; 3],
+    cutoff: f64,
+    out: &mut Vec<Contact>,
+) {
     let del = [x[0] - c[0], x[1] - c[1], x[2] - c[2]];
     let r = (del[0] * del[0] + del[1] * del[1] + del[2] * del[2]).sqrt();
     if r < radius {

@@ -70,15 +70,16 @@ fn combine(
         reg.surface_side(x, cutoff, &mut mine, flip);
         for c in &mine {
             let xs = [x[0] - c.del[0], x[1] - c.del[1], x[2] - c.del[2]];
-            let kept = subs
-                .iter()
-                .enumerate()
-                .all(|(j, o)| j == i || keep(o, &xs));
+            let kept = subs.iter().enumerate().all(|(j, o)| j == i || keep(o, &xs));
             if kept {
                 let mut k = *c;
                 // LAMMPS 22 Jul 2025 moves a union/intersect wall with zero velocity
                 k.vwall = [0.0; 3];
-                k.iwall = if exterior { i as i32 } else { c.iwall + walloffset };
+                k.iwall = if exterior {
+                    i as i32
+                } else {
+                    c.iwall + walloffset
+                };
                 out.push(k);
             }
         }
@@ -99,7 +100,15 @@ pub fn union_interior(subs: &[Region], x: &[f64; 3], cutoff: f64, out: &mut Vec<
 }
 
 pub fn union_exterior(subs: &[Region], x: &[f64; 3], cutoff: f64, out: &mut Vec<Contact>) {
-    combine(subs, x, cutoff, true, out, &|o, xs| o.contains_side(xs, true), true);
+    combine(
+        subs,
+        x,
+        cutoff,
+        true,
+        out,
+        &|o, xs| o.contains_side(xs, true),
+        true,
+    );
 }
 
 pub fn intersect_interior(subs: &[Region], x: &[f64; 3], cutoff: f64, out: &mut Vec<Contact>) {
@@ -107,5 +116,13 @@ pub fn intersect_interior(subs: &[Region], x: &[f64; 3], cutoff: f64, out: &mut 
 }
 
 pub fn intersect_exterior(subs: &[Region], x: &[f64; 3], cutoff: f64, out: &mut Vec<Contact>) {
-    combine(subs, x, cutoff, true, out, &|o, xs| !o.contains_side(xs, true), true);
+    combine(
+        subs,
+        x,
+        cutoff,
+        true,
+        out,
+        &|o, xs| !o.contains_side(xs, true),
+        true,
+    );
 }

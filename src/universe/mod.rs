@@ -289,7 +289,9 @@ pub fn counter_next(place: &Place, which: usize) -> Result<(usize, Option<String
             Ok((n as usize, None))
         }
         Some((_, m)) => Err(crate::err_one!("{}", String::from_utf8_lossy(m))),
-        None => Err(crate::err_one!("invariant: world rank 0 sent the next index")),
+        None => Err(crate::err_one!(
+            "invariant: world rank 0 sent the next index"
+        )),
     }
 }
 

@@ -789,8 +789,7 @@ impl Engine {
             }
             if local.is_ok() {
                 // the rest of the window from m, recorded
-                let eligible: Vec<bool> =
-                    (m..=w_end).map(|t| self.eligible_at(t, m, 0)).collect();
+                let eligible: Vec<bool> = (m..=w_end).map(|t| self.eligible_at(t, m, 0)).collect();
                 let span = Span {
                     first: m,
                     last: w_end,
@@ -947,11 +946,7 @@ impl Engine {
 
     /// The exact engine's reneighboring at step `m` when every fine stopped after its
     /// initial half there: wrap, sort, trigger references reset, pair orders.
-    fn rebuild_all(
-        &mut self,
-        lmp: &mut Lammps,
-        m: i64,
-    ) -> Result<std::result::Result<(), Local>> {
+    fn rebuild_all(&mut self, lmp: &mut Lammps, m: i64) -> Result<std::result::Result<(), Local>> {
         let work = &self.work;
         let (xs, ims) = self.positions(lmp, m, &|f| (work[f].x, work[f].image));
         let (xs, ims, lost) = self.wrap_sort(lmp, m, xs, ims)?;
@@ -959,7 +954,12 @@ impl Engine {
             return Ok(lost);
         }
         let own = self.ranks.fines.clone();
-        for (f, (p, (x, im))) in self.work.iter_mut().zip(xs.into_iter().zip(ims)).enumerate() {
+        for (f, (p, (x, im))) in self
+            .work
+            .iter_mut()
+            .zip(xs.into_iter().zip(ims))
+            .enumerate()
+        {
             if !own.contains(&f) {
                 continue;
             }
@@ -998,7 +998,11 @@ impl Engine {
         // counts its own fines and the ranks agree later, unless the positions are gathered
         // for the sort
         let gathered = self.sort_due(lmp, m);
-        let own = if gathered { 0..xs.len() } else { self.ranks.fines.clone() };
+        let own = if gathered {
+            0..xs.len()
+        } else {
+            self.ranks.fines.clone()
+        };
         let lost = xs[own].iter().filter(|x| !lmp.domain.inside(x)).count();
         if lost > 0 {
             let n = lmp.atom.natoms_total;

@@ -64,8 +64,17 @@ impl Ranks {
 
     /// `per` values of every fine, in fine order, on every rank: `pack(f, out)` appends fine
     /// `f`'s values; each rank packs its own fines.
-    pub fn all_fines(&self, nf: usize, per: usize, pack: &dyn Fn(usize, &mut Vec<f64>)) -> Vec<f64> {
-        let range = if self.alone() { 0..nf } else { self.fines.clone() };
+    pub fn all_fines(
+        &self,
+        nf: usize,
+        per: usize,
+        pack: &dyn Fn(usize, &mut Vec<f64>),
+    ) -> Vec<f64> {
+        let range = if self.alone() {
+            0..nf
+        } else {
+            self.fines.clone()
+        };
         let mut mine = Vec::with_capacity(range.len() * per);
         for f in range {
             pack(f, &mut mine);
