@@ -401,81 +401,6 @@ impl Stepper<'_> {
         Ok(())
     }
 
-    /// A contact the exact engine evaluates under frozen atom `img`'s owner, with the image
-    /// of the fine (`x_fine - shift`) as j: the same arithmetic, the history seen from the
-    /// frozen atom, the fine receiving −F and the torque on j.
-    #[inline(never)]
-    #[allow(clippy::too_many_arguments)]
-    fn contact_under_bed(
-        &self,
-        k: usize,
-        p: &mut Fine,
-        img: usize,
-        x: [f64; 3],
-        v: [f64; 3],
-        w: [f64; 3],
-        f: &mut [f64; 3],
-        t: &mut [f64; 3],
-        vir: Option<&mut [f64; 6]>,
-    ) -> Result<(), Overflow> {
-        let bed = self.bed;
-        let st = self.st;
-        let sh = bed.shift[img];
-        let g = [x[0] + -sh[0], x[1] + -sh[1], x[2] + -sh[2]];
-        let xb = bed.base[img];
-        let dx = [xb[0] - g[0], xb[1] - g[1], xb[2] - g[2]];
-        let (rb, rf) = (bed.radius[img], st.radius[k]);
-        let rsq = dx[0] * dx[0] + dx[1] * dx[1] + dx[2] * dx[2];
-        let radsum = rb + rf;
-        let tag = bed.tag[img];
-        if rsq >= radsum * radsum {
-            if p.ntouch > 0 {
-                p.drop_contact(tag);
-            }
-            return Ok(());
-        }
-        let m = self.models[bed.type_[img] * self.nt1 + st.type_[k]]
-            .as_ref()
-            .expect("models derived at init");
-        let slot = p.slot(tag, st.tag[k], true, self.transfer)?;
-        let inp = ContactInput {
-            dx,
-            vi: bed.v[img],
-            vj: v,
-            omegai: bed.omega[img],
-            omegaj: w,
-            ri: rb,
-            rj: rf,
-            meff: st.rmass[k],
-            dt: self.dt,
-            history_update: true,
-        };
-        let msize = m.history_size();
-        let o = pair_contact(m, self.classic, &inp, &mut p.touch[slot].hist[..msize]);
-        if let Some(o) = o {
-            if bed.shifted[img] {
-                // the fine is the list's ghost j: its force and torque reach it through
-                // the ghost's buffers (0 − F, 0 + τj), added to the atom afterwards
-                for n in 0..3 {
-                    f[n] += 0.0 - o.f[n];
-                    t[n] += 0.0 + o.torque_j[n];
-                }
-            } else {
-                for n in 0..3 {
-                    f[n] -= o.f[n];
-                    t[n] += o.torque_j[n];
-                }
-            }
-            if let Some(vv) = vir {
-                let v6 = crate::physics::virial_terms(dx, o.f);
-                for n in 0..6 {
-                    vv[n] += v6[n];
-                }
-            }
-        }
-        Ok(())
-    }
-
     /// Gathers the candidates again when the fine has moved more than their skin (or a
     /// wrap asked for it).
     #[inline(always)]
@@ -494,99 +419,11 @@ impl Stepper<'_> {
         Ok(())
     }
 
-    /// The contact forces and torques of a step on fine `k` at `x` with velocity `v` and
-    /// spin `w` (forces start from zero, contacts summed in candidate order), editing the
-    /// contacts' history; `vir` receives the fine's pair virial.
-    #[inline]
-    pub fn contacts(
-        &self,
-        k: usize,
-        p: &mut Fine,
-        x: [f64; 3],
-        v: [f64; 3],
-        w: [f64; 3],
-        vir: Option<&mut [f64; 6]>,
-    ) -> Result<([f64; 3], [f64; 3]), Overflow> {
-        let mut f = [0.0f64; 3];
-        let mut t = [0.0f64; 3];
-        let st = self.st;
-        let (ri, mi, ti) = (st.radius[k], st.rmass[k], st.type_[k]);
-        let mut vir_acc = [0.0f64; 6];
-        let tally = vir.is_some();
-        let bed = self.bed;
-        for c in 0..p.ncand as usize {
-            if p.rep & (1 << c) != 0 {
-                let img = p.cand[c] as usize;
-                self.contact_under_bed(
-                    k,
-                    p,
-                    img,
-                    x,
-                    v,
-                    w,
-                    &mut f,
-                    &mut t,
-                    tally.then_some(&mut vir_acc),
-                )?;
-                continue;
-            }
-            let q = p.cx[c];
-            let dx = [x[0] - q[0], x[1] - q[1], x[2] - q[2]];
-            let rsq = dx[0] * dx[0] + dx[1] * dx[1] + dx[2] * dx[2];
-            if rsq >= p.ccut2[c] {
-                if p.ntouch > 0 {
-                    p.drop_contact(bed.tag[p.cand[c] as usize]);
-                }
-                continue;
-            }
-            let img = p.cand[c] as usize;
-            let rj = bed.radius[img];
-            let tag = bed.tag[img];
-            let m = self.models[ti * self.nt1 + bed.type_[img]]
-                .as_ref()
-                .expect("models derived at init");
-            let slot = p.slot(tag, st.tag[k], false, self.transfer)?;
-            // the frozen partner is infinitely heavy: the effective mass is the fine's
-            let inp = ContactInput {
-                dx,
-                vi: v,
-                vj: bed.v[img],
-                omegai: w,
-                omegaj: bed.omega[img],
-                ri,
-                rj,
-                meff: mi,
-                dt: self.dt,
-                history_update: true,
-            };
-            let msize = m.history_size();
-            let h = &mut p.touch[slot].hist[..msize];
-            if let Some(o) = pair_contact(m, self.classic, &inp, h) {
-                for n in 0..3 {
-                    f[n] += o.f[n];
-                    t[n] += o.torque_i[n];
-                }
-                if tally {
-                    let v6 = crate::physics::virial_terms(dx, o.f);
-                    for n in 0..6 {
-                        vir_acc[n] += v6[n];
-                    }
-                }
-            }
-        }
-        if p.ntouch >= 3 {
-            p.multi += 1;
-        }
-        if let Some(out) = vir {
-            *out = vir_acc;
-        }
-        Ok((f, t))
-    }
-
-    /// The first half of [`Self::contacts`] for the lanes' kernel: walks fine `k`'s
-    /// candidates in order as `contacts` does (separations drop their records, touches get
-    /// one, in the list's order) and queues each touching contact in `jobs` for
-    /// [`Self::evaluate`]; lane `lane` receives its force.
+    /// The contacts of a step on fine `k` at `x` with velocity `v` and spin `w`, first half:
+    /// walks its candidates in order (separations drop their records, touches get one, in
+    /// the order the exact engine's list holds the pair: seen from the fine, or under the
+    /// frozen atom with the fine's image as j) and queues each touching contact in `jobs`
+    /// for [`Self::evaluate`]; lane `lane` receives its force.
     #[inline(always)]
     #[allow(clippy::too_many_arguments)]
     pub fn gather(
@@ -674,7 +511,8 @@ impl Stepper<'_> {
     }
 
     /// Evaluates the queued contacts of a block's fines (`work[lane]`), four at a time in
-    /// lanes where consecutive ones share a model (the kernel's arithmetic in each lane,
+    /// lanes where consecutive ones share a model (one at a time with a classic pair
+    /// style's own kernel) (the kernel's arithmetic in each lane,
     /// bit for bit), editing their histories; `out[i]` receives job `i`'s result.
     #[inline(always)]
     pub fn evaluate(&self, jobs: &[Job], work: &mut [Fine], out: &mut Vec<JobOut>) {
@@ -688,6 +526,7 @@ impl Stepper<'_> {
             // (two contacts on one record, two images of one frozen atom in a tiny box,
             // stay in order: the second sees the first's history)
             while n < W
+                && self.classic.is_none()
                 && i + n < jobs.len()
                 && jobs[i + n].model == model
                 && !jobs[i..i + n]
@@ -705,7 +544,7 @@ impl Stepper<'_> {
                 let jb = &jobs[i];
                 let inp = jb.input(self.dt);
                 let h = &mut work[jb.lane as usize].touch[jb.slot as usize].hist[..hs];
-                if let Some(o) = compute_contact(m, &inp, h) {
+                if let Some(o) = pair_contact(m, self.classic, &inp, h) {
                     out[i] = JobOut {
                         touch: true,
                         f: o.f,

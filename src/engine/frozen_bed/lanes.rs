@@ -547,61 +547,28 @@ fn run_lanes(
                 }
             }
         }
-        if !tally && st.classic.is_none() {
-            // the touching contacts of all lanes, through the kernel four at a time, then
-            // each lane's sum in its list order
-            jobs.clear();
-            for j in bits(go) {
-                let p = &mut work[j];
-                st.gather(
-                    k0 + j,
-                    p,
-                    j,
-                    get(&ln.x, j),
-                    get(&ln.v, j),
-                    get(&ln.w, j),
-                    &mut jobs,
-                )?;
-                if p.ntouch > 0 {
-                    ln.touch |= 1 << j;
-                } else {
-                    ln.touch &= !(1 << j);
-                }
+        // the touching contacts of all lanes, through the kernel four at a time, then each
+        // lane's sum in its list order (and its pair virial on a tally step)
+        jobs.clear();
+        for j in bits(go) {
+            let p = &mut work[j];
+            st.gather(
+                k0 + j,
+                p,
+                j,
+                get(&ln.x, j),
+                get(&ln.v, j),
+                get(&ln.w, j),
+                &mut jobs,
+            )?;
+            if p.ntouch > 0 {
+                ln.touch |= 1 << j;
+            } else {
+                ln.touch &= !(1 << j);
             }
-            st.evaluate(&jobs, work, &mut outs);
-            if !jobs.is_empty() {
-                spin.tzero = false;
-                fgrav = false;
-                if kept {
-                    ln.f = [[0.0; LANES]; 3];
-                    kept = false;
-                }
-            }
-            for (jb, o) in jobs.iter().zip(&outs) {
-                if !o.touch {
-                    continue;
-                }
-                let l = jb.lane as usize;
-                for d in 0..3 {
-                    match jb.how {
-                        How::Own => {
-                            ln.f[d][l] += o.f[d];
-                            ln.t[d][l] += o.ti[d];
-                        }
-                        How::Under => {
-                            ln.f[d][l] -= o.f[d];
-                            ln.t[d][l] += o.tj[d];
-                        }
-                        How::UnderShifted => {
-                            ln.f[d][l] += 0.0 - o.f[d];
-                            ln.t[d][l] += 0.0 + o.tj[d];
-                        }
-                    }
-                }
-            }
-            go = 0;
         }
-        if go != 0 {
+        st.evaluate(&jobs, work, &mut outs);
+        if !jobs.is_empty() {
             spin.tzero = false;
             fgrav = false;
             if kept {
@@ -609,22 +576,34 @@ fn run_lanes(
                 kept = false;
             }
         }
-        for j in bits(go) {
-            let vj = if tally { vir.get_mut(j) } else { None };
-            let (f, tq) = st.contacts(
-                k0 + j,
-                &mut work[j],
-                get(&ln.x, j),
-                get(&ln.v, j),
-                get(&ln.w, j),
-                vj,
-            )?;
-            put(&mut ln.f, j, f);
-            put(&mut ln.t, j, tq);
-            if work[j].ntouch > 0 {
-                ln.touch |= 1 << j;
-            } else {
-                ln.touch &= !(1 << j);
+        for (jb, o) in jobs.iter().zip(&outs) {
+            if !o.touch {
+                continue;
+            }
+            let l = jb.lane as usize;
+            for d in 0..3 {
+                match jb.how {
+                    How::Own => {
+                        ln.f[d][l] += o.f[d];
+                        ln.t[d][l] += o.ti[d];
+                    }
+                    How::Under => {
+                        ln.f[d][l] -= o.f[d];
+                        ln.t[d][l] += o.tj[d];
+                    }
+                    How::UnderShifted => {
+                        ln.f[d][l] += 0.0 - o.f[d];
+                        ln.t[d][l] += 0.0 + o.tj[d];
+                    }
+                }
+            }
+            if tally {
+                if let Some(v) = vir.get_mut(l) {
+                    let v6 = crate::physics::virial_terms(jb.dx, o.f);
+                    for n in 0..6 {
+                        v[n] += v6[n];
+                    }
+                }
             }
         }
         for (a, g) in st.actions.iter().zip(&groups) {
